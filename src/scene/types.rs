@@ -1,0 +1,287 @@
+//! Resolved scene types: what the physics reads after parsing, defaults and validation.
+//!
+//! Every physical parameter here was written in the scene file (no silent defaults); numerical
+//! parameters carry the defaults of spec §5.14. The TOML keys are documented in README.md.
+
+use std::path::PathBuf;
+
+/// A fully parsed and validated scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// File the scene was read from (used in error messages).
+    pub source: PathBuf,
+    /// Output file stem.
+    pub name: String,
+    pub description: Option<String>,
+    pub domain: Domain,
+    pub walls: Walls,
+    /// At least one; the first fills the box.
+    pub fluids: Vec<Fluid>,
+    /// Applied in order; each repaints the points inside it.
+    pub regions: Vec<Region>,
+    pub initial: Initial,
+    pub effects: Effects,
+    pub numerics: Numerics,
+    pub run: Run,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Domain {
+    /// Fluid box [Lx, Ly] in m, lower-left corner at the origin.
+    pub size: [f64; 2],
+    /// Initial lattice spacing dx (m).
+    pub spacing: f64,
+    /// delta / dx (default 3).
+    pub horizon: f64,
+    /// Number of fictitious layers around the box (default 3).
+    pub wall_layers: usize,
+}
+
+/// The four walls of the box.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Walls {
+    pub bottom: Wall,
+    pub top: Wall,
+    pub left: Wall,
+    pub right: Wall,
+}
+
+/// Names of the walls, in a fixed order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum WallSide {
+    Bottom,
+    Top,
+    Left,
+    Right,
+}
+
+impl WallSide {
+    pub const ALL: [WallSide; 4] = [WallSide::Bottom, WallSide::Top, WallSide::Left, WallSide::Right];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            WallSide::Bottom => "bottom",
+            WallSide::Top => "top",
+            WallSide::Left => "left",
+            WallSide::Right => "right",
+        }
+    }
+}
+
+impl Walls {
+    pub fn get(&self, side: WallSide) -> &Wall {
+        match side {
+            WallSide::Bottom => &self.bottom,
+            WallSide::Top => &self.top,
+            WallSide::Left => &self.left,
+            WallSide::Right => &self.right,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wall {
+    pub velocity: WallVelocity,
+    pub temperature: WallTemperature,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WallVelocity {
+    /// "no-slip" (default): zero velocity at the wall.
+    NoSlip,
+    /// "free-slip": zero normal velocity, free tangential velocity.
+    FreeSlip,
+    /// [u, v]: no-slip wall moving with this velocity (m/s).
+    Moving([f64; 2]),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WallTemperature {
+    /// "insulated" (default): zero normal heat flux.
+    Insulated,
+    /// A number: Dirichlet temperature in K.
+    Dirichlet(f64),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fluid {
+    pub name: String,
+    /// rho0, kg/m^3 (required).
+    pub density: f64,
+    /// mu, Pa s (required when flow is on).
+    pub viscosity: Option<f64>,
+    /// c0, m/s; None = estimated by the solver (spec Eqs. 34/38).
+    pub sound_speed: Option<f64>,
+    /// k, W/(m K) (required when heat is on).
+    pub conductivity: Option<f64>,
+    /// cp, J/(kg K) (required when heat is on).
+    pub heat_capacity: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Region {
+    /// Index into `Scene::fluids`.
+    pub fluid: usize,
+    pub shape: Shape,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    Rectangle { min: [f64; 2], max: [f64; 2] },
+    Circle { center: [f64; 2], radius: f64 },
+}
+
+impl Shape {
+    /// Whether the point lies inside (boundary included).
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        match *self {
+            Shape::Rectangle { min, max } => {
+                p[0] >= min[0] && p[0] <= max[0] && p[1] >= min[1] && p[1] <= max[1]
+            }
+            Shape::Circle { center, radius } => {
+                let dx = p[0] - center[0];
+                let dy = p[1] - center[1];
+                dx * dx + dy * dy <= radius * radius
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Initial {
+    /// Initial velocity of every fluid point (default [0, 0]).
+    pub velocity: [f64; 2],
+    /// Required when heat is on.
+    pub temperature: Option<InitialTemperature>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InitialTemperature {
+    Uniform(f64),
+    /// T(x) = value + gradient . (x - at)
+    Linear { value: f64, at: [f64; 2], gradient: [f64; 2] },
+}
+
+impl InitialTemperature {
+    pub fn at(&self, p: [f64; 2]) -> f64 {
+        match *self {
+            InitialTemperature::Uniform(t) => t,
+            InitialTemperature::Linear { value, at, gradient } => {
+                value + gradient[0] * (p[0] - at[0]) + gradient[1] * (p[1] - at[1])
+            }
+        }
+    }
+}
+
+/// Effects the scene enables. `None` = off and costs nothing.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Effects {
+    pub heat: Option<Heat>,
+    pub flow: Option<Flow>,
+    pub gravity: Option<Gravity>,
+    pub surface_tension: Option<SurfaceTension>,
+    pub marangoni: Option<Marangoni>,
+    pub wetting: Option<Wetting>,
+}
+
+impl Effects {
+    /// Names of the enabled effects, in a fixed order.
+    pub fn enabled(&self) -> Vec<&'static str> {
+        let mut names = Vec::new();
+        if self.heat.is_some() {
+            names.push("heat");
+        }
+        if self.flow.is_some() {
+            names.push("flow");
+        }
+        if self.gravity.is_some() {
+            names.push("gravity");
+        }
+        if self.surface_tension.is_some() {
+            names.push("surface_tension");
+        }
+        if self.marangoni.is_some() {
+            names.push("marangoni");
+        }
+        if self.wetting.is_some() {
+            names.push("wetting");
+        }
+        names
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Heat {}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Flow {}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gravity {
+    /// Body acceleration (m/s^2), required.
+    pub acceleration: [f64; 2],
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceTension {
+    /// gamma0, N/m (required).
+    pub coefficient: f64,
+    /// dgamma/dT, N/(m K); None = temperature-independent.
+    pub temperature_coefficient: Option<f64>,
+    /// T at which gamma = gamma0 (required with temperature_coefficient).
+    pub reference_temperature: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Marangoni {}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wetting {
+    /// Equilibrium contact angle in degrees, measured inside `fluid`.
+    pub contact_angle: f64,
+    /// Index into `Scene::fluids`.
+    pub fluid: usize,
+    /// Walls where the contact angle is prescribed (default: all four).
+    pub walls: Vec<WallSide>,
+}
+
+/// How the value of a fictitious point is extrapolated from the fluid average (spec §5.8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WallExtrapolation {
+    /// Eqs. 113/117 as printed: phi_w = 2 phi_wall - phi_avg.
+    Mirror,
+    /// Distance-weighted mirror (spec §5.8 notes): linear exactness at the wall.
+    Linear,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Numerics {
+    /// Fixed dt (s); None = adaptive from the limits of the enabled effects.
+    pub time_step: Option<f64>,
+    /// Coefficient of the acoustic limit (Eq. 123), default 0.25.
+    pub cfl: f64,
+    /// C of Eq. 129, 0 = off (default 0.01).
+    pub shifting: f64,
+    /// Steps between MLS smoothing, 0 = off (default 20).
+    pub mls_every: usize,
+    /// Wall extrapolation rule (default linear).
+    pub wall_extrapolation: WallExtrapolation,
+    /// Take first derivatives from the N = 2 system instead of N = 1 (default false).
+    pub second_order_gradient: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum OutputFormat {
+    Vtk,
+    Hdf5,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// Simulated end time (s); 0 writes the initial state only.
+    pub end_time: f64,
+    /// Simulated seconds between snapshots.
+    pub output_interval: f64,
+    /// Default: both.
+    pub outputs: Vec<OutputFormat>,
+}
