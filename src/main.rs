@@ -1,1 +1,142 @@
-fn main() {}
+//! `pddo` command line: run a scene, check a scene, benchmark.
+//!
+//! Exit codes: 0 ok; 2 invalid input (the message names the file, the key and the problem);
+//! 3 numerical failure (NaN or blow-up; the outputs written before it are kept); 1 other errors
+//! (I/O).
+
+use clap::{Parser, Subcommand};
+use pddo::run::{Progress, RunError};
+use pddo::solver::Simulation;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "pddo", version, about = "PDDO multiphase flow solver")]
+struct Cli {
+    /// Worker threads (default: RAYON_NUM_THREADS, else all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene and write VTK, HDF5 and summary.json.
+    Run {
+        scene: PathBuf,
+        /// Output directory (default runs/NAME).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a scene key by its dotted path, value in TOML syntax (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Print the enabled terms, allocated fields, time-step limits and point counts.
+    Check {
+        scene: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Benchmark the heat step at several point counts on 1 and 2 threads.
+    Bench {
+        /// Fluid point counts.
+        #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000])]
+        points: Vec<usize>,
+        /// Repetitions per measurement (the median is reported).
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+        /// Thread counts to compare.
+        #[arg(long, value_delimiter = ',', default_values_t = [1usize, 2])]
+        threads: Vec<usize>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+            eprintln!("error: --threads {n}: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    match cli.command {
+        Command::Run { scene, out, set, quiet } => run(scene, out, &set, quiet),
+        Command::Check { scene, set } => check(scene, &set),
+        Command::Bench { points, repeats, threads } => match pddo::bench::heat(&points, repeats, &threads) {
+            Ok(table) => {
+                println!("{table}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
+    }
+}
+
+fn run(path: PathBuf, out: Option<PathBuf>, set: &[String], quiet: bool) -> ExitCode {
+    let scene = match pddo::load_scene(&path, set) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
+    let progress = if quiet {
+        Progress::Quiet
+    } else if std::io::stderr().is_terminal() {
+        Progress::Bar
+    } else {
+        Progress::Lines
+    };
+    let mut sim = Simulation::new(scene);
+    if !sim.operators.degenerate.is_empty() {
+        eprintln!(
+            "warning: {} point families are degenerate (pseudo-inverse fallback)",
+            sim.operators.degenerate.len()
+        );
+    }
+    match pddo::run::run(&mut sim, &out, progress) {
+        Ok(report) => {
+            if !quiet {
+                let s = &report.summary;
+                eprintln!(
+                    "done: {} steps, {:.2} s wall, {:.3e} point-steps/s; results in {}",
+                    s["steps"], s["wall_seconds"].as_f64().unwrap_or(0.0),
+                    s["point_steps_per_second"].as_f64().unwrap_or(0.0),
+                    out.display()
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(RunError::Numerical(e)) => {
+            eprintln!("error: {e}");
+            eprintln!("the snapshots written before the failure are kept in {}", out.display());
+            ExitCode::from(3)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn check(path: PathBuf, set: &[String]) -> ExitCode {
+    match pddo::load_scene(&path, set) {
+        Ok(scene) => {
+            print!("{}", pddo::check::report(&Simulation::new(scene)));
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! `pddo bench`: point-steps per second of the heat step, split into neighbour search, PDDO
+//! build and the conduction term, at several point counts and thread counts.
+//!
+//! The scene is the §6.4 conduction square (Dirichlet top and bottom, insulated sides) resized
+//! to the requested number of fluid points. Every figure is the median of `repeats` runs; the
+//! heat step is timed over 20 steps per repeat.
+
+use crate::scene::{Scene, SceneError};
+use crate::solver::Simulation;
+use std::fmt::Write;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+const STEPS_PER_REPEAT: usize = 20;
+
+/// One measured row.
+#[derive(Debug, Clone)]
+struct Row {
+    points: usize,
+    threads: usize,
+    search: f64,
+    build: f64,
+    step: f64,
+}
+
+fn heat_scene(points: usize) -> Result<Scene, SceneError> {
+    let n = (points as f64).sqrt().round().max(4.0) as usize;
+    let dx = 5.76e-3 / 64.0;
+    let size = n as f64 * dx;
+    let text = format!(
+        r#"
+name = "bench_heat"
+[domain]
+size = [{size:e}, {size:e}]
+spacing = {dx:e}
+[walls.bottom]
+temperature = 289.424
+[walls.top]
+temperature = 290.576
+[[fluids]]
+name = "fluid"
+density = 250.0
+conductivity = 1.2e-6
+heat_capacity = 0.5e-4
+[initial]
+temperature = 289.424
+[effects.heat]
+[run]
+end_time = 0.0
+outputs = []
+"#
+    );
+    Scene::from_toml_str(&text, Path::new("<bench>"), &[])
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn secs(d: Duration) -> f64 {
+    d.as_secs_f64()
+}
+
+fn measure(points: usize, repeats: usize) -> Result<(usize, f64, f64, f64), SceneError> {
+    let mut sim = Simulation::new(heat_scene(points)?);
+    let dt = sim.plan.time_step;
+    let (mut search, mut build, mut step) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        sim.search_neighbours();
+        search.push(secs(t.elapsed()));
+        let t = Instant::now();
+        sim.build_operators();
+        build.push(secs(t.elapsed()));
+        let t = Instant::now();
+        for _ in 0..STEPS_PER_REPEAT {
+            sim.step(dt).expect("the bench scene is stable at its dt limit");
+        }
+        step.push(secs(t.elapsed()) / STEPS_PER_REPEAT as f64);
+    }
+    Ok((sim.points.n_fluid, median(search), median(build), median(step)))
+}
+
+/// Run the benchmark and format the table.
+pub fn heat(points: &[usize], repeats: usize, threads: &[usize]) -> Result<String, Box<dyn std::error::Error>> {
+    let mut rows = Vec::new();
+    for &n in points {
+        for &t in threads {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
+            let (fluid, search, build, step) = pool.install(|| measure(n, repeats))?;
+            rows.push(Row { points: fluid, threads: t, search, build, step });
+        }
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "heat step, median of {repeats} (step: {STEPS_PER_REPEAT} steps per repeat)\n\
+         {:>9} {:>7} {:>11} {:>11} {:>11} {:>14} {:>16} {:>8}",
+        "points", "threads", "search ms", "build ms", "step ms", "pt-steps/s", "pt-steps/s+rebld", "speedup"
+    );
+    for r in &rows {
+        let base = rows.iter().find(|b| b.points == r.points && b.threads == threads[0]);
+        let speedup = base.map_or(1.0, |b| b.step / r.step);
+        let _ = writeln!(
+            s,
+            "{:>9} {:>7} {:>11.3} {:>11.3} {:>11.3} {:>14.3e} {:>16.3e} {:>8.2}",
+            r.points,
+            r.threads,
+            r.search * 1e3,
+            r.build * 1e3,
+            r.step * 1e3,
+            r.points as f64 / r.step,
+            r.points as f64 / (r.step + r.search + r.build),
+            speedup
+        );
+    }
+    Ok(s)
+}

@@ -1,0 +1,83 @@
+//! `pddo check`: the plan of a scene in words — terms, fields, dt limits, point counts.
+
+use crate::solver::Simulation;
+use std::fmt::Write;
+
+/// The text `pddo check` prints.
+pub fn report(sim: &Simulation) -> String {
+    let scene = &sim.scene;
+    let plan = &sim.plan;
+    let points = &sim.points;
+    let mut s = String::new();
+    let w = &mut s;
+    let _ = writeln!(w, "scene: {} ({})", scene.name, scene.source.display());
+    let effects = if plan.effects.is_empty() { "none".to_string() } else { plan.effects.join(", ") };
+    let _ = writeln!(w, "effects: {effects}");
+    let _ = writeln!(w, "terms:");
+    if plan.terms.is_empty() {
+        let _ = writeln!(w, "  (none: the points keep their initial state)");
+    }
+    for t in &plan.terms {
+        let _ = writeln!(w, "  {:<8} {} [{}]", t.effect, t.name, t.equation);
+    }
+    let fields = sim.fields.names();
+    let fields = if fields.is_empty() { "none".to_string() } else { fields.join(", ") };
+    let _ = writeln!(w, "fields: position, kind, phase, mass, volume; {fields}");
+    let per_phase: Vec<String> = points
+        .phase_counts(scene.fluids.len())
+        .iter()
+        .zip(&scene.fluids)
+        .map(|(n, f)| format!("{} {n}", f.name))
+        .collect();
+    let _ = writeln!(
+        w,
+        "points: {} fluid ({}), {} wall, {} total; lattice {} x {}, dx = {:e} m, horizon = {:e} m",
+        points.n_fluid,
+        per_phase.join(", "),
+        points.n_wall(),
+        points.len(),
+        scene.lattice_counts()[0],
+        scene.lattice_counts()[1],
+        points.spacing,
+        points.horizon
+    );
+    let rows = sim.neighbours.rows().max(1);
+    let (min, max) = (0..sim.neighbours.rows())
+        .map(|r| sim.neighbours.of(r).len())
+        .fold((usize::MAX, 0), |(lo, hi), n| (lo.min(n), hi.max(n)));
+    let _ = writeln!(
+        w,
+        "families: {:.1} members on average (min {}, max {}); degenerate: {}",
+        sim.neighbours.bonds() as f64 / rows as f64,
+        if min == usize::MAX { 0 } else { min },
+        max,
+        sim.operators.degenerate.len()
+    );
+    let _ = writeln!(w, "time-step limits:");
+    if plan.dt_limits.is_empty() {
+        let _ = writeln!(w, "  (none)");
+    }
+    let binding = plan.binding_limit();
+    for l in &plan.dt_limits {
+        let mark = if Some(l) == binding { "  (binding)" } else { "" };
+        let _ = writeln!(w, "  {:<8} {:<60} {:.4e} s{mark}", l.effect, l.name, l.value);
+    }
+    let kind = if plan.fixed_time_step { "fixed by numerics.time_step" } else { "adaptive" };
+    let _ = writeln!(w, "time step: {:.4e} s ({kind})", plan.time_step);
+    if let Some(l) = binding {
+        if plan.fixed_time_step && plan.time_step > l.value {
+            let _ = writeln!(
+                w,
+                "warning: the fixed time step exceeds the {} limit ({:.4e} s): expect a blow-up",
+                l.effect, l.value
+            );
+        }
+    }
+    let steps = (scene.run.end_time / plan.time_step).ceil();
+    let _ = writeln!(
+        w,
+        "run: end_time {} s, about {steps} steps, snapshots every {} s, outputs: {:?}",
+        scene.run.end_time, scene.run.output_interval, scene.run.outputs
+    );
+    s
+}

@@ -1,0 +1,195 @@
+//! Driving a run: time loop, snapshots at the output times, progress, `summary.json`.
+//!
+//! Snapshots are written at t = 0, every `run.output_interval` and at `run.end_time`; the step is
+//! shortened to land on them exactly. Diagnostics are recorded at every snapshot. On a numerical
+//! failure the outputs written so far are closed properly (the last good snapshot is kept) and
+//! the summary records the failure.
+
+use crate::output::{write_atomic, OutputError, OutputSet, Snapshot};
+use crate::solver::{NumericalFailure, Simulation};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::{json, Map, Value};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// How progress is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Progress {
+    /// An indicatif bar (terminals).
+    Bar,
+    /// A plain line per snapshot (logs, CI).
+    Lines,
+    /// Nothing.
+    Quiet,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("{path}: {source}")]
+    Summary { path: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    Numerical(#[from] NumericalFailure),
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    pub summary: Value,
+    pub files: Vec<PathBuf>,
+}
+
+/// Time series of the diagnostics, one entry per snapshot.
+#[derive(Debug, Default)]
+struct Series {
+    time: Vec<f64>,
+    columns: Vec<(&'static str, Vec<f64>)>,
+}
+
+impl Series {
+    fn record(&mut self, time: f64, values: &[(&'static str, f64)]) {
+        self.time.push(time);
+        for (k, &(name, value)) in values.iter().enumerate() {
+            if self.columns.len() <= k {
+                self.columns.push((name, Vec::new()));
+            }
+            self.columns[k].1.push(value);
+        }
+    }
+
+    fn to_json(&self) -> Value {
+        let mut map = Map::new();
+        map.insert("time".into(), json!(self.time));
+        for (name, values) in &self.columns {
+            map.insert((*name).into(), json!(values));
+        }
+        Value::Object(map)
+    }
+}
+
+/// Run `sim` to the scene's end time, writing outputs and `summary.json` into `out_dir`.
+pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<RunReport, RunError> {
+    let started = Instant::now();
+    let scene = sim.scene.clone();
+    let mut outputs = OutputSet::create(out_dir, &scene.name, &scene.run.outputs, &scene.to_toml())?;
+    let mut series = Series::default();
+    let end = scene.run.end_time;
+    let interval = scene.run.output_interval;
+    let bar = make_bar(progress, end);
+
+    let mut snapshot = |sim: &Simulation, outputs: &mut OutputSet, series: &mut Series| {
+        series.record(sim.time, &sim.diagnostics());
+        write_snapshot(sim, outputs)
+    };
+    snapshot(sim, &mut outputs, &mut series)?;
+    let steps_at_start = sim.steps;
+    let mut next_output = 1u64;
+    let mut failure = None;
+    while sim.time < end * (1.0 - 1e-12) {
+        let target = (next_output as f64 * interval).min(end);
+        let dt = sim.plan.time_step.min(target - sim.time);
+        if let Err(e) = sim.step(dt) {
+            failure = Some(e);
+            break;
+        }
+        if sim.time >= target * (1.0 - 1e-12) {
+            sim.time = target;
+            snapshot(sim, &mut outputs, &mut series)?;
+            next_output += 1;
+            report_progress(progress, &bar, sim, end, started);
+        }
+    }
+    bar.finish_and_clear();
+
+    let files = outputs.finish()?;
+    let wall_seconds = started.elapsed().as_secs_f64();
+    let steps = sim.steps - steps_at_start;
+    let summary = summary_json(sim, &series, steps, wall_seconds, failure.as_ref());
+    let summary_path = out_dir.join("summary.json");
+    let text = serde_json::to_string_pretty(&summary).expect("summary is plain JSON");
+    write_atomic(&summary_path, text.as_bytes())
+        .map_err(|source| RunError::Summary { path: summary_path.clone(), source })?;
+    match failure {
+        Some(e) => Err(RunError::Numerical(e)),
+        None => Ok(RunReport { summary, files: files.into_iter().chain([summary_path]).collect() }),
+    }
+}
+
+fn write_snapshot(sim: &Simulation, outputs: &mut OutputSet) -> Result<(), OutputError> {
+    let fields = sim.fields.output();
+    outputs.write(&Snapshot {
+        time: sim.time,
+        position: &sim.points.position,
+        kind: &sim.points.kind,
+        phase: &sim.points.phase,
+        fields: &fields,
+    })
+}
+
+fn summary_json(
+    sim: &Simulation,
+    series: &Series,
+    steps: u64,
+    wall_seconds: f64,
+    failure: Option<&NumericalFailure>,
+) -> Value {
+    let final_values: Map<String, Value> =
+        sim.diagnostics().into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect();
+    let n_fluid = sim.points.n_fluid;
+    json!({
+        "name": sim.scene.name,
+        "version": env!("CARGO_PKG_VERSION"),
+        "status": if failure.is_some() { "failed" } else { "ok" },
+        "failure": failure.map(|f| f.to_string()),
+        "points": { "fluid": n_fluid, "wall": sim.points.n_wall() },
+        "steps": steps,
+        "time_step": sim.plan.time_step,
+        "dt_limits": sim.plan.dt_limits,
+        "end_time": sim.time,
+        "wall_seconds": wall_seconds,
+        "point_steps_per_second": if wall_seconds > 0.0 { n_fluid as f64 * steps as f64 / wall_seconds } else { 0.0 },
+        "threads": rayon::current_num_threads(),
+        "effects": sim.plan.effects,
+        "fields": sim.fields.names(),
+        "degenerate_families": sim.operators.degenerate.len(),
+        "timings": {
+            "neighbour_search": sim.timings.neighbour_search.as_secs_f64(),
+            "operators": sim.timings.operators.as_secs_f64(),
+            "boundary_conditions": sim.timings.boundary_conditions.as_secs_f64(),
+            "heat": sim.timings.heat.as_secs_f64(),
+            "update": sim.timings.update.as_secs_f64(),
+        },
+        "series": series.to_json(),
+        "final": final_values,
+    })
+}
+
+fn make_bar(progress: Progress, end: f64) -> ProgressBar {
+    if progress != Progress::Bar || end <= 0.0 {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(1_000_000);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise} < {eta_precise}]")
+            .expect("valid template"),
+    );
+    bar
+}
+
+fn report_progress(progress: Progress, bar: &ProgressBar, sim: &Simulation, end: f64, started: Instant) {
+    let elapsed = started.elapsed().as_secs_f64();
+    let rate = sim.steps as f64 / elapsed.max(1e-9);
+    let eta = if sim.time > 0.0 { elapsed * (end - sim.time) / sim.time } else { 0.0 };
+    match progress {
+        Progress::Bar => {
+            bar.set_position((sim.time / end * 1e6) as u64);
+            bar.set_message(format!("t = {:.4e} s, {:.0} steps/s", sim.time, rate));
+        }
+        Progress::Lines => eprintln!(
+            "t = {:.6e} s / {:.6e} s  step {}  {:.0} steps/s  ETA {:.1} s",
+            sim.time, end, sim.steps, rate, eta
+        ),
+        Progress::Quiet => {}
+    }
+}
