@@ -1,1 +1,7 @@
 //! One integration-test binary; its modules mirror `src/`.
+
+mod cli;
+mod common;
+mod effects;
+mod points;
+mod wall_bc;
