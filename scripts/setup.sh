@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Install what pddo needs on a fresh Debian machine (idempotent): the HDF5 C library for the
+# hdf5 crate, and a Python virtual environment (.venv) with the packages the Python tests use.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+need_apt=()
+for pkg in libhdf5-dev pkg-config; do
+    dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
+done
+if [ ${#need_apt[@]} -gt 0 ]; then
+    echo "setup: installing ${need_apt[*]} (apt)"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_apt[@]}" >/dev/null
+fi
+
+if [ ! -x .venv/bin/python ]; then
+    echo "setup: creating .venv"
+    python3 -m venv .venv
+fi
+if ! .venv/bin/python -c "import meshio, h5py, numpy, pytest" >/dev/null 2>&1; then
+    echo "setup: installing Python packages into .venv"
+    .venv/bin/pip install -q --disable-pip-version-check -r python/requirements-test.txt
+fi
