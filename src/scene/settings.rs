@@ -1,0 +1,277 @@
+//! Validation of the second half of a scene: initial state, effects, numerics and run settings.
+
+use super::check::{num, pair, quoted, Ctx};
+use super::error::SceneError;
+use super::raw::*;
+use super::types::*;
+use super::validate::fluid_ref;
+
+pub fn initial(
+    ctx: &Ctx,
+    raw: &RawInitial,
+    effects: &RawEffects,
+    domain: &Domain,
+) -> Result<Initial, SceneError> {
+    let velocity = ctx.finite2("initial.velocity", raw.velocity.unwrap_or([0.0, 0.0]))?;
+    let temperature = match &raw.temperature {
+        None if effects.heat.is_some() => {
+            return Err(ctx.err("initial.temperature", "required when [effects.heat] is on"))
+        }
+        None => None,
+        Some(RawInitialTemperature::Uniform(t)) => Some(InitialTemperature::Uniform(
+            ctx.temperature("initial.temperature", *t)?,
+        )),
+        Some(RawInitialTemperature::Linear(lin)) => {
+            let value = ctx.temperature("initial.temperature.value", lin.value)?;
+            let at = ctx.finite2("initial.temperature.at", lin.at)?;
+            let gradient = ctx.finite2("initial.temperature.gradient", lin.gradient)?;
+            let profile = InitialTemperature::Linear {
+                value,
+                at,
+                gradient,
+            };
+            let [lx, ly] = domain.size;
+            for corner in [[0.0, 0.0], [lx, 0.0], [0.0, ly], [lx, ly]] {
+                let t = profile.at(corner);
+                if t.is_nan() || t <= 0.0 {
+                    return Err(ctx.err(
+                        "initial.temperature",
+                        format!(
+                            "the linear profile falls to {} K at {} in the box; temperatures must be > 0 K",
+                            num(t),
+                            pair(corner)
+                        ),
+                    ));
+                }
+            }
+            Some(profile)
+        }
+    };
+    Ok(Initial {
+        velocity,
+        temperature,
+    })
+}
+
+pub fn effects(ctx: &Ctx, raw: &RawEffects, fluids: &[Fluid]) -> Result<Effects, SceneError> {
+    let gravity = match &raw.gravity {
+        Some(g) => Some(Gravity {
+            acceleration: ctx.finite2("effects.gravity.acceleration", g.acceleration)?,
+        }),
+        None => None,
+    };
+    let surface_tension = match &raw.surface_tension {
+        Some(st) => Some(surface_tension(ctx, st, fluids)?),
+        None => None,
+    };
+    if raw.marangoni.is_some() {
+        match &surface_tension {
+            None => return Err(ctx.err("effects.marangoni", "needs [effects.surface_tension]")),
+            Some(st) if st.temperature_coefficient.is_none() => {
+                return Err(ctx.err(
+                    "effects.marangoni",
+                    "needs effects.surface_tension.temperature_coefficient (a temperature-dependent surface tension)",
+                ))
+            }
+            Some(_) => {}
+        }
+        if raw.heat.is_none() {
+            return Err(ctx.err(
+                "effects.marangoni",
+                "needs [effects.heat] (a temperature field)",
+            ));
+        }
+    }
+    let wetting = match &raw.wetting {
+        Some(w) => {
+            if surface_tension.is_none() {
+                return Err(ctx.err("effects.wetting", "needs [effects.surface_tension]"));
+            }
+            Some(wetting(ctx, w, fluids)?)
+        }
+        None => None,
+    };
+    Ok(Effects {
+        heat: raw.heat.as_ref().map(|_| Heat {}),
+        flow: raw.flow.as_ref().map(|_| Flow {}),
+        gravity,
+        surface_tension,
+        marangoni: raw.marangoni.as_ref().map(|_| Marangoni {}),
+        wetting,
+    })
+}
+
+fn surface_tension(
+    ctx: &Ctx,
+    raw: &RawSurfaceTension,
+    fluids: &[Fluid],
+) -> Result<SurfaceTension, SceneError> {
+    let key = "effects.surface_tension";
+    let coefficient = ctx.positive(&format!("{key}.coefficient"), raw.coefficient)?;
+    let temperature_coefficient = raw
+        .temperature_coefficient
+        .map(|c| ctx.finite(&format!("{key}.temperature_coefficient"), c))
+        .transpose()?;
+    let reference_temperature = raw
+        .reference_temperature
+        .map(|t| ctx.temperature(&format!("{key}.reference_temperature"), t))
+        .transpose()?;
+    match (temperature_coefficient, reference_temperature) {
+        (Some(_), None) => {
+            return Err(ctx.err(
+                format!("{key}.reference_temperature"),
+                "required with temperature_coefficient",
+            ))
+        }
+        (None, Some(_)) => {
+            return Err(ctx.err(
+                format!("{key}.temperature_coefficient"),
+                "required with reference_temperature",
+            ))
+        }
+        _ => {}
+    }
+    if fluids.len() < 2 {
+        return Err(ctx.err(
+            key,
+            format!(
+                "needs at least 2 fluids (an interface), got {}",
+                fluids.len()
+            ),
+        ));
+    }
+    Ok(SurfaceTension {
+        coefficient,
+        temperature_coefficient,
+        reference_temperature,
+    })
+}
+
+fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid]) -> Result<Wetting, SceneError> {
+    let contact_angle = ctx.within(
+        "effects.wetting.contact_angle",
+        raw.contact_angle,
+        |a| a > 0.0 && a < 180.0,
+        "(0, 180) degrees",
+    )?;
+    let fluid = fluid_ref(ctx, "effects.wetting.fluid", &raw.fluid, fluids)?;
+    let walls = match &raw.walls {
+        None => WallSide::ALL.to_vec(),
+        Some(names) if names.is_empty() => {
+            return Err(ctx.err(
+                "effects.wetting.walls",
+                "must not be empty (leave it out for all four walls)",
+            ))
+        }
+        Some(names) => {
+            let mut walls = Vec::with_capacity(names.len());
+            for (i, name) in names.iter().enumerate() {
+                let key = format!("effects.wetting.walls[{i}]");
+                let side = WallSide::ALL
+                    .into_iter()
+                    .find(|s| s.name() == name)
+                    .ok_or_else(|| {
+                        ctx.err(
+                            key.as_str(),
+                            format!(
+                                "unknown wall {}; walls are: bottom, top, left, right",
+                                quoted(name)
+                            ),
+                        )
+                    })?;
+                if walls.contains(&side) {
+                    return Err(ctx.err(key, format!("duplicate wall {}", quoted(name))));
+                }
+                walls.push(side);
+            }
+            walls
+        }
+    };
+    Ok(Wetting {
+        contact_angle,
+        fluid,
+        walls,
+    })
+}
+
+pub fn numerics(ctx: &Ctx, raw: &RawNumerics) -> Result<Numerics, SceneError> {
+    let time_step = raw
+        .time_step
+        .map(|dt| ctx.positive("numerics.time_step", dt))
+        .transpose()?;
+    let cfl = ctx.within(
+        "numerics.cfl",
+        raw.cfl.unwrap_or(0.25),
+        |c| c > 0.0 && c <= 1.0,
+        "(0, 1]",
+    )?;
+    let shifting = ctx.within(
+        "numerics.shifting",
+        raw.shifting.unwrap_or(0.01),
+        |c| (0.0..=1.0).contains(&c),
+        "[0, 1]",
+    )?;
+    let wall_extrapolation = match raw.wall_extrapolation.as_deref() {
+        None | Some("linear") => WallExtrapolation::Linear,
+        Some("mirror") => WallExtrapolation::Mirror,
+        Some(other) => {
+            return Err(ctx.err(
+                "numerics.wall_extrapolation",
+                format!(
+                    "unknown wall extrapolation {}; expected \"linear\" or \"mirror\"",
+                    quoted(other)
+                ),
+            ))
+        }
+    };
+    Ok(Numerics {
+        time_step,
+        cfl,
+        shifting,
+        mls_every: raw.mls_every.unwrap_or(20),
+        wall_extrapolation,
+        second_order_gradient: raw.second_order_gradient.unwrap_or(false),
+    })
+}
+
+/// `output_interval` defaults to `end_time`, or to 1.0 when `end_time` is 0 (initial state only).
+pub fn run(ctx: &Ctx, raw: &RawRun) -> Result<Run, SceneError> {
+    let end_time = ctx.non_negative("run.end_time", raw.end_time)?;
+    let default_interval = if end_time > 0.0 { end_time } else { 1.0 };
+    let output_interval = ctx.positive(
+        "run.output_interval",
+        raw.output_interval.unwrap_or(default_interval),
+    )?;
+    let outputs = match &raw.outputs {
+        None => vec![OutputFormat::Vtk, OutputFormat::Hdf5],
+        Some(names) => {
+            let mut outputs = Vec::with_capacity(names.len());
+            for (i, name) in names.iter().enumerate() {
+                let key = format!("run.outputs[{i}]");
+                let format = match name.as_str() {
+                    "vtk" => OutputFormat::Vtk,
+                    "hdf5" => OutputFormat::Hdf5,
+                    _ => {
+                        return Err(ctx.err(
+                            key,
+                            format!(
+                                "unknown output format {}; expected \"vtk\" or \"hdf5\"",
+                                quoted(name)
+                            ),
+                        ))
+                    }
+                };
+                if outputs.contains(&format) {
+                    return Err(ctx.err(key, format!("duplicate output format {}", quoted(name))));
+                }
+                outputs.push(format);
+            }
+            outputs
+        }
+    };
+    Ok(Run {
+        end_time,
+        output_interval,
+        outputs,
+    })
+}
