@@ -280,7 +280,7 @@ pub enum OutputFormat {
 pub struct Run {
     /// Simulated end time (s); 0 writes the initial state only.
     pub end_time: f64,
-    /// Simulated seconds between snapshots.
+    /// Simulated seconds between snapshots (default: `end_time`, or 1.0 when `end_time` is 0).
     pub output_interval: f64,
     /// Default: both.
     pub outputs: Vec<OutputFormat>,

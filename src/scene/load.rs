@@ -1,0 +1,137 @@
+//! Reading a scene: TOML syntax, `--set` overrides, deserialisation with key paths, validation.
+
+use std::path::Path;
+
+use toml::{Table, Value};
+
+use super::error::SceneError;
+use super::raw::RawScene;
+use super::types::Scene;
+use super::{overrides, validate};
+
+pub fn load_with(path: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SceneError::new(path, "(file)", format!("cannot read the scene file: {e}")))?;
+    from_toml_str(&text, path, overrides)
+}
+
+pub fn from_toml_str(text: &str, source: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+    let mut table: Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| syntax_error(source, text, &e))?;
+    for arg in overrides {
+        overrides::apply(&mut table, arg)
+            .map_err(|(key, message)| SceneError::new(source, key, message))?;
+    }
+    let raw: RawScene = serde_path_to_error::deserialize(Value::Table(table))
+        .map_err(|e| serde_error(source, &e))?;
+    validate::resolve(raw, source)
+}
+
+fn syntax_error(source: &Path, text: &str, error: &toml::de::Error) -> SceneError {
+    let message = error.message().trim();
+    let message = match error.span() {
+        Some(span) => {
+            let before = text.get(..span.start).unwrap_or(text);
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message.to_string(),
+    };
+    SceneError::new(source, "(syntax)", message)
+}
+
+/// Rewrites a serde error into the scene conventions: the full key path, and a message in
+/// the vocabulary of the scene format rather than of Rust types.
+fn serde_error(source: &Path, error: &serde_path_to_error::Error<toml::de::Error>) -> SceneError {
+    let path = match error.path().to_string() {
+        p if p == "." => String::new(),
+        p => p,
+    };
+    let join = |key: &str| {
+        if path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{path}.{key}")
+        }
+    };
+    let message = error.inner().message();
+    let (key, message) = if let Some((field, tail)) = message
+        .strip_prefix("unknown field `")
+        .and_then(|r| r.split_once('`'))
+    {
+        let expected: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+        let message = if expected.is_empty() {
+            "unknown key; this table takes no keys".to_string()
+        } else {
+            format!("unknown key; expected one of: {}", expected.join(", "))
+        };
+        // serde_path_to_error already ends the path with the unknown key.
+        let key = if path == field || path.ends_with(&format!(".{field}")) {
+            path.clone()
+        } else {
+            join(field)
+        };
+        (key, message)
+    } else if let Some(field) = message
+        .strip_prefix("missing field `")
+        .and_then(|r| r.strip_suffix('`'))
+    {
+        (join(field), "missing required key".to_string())
+    } else {
+        (path.clone(), describe(message))
+    };
+    SceneError::new(source, key, message)
+}
+
+/// Translates serde's type and value errors.
+fn describe(message: &str) -> String {
+    for prefix in ["invalid type: ", "invalid value: "] {
+        if let Some((got, expected)) = message
+            .strip_prefix(prefix)
+            .and_then(|r| r.rsplit_once(", expected "))
+        {
+            return format!(
+                "expected {}, got {}",
+                expected_name(expected),
+                got_name(got)
+            );
+        }
+    }
+    if let Some((n, _)) = message
+        .strip_prefix("invalid length ")
+        .and_then(|r| r.split_once(", expected "))
+    {
+        // Every fixed-length array of the format is a pair.
+        return format!("expected an array of length 2, got {n} element(s)");
+    }
+    if let Some(name) = message.strip_prefix("data did not match any variant of untagged enum ") {
+        let expected = match name.trim() {
+            "RawWallVelocity" => "\"no-slip\", \"free-slip\" or a velocity [u, v]",
+            "RawWallTemperature" => "a temperature in K or \"insulated\"",
+            "RawInitialTemperature" => "a temperature in K or a table { value, at, gradient }",
+            _ => return message.to_string(),
+        };
+        return format!("expected {expected}");
+    }
+    message.to_string()
+}
+
+fn expected_name(expected: &str) -> String {
+    match expected {
+        "f64" => "a number".to_string(),
+        "usize" => "a non-negative integer".to_string(),
+        "a sequence" => "an array".to_string(),
+        e if e.starts_with("struct ") || e == "a map" => "a table".to_string(),
+        e => e.to_string(),
+    }
+}
+
+fn got_name(got: &str) -> String {
+    match got {
+        "sequence" => "an array".to_string(),
+        "map" => "a table".to_string(),
+        g => g.to_string(),
+    }
+}

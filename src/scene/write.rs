@@ -1,0 +1,204 @@
+//! Writing a resolved scene back as TOML, every default spelled out, in the order of the format.
+
+use toml::Value;
+
+use super::types::*;
+
+pub fn to_toml(scene: &Scene) -> String {
+    let mut out = Out::default();
+    out.kv("name", string(&scene.name));
+    if let Some(description) = &scene.description {
+        out.kv("description", string(description));
+    }
+
+    out.header("[domain]");
+    out.kv("size", pair(scene.domain.size));
+    out.kv("spacing", float(scene.domain.spacing));
+    out.kv("horizon", float(scene.domain.horizon));
+    out.kv("wall_layers", scene.domain.wall_layers.to_string());
+
+    for side in WallSide::ALL {
+        let wall = scene.walls.get(side);
+        out.header(&format!("[walls.{}]", side.name()));
+        out.kv(
+            "velocity",
+            match wall.velocity {
+                WallVelocity::NoSlip => string("no-slip"),
+                WallVelocity::FreeSlip => string("free-slip"),
+                WallVelocity::Moving(v) => pair(v),
+            },
+        );
+        out.kv(
+            "temperature",
+            match wall.temperature {
+                WallTemperature::Insulated => string("insulated"),
+                WallTemperature::Dirichlet(t) => float(t),
+            },
+        );
+    }
+
+    for fluid in &scene.fluids {
+        out.header("[[fluids]]");
+        out.kv("name", string(&fluid.name));
+        out.kv("density", float(fluid.density));
+        let optional = [
+            ("viscosity", fluid.viscosity),
+            ("sound_speed", fluid.sound_speed),
+            ("conductivity", fluid.conductivity),
+            ("heat_capacity", fluid.heat_capacity),
+        ];
+        for (key, value) in optional {
+            if let Some(x) = value {
+                out.kv(key, float(x));
+            }
+        }
+    }
+
+    for region in &scene.regions {
+        out.header("[[regions]]");
+        out.kv("fluid", fluid_name(scene, region.fluid));
+        match region.shape {
+            Shape::Rectangle { min, max } => {
+                out.kv(
+                    "rectangle",
+                    format!("{{ min = {}, max = {} }}", pair(min), pair(max)),
+                );
+            }
+            Shape::Circle { center, radius } => {
+                out.kv(
+                    "circle",
+                    format!(
+                        "{{ center = {}, radius = {} }}",
+                        pair(center),
+                        float(radius)
+                    ),
+                );
+            }
+        }
+    }
+
+    out.header("[initial]");
+    out.kv("velocity", pair(scene.initial.velocity));
+    match scene.initial.temperature {
+        None => {}
+        Some(InitialTemperature::Uniform(t)) => out.kv("temperature", float(t)),
+        Some(InitialTemperature::Linear {
+            value,
+            at,
+            gradient,
+        }) => out.kv(
+            "temperature",
+            format!(
+                "{{ value = {}, at = {}, gradient = {} }}",
+                float(value),
+                pair(at),
+                pair(gradient)
+            ),
+        ),
+    }
+
+    effects(&mut out, scene);
+
+    let numerics = &scene.numerics;
+    out.header("[numerics]");
+    if let Some(dt) = numerics.time_step {
+        out.kv("time_step", float(dt));
+    }
+    out.kv("cfl", float(numerics.cfl));
+    out.kv("shifting", float(numerics.shifting));
+    out.kv("mls_every", numerics.mls_every.to_string());
+    out.kv(
+        "wall_extrapolation",
+        string(match numerics.wall_extrapolation {
+            WallExtrapolation::Linear => "linear",
+            WallExtrapolation::Mirror => "mirror",
+        }),
+    );
+    out.kv(
+        "second_order_gradient",
+        numerics.second_order_gradient.to_string(),
+    );
+
+    out.header("[run]");
+    out.kv("end_time", float(scene.run.end_time));
+    out.kv("output_interval", float(scene.run.output_interval));
+    let outputs: Vec<String> = scene
+        .run
+        .outputs
+        .iter()
+        .map(|f| {
+            string(match f {
+                OutputFormat::Vtk => "vtk",
+                OutputFormat::Hdf5 => "hdf5",
+            })
+        })
+        .collect();
+    out.kv("outputs", format!("[{}]", outputs.join(", ")));
+    out.text
+}
+
+fn effects(out: &mut Out, scene: &Scene) {
+    let effects = &scene.effects;
+    if effects.heat.is_some() {
+        out.header("[effects.heat]");
+    }
+    if effects.flow.is_some() {
+        out.header("[effects.flow]");
+    }
+    if let Some(gravity) = &effects.gravity {
+        out.header("[effects.gravity]");
+        out.kv("acceleration", pair(gravity.acceleration));
+    }
+    if let Some(st) = &effects.surface_tension {
+        out.header("[effects.surface_tension]");
+        out.kv("coefficient", float(st.coefficient));
+        if let Some(c) = st.temperature_coefficient {
+            out.kv("temperature_coefficient", float(c));
+        }
+        if let Some(t) = st.reference_temperature {
+            out.kv("reference_temperature", float(t));
+        }
+    }
+    if effects.marangoni.is_some() {
+        out.header("[effects.marangoni]");
+    }
+    if let Some(wetting) = &effects.wetting {
+        out.header("[effects.wetting]");
+        out.kv("contact_angle", float(wetting.contact_angle));
+        out.kv("fluid", fluid_name(scene, wetting.fluid));
+        let walls: Vec<String> = wetting.walls.iter().map(|w| string(w.name())).collect();
+        out.kv("walls", format!("[{}]", walls.join(", ")));
+    }
+}
+
+/// The TOML text being built.
+#[derive(Default)]
+struct Out {
+    text: String,
+}
+
+impl Out {
+    fn header(&mut self, header: &str) {
+        self.text.push_str(&format!("\n{header}\n"));
+    }
+
+    fn kv(&mut self, key: &str, value: String) {
+        self.text.push_str(&format!("{key} = {value}\n"));
+    }
+}
+
+fn fluid_name(scene: &Scene, index: usize) -> String {
+    string(scene.fluids.get(index).map_or("", |f| f.name.as_str()))
+}
+
+fn string(s: &str) -> String {
+    Value::String(s.to_string()).to_string()
+}
+
+fn float(x: f64) -> String {
+    Value::Float(x).to_string()
+}
+
+fn pair(p: [f64; 2]) -> String {
+    format!("[{}, {}]", float(p[0]), float(p[1]))
+}
