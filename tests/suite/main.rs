@@ -4,4 +4,5 @@ mod cli;
 mod common;
 mod effects;
 mod points;
+mod scene;
 mod wall_bc;
