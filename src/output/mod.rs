@@ -1,0 +1,243 @@
+//! Snapshot output: a ParaView time series (VTK XML) and an HDF5 file, written while the run goes.
+//!
+//! Layout of an output directory `DIR` for a run named `NAME`:
+//!
+//! ```text
+//! DIR/NAME.pvd                 VTK collection, one <DataSet timestep="T" file="vtk/NAME_NNNNNN.vtu"/> per snapshot
+//! DIR/vtk/NAME_NNNNNN.vtu      one UnstructuredGrid per snapshot (NNNNNN = snapshot index, 6 digits)
+//! DIR/NAME.h5                  HDF5 file; `.NAME.h5.partial` while the run goes (see [`hdf5`])
+//! ```
+//!
+//! Nothing is ever half-written: every `.vtu` and every version of the `.pvd` goes through a
+//! temporary file and a rename ([`write_atomic`]), so a run stopped at any moment leaves a valid
+//! time series of the snapshots written so far. The HDF5 file is flushed after each snapshot and
+//! gets its final name only in [`OutputSet::finish`] (or, failing that, when the set is dropped).
+//!
+//! Every snapshot holds the point positions, `kind` (0 fluid, 1 wall), `phase` and the solver's
+//! fields, under the same names in both formats.
+
+mod hdf5;
+mod vtk;
+
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use crate::scene::OutputFormat;
+use crate::Vec2;
+
+/// Values of one field, one per point.
+#[derive(Debug, Clone, Copy)]
+pub enum FieldData<'a> {
+    Scalar(&'a [f64]),
+    Vector(&'a [Vec2]),
+}
+
+impl FieldData<'_> {
+    fn len(&self) -> usize {
+        match self {
+            FieldData::Scalar(values) => values.len(),
+            FieldData::Vector(values) => values.len(),
+        }
+    }
+}
+
+/// A named field of a snapshot; the name is used as is in every format.
+#[derive(Debug, Clone, Copy)]
+pub struct Field<'a> {
+    pub name: &'a str,
+    pub data: FieldData<'a>,
+}
+
+/// The state of all points at one time.
+#[derive(Debug, Clone, Copy)]
+pub struct Snapshot<'a> {
+    pub time: f64,
+    pub position: &'a [Vec2],
+    /// 0 fluid, 1 wall (fictitious).
+    pub kind: &'a [u8],
+    /// Index into the scene's fluids (wall points: whatever the solver gives).
+    pub phase: &'a [u8],
+    /// Each of length `position.len()`.
+    pub fields: &'a [Field<'a>],
+}
+
+/// Names that every snapshot already uses; a field may not take them.
+const RESERVED_NAMES: [&str; 3] = ["position", "kind", "phase"];
+
+/// Why output failed; every message names the file or directory involved.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: io::Error },
+    #[error("{path}: writing VTK: {source}")]
+    Vtk { path: PathBuf, source: vtkio::Error },
+    #[error("{path}: HDF5: {source}")]
+    Hdf5 { path: PathBuf, source: ::hdf5::Error },
+    #[error("{dir}: invalid output name {name:?}: it must be non-empty and hold no path separator")]
+    InvalidName { dir: PathBuf, name: String },
+    #[error("{dir}: snapshot {index}: {message}")]
+    InvalidSnapshot { dir: PathBuf, index: usize, message: String },
+}
+
+impl OutputError {
+    fn io(path: &Path, source: io::Error) -> OutputError {
+        OutputError::Io { path: path.to_path_buf(), source }
+    }
+}
+
+/// The output files of one run.
+///
+/// If the set is dropped without [`OutputSet::finish`] (a panic or an early return elsewhere),
+/// the `.pvd` is already valid, and `Drop` closes the HDF5 file and renames it to `NAME.h5`,
+/// ignoring errors (there is no one to report them to). A process killed outright leaves the
+/// HDF5 data of the snapshots flushed so far in `.NAME.h5.partial`.
+pub struct OutputSet {
+    dir: PathBuf,
+    vtk: Option<vtk::VtkSeries>,
+    hdf5: Option<hdf5::Hdf5Series>,
+    written: usize,
+    finished: bool,
+}
+
+impl OutputSet {
+    /// Create DIR (and DIR/vtk) and start the series; `scene_toml` goes into the HDF5 root attribute.
+    pub fn create(
+        dir: &Path,
+        name: &str,
+        formats: &[OutputFormat],
+        scene_toml: &str,
+    ) -> Result<OutputSet, OutputError> {
+        if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+            return Err(OutputError::InvalidName { dir: dir.to_path_buf(), name: name.to_string() });
+        }
+        let mut set = OutputSet { dir: dir.to_path_buf(), vtk: None, hdf5: None, written: 0, finished: false };
+        if formats.is_empty() {
+            return Ok(set);
+        }
+        fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
+        if formats.contains(&OutputFormat::Vtk) {
+            set.vtk = Some(vtk::VtkSeries::create(dir, name)?);
+        }
+        if formats.contains(&OutputFormat::Hdf5) {
+            set.hdf5 = Some(hdf5::Hdf5Series::create(dir, name, scene_toml)?);
+        }
+        Ok(set)
+    }
+
+    /// Append one snapshot (index = number written so far); all formats.
+    ///
+    /// The snapshot is checked before anything is written. If writing fails part way, the
+    /// snapshot does not count, and writing it again replaces what was written of it.
+    pub fn write(&mut self, snapshot: &Snapshot) -> Result<(), OutputError> {
+        let index = self.written;
+        validate(snapshot).map_err(|message| OutputError::InvalidSnapshot {
+            dir: self.dir.clone(),
+            index,
+            message,
+        })?;
+        if let Some(vtk) = &mut self.vtk {
+            vtk.write(index, snapshot)?;
+        }
+        if let Some(hdf5) = &mut self.hdf5 {
+            hdf5.write(index, snapshot)?;
+        }
+        self.written += 1;
+        Ok(())
+    }
+
+    /// Number of snapshots written.
+    pub fn len(&self) -> usize {
+        self.written
+    }
+
+    /// True if no snapshot has been written yet.
+    pub fn is_empty(&self) -> bool {
+        self.written == 0
+    }
+
+    /// Close everything: final .pvd in place, HDF5 file renamed to its final name. Also called on failure paths.
+    ///
+    /// Returns the paths of the finished files (`.pvd`, then `.h5`, for the formats asked for).
+    pub fn finish(mut self) -> Result<Vec<PathBuf>, OutputError> {
+        self.close()
+    }
+
+    fn close(&mut self) -> Result<Vec<PathBuf>, OutputError> {
+        self.finished = true;
+        let mut paths = Vec::new();
+        if let Some(vtk) = self.vtk.take() {
+            paths.push(vtk.finish());
+        }
+        if let Some(hdf5) = self.hdf5.take() {
+            paths.push(hdf5.finish()?);
+        }
+        Ok(paths)
+    }
+}
+
+impl Drop for OutputSet {
+    fn drop(&mut self) {
+        if !self.finished {
+            // Best effort: Drop cannot report errors; the .partial file stays if this fails.
+            let _ = self.close();
+        }
+    }
+}
+
+/// Check lengths, names and values of a snapshot; the message says what is wrong.
+fn validate(snapshot: &Snapshot) -> Result<(), String> {
+    let n = snapshot.position.len();
+    if !snapshot.time.is_finite() {
+        return Err(format!("time {} is not finite", snapshot.time));
+    }
+    let check_len = |what: &str, len: usize| {
+        if len == n {
+            Ok(())
+        } else {
+            Err(format!("`{what}` has {len} values, expected {n} (one per point)"))
+        }
+    };
+    check_len("kind", snapshot.kind.len())?;
+    check_len("phase", snapshot.phase.len())?;
+    for (i, field) in snapshot.fields.iter().enumerate() {
+        let name = field.name;
+        if name.is_empty() || name == "." || name.contains('/') {
+            return Err(format!("field name {name:?} is empty, \".\" or holds a '/'"));
+        }
+        if RESERVED_NAMES.contains(&name) || snapshot.fields[..i].iter().any(|f| f.name == name) {
+            return Err(format!("field name {name:?} is used twice or reserved ({RESERVED_NAMES:?})"));
+        }
+        check_len(name, field.data.len())?;
+    }
+    Ok(())
+}
+
+/// The 6-digit tag of snapshot `index`, as in `NAME_NNNNNN.vtu` and `snapshots/NNNNNN`.
+fn index_tag(index: usize) -> String {
+    format!("{index:06}")
+}
+
+/// Write bytes to `path` through a temporary file in the same folder and a rename.
+///
+/// The temporary file is `.FILENAME.tmp` (hidden); it is synced before the rename and removed
+/// if anything fails, so `path` holds either its old contents or all of `bytes`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "path has no file name"))?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(file_name);
+    tmp_name.push(".tmp");
+    let tmp = path.with_file_name(tmp_name);
+    let result = (|| {
+        let mut file = fs::File::create(&tmp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
