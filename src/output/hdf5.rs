@@ -39,23 +39,37 @@ pub(super) struct Hdf5Series {
 
 impl Hdf5Series {
     /// Create the `.partial` file (replacing a stale one) with its root attributes.
-    pub(super) fn create(dir: &Path, name: &str, scene_toml: &str) -> Result<Hdf5Series, OutputError> {
+    pub(super) fn create(
+        dir: &Path,
+        name: &str,
+        scene_toml: &str,
+    ) -> Result<Hdf5Series, OutputError> {
         let path = dir.join(format!("{name}.h5"));
         let partial = dir.join(format!(".{name}.h5.partial"));
-        let err = |source| OutputError::Hdf5 { path: partial.clone(), source };
+        let err = |source| OutputError::Hdf5 {
+            path: partial.clone(),
+            source,
+        };
         let file = File::create(&partial).map_err(err)?;
         write_string_attr(&file, "scene", scene_toml).map_err(err)?;
         write_string_attr(&file, "version", env!("CARGO_PKG_VERSION")).map_err(err)?;
         file.create_group(SNAPSHOTS).map_err(err)?;
         file.flush().map_err(err)?;
-        Ok(Hdf5Series { partial, path, file })
+        Ok(Hdf5Series {
+            partial,
+            path,
+            file,
+        })
     }
 
     /// Write group `snapshots/NNNNNN` (replacing a half-written one of the same index) and flush.
     pub(super) fn write(&mut self, index: usize, snapshot: &Snapshot) -> Result<(), OutputError> {
         self.write_group(index, snapshot)
             .and_then(|()| self.file.flush())
-            .map_err(|source| OutputError::Hdf5 { path: self.partial.clone(), source })
+            .map_err(|source| OutputError::Hdf5 {
+                path: self.partial.clone(),
+                source,
+            })
     }
 
     fn write_group(&self, index: usize, snapshot: &Snapshot) -> hdf5::Result<()> {
@@ -65,7 +79,10 @@ impl Hdf5Series {
             snapshots.unlink(&name)?;
         }
         let group = snapshots.create_group(&name)?;
-        group.new_attr::<f64>().create("time")?.write_scalar(&snapshot.time)?;
+        group
+            .new_attr::<f64>()
+            .create("time")?
+            .write_scalar(&snapshot.time)?;
         write_vectors(&group, "position", snapshot.position)?;
         write_1d(&group, "kind", snapshot.kind)?;
         write_1d(&group, "phase", snapshot.phase)?;
@@ -80,23 +97,40 @@ impl Hdf5Series {
 
     /// Close the file and give it its final name; returns that name.
     pub(super) fn finish(self) -> Result<PathBuf, OutputError> {
-        let Hdf5Series { partial, path, file } = self;
-        file.close().map_err(|source| OutputError::Hdf5 { path: partial.clone(), source })?;
+        let Hdf5Series {
+            partial,
+            path,
+            file,
+        } = self;
+        file.close().map_err(|source| OutputError::Hdf5 {
+            path: partial.clone(),
+            source,
+        })?;
         fs::rename(&partial, &path).map_err(|source| OutputError::Io {
             path: path.clone(),
-            source: std::io::Error::new(source.kind(), format!("renaming {}: {source}", partial.display())),
+            source: std::io::Error::new(
+                source.kind(),
+                format!("renaming {}: {source}", partial.display()),
+            ),
         })?;
         Ok(path)
     }
 }
 
 fn write_string_attr(file: &File, name: &str, value: &str) -> hdf5::Result<()> {
-    let value = VarLenUnicode::from_str(value).map_err(|e| hdf5::Error::from(format!("attribute `{name}`: {e}")))?;
-    file.new_attr::<VarLenUnicode>().shape(()).create(name)?.write_scalar(&value)
+    let value = VarLenUnicode::from_str(value)
+        .map_err(|e| hdf5::Error::from(format!("attribute `{name}`: {e}")))?;
+    file.new_attr::<VarLenUnicode>()
+        .shape(())
+        .create(name)?
+        .write_scalar(&value)
 }
 
 fn write_1d<T: H5Type>(group: &Group, name: &str, values: &[T]) -> hdf5::Result<()> {
-    group.new_dataset_builder().with_data(ArrayView1::from(values)).create(name)?;
+    group
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(values))
+        .create(name)?;
     Ok(())
 }
 

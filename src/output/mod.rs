@@ -73,16 +73,28 @@ pub enum OutputError {
     #[error("{path}: writing VTK: {source}")]
     Vtk { path: PathBuf, source: vtkio::Error },
     #[error("{path}: HDF5: {source}")]
-    Hdf5 { path: PathBuf, source: ::hdf5::Error },
-    #[error("{dir}: invalid output name {name:?}: it must be non-empty and hold no path separator")]
+    Hdf5 {
+        path: PathBuf,
+        source: ::hdf5::Error,
+    },
+    #[error(
+        "{dir}: invalid output name {name:?}: it must be non-empty and hold no path separator"
+    )]
     InvalidName { dir: PathBuf, name: String },
     #[error("{dir}: snapshot {index}: {message}")]
-    InvalidSnapshot { dir: PathBuf, index: usize, message: String },
+    InvalidSnapshot {
+        dir: PathBuf,
+        index: usize,
+        message: String,
+    },
 }
 
 impl OutputError {
     fn io(path: &Path, source: io::Error) -> OutputError {
-        OutputError::Io { path: path.to_path_buf(), source }
+        OutputError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
     }
 }
 
@@ -109,9 +121,18 @@ impl OutputSet {
         scene_toml: &str,
     ) -> Result<OutputSet, OutputError> {
         if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
-            return Err(OutputError::InvalidName { dir: dir.to_path_buf(), name: name.to_string() });
+            return Err(OutputError::InvalidName {
+                dir: dir.to_path_buf(),
+                name: name.to_string(),
+            });
         }
-        let mut set = OutputSet { dir: dir.to_path_buf(), vtk: None, hdf5: None, written: 0, finished: false };
+        let mut set = OutputSet {
+            dir: dir.to_path_buf(),
+            vtk: None,
+            hdf5: None,
+            written: 0,
+            finished: false,
+        };
         if formats.is_empty() {
             return Ok(set);
         }
@@ -195,7 +216,9 @@ fn validate(snapshot: &Snapshot) -> Result<(), String> {
         if len == n {
             Ok(())
         } else {
-            Err(format!("`{what}` has {len} values, expected {n} (one per point)"))
+            Err(format!(
+                "`{what}` has {len} values, expected {n} (one per point)"
+            ))
         }
     };
     check_len("kind", snapshot.kind.len())?;
@@ -203,10 +226,14 @@ fn validate(snapshot: &Snapshot) -> Result<(), String> {
     for (i, field) in snapshot.fields.iter().enumerate() {
         let name = field.name;
         if name.is_empty() || name == "." || name.contains('/') {
-            return Err(format!("field name {name:?} is empty, \".\" or holds a '/'"));
+            return Err(format!(
+                "field name {name:?} is empty, \".\" or holds a '/'"
+            ));
         }
         if RESERVED_NAMES.contains(&name) || snapshot.fields[..i].iter().any(|f| f.name == name) {
-            return Err(format!("field name {name:?} is used twice or reserved ({RESERVED_NAMES:?})"));
+            return Err(format!(
+                "field name {name:?} is used twice or reserved ({RESERVED_NAMES:?})"
+            ));
         }
         check_len(name, field.data.len())?;
     }

@@ -36,19 +36,26 @@ impl VtkSeries {
     pub(super) fn create(dir: &Path, name: &str) -> Result<VtkSeries, OutputError> {
         let vtu_dir = dir.join(VTU_DIR);
         fs::create_dir_all(&vtu_dir).map_err(|e| OutputError::io(&vtu_dir, e))?;
-        let series = VtkSeries { dir: dir.to_path_buf(), name: name.to_string(), entries: Vec::new() };
+        let series = VtkSeries {
+            dir: dir.to_path_buf(),
+            name: name.to_string(),
+            entries: Vec::new(),
+        };
         series.write_pvd()?;
         Ok(series)
     }
 
     /// Write snapshot `index` as a `.vtu`, then the collection that lists it.
     pub(super) fn write(&mut self, index: usize, snapshot: &Snapshot) -> Result<(), OutputError> {
-        let relative = format!("{VTU_DIR}/{}.vtu", format!("{}_{}", self.name, index_tag(index)));
+        let relative = format!("{VTU_DIR}/{}_{}.vtu", self.name, index_tag(index));
         let path = self.dir.join(&relative);
         let mut bytes = Vec::new();
         vtu_model(snapshot)
             .write_xml(&mut bytes)
-            .map_err(|source| OutputError::Vtk { path: path.clone(), source })?;
+            .map_err(|source| OutputError::Vtk {
+                path: path.clone(),
+                source,
+            })?;
         write_atomic(&path, &bytes).map_err(|e| OutputError::io(&path, e))?;
         self.entries.truncate(index);
         self.entries.push((snapshot.time, relative));
@@ -66,7 +73,8 @@ impl VtkSeries {
 
     fn write_pvd(&self) -> Result<(), OutputError> {
         let path = self.pvd_path();
-        write_atomic(&path, pvd_text(&self.entries).as_bytes()).map_err(|e| OutputError::io(&path, e))
+        write_atomic(&path, pvd_text(&self.entries).as_bytes())
+            .map_err(|e| OutputError::io(&path, e))
     }
 }
 
@@ -107,7 +115,11 @@ fn xml_escape(text: &str) -> String {
 /// The vtkio model of one snapshot: points, one vertex cell per point, point data.
 fn vtu_model(snapshot: &Snapshot) -> Vtk {
     let n = snapshot.position.len();
-    let points: Vec<f64> = snapshot.position.iter().flat_map(|p| [p.x, p.y, 0.0]).collect();
+    let points: Vec<f64> = snapshot
+        .position
+        .iter()
+        .flat_map(|p| [p.x, p.y, 0.0])
+        .collect();
     let cells = Cells {
         cell_verts: VertexNumbers::XML {
             connectivity: (0..n as u64).collect(),
@@ -121,9 +133,15 @@ fn vtu_model(snapshot: &Snapshot) -> Vtk {
     ];
     for field in snapshot.fields {
         point.push(match field.data {
-            FieldData::Scalar(values) => Attribute::scalars(field.name, 1).with_data(values.to_vec()),
-            FieldData::Vector(values) => Attribute::vectors(field.name)
-                .with_data(values.iter().flat_map(|v| [v.x, v.y, 0.0]).collect::<Vec<f64>>()),
+            FieldData::Scalar(values) => {
+                Attribute::scalars(field.name, 1).with_data(values.to_vec())
+            }
+            FieldData::Vector(values) => Attribute::vectors(field.name).with_data(
+                values
+                    .iter()
+                    .flat_map(|v| [v.x, v.y, 0.0])
+                    .collect::<Vec<f64>>(),
+            ),
         });
     }
     Vtk {
@@ -133,7 +151,10 @@ fn vtu_model(snapshot: &Snapshot) -> Vtk {
         data: DataSet::inline(UnstructuredGridPiece {
             points: points.into(),
             cells,
-            data: Attributes { point, cell: Vec::new() },
+            data: Attributes {
+                point,
+                cell: Vec::new(),
+            },
         }),
         file_path: None,
     }

@@ -32,7 +32,8 @@ struct Data {
 
 impl Data {
     fn random(rng: &mut StdRng, time: f64) -> Data {
-        let vec = |rng: &mut StdRng| Vec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let vec =
+            |rng: &mut StdRng| Vec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
         Data {
             time,
             position: (0..N).map(|_| vec(rng)).collect(),
@@ -45,18 +46,31 @@ impl Data {
 
     fn fields(&self) -> [Field<'_>; 2] {
         [
-            Field { name: "temperature", data: FieldData::Scalar(&self.temperature) },
-            Field { name: "velocity", data: FieldData::Vector(&self.velocity) },
+            Field {
+                name: "temperature",
+                data: FieldData::Scalar(&self.temperature),
+            },
+            Field {
+                name: "velocity",
+                data: FieldData::Vector(&self.velocity),
+            },
         ]
     }
 
     fn snapshot<'a>(&'a self, fields: &'a [Field<'a>]) -> Snapshot<'a> {
-        Snapshot { time: self.time, position: &self.position, kind: &self.kind, phase: &self.phase, fields }
+        Snapshot {
+            time: self.time,
+            position: &self.position,
+            kind: &self.kind,
+            phase: &self.phase,
+            fields,
+        }
     }
 }
 
 fn write_series(dir: &Path, data: &[Data]) -> Vec<PathBuf> {
-    let mut set = OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
+    let mut set = OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE)
+        .expect("create");
     for (i, d) in data.iter().enumerate() {
         let fields = d.fields();
         set.write(&d.snapshot(&fields)).expect("write");
@@ -75,7 +89,12 @@ fn all_files(dir: &Path) -> Vec<String> {
             if path.is_dir() {
                 stack.push(path);
             } else {
-                out.push(path.strip_prefix(dir).expect("prefix").to_string_lossy().into_owned());
+                out.push(
+                    path.strip_prefix(dir)
+                        .expect("prefix")
+                        .to_string_lossy()
+                        .into_owned(),
+                );
             }
         }
     }
@@ -109,15 +128,25 @@ fn array<'a>(piece: &'a UnstructuredGridPiece, name: &str) -> &'a vtkio::model::
 
 fn check_vtu(path: &Path, d: &Data) {
     let vtk = vtkio::Vtk::import(path).expect("vtkio import");
-    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else { panic!("not an UnstructuredGrid") };
+    let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+        panic!("not an UnstructuredGrid")
+    };
     assert_eq!(pieces.len(), 1);
-    let Piece::Inline(piece) = &pieces[0] else { panic!("piece not inline") };
+    let Piece::Inline(piece) = &pieces[0] else {
+        panic!("piece not inline")
+    };
     assert_eq!(piece.num_points(), N);
     let points: Vec<f64> = piece.points.cast_into().expect("points");
     let expected: Vec<f64> = d.position.iter().flat_map(|p| [p.x, p.y, 0.0]).collect();
     assert_eq!(points, expected);
     assert_eq!(piece.cells.types, vec![CellType::Vertex; N]);
-    let VertexNumbers::XML { connectivity, offsets } = &piece.cells.cell_verts else { panic!("legacy cells") };
+    let VertexNumbers::XML {
+        connectivity,
+        offsets,
+    } = &piece.cells.cell_verts
+    else {
+        panic!("legacy cells")
+    };
     assert_eq!(connectivity, &(0..N as u64).collect::<Vec<_>>());
     assert_eq!(offsets, &(1..=N as u64).collect::<Vec<_>>());
 
@@ -126,11 +155,18 @@ fn check_vtu(path: &Path, d: &Data) {
     for (name, values) in [("kind", &d.kind), ("phase", &d.phase)] {
         let a = array(piece, name);
         assert_eq!(a.elem.num_comp(), 1);
-        assert_eq!(a.data.clone().into_vec::<u8>().as_ref(), Some(values), "{name}");
+        assert_eq!(
+            a.data.clone().into_vec::<u8>().as_ref(),
+            Some(values),
+            "{name}"
+        );
     }
     let t = array(piece, "temperature");
     assert_eq!(t.elem.num_comp(), 1);
-    assert_eq!(t.data.clone().into_vec::<f64>(), Some(d.temperature.clone()));
+    assert_eq!(
+        t.data.clone().into_vec::<f64>(),
+        Some(d.temperature.clone())
+    );
     let v = array(piece, "velocity");
     assert_eq!(v.elem.num_comp(), 3);
     let expected: Vec<f64> = d.velocity.iter().flat_map(|v| [v.x, v.y, 0.0]).collect();
@@ -143,17 +179,42 @@ fn rows(values: &[Vec2]) -> ndarray::Array2<f64> {
 
 fn check_h5(path: &Path, data: &[Data]) {
     let file = hdf5::File::open(path).expect("open h5");
-    let scene: VarLenUnicode = file.attr("scene").and_then(|a| a.read_scalar()).expect("scene");
+    let scene: VarLenUnicode = file
+        .attr("scene")
+        .and_then(|a| a.read_scalar())
+        .expect("scene");
     assert_eq!(scene.as_str(), SCENE);
-    let version: VarLenUnicode = file.attr("version").and_then(|a| a.read_scalar()).expect("version");
-    assert_eq!(version, VarLenUnicode::from_str(env!("CARGO_PKG_VERSION")).expect("str"));
+    let version: VarLenUnicode = file
+        .attr("version")
+        .and_then(|a| a.read_scalar())
+        .expect("version");
+    assert_eq!(
+        version,
+        VarLenUnicode::from_str(env!("CARGO_PKG_VERSION")).expect("str")
+    );
     let snapshots = file.group("snapshots").expect("snapshots");
-    assert_eq!(snapshots.member_names().expect("names"), ["000000", "000001", "000002"]);
+    assert_eq!(
+        snapshots.member_names().expect("names"),
+        ["000000", "000001", "000002"]
+    );
     for (i, d) in data.iter().enumerate() {
         let g = snapshots.group(&format!("{i:06}")).expect("group");
-        assert_eq!(g.attr("time").and_then(|a| a.read_scalar::<f64>()).expect("time"), d.time);
-        let read2 = |name: &str| g.dataset(name).and_then(|ds| ds.read_2d::<f64>()).expect(name);
-        let read_u8 = |name: &str| g.dataset(name).and_then(|ds| ds.read_raw::<u8>()).expect(name);
+        assert_eq!(
+            g.attr("time")
+                .and_then(|a| a.read_scalar::<f64>())
+                .expect("time"),
+            d.time
+        );
+        let read2 = |name: &str| {
+            g.dataset(name)
+                .and_then(|ds| ds.read_2d::<f64>())
+                .expect(name)
+        };
+        let read_u8 = |name: &str| {
+            g.dataset(name)
+                .and_then(|ds| ds.read_raw::<u8>())
+                .expect(name)
+        };
         assert_eq!(g.dataset("position").expect("position").shape(), [N, 2]);
         assert_eq!(read2("position"), rows(&d.position));
         assert_eq!(g.dataset("kind").expect("kind").shape(), [N]);
@@ -161,7 +222,10 @@ fn check_h5(path: &Path, data: &[Data]) {
         assert_eq!(read_u8("phase"), d.phase);
         let temperature = g.dataset("temperature").expect("temperature");
         assert_eq!(temperature.shape(), [N]);
-        assert_eq!(temperature.read_raw::<f64>().expect("temperature"), d.temperature);
+        assert_eq!(
+            temperature.read_raw::<f64>().expect("temperature"),
+            d.temperature
+        );
         assert_eq!(read2("velocity"), rows(&d.velocity));
     }
 }
@@ -180,13 +244,22 @@ fn series_reads_back() {
 
     assert_eq!(
         all_files(&dir),
-        ["drops.h5", "drops.pvd", "vtk/drops_000000.vtu", "vtk/drops_000001.vtu", "vtk/drops_000002.vtu"]
+        [
+            "drops.h5",
+            "drops.pvd",
+            "vtk/drops_000000.vtu",
+            "vtk/drops_000001.vtu",
+            "vtk/drops_000002.vtu"
+        ]
     );
     let pvd = fs::read_to_string(dir.join("drops.pvd")).expect("read pvd");
     assert!(pvd.contains("<VTKFile type=\"Collection\""));
     let entries = pvd_entries(&pvd);
-    let expected: Vec<(f64, String)> =
-        TIMES.iter().enumerate().map(|(i, &t)| (t, format!("vtk/drops_{i:06}.vtu"))).collect();
+    let expected: Vec<(f64, String)> = TIMES
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| (t, format!("vtk/drops_{i:06}.vtu")))
+        .collect();
     assert_eq!(entries, expected);
     for ((_, file), d) in entries.iter().zip(&data) {
         check_vtu(&dir.join(file), d);
@@ -201,7 +274,8 @@ fn pvd_is_valid_after_every_snapshot_and_drop_renames_h5() {
     let mut rng = StdRng::seed_from_u64(8);
     let data: Vec<Data> = TIMES.iter().map(|&t| Data::random(&mut rng, t)).collect();
     {
-        let mut set = OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
+        let mut set = OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE)
+            .expect("create");
         assert!(set.is_empty());
         let pvd = fs::read_to_string(dir.join("drops.pvd")).expect("pvd");
         assert!(pvd_entries(&pvd).is_empty());
@@ -214,7 +288,13 @@ fn pvd_is_valid_after_every_snapshot_and_drop_renames_h5() {
         }
         // Dropped without finish.
     }
-    assert_eq!(all_files(dir).iter().filter(|f| f.contains("partial") || f.contains(".tmp")).count(), 0);
+    assert_eq!(
+        all_files(dir)
+            .iter()
+            .filter(|f| f.contains("partial") || f.contains(".tmp"))
+            .count(),
+        0
+    );
     check_h5(&dir.join("drops.h5"), &data);
 }
 
@@ -224,25 +304,47 @@ fn wrong_field_length_is_an_error() {
     let dir = tmp.path().join("out");
     let mut rng = StdRng::seed_from_u64(9);
     let d = Data::random(&mut rng, 0.5);
-    let mut set = OutputSet::create(&dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
+    let mut set = OutputSet::create(&dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE)
+        .expect("create");
 
     let short = &d.temperature[..N - 1];
-    let fields = [Field { name: "temperature", data: FieldData::Scalar(short) }];
+    let fields = [Field {
+        name: "temperature",
+        data: FieldData::Scalar(short),
+    }];
     let err = set.write(&d.snapshot(&fields)).expect_err("short field");
-    assert!(matches!(err, OutputError::InvalidSnapshot { index: 0, .. }), "{err}");
-    assert!(err.to_string().contains("temperature") && err.to_string().contains(&dir.display().to_string()));
+    assert!(
+        matches!(err, OutputError::InvalidSnapshot { index: 0, .. }),
+        "{err}"
+    );
+    assert!(
+        err.to_string().contains("temperature")
+            && err.to_string().contains(&dir.display().to_string())
+    );
 
     let long: Vec<Vec2> = d.velocity.iter().chain(&d.velocity).copied().collect();
-    let fields = [Field { name: "velocity", data: FieldData::Vector(&long) }];
+    let fields = [Field {
+        name: "velocity",
+        data: FieldData::Vector(&long),
+    }];
     assert!(set.write(&d.snapshot(&fields)).is_err());
 
-    let bad_kind = Snapshot { kind: &d.kind[..3], ..d.snapshot(&[]) };
+    let bad_kind = Snapshot {
+        kind: &d.kind[..3],
+        ..d.snapshot(&[])
+    };
     assert!(set.write(&bad_kind).is_err());
     let twice = [d.fields()[0], d.fields()[0]];
     assert!(set.write(&d.snapshot(&twice)).is_err());
-    let reserved = [Field { name: "kind", data: FieldData::Scalar(&d.temperature) }];
+    let reserved = [Field {
+        name: "kind",
+        data: FieldData::Scalar(&d.temperature),
+    }];
     assert!(set.write(&d.snapshot(&reserved)).is_err());
-    let nan_time = Snapshot { time: f64::NAN, ..d.snapshot(&[]) };
+    let nan_time = Snapshot {
+        time: f64::NAN,
+        ..d.snapshot(&[])
+    };
     assert!(set.write(&nan_time).is_err());
 
     assert_eq!(set.len(), 0);
@@ -268,7 +370,9 @@ fn no_formats_writes_nothing() {
 fn invalid_name_is_an_error() {
     let tmp = tempfile::tempdir().expect("tempdir");
     for name in ["", "a/b", ".."] {
-        let err = OutputSet::create(tmp.path(), name, &[OutputFormat::Vtk], SCENE).err().expect("error");
+        let err = OutputSet::create(tmp.path(), name, &[OutputFormat::Vtk], SCENE)
+            .err()
+            .expect("error");
         assert!(matches!(err, OutputError::InvalidName { .. }), "{err}");
     }
 }
