@@ -109,7 +109,6 @@ pub struct OutputSet {
     vtk: Option<vtk::VtkSeries>,
     hdf5: Option<hdf5::Hdf5Series>,
     written: usize,
-    finished: bool,
 }
 
 impl OutputSet {
@@ -131,7 +130,6 @@ impl OutputSet {
             vtk: None,
             hdf5: None,
             written: 0,
-            finished: false,
         };
         if formats.is_empty() {
             return Ok(set);
@@ -185,7 +183,6 @@ impl OutputSet {
     }
 
     fn close(&mut self) -> Result<Vec<PathBuf>, OutputError> {
-        self.finished = true;
         let mut paths = Vec::new();
         if let Some(vtk) = self.vtk.take() {
             paths.push(vtk.finish());
@@ -198,11 +195,10 @@ impl OutputSet {
 }
 
 impl Drop for OutputSet {
+    /// After `finish` there is nothing left to close; otherwise this finishes what it can.
     fn drop(&mut self) {
-        if !self.finished {
-            // Best effort: Drop cannot report errors; the .partial file stays if this fails.
-            let _ = self.close();
-        }
+        // Drop cannot report errors; if this fails the `.partial` file stays.
+        let _ = self.close();
     }
 }
 
