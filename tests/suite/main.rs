@@ -3,6 +3,7 @@
 mod cli;
 mod common;
 mod effects;
+mod output;
 mod points;
 mod scene;
 mod wall_bc;
