@@ -1,5 +1,6 @@
 //! pddo: a Lagrangian peridynamic differential operator (PDDO) solver for 2D multiphase flow.
 
+pub mod neighbours;
 pub mod scene;
 
 /// A 2D vector of the physics (positions, velocities, gradients).

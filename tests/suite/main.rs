@@ -1,1 +1,3 @@
 //! One integration-test binary; its modules mirror `src/`.
+
+mod neighbours;

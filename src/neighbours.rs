@@ -1,0 +1,384 @@
+//! Fixed-radius neighbour search (families) with cell lists.
+//!
+//! The family of point i is H_i = { j != i : |x_j - x_i| <= radius } (spec §1 and §2.1,
+//! "family"; the horizon is delta = 3 dx with the inclusive tolerance delta (1 + 1e-9), §5.14).
+//! It is found with a uniform grid of square cells of side h >= radius (cell lists, e.g.
+//! Allen & Tildesley, "Computer Simulation of Liquids", §5.3): points are binned by a counting
+//! sort, and the candidates of a query point are the points of the (2 k + 1)^2 cells around its
+//! own, k = ceil(radius / h) (k = 1 for h = radius).
+//!
+//! Membership is decided by one rounding-free test, `dx * dx + dy * dy <= radius * radius`
+//! with dx = x_j - x_i, dy = y_j - y_i evaluated in the same order everywhere, so that the cell
+//! list and the O(N^2) oracle [`naive_search`] return exactly the same families.
+//!
+//! The result is a compressed-row [`NeighbourList`] built in parallel (rayon) by a count pass,
+//! a prefix sum and a fill pass, without per-point allocations.
+
+use crate::Vec2;
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Query rows per sequential task in the parallel passes.
+const ROWS_PER_TASK: usize = 1024;
+
+/// Relative enlargement of the cells, so that a cell size equal to the radius keeps the
+/// candidate stencil at 3 x 3 cells despite rounding of the cell coordinates.
+const CELL_GUARD: f64 = 1e-9;
+
+/// Compressed rows: the neighbours of query row r are `indices[offsets[r]..offsets[r+1]]`,
+/// sorted ascending.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct NeighbourList {
+    offsets: Vec<usize>,
+    indices: Vec<u32>,
+}
+
+impl NeighbourList {
+    /// Number of query points (rows).
+    pub fn rows(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// Total number of entries (bonds) over all rows.
+    pub fn bonds(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// The neighbours of one row, sorted ascending.
+    pub fn of(&self, row: usize) -> &[u32] {
+        &self.indices[self.range(row)]
+    }
+
+    /// The bond indices of one row (positions in [`Self::indices`]).
+    pub fn range(&self, row: usize) -> Range<usize> {
+        self.offsets[row]..self.offsets[row + 1]
+    }
+
+    /// Row offsets, `rows() + 1` entries starting with 0 (empty for the default value).
+    pub fn offsets(&self) -> &[usize] {
+        &self.offsets
+    }
+
+    /// Neighbour indices of all rows, concatenated.
+    pub fn indices(&self) -> &[u32] {
+        &self.indices
+    }
+}
+
+/// Uniform grid of square cells with the points binned in cell order (row-major cells).
+#[derive(Debug, Clone)]
+pub struct CellList {
+    origin: Vec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    /// Rounding bound of a computed cell coordinate, in cell units.
+    slack: f64,
+    /// `cell_start[c]..cell_start[c + 1]` are the entries of cell c in `order` / `sorted`.
+    cell_start: Vec<usize>,
+    order: Vec<u32>,
+    sorted: Vec<Vec2>,
+}
+
+/// The membership test shared by every search: |x_j - x_i|^2 <= radius^2.
+#[inline(always)]
+fn within(xi: &Vec2, xj: &Vec2, radius2: f64) -> bool {
+    let dx = xj.x - xi.x;
+    let dy = xj.y - xi.y;
+    dx * dx + dy * dy <= radius2
+}
+
+impl CellList {
+    /// Bins `positions` (which must be finite) into cells of side at least `cell_size`.
+    ///
+    /// The grid covers the bounding box. Its cell count is capped at about 4 N + 64, the
+    /// cell size growing as needed, so that outliers cannot blow up the memory.
+    pub fn build(positions: &[Vec2], cell_size: f64) -> CellList {
+        assert!(
+            cell_size.is_finite() && cell_size > 0.0,
+            "cell size must be positive and finite, got {cell_size}"
+        );
+        assert!(
+            u32::try_from(positions.len()).is_ok(),
+            "at most u32::MAX points are supported"
+        );
+        let (lo, hi) = positions.iter().fold(
+            (
+                Vec2::repeat(f64::INFINITY),
+                Vec2::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+        );
+        if positions.is_empty() {
+            return CellList {
+                origin: Vec2::zeros(),
+                cell: cell_size,
+                nx: 1,
+                ny: 1,
+                slack: 0.0,
+                cell_start: vec![0, 0],
+                order: Vec::new(),
+                sorted: Vec::new(),
+            };
+        }
+        let extent = hi - lo;
+        assert!(
+            extent.x.is_finite() && extent.y.is_finite(),
+            "positions must be finite"
+        );
+        let cap = (4 * positions.len() + 64) as f64;
+        let mut cell = cell_size * (1.0 + CELL_GUARD);
+        let counts = |cell: f64| {
+            (
+                (extent.x / cell).floor() + 1.0,
+                (extent.y / cell).floor() + 1.0,
+            )
+        };
+        let (mut fx, mut fy) = counts(cell);
+        while fx * fy > cap {
+            cell *= (fx * fy / cap).sqrt().max(1.0 + 1e-6);
+            (fx, fy) = counts(cell);
+        }
+        let (nx, ny) = (fx as usize, fy as usize);
+        let magnitude = lo.abs().max().max(hi.abs().max());
+        let slack = 8.0 * f64::EPSILON * (2.0 * magnitude / cell + 1.0);
+        let mut grid = CellList {
+            origin: lo,
+            cell,
+            nx,
+            ny,
+            slack,
+            cell_start: Vec::new(),
+            order: Vec::new(),
+            sorted: Vec::new(),
+        };
+        grid.bin(positions);
+        grid
+    }
+
+    /// Counting sort of the points by cell (stable: ascending index within a cell).
+    fn bin(&mut self, positions: &[Vec2]) {
+        let ids: Vec<u32> = positions
+            .par_iter()
+            .map(|p| {
+                let (cx, cy) = self.cell_of(p);
+                (cy * self.nx + cx) as u32
+            })
+            .collect();
+        let mut start = vec![0usize; self.nx * self.ny + 1];
+        for &c in &ids {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..self.nx * self.ny {
+            start[c + 1] += start[c];
+        }
+        let mut next = start.clone();
+        let mut order = vec![0u32; positions.len()];
+        let mut sorted = vec![Vec2::zeros(); positions.len()];
+        for (i, &c) in ids.iter().enumerate() {
+            let slot = &mut next[c as usize];
+            order[*slot] = i as u32;
+            sorted[*slot] = positions[i];
+            *slot += 1;
+        }
+        self.cell_start = start;
+        self.order = order;
+        self.sorted = sorted;
+    }
+
+    /// Cell coordinates of a point, clamped to the grid.
+    #[inline]
+    fn cell_of(&self, p: &Vec2) -> (usize, usize) {
+        let clamp = |u: f64, n: usize| (u.max(0.0) as usize).min(n - 1);
+        (
+            clamp((p.x - self.origin.x) / self.cell, self.nx),
+            clamp((p.y - self.origin.y) / self.cell, self.ny),
+        )
+    }
+
+    /// Stencil half-width (in cells) that contains every point within `radius`.
+    fn reach(&self, radius: f64) -> usize {
+        let k = (radius / self.cell * (1.0 + 4.0 * f64::EPSILON) + 2.0 * self.slack).ceil();
+        (k as usize).min(self.nx.max(self.ny))
+    }
+
+    /// Calls `visit(j)` for every member j of the family of point i, in cell order.
+    #[inline]
+    fn family(
+        &self,
+        positions: &[Vec2],
+        i: usize,
+        radius2: f64,
+        reach: usize,
+        accept: &(impl Fn(usize) -> bool + Sync),
+        mut visit: impl FnMut(u32),
+    ) {
+        let xi = &positions[i];
+        let (cx, cy) = self.cell_of(xi);
+        let (x0, x1) = (cx.saturating_sub(reach), (cx + reach).min(self.nx - 1));
+        for yy in cy.saturating_sub(reach)..=(cy + reach).min(self.ny - 1) {
+            let row = yy * self.nx;
+            let span = self.cell_start[row + x0]..self.cell_start[row + x1 + 1];
+            for (xj, &j) in self.sorted[span.clone()].iter().zip(&self.order[span]) {
+                if within(xi, xj, radius2) && j as usize != i && accept(j as usize) {
+                    visit(j);
+                }
+            }
+        }
+    }
+
+    /// For each query point i in `queries` (row i - queries.start): every j != i with
+    /// |x_j - x_i| <= radius and accept(j). `positions` must be those the list was built from;
+    /// `accept` must be deterministic (it is evaluated in a count and in a fill pass).
+    pub fn search(
+        &self,
+        positions: &[Vec2],
+        queries: Range<usize>,
+        radius: f64,
+        accept: impl Fn(usize) -> bool + Sync,
+    ) -> NeighbourList {
+        let mut out = NeighbourList::default();
+        self.search_into(positions, queries, radius, accept, &mut out);
+        out
+    }
+
+    /// Same as [`Self::search`], but reuses the allocations of `out`.
+    pub fn search_into(
+        &self,
+        positions: &[Vec2],
+        queries: Range<usize>,
+        radius: f64,
+        accept: impl Fn(usize) -> bool + Sync,
+        out: &mut NeighbourList,
+    ) {
+        assert_eq!(
+            positions.len(),
+            self.order.len(),
+            "positions differ from those the cell list was built from"
+        );
+        assert!(queries.start <= queries.end && queries.end <= positions.len());
+        let radius2 = radius * radius;
+        let reach = self.reach(radius);
+        let first = queries.start;
+        let rows = queries.len();
+
+        out.offsets.clear();
+        out.offsets.resize(rows + 1, 0);
+        out.offsets[1..]
+            .par_chunks_mut(ROWS_PER_TASK)
+            .enumerate()
+            .for_each(|(chunk, counts)| {
+                for (k, count) in counts.iter_mut().enumerate() {
+                    let i = first + chunk * ROWS_PER_TASK + k;
+                    self.family(positions, i, radius2, reach, &accept, |_| *count += 1);
+                }
+            });
+        for r in 0..rows {
+            out.offsets[r + 1] += out.offsets[r];
+        }
+
+        out.indices.clear();
+        out.indices.resize(out.offsets[rows], 0);
+        for_each_row_block(&out.offsets, &mut out.indices[..], &|rows, block: &mut [u32]| {
+            let base = out.offsets[rows.start];
+            for r in rows {
+                let slot = &mut block[out.offsets[r] - base..out.offsets[r + 1] - base];
+                let mut n = 0;
+                self.family(positions, first + r, radius2, reach, &accept, |j| {
+                    slot[n] = j;
+                    n += 1;
+                });
+                debug_assert_eq!(n, slot.len(), "accept must be deterministic");
+                slot.sort_unstable();
+            }
+            Vec::<()>::new()
+        });
+    }
+}
+
+/// Per-bond output storage that can be split at a bond index: a slice, or a tuple of slices.
+/// An empty slice stands for an output that is not computed and splits into two empty ones.
+pub(crate) trait BondSlices: Send + Sized {
+    fn split_at_bond(self, at: usize) -> (Self, Self);
+}
+
+impl<T: Send> BondSlices for &mut [T] {
+    fn split_at_bond(self, at: usize) -> (Self, Self) {
+        if self.is_empty() {
+            (self, &mut [])
+        } else {
+            self.split_at_mut(at)
+        }
+    }
+}
+
+impl<A: BondSlices, B: BondSlices, C: BondSlices> BondSlices for (A, B, C) {
+    fn split_at_bond(self, at: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.split_at_bond(at);
+        let (b0, b1) = self.1.split_at_bond(at);
+        let (c0, c1) = self.2.split_at_bond(at);
+        ((a0, b0, c0), (a1, b1, c1))
+    }
+}
+
+/// Runs `work(rows, block)` in parallel over blocks of consecutive rows, where `block` is the
+/// part of the per-bond storage `data` that belongs to `rows` (bond `offsets[rows.start]` first).
+/// The results of the blocks are concatenated in row order.
+pub(crate) fn for_each_row_block<D: BondSlices, R: Send>(
+    offsets: &[usize],
+    data: D,
+    work: &(impl Fn(Range<usize>, D) -> Vec<R> + Sync),
+) -> Vec<R> {
+    fn split<D: BondSlices, R: Send>(
+        offsets: &[usize],
+        rows: Range<usize>,
+        data: D,
+        work: &(impl Fn(Range<usize>, D) -> Vec<R> + Sync),
+    ) -> Vec<R> {
+        if rows.len() <= ROWS_PER_TASK {
+            return work(rows, data);
+        }
+        let mid = rows.start + rows.len() / 2;
+        let (left, right) = data.split_at_bond(offsets[mid] - offsets[rows.start]);
+        let (mut a, mut b) = rayon::join(
+            || split(offsets, rows.start..mid, left, work),
+            || split(offsets, mid..rows.end, right, work),
+        );
+        a.append(&mut b);
+        a
+    }
+    let rows = offsets.len().saturating_sub(1);
+    if rows == 0 {
+        return Vec::new();
+    }
+    split(offsets, 0..rows, data, work)
+}
+
+/// O(N^2) oracle with the same semantics as [`CellList::search`], for tests and tiny problems.
+pub fn naive_search(
+    positions: &[Vec2],
+    queries: Range<usize>,
+    radius: f64,
+    accept: impl Fn(usize) -> bool + Sync,
+) -> NeighbourList {
+    assert!(queries.start <= queries.end && queries.end <= positions.len());
+    let radius2 = radius * radius;
+    let families: Vec<Vec<u32>> = queries
+        .into_par_iter()
+        .map(|i| {
+            (0..positions.len())
+                .filter(|&j| within(&positions[i], &positions[j], radius2) && j != i && accept(j))
+                .map(|j| j as u32)
+                .collect()
+        })
+        .collect();
+    let mut offsets = Vec::with_capacity(families.len() + 1);
+    offsets.push(0);
+    for family in &families {
+        offsets.push(offsets.last().copied().unwrap_or(0) + family.len());
+    }
+    NeighbourList {
+        offsets,
+        indices: families.concat(),
+    }
+}
