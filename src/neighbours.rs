@@ -103,10 +103,7 @@ impl CellList {
             "at most u32::MAX points are supported"
         );
         let (lo, hi) = positions.iter().fold(
-            (
-                Vec2::repeat(f64::INFINITY),
-                Vec2::repeat(f64::NEG_INFINITY),
-            ),
+            (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
             |(lo, hi), p| (lo.inf(p), hi.sup(p)),
         );
         if positions.is_empty() {
@@ -279,20 +276,24 @@ impl CellList {
 
         out.indices.clear();
         out.indices.resize(out.offsets[rows], 0);
-        for_each_row_block(&out.offsets, &mut out.indices[..], &|rows, block: &mut [u32]| {
-            let base = out.offsets[rows.start];
-            for r in rows {
-                let slot = &mut block[out.offsets[r] - base..out.offsets[r + 1] - base];
-                let mut n = 0;
-                self.family(positions, first + r, radius2, reach, &accept, |j| {
-                    slot[n] = j;
-                    n += 1;
-                });
-                debug_assert_eq!(n, slot.len(), "accept must be deterministic");
-                slot.sort_unstable();
-            }
-            Vec::<()>::new()
-        });
+        for_each_row_block(
+            &out.offsets,
+            &mut out.indices[..],
+            &|rows, block: &mut [u32]| {
+                let base = out.offsets[rows.start];
+                for r in rows {
+                    let slot = &mut block[out.offsets[r] - base..out.offsets[r + 1] - base];
+                    let mut n = 0;
+                    self.family(positions, first + r, radius2, reach, &accept, |j| {
+                        slot[n] = j;
+                        n += 1;
+                    });
+                    debug_assert_eq!(n, slot.len(), "accept must be deterministic");
+                    slot.sort_unstable();
+                }
+                Vec::<()>::new()
+            },
+        );
     }
 }
 
