@@ -1,3 +1,4 @@
 //! One integration-test binary; its modules mirror `src/`.
 
 mod neighbours;
+mod operators;

@@ -1,0 +1,302 @@
+//! Discrete peridynamic differential operator (PDDO) in 2D, first and second order.
+//!
+//! Madenci, Barut & Futch (2016) CMAME 304; Madenci, Barut & Dorduncu (2019), book; spec
+//! §2, Eqs. (1)–(13), discrete form §2.1, Eqs. (≈87)–(≈94). For point i with family H_i and
+//! bond xi_ij = x_j - x_i, derivatives are sums over the family in the difference form (Eq. 1),
+//!
+//!   (d^P f)_i = sum_j (f_j - f_i) g_N^P(xi_ij) V_j,
+//!
+//! with the PD functions (Eqs. 8, 12) g_N^P(xi) = w(|xi|) P_N(xi)^T a_N^P, the weight
+//! (Eq. 9) w = exp(-4 |xi|^2 / delta^2), the monomials P_1 = [x, y] and
+//! P_2 = [x, y, x^2, xy, y^2], and the moment system (Eqs. 10–11, 13) A_N a_N^P = b_N^P,
+//! A_N = sum_j w P_N P_N^T V_j, b = e1, e2 (N = 1) and e1, e2, 2 e3, e4, 2 e5 (N = 2, for
+//! d/dx, d/dy, d2/dx2, d2/dxdy, d2/dy2). The orthogonality (Eqs. 5–7) makes the operators
+//! exact for every polynomial of total degree <= N, whatever the point layout.
+//!
+//! Conditioning (§2.1 notes): the monomials are built from the scaled bond xi / delta, and the
+//! right-hand side is rescaled by D = diag(1/delta, 1/delta, 1/delta^2, 1/delta^2, 1/delta^2),
+//! which is exact algebra. Each A is factorised once per point by Cholesky; if that fails or
+//! its reciprocal 1-norm condition number is below 1e-12, an SVD pseudo-inverse is used
+//! instead and the point is listed in [`Operators::degenerate`]. One 5x5 factorisation serves
+//! the Laplacian, the Hessian and (for [`GradientOrder::Second`]) the gradient together.
+
+use crate::neighbours::{for_each_row_block, NeighbourList};
+use crate::Vec2;
+use nalgebra::{Const, DMatrix, DimMin, SMatrix, SVector};
+use std::ops::Range;
+
+/// Smallest accepted reciprocal condition number of a (scaled) moment matrix.
+const MIN_RCOND: f64 = 1e-12;
+
+/// Which moment system gives the first derivatives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GradientOrder {
+    /// N = 1 (2x2 system), the paper's g_1^{10}, g_1^{01}.
+    First,
+    /// N = 2 (5x5 system); identical on a symmetric lattice, more accurate when disordered.
+    Second,
+}
+
+/// The operators to build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct OperatorRequest {
+    pub gradient: Option<GradientOrder>,
+    pub laplacian: bool,
+    pub hessian: bool,
+}
+
+/// Per-bond PD functions multiplied by the neighbour volume V_j, aligned with the bonds of a
+/// [`NeighbourList`].
+#[derive(Debug, Clone, Default)]
+pub struct Operators {
+    /// g_1(xi_ij) V_j (empty when not requested).
+    pub gradient: Vec<Vec2>,
+    /// (g_2^20 + g_2^02)(xi_ij) V_j (empty when not requested).
+    pub laplacian: Vec<f64>,
+    /// [g_2^20, g_2^02, g_2^11](xi_ij) V_j (empty when not requested).
+    pub hessian: Vec<[f64; 3]>,
+    /// Query rows whose moment matrix needed the pseudo-inverse fallback, ascending.
+    pub degenerate: Vec<u32>,
+}
+
+/// Inverse of a symmetric positive definite moment matrix, or its SVD pseudo-inverse when
+/// Cholesky fails or the matrix is badly conditioned, zero if it is not finite (second value
+/// `true` in both fallbacks).
+fn invert<const D: usize>(a: &SMatrix<f64, D, D>) -> (SMatrix<f64, D, D>, bool)
+where
+    Const<D>: DimMin<Const<D>, Output = Const<D>>,
+{
+    if !a.iter().all(|v| v.is_finite()) {
+        return (SMatrix::<f64, D, D>::zeros(), true);
+    }
+    if let Some(chol) = a.cholesky() {
+        let inv = chol.inverse();
+        let norm1 = |m: &SMatrix<f64, D, D>| m.abs().row_sum().max();
+        let rcond = 1.0 / (norm1(a) * norm1(&inv));
+        if rcond >= MIN_RCOND {
+            return (inv, false);
+        }
+    }
+    // Rare path: the dynamic SVD avoids the static-dimension trait bounds.
+    let svd = DMatrix::from_column_slice(D, D, a.as_slice()).svd(true, true);
+    let eps = MIN_RCOND * svd.singular_values.max();
+    let pinv = svd
+        .pseudo_inverse(eps.max(0.0))
+        .expect("singular vectors were computed");
+    (SMatrix::from_column_slice(pinv.as_slice()), true)
+}
+
+/// What one row has to compute.
+struct RowJob<'a> {
+    positions: &'a [Vec2],
+    volumes: &'a [f64],
+    inv_delta: f64,
+    /// The 2x2 system gives the gradient.
+    first: bool,
+    /// The 5x5 system is needed, and whether it also gives the gradient.
+    second: bool,
+    second_gradient: bool,
+}
+
+impl RowJob<'_> {
+    /// Scaled bond xi / delta, and w V_j.
+    #[inline(always)]
+    fn bond(&self, xi: &Vec2, j: u32) -> (Vec2, f64) {
+        let j = j as usize;
+        let s = (self.positions[j] - xi) * self.inv_delta;
+        (s, (-4.0 * s.norm_squared()).exp() * self.volumes[j])
+    }
+
+    /// Fills the per-bond values of point i; returns whether a fallback was needed.
+    fn run(
+        &self,
+        i: usize,
+        family: &[u32],
+        gradient: &mut [Vec2],
+        laplacian: &mut [f64],
+        hessian: &mut [[f64; 3]],
+    ) -> bool {
+        let xi = &self.positions[i];
+        let mut a5 = SMatrix::<f64, 5, 5>::zeros();
+        let mut a2 = SMatrix::<f64, 2, 2>::zeros();
+        for &j in family {
+            let (s, wv) = self.bond(xi, j);
+            if self.second {
+                let p = SVector::<f64, 5>::new(s.x, s.y, s.x * s.x, s.x * s.y, s.y * s.y);
+                a5.ger(wv, &p, &p, 1.0);
+            } else {
+                a2.ger(wv, &s, &s, 1.0);
+            }
+        }
+        let mut degenerate = false;
+        let inv5 = if self.second {
+            let (inv, bad) = invert(&a5);
+            degenerate |= bad;
+            a2 = a5.fixed_view::<2, 2>(0, 0).into_owned();
+            inv
+        } else {
+            SMatrix::zeros()
+        };
+        let inv2 = if self.first {
+            let (inv, bad) = invert(&a2);
+            degenerate |= bad;
+            inv
+        } else {
+            SMatrix::zeros()
+        };
+
+        let d1 = self.inv_delta;
+        let d2 = d1 * d1;
+        for (k, &j) in family.iter().enumerate() {
+            let (s, wv) = self.bond(xi, j);
+            if self.second {
+                let p = SVector::<f64, 5>::new(s.x, s.y, s.x * s.x, s.x * s.y, s.y * s.y);
+                let c = inv5 * p * wv;
+                if self.second_gradient {
+                    gradient[k] = Vec2::new(c[0], c[1]) * d1;
+                }
+                let (gxx, gyy, gxy) = (2.0 * c[2] * d2, 2.0 * c[4] * d2, c[3] * d2);
+                if !laplacian.is_empty() {
+                    laplacian[k] = gxx + gyy;
+                }
+                if !hessian.is_empty() {
+                    hessian[k] = [gxx, gyy, gxy];
+                }
+            }
+            if self.first {
+                gradient[k] = inv2 * s * (wv * d1);
+            }
+        }
+        degenerate
+    }
+}
+
+/// The part of a per-bond output for the given bonds; an output not built stays empty.
+fn bond_rows<'a, T>(out: &'a mut [T], bonds: &Range<usize>) -> &'a mut [T] {
+    if out.is_empty() {
+        out
+    } else {
+        &mut out[bonds.clone()]
+    }
+}
+
+impl Operators {
+    /// Rebuilds the requested operators for all rows of `neighbours`; row r is point
+    /// `first_query + r`, `volumes[j]` is V_j and `horizon` is delta. Reuses the allocations.
+    pub fn rebuild(
+        &mut self,
+        positions: &[Vec2],
+        volumes: &[f64],
+        neighbours: &NeighbourList,
+        first_query: usize,
+        horizon: f64,
+        request: &OperatorRequest,
+    ) {
+        assert_eq!(positions.len(), volumes.len(), "one volume per point");
+        assert!(first_query + neighbours.rows() <= positions.len());
+        assert!(
+            horizon > 0.0 && horizon.is_finite(),
+            "horizon must be positive"
+        );
+        let bonds = neighbours.bonds();
+        let resize = |on: bool| if on { bonds } else { 0 };
+        self.gradient.clear();
+        self.gradient
+            .resize(resize(request.gradient.is_some()), Vec2::zeros());
+        self.laplacian.clear();
+        self.laplacian.resize(resize(request.laplacian), 0.0);
+        self.hessian.clear();
+        self.hessian.resize(resize(request.hessian), [0.0; 3]);
+
+        let second_gradient = request.gradient == Some(GradientOrder::Second);
+        let job = RowJob {
+            positions,
+            volumes,
+            inv_delta: 1.0 / horizon,
+            first: request.gradient == Some(GradientOrder::First),
+            second: second_gradient || request.laplacian || request.hessian,
+            second_gradient,
+        };
+        let offsets = neighbours.offsets();
+        let data = (
+            &mut self.gradient[..],
+            &mut self.laplacian[..],
+            &mut self.hessian[..],
+        );
+        self.degenerate = for_each_row_block(offsets, data, &|rows, (g, l, h)| {
+            let base = offsets[rows.start];
+            let mut degenerate = Vec::new();
+            for r in rows {
+                let bonds = offsets[r] - base..offsets[r + 1] - base;
+                let bad = job.run(
+                    first_query + r,
+                    neighbours.of(r),
+                    bond_rows(g, &bonds),
+                    bond_rows(l, &bonds),
+                    bond_rows(h, &bonds),
+                );
+                if bad {
+                    degenerate.push(r as u32);
+                }
+            }
+            degenerate
+        });
+    }
+
+    /// Gradient at query row `row`: sum_j (f_j - f_i) g_1(xi_ij) V_j.
+    pub fn gradient_at(
+        &self,
+        neighbours: &NeighbourList,
+        first_query: usize,
+        f: &[f64],
+        row: usize,
+    ) -> Vec2 {
+        assert_eq!(
+            self.gradient.len(),
+            neighbours.bonds(),
+            "gradient not built"
+        );
+        let fi = f[first_query + row];
+        neighbours
+            .range(row)
+            .map(|k| self.gradient[k] * (f[neighbours.indices()[k] as usize] - fi))
+            .sum()
+    }
+
+    /// Laplacian at query row `row`: sum_j (f_j - f_i) (g_2^20 + g_2^02)(xi_ij) V_j.
+    pub fn laplacian_at(
+        &self,
+        neighbours: &NeighbourList,
+        first_query: usize,
+        f: &[f64],
+        row: usize,
+    ) -> f64 {
+        assert_eq!(
+            self.laplacian.len(),
+            neighbours.bonds(),
+            "laplacian not built"
+        );
+        let fi = f[first_query + row];
+        neighbours
+            .range(row)
+            .map(|k| self.laplacian[k] * (f[neighbours.indices()[k] as usize] - fi))
+            .sum()
+    }
+
+    /// Hessian at query row `row`: [f_xx, f_yy, f_xy].
+    pub fn hessian_at(
+        &self,
+        neighbours: &NeighbourList,
+        first_query: usize,
+        f: &[f64],
+        row: usize,
+    ) -> [f64; 3] {
+        assert_eq!(self.hessian.len(), neighbours.bonds(), "hessian not built");
+        let fi = f[first_query + row];
+        neighbours.range(row).fold([0.0; 3], |acc, k| {
+            let df = f[neighbours.indices()[k] as usize] - fi;
+            let g = self.hessian[k];
+            [acc[0] + g[0] * df, acc[1] + g[1] * df, acc[2] + g[2] * df]
+        })
+    }
+}
