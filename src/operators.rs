@@ -70,7 +70,7 @@ where
         return (SMatrix::<f64, D, D>::zeros(), true);
     }
     if let Some(chol) = a.cholesky() {
-        let inv = chol.inverse();
+        let inv = spd_inverse(&chol.unpack());
         let norm1 = |m: &SMatrix<f64, D, D>| m.abs().row_sum().max();
         let rcond = 1.0 / (norm1(a) * norm1(&inv));
         if rcond >= MIN_RCOND {
@@ -84,6 +84,20 @@ where
         .pseudo_inverse(eps.max(0.0))
         .expect("singular vectors were computed");
     (SMatrix::from_column_slice(pinv.as_slice()), true)
+}
+
+/// A^{-1} = L^{-T} L^{-1} from the Cholesky factor L (A = L L^T), by forward substitution;
+/// unrolled for the small fixed sizes, much faster than solving against the identity.
+fn spd_inverse<const D: usize>(l: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
+    let mut li = SMatrix::<f64, D, D>::zeros();
+    for c in 0..D {
+        li[(c, c)] = 1.0 / l[(c, c)];
+        for r in c + 1..D {
+            let sum: f64 = (c..r).map(|k| l[(r, k)] * li[(k, c)]).sum();
+            li[(r, c)] = -sum / l[(r, r)];
+        }
+    }
+    li.tr_mul(&li)
 }
 
 /// What one row has to compute.
@@ -117,22 +131,40 @@ impl RowJob<'_> {
         hessian: &mut [[f64; 3]],
     ) -> bool {
         let xi = &self.positions[i];
-        let mut a5 = SMatrix::<f64, 5, 5>::zeros();
-        let mut a2 = SMatrix::<f64, 2, 2>::zeros();
+        // Weighted moments sum w V s1^a s2^b: m20 m11 m02 | m30 m21 m12 m03 | m40 m31 m22 m13 m04.
+        let mut m = [0.0f64; 12];
         for &j in family {
             let (s, wv) = self.bond(xi, j);
+            let (x, y) = (s.x, s.y);
+            let (wxx, wxy, wyy) = (wv * x * x, wv * x * y, wv * y * y);
+            m[0] += wxx;
+            m[1] += wxy;
+            m[2] += wyy;
             if self.second {
-                let p = SVector::<f64, 5>::new(s.x, s.y, s.x * s.x, s.x * s.y, s.y * s.y);
-                a5.ger(wv, &p, &p, 1.0);
-            } else {
-                a2.ger(wv, &s, &s, 1.0);
+                m[3] += wxx * x;
+                m[4] += wxx * y;
+                m[5] += wyy * x;
+                m[6] += wyy * y;
+                m[7] += wxx * x * x;
+                m[8] += wxx * x * y;
+                m[9] += wxx * y * y;
+                m[10] += wxy * y * y;
+                m[11] += wyy * y * y;
             }
         }
+        #[rustfmt::skip]
+        let a5 = SMatrix::<f64, 5, 5>::new(
+            m[0], m[1], m[3], m[4], m[5],
+            m[1], m[2], m[4], m[5], m[6],
+            m[3], m[4], m[7], m[8], m[9],
+            m[4], m[5], m[8], m[9], m[10],
+            m[5], m[6], m[9], m[10], m[11],
+        );
+        let a2 = SMatrix::<f64, 2, 2>::new(m[0], m[1], m[1], m[2]);
         let mut degenerate = false;
         let inv5 = if self.second {
             let (inv, bad) = invert(&a5);
             degenerate |= bad;
-            a2 = a5.fixed_view::<2, 2>(0, 0).into_owned();
             inv
         } else {
             SMatrix::zeros()
