@@ -3,6 +3,8 @@
 mod cli;
 mod common;
 mod effects;
+mod neighbours;
+mod operators;
 mod output;
 mod points;
 mod scene;
