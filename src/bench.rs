@@ -83,13 +83,23 @@ fn measure(points: usize, repeats: usize) -> Result<(usize, f64, f64, f64), Scen
 }
 
 /// Run the benchmark and format the table.
-pub fn heat(points: &[usize], repeats: usize, threads: &[usize]) -> Result<String, Box<dyn std::error::Error>> {
+pub fn heat(
+    points: &[usize],
+    repeats: usize,
+    threads: &[usize],
+) -> Result<String, Box<dyn std::error::Error>> {
     let mut rows = Vec::new();
     for &n in points {
         for &t in threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
             let (fluid, search, build, step) = pool.install(|| measure(n, repeats))?;
-            rows.push(Row { points: fluid, threads: t, search, build, step });
+            rows.push(Row {
+                points: fluid,
+                threads: t,
+                search,
+                build,
+                step,
+            });
         }
     }
     let mut s = String::new();
@@ -100,7 +110,9 @@ pub fn heat(points: &[usize], repeats: usize, threads: &[usize]) -> Result<Strin
         "points", "threads", "search ms", "build ms", "step ms", "pt-steps/s", "pt-steps/s+rebld", "speedup"
     );
     for r in &rows {
-        let base = rows.iter().find(|b| b.points == r.points && b.threads == threads[0]);
+        let base = rows
+            .iter()
+            .find(|b| b.points == r.points && b.threads == threads[0]);
         let speedup = base.map_or(1.0, |b| b.step / r.step);
         let _ = writeln!(
             s,

@@ -11,7 +11,11 @@ pub fn report(sim: &Simulation) -> String {
     let mut s = String::new();
     let w = &mut s;
     let _ = writeln!(w, "scene: {} ({})", scene.name, scene.source.display());
-    let effects = if plan.effects.is_empty() { "none".to_string() } else { plan.effects.join(", ") };
+    let effects = if plan.effects.is_empty() {
+        "none".to_string()
+    } else {
+        plan.effects.join(", ")
+    };
     let _ = writeln!(w, "effects: {effects}");
     let _ = writeln!(w, "terms:");
     if plan.terms.is_empty() {
@@ -21,7 +25,11 @@ pub fn report(sim: &Simulation) -> String {
         let _ = writeln!(w, "  {:<8} {} [{}]", t.effect, t.name, t.equation);
     }
     let fields = sim.fields.names();
-    let fields = if fields.is_empty() { "none".to_string() } else { fields.join(", ") };
+    let fields = if fields.is_empty() {
+        "none".to_string()
+    } else {
+        fields.join(", ")
+    };
     let _ = writeln!(w, "fields: position, kind, phase, mass, volume; {fields}");
     let per_phase: Vec<String> = points
         .phase_counts(scene.fluids.len())
@@ -62,7 +70,11 @@ pub fn report(sim: &Simulation) -> String {
         let mark = if Some(l) == binding { "  (binding)" } else { "" };
         let _ = writeln!(w, "  {:<8} {:<60} {:.4e} s{mark}", l.effect, l.name, l.value);
     }
-    let kind = if plan.fixed_time_step { "fixed by numerics.time_step" } else { "adaptive" };
+    let kind = if plan.fixed_time_step {
+        "fixed by numerics.time_step"
+    } else {
+        "adaptive"
+    };
     let _ = writeln!(w, "time step: {:.4e} s ({kind})", plan.time_step);
     if let Some(l) = binding {
         if plan.fixed_time_step && plan.time_step > l.value {

@@ -65,9 +65,18 @@ fn main() -> ExitCode {
         }
     }
     match cli.command {
-        Command::Run { scene, out, set, quiet } => run(scene, out, &set, quiet),
+        Command::Run {
+            scene,
+            out,
+            set,
+            quiet,
+        } => run(scene, out, &set, quiet),
         Command::Check { scene, set } => check(scene, &set),
-        Command::Bench { points, repeats, threads } => match pddo::bench::heat(&points, repeats, &threads) {
+        Command::Bench {
+            points,
+            repeats,
+            threads,
+        } => match pddo::bench::heat(&points, repeats, &threads) {
             Ok(table) => {
                 println!("{table}");
                 ExitCode::SUCCESS
@@ -109,7 +118,8 @@ fn run(path: PathBuf, out: Option<PathBuf>, set: &[String], quiet: bool) -> Exit
                 let s = &report.summary;
                 eprintln!(
                     "done: {} steps, {:.2} s wall, {:.3e} point-steps/s; results in {}",
-                    s["steps"], s["wall_seconds"].as_f64().unwrap_or(0.0),
+                    s["steps"],
+                    s["wall_seconds"].as_f64().unwrap_or(0.0),
                     s["point_steps_per_second"].as_f64().unwrap_or(0.0),
                     out.display()
                 );
@@ -118,7 +128,10 @@ fn run(path: PathBuf, out: Option<PathBuf>, set: &[String], quiet: bool) -> Exit
         }
         Err(RunError::Numerical(e)) => {
             eprintln!("error: {e}");
-            eprintln!("the snapshots written before the failure are kept in {}", out.display());
+            eprintln!(
+                "the snapshots written before the failure are kept in {}",
+                out.display()
+            );
             ExitCode::from(3)
         }
         Err(e) => {

@@ -125,12 +125,7 @@ impl CellList {
         );
         let cap = (4 * positions.len() + 64) as f64;
         let mut cell = cell_size * (1.0 + CELL_GUARD);
-        let counts = |cell: f64| {
-            (
-                (extent.x / cell).floor() + 1.0,
-                (extent.y / cell).floor() + 1.0,
-            )
-        };
+        let counts = |cell: f64| ((extent.x / cell).floor() + 1.0, (extent.y / cell).floor() + 1.0);
         let (mut fx, mut fy) = counts(cell);
         while fx * fy > cap {
             cell *= (fx * fy / cap).sqrt().max(1.0 + 1e-6);
@@ -276,24 +271,20 @@ impl CellList {
 
         out.indices.clear();
         out.indices.resize(out.offsets[rows], 0);
-        for_each_row_block(
-            &out.offsets,
-            &mut out.indices[..],
-            &|rows, block: &mut [u32]| {
-                let base = out.offsets[rows.start];
-                for r in rows {
-                    let slot = &mut block[out.offsets[r] - base..out.offsets[r + 1] - base];
-                    let mut n = 0;
-                    self.family(positions, first + r, radius2, reach, &accept, |j| {
-                        slot[n] = j;
-                        n += 1;
-                    });
-                    debug_assert_eq!(n, slot.len(), "accept must be deterministic");
-                    slot.sort_unstable();
-                }
-                Vec::<()>::new()
-            },
-        );
+        for_each_row_block(&out.offsets, &mut out.indices[..], &|rows, block: &mut [u32]| {
+            let base = out.offsets[rows.start];
+            for r in rows {
+                let slot = &mut block[out.offsets[r] - base..out.offsets[r + 1] - base];
+                let mut n = 0;
+                self.family(positions, first + r, radius2, reach, &accept, |j| {
+                    slot[n] = j;
+                    n += 1;
+                });
+                debug_assert_eq!(n, slot.len(), "accept must be deterministic");
+                slot.sort_unstable();
+            }
+            Vec::<()>::new()
+        });
     }
 }
 

@@ -226,10 +226,7 @@ impl Operators {
     ) {
         assert_eq!(positions.len(), volumes.len(), "one volume per point");
         assert!(first_query + neighbours.rows() <= positions.len());
-        assert!(
-            horizon > 0.0 && horizon.is_finite(),
-            "horizon must be positive"
-        );
+        assert!(horizon > 0.0 && horizon.is_finite(), "horizon must be positive");
         let bonds = neighbours.bonds();
         let resize = |on: bool| if on { bonds } else { 0 };
         self.gradient.clear();
@@ -276,18 +273,8 @@ impl Operators {
     }
 
     /// Gradient at query row `row`: sum_j (f_j - f_i) g_1(xi_ij) V_j.
-    pub fn gradient_at(
-        &self,
-        neighbours: &NeighbourList,
-        first_query: usize,
-        f: &[f64],
-        row: usize,
-    ) -> Vec2 {
-        assert_eq!(
-            self.gradient.len(),
-            neighbours.bonds(),
-            "gradient not built"
-        );
+    pub fn gradient_at(&self, neighbours: &NeighbourList, first_query: usize, f: &[f64], row: usize) -> Vec2 {
+        assert_eq!(self.gradient.len(), neighbours.bonds(), "gradient not built");
         let fi = f[first_query + row];
         neighbours
             .range(row)
@@ -296,18 +283,8 @@ impl Operators {
     }
 
     /// Laplacian at query row `row`: sum_j (f_j - f_i) (g_2^20 + g_2^02)(xi_ij) V_j.
-    pub fn laplacian_at(
-        &self,
-        neighbours: &NeighbourList,
-        first_query: usize,
-        f: &[f64],
-        row: usize,
-    ) -> f64 {
-        assert_eq!(
-            self.laplacian.len(),
-            neighbours.bonds(),
-            "laplacian not built"
-        );
+    pub fn laplacian_at(&self, neighbours: &NeighbourList, first_query: usize, f: &[f64], row: usize) -> f64 {
+        assert_eq!(self.laplacian.len(), neighbours.bonds(), "laplacian not built");
         let fi = f[first_query + row];
         neighbours
             .range(row)

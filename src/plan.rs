@@ -28,11 +28,18 @@ impl Plan {
         let effects = scene.effects.enabled();
         let mut terms = Vec::new();
         let mut dt_limits = Vec::new();
-        let mut operators = OperatorRequest { gradient: None, laplacian: false, hessian: false };
+        let mut operators = OperatorRequest {
+            gradient: None,
+            laplacian: false,
+            hessian: false,
+        };
         if scene.effects.heat.is_some() {
             terms.extend_from_slice(heat::TERMS);
             operators.laplacian = true;
-            dt_limits.push(heat::thermal_limit(scene.domain.spacing, heat::max_diffusivity(scene)));
+            dt_limits.push(heat::thermal_limit(
+                scene.domain.spacing,
+                heat::max_diffusivity(scene),
+            ));
         }
         let adaptive = dt_limits.iter().map(|l| l.value).fold(f64::INFINITY, f64::min);
         let (time_step, fixed_time_step) = match scene.numerics.time_step {
@@ -40,7 +47,14 @@ impl Plan {
             None if adaptive.is_finite() => (adaptive, false),
             None => (scene.run.end_time.max(scene.run.output_interval), false),
         };
-        Plan { effects, terms, operators, dt_limits, time_step, fixed_time_step }
+        Plan {
+            effects,
+            terms,
+            operators,
+            dt_limits,
+            time_step,
+            fixed_time_step,
+        }
     }
 
     /// The smallest limit, if any effect has one.

@@ -78,7 +78,7 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     let interval = scene.run.output_interval;
     let bar = make_bar(progress, end);
 
-    let mut snapshot = |sim: &Simulation, outputs: &mut OutputSet, series: &mut Series| {
+    let snapshot = |sim: &Simulation, outputs: &mut OutputSet, series: &mut Series| {
         series.record(sim.time, &sim.diagnostics());
         write_snapshot(sim, outputs)
     };
@@ -108,11 +108,16 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     let summary = summary_json(sim, &series, steps, wall_seconds, failure.as_ref());
     let summary_path = out_dir.join("summary.json");
     let text = serde_json::to_string_pretty(&summary).expect("summary is plain JSON");
-    write_atomic(&summary_path, text.as_bytes())
-        .map_err(|source| RunError::Summary { path: summary_path.clone(), source })?;
+    write_atomic(&summary_path, text.as_bytes()).map_err(|source| RunError::Summary {
+        path: summary_path.clone(),
+        source,
+    })?;
     match failure {
         Some(e) => Err(RunError::Numerical(e)),
-        None => Ok(RunReport { summary, files: files.into_iter().chain([summary_path]).collect() }),
+        None => Ok(RunReport {
+            summary,
+            files: files.into_iter().chain([summary_path]).collect(),
+        }),
     }
 }
 
@@ -134,8 +139,11 @@ fn summary_json(
     wall_seconds: f64,
     failure: Option<&NumericalFailure>,
 ) -> Value {
-    let final_values: Map<String, Value> =
-        sim.diagnostics().into_iter().map(|(k, v)| (k.to_string(), json!(v))).collect();
+    let final_values: Map<String, Value> = sim
+        .diagnostics()
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), json!(v)))
+        .collect();
     let n_fluid = sim.points.n_fluid;
     json!({
         "name": sim.scene.name,
@@ -180,7 +188,11 @@ fn make_bar(progress: Progress, end: f64) -> ProgressBar {
 fn report_progress(progress: Progress, bar: &ProgressBar, sim: &Simulation, end: f64, started: Instant) {
     let elapsed = started.elapsed().as_secs_f64();
     let rate = sim.steps as f64 / elapsed.max(1e-9);
-    let eta = if sim.time > 0.0 { elapsed * (end - sim.time) / sim.time } else { 0.0 };
+    let eta = if sim.time > 0.0 {
+        elapsed * (end - sim.time) / sim.time
+    } else {
+        0.0
+    };
     match progress {
         Progress::Bar => {
             bar.set_position((sim.time / end * 1e6) as u64);

@@ -2,7 +2,7 @@
 //!
 //! Geometry stage (every step once points move; once at start while they are fixed):
 //! cell-list neighbour search of fluid families (all points within delta(1 + 1e-9), §2.1) and of
-//! fictitious families (fluid points only, §5.13 notes), volumes V = m / rho, PDDO functions
+//! fictitious families (fluid points within delta + dx, see `wall_bc`), volumes V = m / rho, PDDO functions
 //! (Eqs. 87–94) and the Eq. 115 wall weights.
 //! Step stage: fictitious values from the boundary conditions (Eqs. 113–118), the rates of each
 //! enabled effect, explicit update (Eq. 111 for heat), health check.
@@ -11,11 +11,11 @@
 use crate::effects::heat::HeatConduction;
 use crate::neighbours::{CellList, NeighbourList};
 use crate::operators::Operators;
+use crate::output::{Field, FieldData};
 use crate::plan::Plan;
 use crate::points::MaterialPoints;
 use crate::scene::{InitialTemperature, Scene, WallTemperature};
-use crate::wall_bc::{TemperatureWalls, WallAverager};
-use crate::output::{Field, FieldData};
+use crate::wall_bc::{wall_family_radius, TemperatureWalls};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -61,13 +61,16 @@ impl Fields {
     pub fn output(&self) -> Vec<Field<'_>> {
         let mut fields = Vec::new();
         if let Some(t) = &self.temperature {
-            fields.push(Field { name: "temperature", data: FieldData::Scalar(t) });
+            fields.push(Field {
+                name: "temperature",
+                data: FieldData::Scalar(t),
+            });
         }
         fields
     }
 
     /// Names of the allocated fields.
-    pub fn names(&self) -> Vec<&'static str> {
+    pub fn names(&self) -> Vec<&str> {
         self.output().into_iter().map(|f| f.name).collect()
     }
 }
@@ -97,7 +100,6 @@ pub struct Simulation {
     /// Fictitious families: row r = point n_fluid + r, fluid members only.
     pub wall_neighbours: NeighbourList,
     pub operators: Operators,
-    averager: WallAverager,
     pub fields: Fields,
     heat: Option<HeatState>,
     pub time: f64,
@@ -116,7 +118,6 @@ impl Simulation {
             neighbours: NeighbourList::default(),
             wall_neighbours: NeighbourList::default(),
             operators: Operators::default(),
-            averager: WallAverager::default(),
             fields: Fields::default(),
             heat: None,
             time: 0.0,
@@ -144,18 +145,24 @@ impl Simulation {
         let radius = points.horizon * (1.0 + HORIZON_TOLERANCE);
         let cells = CellList::build(&points.position, radius);
         let n_fluid = points.n_fluid;
-        cells.search_into(&points.position, 0..n_fluid, radius, |_| true, &mut self.neighbours);
+        cells.search_into(
+            &points.position,
+            0..n_fluid,
+            radius,
+            |_| true,
+            &mut self.neighbours,
+        );
         cells.search_into(
             &points.position,
             n_fluid..points.len(),
-            radius,
+            wall_family_radius(points) * (1.0 + HORIZON_TOLERANCE),
             |j| j < n_fluid,
             &mut self.wall_neighbours,
         );
         self.timings.neighbour_search += start.elapsed();
     }
 
-    /// PDDO functions of the fluid families and Eq. 115 weights of the fictitious families.
+    /// PDDO functions of the fluid families and the boundary stencils of the fictitious ones.
     pub fn build_operators(&mut self) {
         let start = Instant::now();
         let points = &self.points;
@@ -167,25 +174,28 @@ impl Simulation {
             points.horizon,
             &self.plan.operators,
         );
-        self.averager.rebuild(points, &self.wall_neighbours);
+        if let Some(heat) = self.heat.as_mut() {
+            heat.walls.rebuild(points, &self.wall_neighbours);
+        }
         self.timings.operators += start.elapsed();
     }
 
     fn init_heat(&mut self) {
         let scene = &self.scene;
         let points = &self.points;
-        let initial = scene.initial.temperature.expect("validated: heat needs initial.temperature");
-        let mut temperature: Vec<f64> =
-            points.position.iter().map(|x| initial.at([x.x, x.y])).collect();
+        let initial = scene
+            .initial
+            .temperature
+            .expect("validated: heat needs initial.temperature");
+        let mut temperature: Vec<f64> = points.position.iter().map(|x| initial.at([x.x, x.y])).collect();
         let walls = TemperatureWalls::new(
             points,
             &scene.walls,
-            &self.averager,
             &self.wall_neighbours,
             scene.numerics.wall_extrapolation,
         );
-        walls.apply(&self.averager, &self.wall_neighbours, &mut temperature, points.n_fluid);
-        let model = HeatConduction::new(scene, points);
+        walls.apply(&self.wall_neighbours, &mut temperature, points.n_fluid);
+        let model = HeatConduction::new(scene, points, walls.mirror_phase());
         let initial_energy = model.energy(points, &temperature);
         let dirichlet = (0..points.n_wall()).map(|r| walls.is_dirichlet(r)).collect();
         self.heat = Some(HeatState {
@@ -221,7 +231,8 @@ impl Simulation {
                 .for_each(|(t, r)| *t += dt * r);
             let updated = Instant::now();
             self.timings.update += updated - rated;
-            heat.walls.apply(&self.averager, &self.wall_neighbours, temperature, self.points.n_fluid);
+            heat.walls
+                .apply(&self.wall_neighbours, temperature, self.points.n_fluid);
             self.timings.boundary_conditions += updated.elapsed();
         }
         self.time += dt;
@@ -272,8 +283,14 @@ impl Simulation {
             let fluid = &temperature[..self.points.n_fluid];
             let (min, max) = fluid
                 .par_iter()
-                .fold(|| (f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)))
-                .reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+                .fold(
+                    || (f64::INFINITY, f64::NEG_INFINITY),
+                    |(lo, hi), &t| (lo.min(t), hi.max(t)),
+                )
+                .reduce(
+                    || (f64::INFINITY, f64::NEG_INFINITY),
+                    |a, b| (a.0.min(b.0), a.1.max(b.1)),
+                );
             let energy = heat.model.energy(&self.points, temperature);
             out.push(("max_temperature", max));
             out.push(("min_temperature", min));
@@ -298,10 +315,12 @@ fn badness(t: f64, low: f64, high: f64) -> f64 {
 /// Initial and Dirichlet temperatures bound the solution (maximum principle); leave a wide
 /// margin for overshoot so that only a blow-up trips the check.
 fn temperature_bounds(scene: &Scene, fluid: &[f64], initial: InitialTemperature) -> (f64, f64) {
-    let walls = crate::scene::WallSide::ALL.iter().filter_map(|&s| match scene.walls.get(s).temperature {
-        WallTemperature::Dirichlet(t) => Some(t),
-        WallTemperature::Insulated => None,
-    });
+    let walls = crate::scene::WallSide::ALL
+        .iter()
+        .filter_map(|&s| match scene.walls.get(s).temperature {
+            WallTemperature::Dirichlet(t) => Some(t),
+            WallTemperature::Insulated => None,
+        });
     let seed = match initial {
         InitialTemperature::Uniform(t) => t,
         InitialTemperature::Linear { value, .. } => value,

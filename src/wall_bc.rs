@@ -1,196 +1,277 @@
 //! Fictitious-point values from the boundary conditions (spec §5.8, Eqs. 113–118; Adami, Hu &
-//! Adams 2012).
+//! Adams 2012; mirror points after Marrone et al. 2011).
 //!
-//! Each fictitious point i takes the weighted average of its fluid family members (Eq. 114)
+//! Every fictitious point i reads its fluid family members j through a stencil a_ij,
+//! phi^_i = sum_j a_ij phi_j, and the boundary condition then sets
 //!
-//!   phi~_i = sum_j phi_j W_ij / sum_j W_ij,
+//! * Dirichlet value phi_w (Eqs. 113/117): phi_i = 2 phi_w - phi^_i;
+//! * zero flux (insulated, Eq. 118): phi_i = phi^_i.
 //!
-//! with the truncated Gaussian of Eq. 115, W(r) = exp(-(r/h)^2) - exp(-9) for r <= 3h, h = delta/3
-//! (its normalisation cancels). A Dirichlet value phi_w at the wall surface is then imposed by
+//! Two stencils (`numerics.wall_extrapolation`):
 //!
-//! * `mirror` (Eqs. 113/117 as printed): phi_i = 2 phi_w - phi~_i;
-//! * `linear` (spec §5.8 notes): phi_i = phi_w - (d_i / d~_i) (phi~_i - phi_w), with d_i the
-//!   distance of i behind the wall surface and d~_i the same weighted mean of the fluid members'
-//!   distances in front of it. This is exact for a field linear in the wall-normal direction.
+//! * `mirror`, Eqs. 114–115 as printed: the normalised weights a_ij = W_ij / sum_j W_ij of the
+//!   truncated Gaussian W(r) = exp(-(r/h)^2) - exp(-(R/h)^2), r <= R, h = delta/3. phi^ is then a
+//!   smoothed value somewhere in front of the wall, not at the mirror image of i, so the
+//!   boundary value is only approximate (first order).
+//! * `linear` (default): a_ij from a weighted linear least-squares fit of the members,
+//!   evaluated at the mirror image x_m of i across its wall, so that phi^_i = phi(x_m) for every
+//!   linear field. The fit weights exp(-(|x_j - x_m| / h)^2) are centred on the mirror image, so
+//!   that the members next to x_m dominate (for the first layer x_m is a lattice site) and the
+//!   fit of the outer layers, whose members all lie 3 to 4 dx away from i, stays well conditioned.
+//!   The fit uses only the members of the phase found at x_m (the phase of the member nearest to
+//!   it), so that a field with a kink at a material interface meeting the wall is not smeared
+//!   across it; it falls back to all members, then to the weighted average. Dirichlet values are then exact at the wall surface and insulated
+//!   walls have an exactly zero normal difference between i and x_m. Rows whose members do not
+//!   span a plane fall back to the `mirror` weights.
 //!
-//! A zero-flux (insulated) wall takes phi_i = phi~_i (Eq. 118). Corner points, which lie behind
-//! two walls, follow the Dirichlet wall when only one of the two is Dirichlet (spec: "no-slip and
-//! Dirichlet dominate"), otherwise the wall they lie farther behind (ties: bottom/top).
+//! Eq. 115 cuts at R = 3h = delta, which would leave the outermost fictitious layer, exactly delta
+//! from the first fluid layer, with zero weight although it is a member of fluid families
+//! (|xi| <= delta inclusive). So fictitious families reach R = `wall_family_radius` = delta + dx:
+//! every fictitious point inside a fluid family gets a positive weight sum.
+//!
+//! Corner points lie behind two walls. They follow a Dirichlet wall over an insulated one (spec:
+//! "no-slip and Dirichlet dominate"), otherwise the wall they lie farther behind (ties: the bottom
+//! or top wall).
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
 use crate::scene::{WallExtrapolation, WallSide, WallTemperature, Walls};
+use crate::Vec2;
+use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-/// Truncated Gaussian of Eq. 115 without its normalisation constant (it cancels).
-pub fn truncated_gaussian(r: f64, h: f64) -> f64 {
-    let q = r / h;
-    if q > 3.0 {
+/// Truncated Gaussian of Eq. 115 without its normalisation constant (it cancels), cut at
+/// `cut` (Eq. 115: cut = 3h).
+pub fn truncated_gaussian(r: f64, h: f64, cut: f64) -> f64 {
+    if r > cut {
         0.0
     } else {
-        (-q * q).exp() - (-9.0f64).exp()
+        (-(r / h).powi(2)).exp() - (-(cut / h).powi(2)).exp()
     }
 }
 
-/// Normalised Eq. 115 weights of each fictitious point over its fluid family members.
+/// Radius of the fictitious points' families: delta + dx (see the module notes).
+pub fn wall_family_radius(points: &MaterialPoints) -> f64 {
+    points.horizon + points.spacing
+}
+
+/// Mirror image of `x` across the surface of wall `side`.
+pub fn mirror_image(points: &MaterialPoints, side: WallSide, x: Vec2) -> Vec2 {
+    match side {
+        WallSide::Bottom => Vec2::new(x.x, -x.y),
+        WallSide::Top => Vec2::new(x.x, 2.0 * points.size[1] - x.y),
+        WallSide::Left => Vec2::new(-x.x, x.y),
+        WallSide::Right => Vec2::new(2.0 * points.size[0] - x.x, x.y),
+    }
+}
+
+/// The stencil a_ij of every fictitious row, aligned with the bonds of the wall neighbour list.
 #[derive(Debug, Clone, Default)]
-pub struct WallAverager {
-    /// W_ij / sum_j W_ij, aligned with the bonds of the wall neighbour list.
-    weights: Vec<f64>,
+pub struct WallStencil {
+    coefficients: Vec<f64>,
+    /// Whether a row has members with a positive weight sum (points far from all fluid do not).
+    reached: Vec<bool>,
+    /// Rows of the `linear` stencil that fell back to the weighted average.
+    pub fallbacks: usize,
+    /// Phase found at the mirror image of each row (the phase of the member nearest to it; 0 for
+    /// rows without members): the material a fictitious point stands for.
+    pub mirror_phase: Vec<u8>,
 }
 
-impl WallAverager {
-    /// `neighbours`: one row per fictitious point (fluid members only), rows in point order.
-    pub fn build(points: &MaterialPoints, neighbours: &NeighbourList) -> WallAverager {
-        let mut averager = WallAverager::default();
-        averager.rebuild(points, neighbours);
-        averager
-    }
-
-    /// Recompute the weights after the fluid points moved.
-    pub fn rebuild(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
+impl WallStencil {
+    /// Build for the current positions. `sides[r]` is the wall row r is mirrored across.
+    pub fn build(
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        sides: &[WallSide],
+        extrapolation: WallExtrapolation,
+    ) -> WallStencil {
         let h = points.horizon / 3.0;
+        let cut = wall_family_radius(points) * (1.0 + 1e-6);
         let x = &points.position;
-        self.weights.clear();
-        self.weights.resize(neighbours.bonds(), 0.0);
-        let offsets = neighbours.offsets();
         let n_fluid = points.n_fluid;
+        let mut coefficients = vec![0.0; neighbours.bonds()];
         let mut rows: Vec<&mut [f64]> = Vec::with_capacity(neighbours.rows());
-        let mut rest = self.weights.as_mut_slice();
+        let mut rest = coefficients.as_mut_slice();
         for r in 0..neighbours.rows() {
-            let (row, tail) = rest.split_at_mut(offsets[r + 1] - offsets[r]);
+            let (row, tail) = rest.split_at_mut(neighbours.of(r).len());
             rows.push(row);
             rest = tail;
         }
-        rows.into_par_iter().enumerate().for_each(|(r, row)| {
-            let xi = x[n_fluid + r];
-            let mut sum = 0.0;
-            for (w, &j) in row.iter_mut().zip(neighbours.of(r)) {
-                *w = truncated_gaussian((x[j as usize] - xi).norm(), h);
-                sum += *w;
-            }
-            if sum > 0.0 {
-                row.iter_mut().for_each(|w| *w /= sum);
-            }
-        });
+        let outcome: Vec<(bool, bool, u8)> = rows
+            .into_par_iter()
+            .enumerate()
+            .map(|(r, row)| {
+                let xi = x[n_fluid + r];
+                let members = neighbours.of(r);
+                let mut sum = 0.0;
+                for (a, &j) in row.iter_mut().zip(members) {
+                    *a = truncated_gaussian((x[j as usize] - xi).norm(), h, cut);
+                    sum += *a;
+                }
+                if sum <= 0.0 {
+                    return (false, false, 0);
+                }
+                row.iter_mut().for_each(|a| *a /= sum);
+                let xm = mirror_image(points, sides[r], xi);
+                let nearest = members
+                    .iter()
+                    .min_by(|&&a, &&b| {
+                        (x[a as usize] - xm)
+                            .norm_squared()
+                            .total_cmp(&(x[b as usize] - xm).norm_squared())
+                    })
+                    .expect("a reached row has members");
+                let phase = points.phase[*nearest as usize];
+                if extrapolation == WallExtrapolation::Mirror {
+                    return (true, false, phase);
+                }
+                let fitted = fit_at(xm, h, members, x, |j| points.phase[j as usize] == phase, row)
+                    || fit_at(xm, h, members, x, |_| true, row);
+                (true, !fitted, phase)
+            })
+            .collect();
+        WallStencil {
+            coefficients,
+            reached: outcome.iter().map(|o| o.0).collect(),
+            fallbacks: outcome.iter().filter(|o| o.1).count(),
+            mirror_phase: outcome.iter().map(|o| o.2).collect(),
+        }
     }
 
-    /// Weighted fluid average phi~ of fictitious row `r` (None if it has no fluid member).
-    pub fn average<T>(&self, neighbours: &NeighbourList, values: &[T], r: usize) -> Option<T>
+    /// phi^ of fictitious row `r` (None if it has no weighted member).
+    pub fn value<T>(&self, neighbours: &NeighbourList, values: &[T], r: usize) -> Option<T>
     where
         T: Copy + std::ops::Mul<f64, Output = T> + std::ops::Add<Output = T>,
     {
-        let range = neighbours.range(r);
-        let members = neighbours.of(r);
-        let mut iter = self.weights[range].iter().zip(members);
-        let (&w0, &j0) = iter.next()?;
-        Some(iter.fold(values[j0 as usize] * w0, |acc, (&w, &j)| acc + values[j as usize] * w))
-    }
-
-    /// The Eq. 115-weighted mean of the fluid members' distances in front of wall `side`.
-    pub fn mean_distance(
-        &self,
-        points: &MaterialPoints,
-        neighbours: &NeighbourList,
-        side: WallSide,
-        r: usize,
-    ) -> f64 {
-        let range = neighbours.range(r);
-        self.weights[range]
+        if !self.reached[r] {
+            return None;
+        }
+        let mut terms = self.coefficients[neighbours.range(r)]
             .iter()
-            .zip(neighbours.of(r))
-            .map(|(&w, &j)| w * points.distance_inside(side, points.position[j as usize]))
-            .sum()
+            .zip(neighbours.of(r));
+        let (&a0, &j0) = terms.next()?;
+        Some(terms.fold(values[j0 as usize] * a0, |acc, (&a, &j)| {
+            acc + values[j as usize] * a
+        }))
     }
 }
 
-/// How one fictitious point gets its temperature.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum TemperatureRule {
-    /// Zero flux: the weighted average.
-    Insulated,
-    /// Dirichlet value `wall`, imposed with the ratio d_i / d~_i (1 for the plain mirror).
-    Dirichlet { wall: f64, ratio: f64 },
+/// Replace the weights `row` by the coefficients of a linear least-squares fit of the members,
+/// weighted by a Gaussian of width `h` around `xm` and evaluated at `xm`. Returns false (and
+/// leaves the weights) if the members span no plane.
+fn fit_at(
+    xm: Vec2,
+    h: f64,
+    members: &[u32],
+    x: &[Vec2],
+    include: impl Fn(u32) -> bool,
+    row: &mut [f64],
+) -> bool {
+    let d = |j: u32| (x[j as usize] - xm) / h;
+    let p = |j: u32| Vector3::new(1.0, d(j).x, d(j).y);
+    let w = |j: u32| {
+        if include(j) {
+            (-d(j).norm_squared()).exp()
+        } else {
+            0.0
+        }
+    };
+    let moment: Matrix3<f64> = members.iter().map(|&j| p(j) * p(j).transpose() * w(j)).sum();
+    let Some(inverse) = moment.try_inverse() else {
+        return false;
+    };
+    let norm = moment.abs().max() * inverse.abs().max();
+    if !norm.is_finite() || norm > 1e10 {
+        return false;
+    }
+    let e0 = inverse.row(0).transpose();
+    for (a, &j) in row.iter_mut().zip(members) {
+        *a = w(j) * e0.dot(&p(j));
+    }
+    true
+}
+
+/// The wall row r is mirrored across, given which walls are Dirichlet for this field.
+fn choose_side(points: &MaterialPoints, r: usize, is_dirichlet: impl Fn(WallSide) -> bool) -> WallSide {
+    let placement = points.walls[r];
+    let x = points.position[points.n_fluid + r];
+    let candidates = [placement.y_side, placement.x_side];
+    candidates
+        .into_iter()
+        .flatten()
+        .map(|side| (is_dirichlet(side), -points.distance_inside(side, x), side))
+        .fold(None, |best: Option<(bool, f64, WallSide)>, c| match best {
+            Some(b) if (b.0, b.1) >= (c.0, c.1) => Some(b),
+            _ => Some(c),
+        })
+        .map(|c| c.2)
+        .expect("a fictitious point lies behind at least one wall")
 }
 
 /// The temperature boundary condition of every fictitious point.
 #[derive(Debug, Clone)]
 pub struct TemperatureWalls {
-    rules: Vec<TemperatureRule>,
+    /// Dirichlet value of each fictitious row (None: insulated).
+    rules: Vec<Option<f64>>,
+    sides: Vec<WallSide>,
+    extrapolation: WallExtrapolation,
+    stencil: WallStencil,
 }
 
 impl TemperatureWalls {
     pub fn new(
         points: &MaterialPoints,
         walls: &Walls,
-        averager: &WallAverager,
         neighbours: &NeighbourList,
         extrapolation: WallExtrapolation,
     ) -> TemperatureWalls {
-        let rules = points
-            .walls
-            .iter()
-            .enumerate()
-            .map(|(r, placement)| {
-                let x = points.position[points.n_fluid + r];
-                let candidates = [placement.y_side, placement.x_side];
-                let dirichlet: Vec<(WallSide, f64)> = candidates
-                    .into_iter()
-                    .flatten()
-                    .filter_map(|side| match walls.get(side).temperature {
-                        WallTemperature::Dirichlet(t) => Some((side, t)),
-                        WallTemperature::Insulated => None,
-                    })
-                    .collect();
-                let chosen = dirichlet.into_iter().fold(None, |best: Option<(WallSide, f64)>, c| {
-                    match best {
-                        Some(b) if -points.distance_inside(b.0, x) >= -points.distance_inside(c.0, x) => Some(b),
-                        _ => Some(c),
-                    }
-                });
-                match chosen {
-                    None => TemperatureRule::Insulated,
-                    Some((side, wall)) => {
-                        let ratio = match extrapolation {
-                            WallExtrapolation::Mirror => 1.0,
-                            WallExtrapolation::Linear => {
-                                let behind = -points.distance_inside(side, x);
-                                let front = averager.mean_distance(points, neighbours, side, r);
-                                if front > 0.0 {
-                                    behind / front
-                                } else {
-                                    1.0
-                                }
-                            }
-                        };
-                        TemperatureRule::Dirichlet { wall, ratio }
-                    }
-                }
-            })
+        let dirichlet = |side: WallSide| match walls.get(side).temperature {
+            WallTemperature::Dirichlet(t) => Some(t),
+            WallTemperature::Insulated => None,
+        };
+        let sides: Vec<WallSide> = (0..points.n_wall())
+            .map(|r| choose_side(points, r, |s| dirichlet(s).is_some()))
             .collect();
-        TemperatureWalls { rules }
+        TemperatureWalls {
+            rules: sides.iter().map(|&s| dirichlet(s)).collect(),
+            stencil: WallStencil::build(points, neighbours, &sides, extrapolation),
+            sides,
+            extrapolation,
+        }
+    }
+
+    /// Rebuild the stencil after the fluid points moved.
+    pub fn rebuild(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
+        self.stencil = WallStencil::build(points, neighbours, &self.sides, self.extrapolation);
     }
 
     /// Whether fictitious row `r` carries a Dirichlet temperature.
     pub fn is_dirichlet(&self, r: usize) -> bool {
-        matches!(self.rules[r], TemperatureRule::Dirichlet { .. })
+        self.rules[r].is_some()
+    }
+
+    /// Rows of the linear stencil that fell back to the weighted average.
+    pub fn fallbacks(&self) -> usize {
+        self.stencil.fallbacks
+    }
+
+    /// The phase each fictitious row stands for (found at its mirror image).
+    pub fn mirror_phase(&self) -> &[u8] {
+        &self.stencil.mirror_phase
     }
 
     /// Fill the temperatures of the fictitious points (`temperature[n_fluid..]`).
-    pub fn apply(&self, averager: &WallAverager, neighbours: &NeighbourList, temperature: &mut [f64], n_fluid: usize) {
+    pub fn apply(&self, neighbours: &NeighbourList, temperature: &mut [f64], n_fluid: usize) {
         let (fluid, wall) = temperature.split_at_mut(n_fluid);
         let fluid: &[f64] = fluid;
         wall.par_iter_mut().enumerate().for_each(|(r, t)| {
             let rule = self.rules[r];
-            let Some(average) = averager.average(neighbours, fluid, r) else {
-                if let TemperatureRule::Dirichlet { wall, .. } = rule {
-                    *t = wall;
-                }
-                return;
-            };
-            *t = match rule {
-                TemperatureRule::Insulated => average,
-                TemperatureRule::Dirichlet { wall, ratio } => wall - ratio * (average - wall),
+            *t = match (self.stencil.value(neighbours, fluid, r), rule) {
+                (Some(inside), Some(wall)) => 2.0 * wall - inside,
+                (Some(inside), None) => inside,
+                (None, Some(wall)) => wall,
+                (None, None) => *t,
             };
         });
     }

@@ -1,9 +1,13 @@
 //! Heat conduction on material points (spec §4.8 and §5.7, Eqs. 111–112; §3.5 Eq. 48).
 //!
 //!   rho_i cp_i dT_i/dt = sum_j k_ij (T_j - T_i) (g2^20 + g2^02)(xi_ij) V_j,
-//!   k_ij = 2 k_i k_j / (k_i + k_j) for a fluid j, k_ij = k_i for a fictitious j (Eq. 112),
+//!   k_ij = 2 k_i k_j / (k_i + k_j) (Eq. 112),
 //!
 //! integrated explicitly (Eq. 111). Fictitious temperatures come from `wall_bc` (Eqs. 117/118).
+//! A fictitious point j takes the conductivity of the phase at its mirror image (spec §5.7
+//! suggests k_ij = k_i): where a material interface meets an insulated wall, the bond i–j then
+//! has the conductivity of its mirror bond inside the box, which keeps a layered field layered
+//! (tests/suite/effects/heat.rs, two materials).
 //! Stability: dt <= 0.125 dx^2 / max(k / (rho cp)) (Eq. 126).
 //!
 //! The rate also returns the heat exchanged with Dirichlet fictitious points,
@@ -27,7 +31,7 @@ pub const TERMS: &[Term] = &[Term {
 /// Per-point material data of the conduction term.
 #[derive(Debug, Clone)]
 pub struct HeatConduction {
-    /// k of every point (fictitious points: unused, 0).
+    /// k of every point (fictitious points: that of the phase at their mirror image).
     conductivity: Vec<f64>,
     /// cp of every fluid point.
     heat_capacity: Vec<f64>,
@@ -36,17 +40,25 @@ pub struct HeatConduction {
 }
 
 impl HeatConduction {
-    /// The scene has been validated: with heat on, every fluid has k and cp.
-    pub fn new(scene: &Scene, points: &MaterialPoints) -> HeatConduction {
+    /// The scene has been validated: with heat on, every fluid has k and cp. `mirror_phase`:
+    /// the phase each fictitious point stands for.
+    pub fn new(scene: &Scene, points: &MaterialPoints, mirror_phase: &[u8]) -> HeatConduction {
         let k_of = |p: u8| {
-            scene.fluids[p as usize].conductivity.expect("validated: heat needs conductivity")
+            scene.fluids[p as usize]
+                .conductivity
+                .expect("validated: heat needs conductivity")
         };
         let cp_of = |p: u8| {
-            scene.fluids[p as usize].heat_capacity.expect("validated: heat needs heat_capacity")
+            scene.fluids[p as usize]
+                .heat_capacity
+                .expect("validated: heat needs heat_capacity")
         };
         let n = points.n_fluid;
-        let mut conductivity: Vec<f64> = points.phase[..n].iter().map(|&p| k_of(p)).collect();
-        conductivity.resize(points.len(), 0.0);
+        let conductivity = points.phase[..n]
+            .iter()
+            .chain(mirror_phase)
+            .map(|&p| k_of(p))
+            .collect();
         HeatConduction {
             conductivity,
             heat_capacity: points.phase[..n].iter().map(|&p| cp_of(p)).collect(),
@@ -80,16 +92,11 @@ impl HeatConduction {
                 let mut from_dirichlet = 0.0;
                 for (b, &j) in neighbours.range(i).zip(neighbours.of(i)) {
                     let j = j as usize;
-                    let dt = temperature[j] - ti;
-                    if j < n_fluid {
-                        let kj = k[j];
-                        sum += 2.0 * ki * kj / (ki + kj) * dt * lap[b];
-                    } else {
-                        let flux = ki * dt * lap[b];
-                        sum += flux;
-                        if dirichlet[j - n_fluid] {
-                            from_dirichlet += flux;
-                        }
+                    let kj = k[j];
+                    let flux = 2.0 * ki * kj / (ki + kj) * (temperature[j] - ti) * lap[b];
+                    sum += flux;
+                    if j >= n_fluid && dirichlet[j - n_fluid] {
+                        from_dirichlet += flux;
                     }
                 }
                 let volume = points.volume[i];

@@ -39,11 +39,7 @@ pub(super) struct Hdf5Series {
 
 impl Hdf5Series {
     /// Create the `.partial` file (replacing a stale one) with its root attributes.
-    pub(super) fn create(
-        dir: &Path,
-        name: &str,
-        scene_toml: &str,
-    ) -> Result<Hdf5Series, OutputError> {
+    pub(super) fn create(dir: &Path, name: &str, scene_toml: &str) -> Result<Hdf5Series, OutputError> {
         let path = dir.join(format!("{name}.h5"));
         let partial = dir.join(format!(".{name}.h5.partial"));
         let err = |source| OutputError::Hdf5 {
@@ -55,11 +51,7 @@ impl Hdf5Series {
         write_string_attr(&file, "version", env!("CARGO_PKG_VERSION")).map_err(err)?;
         file.create_group(SNAPSHOTS).map_err(err)?;
         file.flush().map_err(err)?;
-        Ok(Hdf5Series {
-            partial,
-            path,
-            file,
-        })
+        Ok(Hdf5Series { partial, path, file })
     }
 
     /// Write group `snapshots/NNNNNN` (replacing a half-written one of the same index) and flush.
@@ -97,29 +89,22 @@ impl Hdf5Series {
 
     /// Close the file and give it its final name; returns that name.
     pub(super) fn finish(self) -> Result<PathBuf, OutputError> {
-        let Hdf5Series {
-            partial,
-            path,
-            file,
-        } = self;
+        let Hdf5Series { partial, path, file } = self;
         file.close().map_err(|source| OutputError::Hdf5 {
             path: partial.clone(),
             source,
         })?;
         fs::rename(&partial, &path).map_err(|source| OutputError::Io {
             path: path.clone(),
-            source: std::io::Error::new(
-                source.kind(),
-                format!("renaming {}: {source}", partial.display()),
-            ),
+            source: std::io::Error::new(source.kind(), format!("renaming {}: {source}", partial.display())),
         })?;
         Ok(path)
     }
 }
 
 fn write_string_attr(file: &File, name: &str, value: &str) -> hdf5::Result<()> {
-    let value = VarLenUnicode::from_str(value)
-        .map_err(|e| hdf5::Error::from(format!("attribute `{name}`: {e}")))?;
+    let value =
+        VarLenUnicode::from_str(value).map_err(|e| hdf5::Error::from(format!("attribute `{name}`: {e}")))?;
     file.new_attr::<VarLenUnicode>()
         .shape(())
         .create(name)?

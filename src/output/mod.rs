@@ -73,13 +73,8 @@ pub enum OutputError {
     #[error("{path}: writing VTK: {source}")]
     Vtk { path: PathBuf, source: vtkio::Error },
     #[error("{path}: HDF5: {source}")]
-    Hdf5 {
-        path: PathBuf,
-        source: ::hdf5::Error,
-    },
-    #[error(
-        "{dir}: invalid output name {name:?}: it must be non-empty and hold no path separator"
-    )]
+    Hdf5 { path: PathBuf, source: ::hdf5::Error },
+    #[error("{dir}: invalid output name {name:?}: it must be non-empty and hold no path separator")]
     InvalidName { dir: PathBuf, name: String },
     #[error("{dir}: snapshot {index}: {message}")]
     InvalidSnapshot {
@@ -212,9 +207,7 @@ fn validate(snapshot: &Snapshot) -> Result<(), String> {
         if len == n {
             Ok(())
         } else {
-            Err(format!(
-                "`{what}` has {len} values, expected {n} (one per point)"
-            ))
+            Err(format!("`{what}` has {len} values, expected {n} (one per point)"))
         }
     };
     check_len("kind", snapshot.kind.len())?;
@@ -222,9 +215,7 @@ fn validate(snapshot: &Snapshot) -> Result<(), String> {
     for (i, field) in snapshot.fields.iter().enumerate() {
         let name = field.name;
         if name.is_empty() || name == "." || name.contains('/') {
-            return Err(format!(
-                "field name {name:?} is empty, \".\" or holds a '/'"
-            ));
+            return Err(format!("field name {name:?} is empty, \".\" or holds a '/'"));
         }
         if RESERVED_NAMES.contains(&name) || snapshot.fields[..i].iter().any(|f| f.name == name) {
             return Err(format!(

@@ -73,8 +73,7 @@ impl VtkSeries {
 
     fn write_pvd(&self) -> Result<(), OutputError> {
         let path = self.pvd_path();
-        write_atomic(&path, pvd_text(&self.entries).as_bytes())
-            .map_err(|e| OutputError::io(&path, e))
+        write_atomic(&path, pvd_text(&self.entries).as_bytes()).map_err(|e| OutputError::io(&path, e))
     }
 }
 
@@ -115,11 +114,7 @@ fn xml_escape(text: &str) -> String {
 /// The vtkio model of one snapshot: points, one vertex cell per point, point data.
 fn vtu_model(snapshot: &Snapshot) -> Vtk {
     let n = snapshot.position.len();
-    let points: Vec<f64> = snapshot
-        .position
-        .iter()
-        .flat_map(|p| [p.x, p.y, 0.0])
-        .collect();
+    let points: Vec<f64> = snapshot.position.iter().flat_map(|p| [p.x, p.y, 0.0]).collect();
     let cells = Cells {
         cell_verts: VertexNumbers::XML {
             connectivity: (0..n as u64).collect(),
@@ -133,15 +128,9 @@ fn vtu_model(snapshot: &Snapshot) -> Vtk {
     ];
     for field in snapshot.fields {
         point.push(match field.data {
-            FieldData::Scalar(values) => {
-                Attribute::scalars(field.name, 1).with_data(values.to_vec())
-            }
-            FieldData::Vector(values) => Attribute::vectors(field.name).with_data(
-                values
-                    .iter()
-                    .flat_map(|v| [v.x, v.y, 0.0])
-                    .collect::<Vec<f64>>(),
-            ),
+            FieldData::Scalar(values) => Attribute::scalars(field.name, 1).with_data(values.to_vec()),
+            FieldData::Vector(values) => Attribute::vectors(field.name)
+                .with_data(values.iter().flat_map(|v| [v.x, v.y, 0.0]).collect::<Vec<f64>>()),
         });
     }
     Vtk {

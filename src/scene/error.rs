@@ -16,11 +16,7 @@ pub struct SceneError {
 }
 
 impl SceneError {
-    pub fn new(
-        file: impl Into<PathBuf>,
-        key: impl Into<String>,
-        message: impl Into<String>,
-    ) -> Self {
+    pub fn new(file: impl Into<PathBuf>, key: impl Into<String>, message: impl Into<String>) -> Self {
         SceneError {
             file: file.into(),
             key: key.into(),

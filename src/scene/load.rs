@@ -20,11 +20,10 @@ pub fn from_toml_str(text: &str, source: &Path, overrides: &[String]) -> Result<
         .parse()
         .map_err(|e: toml::de::Error| syntax_error(source, text, &e))?;
     for arg in overrides {
-        overrides::apply(&mut table, arg)
-            .map_err(|(key, message)| SceneError::new(source, key, message))?;
+        overrides::apply(&mut table, arg).map_err(|(key, message)| SceneError::new(source, key, message))?;
     }
-    let raw: RawScene = serde_path_to_error::deserialize(Value::Table(table))
-        .map_err(|e| serde_error(source, &e))?;
+    let raw: RawScene =
+        serde_path_to_error::deserialize(Value::Table(table)).map_err(|e| serde_error(source, &e))?;
     validate::resolve(raw, source)
 }
 
@@ -92,11 +91,7 @@ fn describe(message: &str) -> String {
             .strip_prefix(prefix)
             .and_then(|r| r.rsplit_once(", expected "))
         {
-            return format!(
-                "expected {}, got {}",
-                expected_name(expected),
-                got_name(got)
-            );
+            return format!("expected {}, got {}", expected_name(expected), got_name(got));
         }
     }
     if let Some((n, _)) = message

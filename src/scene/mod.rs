@@ -32,11 +32,7 @@ impl Scene {
     }
 
     /// Parses scene text; `source` is the file named in errors and stored in `Scene::source`.
-    pub fn from_toml_str(
-        text: &str,
-        source: &Path,
-        overrides: &[String],
-    ) -> Result<Scene, SceneError> {
+    pub fn from_toml_str(text: &str, source: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
         load::from_toml_str(text, source, overrides)
     }
 

@@ -102,10 +102,7 @@ fn element(array: &[Value], segment: &str, walked: &str) -> Result<usize, String
             .and_then(Value::as_str)
             .map(str::to_string)
     };
-    if let Some(i) = array
-        .iter()
-        .position(|v| name_of(v).as_deref() == Some(segment))
-    {
+    if let Some(i) = array.iter().position(|v| name_of(v).as_deref() == Some(segment)) {
         return Ok(i);
     }
     let names: Vec<String> = array

@@ -25,11 +25,7 @@ pub fn initial(
             let value = ctx.temperature("initial.temperature.value", lin.value)?;
             let at = ctx.finite2("initial.temperature.at", lin.at)?;
             let gradient = ctx.finite2("initial.temperature.gradient", lin.gradient)?;
-            let profile = InitialTemperature::Linear {
-                value,
-                at,
-                gradient,
-            };
+            let profile = InitialTemperature::Linear { value, at, gradient };
             let [lx, ly] = domain.size;
             for corner in [[0.0, 0.0], [lx, 0.0], [0.0, ly], [lx, ly]] {
                 let t = profile.at(corner);
@@ -76,10 +72,7 @@ pub fn effects(ctx: &Ctx, raw: &RawEffects, fluids: &[Fluid]) -> Result<Effects,
             Some(_) => {}
         }
         if raw.heat.is_none() {
-            return Err(ctx.err(
-                "effects.marangoni",
-                "needs [effects.heat] (a temperature field)",
-            ));
+            return Err(ctx.err("effects.marangoni", "needs [effects.heat] (a temperature field)"));
         }
     }
     let wetting = match &raw.wetting {
@@ -134,10 +127,7 @@ fn surface_tension(
     if fluids.len() < 2 {
         return Err(ctx.err(
             key,
-            format!(
-                "needs at least 2 fluids (an interface), got {}",
-                fluids.len()
-            ),
+            format!("needs at least 2 fluids (an interface), got {}", fluids.len()),
         ));
     }
     Ok(SurfaceTension {

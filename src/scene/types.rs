@@ -159,7 +159,11 @@ pub struct Initial {
 pub enum InitialTemperature {
     Uniform(f64),
     /// T(x) = value + gradient . (x - at)
-    Linear { value: f64, at: [f64; 2], gradient: [f64; 2] },
+    Linear {
+        value: f64,
+        at: [f64; 2],
+        gradient: [f64; 2],
+    },
 }
 
 impl InitialTemperature {

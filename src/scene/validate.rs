@@ -45,10 +45,7 @@ pub fn resolve(raw: RawScene, file: &Path) -> Result<Scene, SceneError> {
 
 fn scene_name(ctx: &Ctx, name: String) -> Result<String, SceneError> {
     if name.trim().is_empty() {
-        return Err(ctx.err(
-            "name",
-            "must not be empty (it is the stem of the output files)",
-        ));
+        return Err(ctx.err("name", "must not be empty (it is the stem of the output files)"));
     }
     if name.contains(['/', '\\']) || name == "." || name == ".." {
         return Err(ctx.err(
@@ -173,9 +170,7 @@ fn wall(ctx: &Ctx, side: &str, raw: &RawWall) -> Result<Wall, SceneError> {
                 ),
             ))
         }
-        Some(RawWallTemperature::Dirichlet(t)) => {
-            WallTemperature::Dirichlet(ctx.temperature(&key, *t)?)
-        }
+        Some(RawWallTemperature::Dirichlet(t)) => WallTemperature::Dirichlet(ctx.temperature(&key, *t)?),
     };
     Ok(Wall {
         velocity,
@@ -222,10 +217,7 @@ fn fluids(ctx: &Ctx, raw: &[RawFluid], effects: &RawEffects) -> Result<Vec<Fluid
                 Some(mu) if mu <= 0.0 => {
                     return Err(ctx.err(
                         key("viscosity"),
-                        format!(
-                            "must be > 0 when [effects.flow] is on {who}, got {}",
-                            num(mu)
-                        ),
+                        format!("must be > 0 when [effects.flow] is on {who}, got {}", num(mu)),
                     ))
                 }
                 Some(_) => {}
@@ -237,15 +229,9 @@ fn fluids(ctx: &Ctx, raw: &[RawFluid], effects: &RawEffects) -> Result<Vec<Fluid
         let conductivity = optional_positive("conductivity", f.conductivity)?;
         let heat_capacity = optional_positive("heat_capacity", f.heat_capacity)?;
         if effects.heat.is_some() {
-            for (field, value) in [
-                ("conductivity", conductivity),
-                ("heat_capacity", heat_capacity),
-            ] {
+            for (field, value) in [("conductivity", conductivity), ("heat_capacity", heat_capacity)] {
                 if value.is_none() {
-                    return Err(ctx.err(
-                        key(field),
-                        format!("required when [effects.heat] is on {who}"),
-                    ));
+                    return Err(ctx.err(key(field), format!("required when [effects.heat] is on {who}")));
                 }
             }
         }
@@ -267,11 +253,7 @@ pub fn fluid_ref(ctx: &Ctx, key: &str, name: &str, fluids: &[Fluid]) -> Result<u
         let names: Vec<&str> = fluids.iter().map(|f| f.name.as_str()).collect();
         ctx.err(
             key,
-            format!(
-                "unknown fluid {}; fluids are: {}",
-                quoted(name),
-                names.join(", ")
-            ),
+            format!("unknown fluid {}; fluids are: {}", quoted(name), names.join(", ")),
         )
     })
 }
@@ -320,11 +302,7 @@ fn regions(
             let [lx, ly] = domain.size;
             let (lo, hi) = bounding_box(&shape);
             let reason = if hi[0] < 0.0 || hi[1] < 0.0 || lo[0] > lx || lo[1] > ly {
-                format!(
-                    "it lies outside the box [0, {}] x [0, {}]",
-                    num(lx),
-                    num(ly)
-                )
+                format!("it lies outside the box [0, {}] x [0, {}]", num(lx), num(ly))
             } else {
                 "it contains no lattice point (cell centres ((i+0.5)dx, (j+0.5)dx))".to_string()
             };
@@ -358,9 +336,8 @@ fn paints_a_point(shape: &Shape, domain: &Domain) -> bool {
     match *shape {
         Shape::Rectangle { min, max } => {
             // The first centre at or above `lo` is among those next to `lo`.
-            let axis_hit = |lo: f64, hi: f64, n: usize| {
-                around(lo, n).any(|i| lo <= centre(i) && centre(i) <= hi)
-            };
+            let axis_hit =
+                |lo: f64, hi: f64, n: usize| around(lo, n).any(|i| lo <= centre(i) && centre(i) <= hi);
             axis_hit(min[0], max[0], nx) && axis_hit(min[1], max[1], ny)
         }
         Shape::Circle { center, radius } => {

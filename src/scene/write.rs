@@ -67,11 +67,7 @@ pub fn to_toml(scene: &Scene) -> String {
             Shape::Circle { center, radius } => {
                 out.kv(
                     "circle",
-                    format!(
-                        "{{ center = {}, radius = {} }}",
-                        pair(center),
-                        float(radius)
-                    ),
+                    format!("{{ center = {}, radius = {} }}", pair(center), float(radius)),
                 );
             }
         }
@@ -82,11 +78,7 @@ pub fn to_toml(scene: &Scene) -> String {
     match scene.initial.temperature {
         None => {}
         Some(InitialTemperature::Uniform(t)) => out.kv("temperature", float(t)),
-        Some(InitialTemperature::Linear {
-            value,
-            at,
-            gradient,
-        }) => out.kv(
+        Some(InitialTemperature::Linear { value, at, gradient }) => out.kv(
             "temperature",
             format!(
                 "{{ value = {}, at = {}, gradient = {} }}",

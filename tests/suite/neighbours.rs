@@ -32,10 +32,7 @@ fn check_with(
     assert_eq!(fast.rows(), queries.len());
     assert_eq!(fast.offsets().len(), queries.len() + 1);
     for r in 0..fast.rows() {
-        assert!(
-            fast.of(r).windows(2).all(|w| w[0] < w[1]),
-            "row {r} not sorted"
-        );
+        assert!(fast.of(r).windows(2).all(|w| w[0] < w[1]), "row {r} not sorted");
         assert!(!fast.of(r).contains(&((queries.start + r) as u32)));
         assert_eq!(fast.of(r).len(), fast.range(r).len());
     }
@@ -128,11 +125,7 @@ fn degenerate_inputs() {
     assert_eq!(list.bonds(), 300 * 299);
     // Widely separated clusters (huge bounding box: the grid must not explode).
     let mut far = Vec::new();
-    for c in [
-        Vec2::new(-1e9, 0.0),
-        Vec2::new(1e9, 1e9),
-        Vec2::new(0.0, -1e9),
-    ] {
+    for c in [Vec2::new(-1e9, 0.0), Vec2::new(1e9, 1e9), Vec2::new(0.0, -1e9)] {
         far.extend(lattice(6, 0.01, c));
     }
     far.push(Vec2::new(1e9 + 0.005, 1e9 + 0.005));

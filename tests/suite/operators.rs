@@ -43,19 +43,10 @@ fn build(
 const TABLE: [((i32, i32), [f64; 4]); 7] = [
     ((1, 0), [8.864646e-02, 7.065421e-02, -2.392096e-02, 0.0]),
     ((0, 1), [0.0, -2.392096e-02, 7.065421e-02, 0.0]),
-    (
-        (1, 1),
-        [5.683837e-02, 2.996445e-02, 2.996445e-02, 5.923451e-02],
-    ),
+    ((1, 1), [5.683837e-02, 2.996445e-02, 2.996445e-02, 5.923451e-02]),
     ((2, 0), [4.673390e-02, 7.449699e-02, -2.522199e-02, 0.0]),
-    (
-        (2, 1),
-        [2.996486e-02, 4.372305e-02, -4.230339e-03, 3.122810e-02],
-    ),
-    (
-        (2, 2),
-        [7.898652e-03, 8.328133e-03, 8.328133e-03, 1.646327e-02],
-    ),
+    ((2, 1), [2.996486e-02, 4.372305e-02, -4.230339e-03, 3.122810e-02]),
+    ((2, 2), [7.898652e-03, 8.328133e-03, 8.328133e-03, 1.646327e-02]),
     ((3, 0), [7.596691e-03, 1.816446e-02, -6.149827e-03, 0.0]),
 ];
 
@@ -87,8 +78,7 @@ fn appendix_a1_reference_values() {
             .range(0)
             .map(|k| {
                 let (a, _) = bond(k);
-                let w = (-4.0
-                    * (points[list.indices()[k] as usize] - points[centre]).norm_squared()
+                let w = (-4.0 * (points[list.indices()[k] as usize] - points[centre]).norm_squared()
                     / (9.0 * dx * dx))
                     .exp();
                 w * (a * a) as f64
@@ -109,11 +99,7 @@ fn appendix_a1_reference_values() {
                 close(h[0], g20, &format!("{what} g2^20"));
                 close(h[1], g02, &format!("{what} g2^02"));
                 close(h[2], sx * sy * g11, &format!("{what} g2^11"));
-                close(
-                    ops.laplacian[k] * dx * dx,
-                    g20 + g02,
-                    &format!("{what} lap"),
-                );
+                close(ops.laplacian[k] * dx * dx, g20 + g02, &format!("{what} lap"));
                 let (bxf, byf) = (bx as f64, by as f64);
                 let w = (-4.0 * (bxf * bxf + byf * byf) / 9.0).exp();
                 close(g.x, w * bxf / m2, &format!("{what} w xi1 / m2"));
@@ -180,14 +166,9 @@ fn assert_exact(points: &[Vec2], volumes: &[f64], dx: f64, queries: Range<usize>
                 if q.degree() <= 1 || second {
                     let g = ops.gradient_at(&list, queries.start, &f, r) * dx;
                     let want = q.gradient(u);
-                    assert!(
-                        (g - want).abs().max() <= tol(want.abs().max()),
-                        "grad {g} {want}"
-                    );
+                    assert!((g - want).abs().max() <= tol(want.abs().max()), "grad {g} {want}");
                 }
-                let h = ops
-                    .hessian_at(&list, queries.start, &f, r)
-                    .map(|v| v * dx * dx);
+                let h = ops.hessian_at(&list, queries.start, &f, r).map(|v| v * dx * dx);
                 let want = q.hessian();
                 for (got, want) in h.iter().zip(want) {
                     assert!((got - want).abs() <= tol(want), "hessian {h:?} {want}");
@@ -213,8 +194,7 @@ fn polynomials_reproduced_on_lattice_including_edges() {
 fn polynomials_reproduced_on_perturbed_lattice() {
     for (seed, dx) in [(11u64, 1.0), (12, 1e-5), (13, 1.0), (14, 1e-5)] {
         let mut rng = StdRng::seed_from_u64(seed);
-        let jitter =
-            |rng: &mut StdRng| Vec2::new(rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3));
+        let jitter = |rng: &mut StdRng| Vec2::new(rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3));
         let points: Vec<Vec2> = lattice(15, dx, Vec2::new(-7.0, -7.0) * dx)
             .into_iter()
             .map(|p| p + jitter(&mut rng) * dx)
@@ -233,11 +213,7 @@ fn first_and_second_order_gradients_coincide_on_symmetric_lattice() {
     let volumes = vec![dx * dx; points.len()];
     let (list, first) = build(&points, &volumes, dx, 0..points.len(), &ALL);
     let (_, second) = build(&points, &volumes, dx, 0..points.len(), &SECOND);
-    let scale = first
-        .gradient
-        .iter()
-        .map(|g| g.abs().max())
-        .fold(0.0, f64::max);
+    let scale = first.gradient.iter().map(|g| g.abs().max()).fold(0.0, f64::max);
     let interior = |r: usize| (3..n - 3).contains(&(r % n)) && (3..n - 3).contains(&(r / n));
     for r in (0..list.rows()).filter(|&r| interior(r)) {
         for k in list.range(r) {
@@ -286,18 +262,12 @@ fn convergence_order_for_smooth_function() {
     }
     let names = ["gradient N=1", "gradient N=2", "laplacian", "hessian"];
     for (k, name) in names.iter().enumerate() {
-        let orders: Vec<f64> = errors
-            .windows(2)
-            .map(|w| (w[0][k] / w[1][k]).log2())
-            .collect();
+        let orders: Vec<f64> = errors.windows(2).map(|w| (w[0][k] / w[1][k]).log2()).collect();
         println!(
             "{name}: max errors {:.3e} {:.3e} {:.3e}, orders {:.3} {:.3}",
             errors[0][k], errors[1][k], errors[2][k], orders[0], orders[1]
         );
-        assert!(
-            orders.iter().all(|&o| o >= 1.8),
-            "{name}: orders {orders:?}"
-        );
+        assert!(orders.iter().all(|&o| o >= 1.8), "{name}: orders {orders:?}");
     }
 }
 
@@ -369,33 +339,4 @@ fn rebuild_reuse_gives_identical_results() {
         assert_eq!(ops.hessian, fresh.hessian);
         assert_eq!(ops.degenerate, fresh.degenerate);
     }
-}
-
-/// Rough timing of search + rebuild for 1e6 lattice points (run with `--ignored --nocapture`).
-#[test]
-#[ignore]
-fn timing_one_million_points() {
-    let (n, dx) = (1000, 1e-5);
-    let points = lattice(n, dx, Vec2::zeros());
-    let volumes = vec![dx * dx; points.len()];
-    let radius = 3.0 * dx * (1.0 + 1e-9);
-    let t = std::time::Instant::now();
-    let grid = CellList::build(&points, radius);
-    let t_build = t.elapsed();
-    let mut list = grid.search(&points, 0..points.len(), radius, |_| true);
-    let t_search = t.elapsed() - t_build;
-    let t = std::time::Instant::now();
-    grid.search_into(&points, 0..points.len(), radius, |_| true, &mut list);
-    let t_reuse = t.elapsed();
-    let mut ops = Operators::default();
-    for (name, request) in [("N=1 grad + lap + hess", ALL), ("N=2 all", SECOND)] {
-        let t = std::time::Instant::now();
-        ops.rebuild(&points, &volumes, &list, 0, 3.0 * dx, &request);
-        println!("rebuild {name}: {:?}", t.elapsed());
-    }
-    println!(
-        "{} points, {} bonds: cell build {t_build:?}, search {t_search:?}, search_into {t_reuse:?}",
-        points.len(),
-        list.bonds()
-    );
 }

@@ -32,8 +32,7 @@ struct Data {
 
 impl Data {
     fn random(rng: &mut StdRng, time: f64) -> Data {
-        let vec =
-            |rng: &mut StdRng| Vec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let vec = |rng: &mut StdRng| Vec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
         Data {
             time,
             position: (0..N).map(|_| vec(rng)).collect(),
@@ -69,8 +68,8 @@ impl Data {
 }
 
 fn write_series(dir: &Path, data: &[Data]) -> Vec<PathBuf> {
-    let mut set = OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE)
-        .expect("create");
+    let mut set =
+        OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
     for (i, d) in data.iter().enumerate() {
         let fields = d.fields();
         set.write(&d.snapshot(&fields)).expect("write");
@@ -155,18 +154,11 @@ fn check_vtu(path: &Path, d: &Data) {
     for (name, values) in [("kind", &d.kind), ("phase", &d.phase)] {
         let a = array(piece, name);
         assert_eq!(a.elem.num_comp(), 1);
-        assert_eq!(
-            a.data.clone().into_vec::<u8>().as_ref(),
-            Some(values),
-            "{name}"
-        );
+        assert_eq!(a.data.clone().into_vec::<u8>().as_ref(), Some(values), "{name}");
     }
     let t = array(piece, "temperature");
     assert_eq!(t.elem.num_comp(), 1);
-    assert_eq!(
-        t.data.clone().into_vec::<f64>(),
-        Some(d.temperature.clone())
-    );
+    assert_eq!(t.data.clone().into_vec::<f64>(), Some(d.temperature.clone()));
     let v = array(piece, "velocity");
     assert_eq!(v.elem.num_comp(), 3);
     let expected: Vec<f64> = d.velocity.iter().flat_map(|v| [v.x, v.y, 0.0]).collect();
@@ -179,10 +171,7 @@ fn rows(values: &[Vec2]) -> ndarray::Array2<f64> {
 
 fn check_h5(path: &Path, data: &[Data]) {
     let file = hdf5::File::open(path).expect("open h5");
-    let scene: VarLenUnicode = file
-        .attr("scene")
-        .and_then(|a| a.read_scalar())
-        .expect("scene");
+    let scene: VarLenUnicode = file.attr("scene").and_then(|a| a.read_scalar()).expect("scene");
     assert_eq!(scene.as_str(), SCENE);
     let version: VarLenUnicode = file
         .attr("version")
@@ -200,21 +189,11 @@ fn check_h5(path: &Path, data: &[Data]) {
     for (i, d) in data.iter().enumerate() {
         let g = snapshots.group(&format!("{i:06}")).expect("group");
         assert_eq!(
-            g.attr("time")
-                .and_then(|a| a.read_scalar::<f64>())
-                .expect("time"),
+            g.attr("time").and_then(|a| a.read_scalar::<f64>()).expect("time"),
             d.time
         );
-        let read2 = |name: &str| {
-            g.dataset(name)
-                .and_then(|ds| ds.read_2d::<f64>())
-                .expect(name)
-        };
-        let read_u8 = |name: &str| {
-            g.dataset(name)
-                .and_then(|ds| ds.read_raw::<u8>())
-                .expect(name)
-        };
+        let read2 = |name: &str| g.dataset(name).and_then(|ds| ds.read_2d::<f64>()).expect(name);
+        let read_u8 = |name: &str| g.dataset(name).and_then(|ds| ds.read_raw::<u8>()).expect(name);
         assert_eq!(g.dataset("position").expect("position").shape(), [N, 2]);
         assert_eq!(read2("position"), rows(&d.position));
         assert_eq!(g.dataset("kind").expect("kind").shape(), [N]);
@@ -222,10 +201,7 @@ fn check_h5(path: &Path, data: &[Data]) {
         assert_eq!(read_u8("phase"), d.phase);
         let temperature = g.dataset("temperature").expect("temperature");
         assert_eq!(temperature.shape(), [N]);
-        assert_eq!(
-            temperature.read_raw::<f64>().expect("temperature"),
-            d.temperature
-        );
+        assert_eq!(temperature.read_raw::<f64>().expect("temperature"), d.temperature);
         assert_eq!(read2("velocity"), rows(&d.velocity));
     }
 }
@@ -274,8 +250,8 @@ fn pvd_is_valid_after_every_snapshot_and_drop_renames_h5() {
     let mut rng = StdRng::seed_from_u64(8);
     let data: Vec<Data> = TIMES.iter().map(|&t| Data::random(&mut rng, t)).collect();
     {
-        let mut set = OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE)
-            .expect("create");
+        let mut set =
+            OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
         assert!(set.is_empty());
         let pvd = fs::read_to_string(dir.join("drops.pvd")).expect("pvd");
         assert!(pvd_entries(&pvd).is_empty());
@@ -304,8 +280,8 @@ fn wrong_field_length_is_an_error() {
     let dir = tmp.path().join("out");
     let mut rng = StdRng::seed_from_u64(9);
     let d = Data::random(&mut rng, 0.5);
-    let mut set = OutputSet::create(&dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE)
-        .expect("create");
+    let mut set =
+        OutputSet::create(&dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
 
     let short = &d.temperature[..N - 1];
     let fields = [Field {
@@ -317,10 +293,7 @@ fn wrong_field_length_is_an_error() {
         matches!(err, OutputError::InvalidSnapshot { index: 0, .. }),
         "{err}"
     );
-    assert!(
-        err.to_string().contains("temperature")
-            && err.to_string().contains(&dir.display().to_string())
-    );
+    assert!(err.to_string().contains("temperature") && err.to_string().contains(&dir.display().to_string()));
 
     let long: Vec<Vec2> = d.velocity.iter().chain(&d.velocity).copied().collect();
     let fields = [Field {

@@ -30,7 +30,10 @@ fn lattice_counts_and_layers() {
     assert!(p.kind[..p.n_fluid].iter().all(|&k| k == KIND_FLUID));
     assert!(p.kind[p.n_fluid..].iter().all(|&k| k == KIND_WALL));
     for (i, x) in p.position[..p.n_fluid].iter().enumerate() {
-        assert!(x.x > 0.0 && x.x < 1.0 && x.y > 0.0 && x.y < 0.5, "fluid point {i} outside");
+        assert!(
+            x.x > 0.0 && x.x < 1.0 && x.y > 0.0 && x.y < 0.5,
+            "fluid point {i} outside"
+        );
     }
     for (r, w) in p.walls.iter().enumerate() {
         let x = p.position[p.n_fluid + r];

@@ -78,20 +78,12 @@ fn every_bad_scene_gives_its_expected_error() {
             .lines()
             .next()
             .and_then(|l| l.strip_prefix("# error: "))
-            .unwrap_or_else(|| {
-                panic!(
-                    "{}: first line must be `# error: KEY: MESSAGE`",
-                    path.display()
-                )
-            });
+            .unwrap_or_else(|| panic!("{}: first line must be `# error: KEY: MESSAGE`", path.display()));
         match pddo::load_scene(path, &[]) {
             Ok(_) => failures.push(format!("{}: loaded, expected `{expected}`", path.display())),
             Err(e) => {
                 assert_eq!(e.file, *path);
-                assert_eq!(
-                    e.to_string(),
-                    format!("{}: {}", path.display(), key_message(&e))
-                );
+                assert_eq!(e.to_string(), format!("{}: {}", path.display(), key_message(&e)));
                 if key_message(&e) != expected {
                     failures.push(format!(
                         "{}:\n  expected `{expected}`\n  got      `{}`",
@@ -159,18 +151,12 @@ fn defaults_are_filled_in() {
 fn conduction_scene_values() {
     let s = good("conduction");
     assert_eq!(s.name, "conduction");
-    assert_eq!(
-        s.walls.bottom.temperature,
-        WallTemperature::Dirichlet(300.0)
-    );
+    assert_eq!(s.walls.bottom.temperature, WallTemperature::Dirichlet(300.0));
     assert_eq!(s.walls.top.temperature, WallTemperature::Dirichlet(280.0));
     assert_eq!(s.walls.left.temperature, WallTemperature::Insulated);
     assert_eq!(s.lattice_counts(), [20, 40]);
     assert_eq!(s.effects.enabled(), vec!["heat"]);
-    assert_eq!(
-        s.initial.temperature,
-        Some(InitialTemperature::Uniform(290.0))
-    );
+    assert_eq!(s.initial.temperature, Some(InitialTemperature::Uniform(290.0)));
     assert_eq!(s.run.output_interval, 0.5, "defaults to end_time");
     assert_eq!(s.fluids[0].conductivity, Some(0.15));
     assert!(pddo::load_scene(&good_path("conduction"), &[]).is_ok());
@@ -244,11 +230,7 @@ fn all_effects_scene_values() {
             "wetting"
         ]
     );
-    let st = s
-        .effects
-        .surface_tension
-        .clone()
-        .expect("surface tension on");
+    let st = s.effects.surface_tension.clone().expect("surface tension on");
     assert_eq!(st.temperature_coefficient, Some(-0.002));
     assert_eq!(st.reference_temperature, Some(290.0));
     let wetting = s.effects.wetting.clone().expect("wetting on");
@@ -270,9 +252,8 @@ fn to_toml_round_trips_every_good_scene() {
     for path in scene_files("good") {
         let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
         let text = scene.to_toml();
-        let again = Scene::from_toml_str(&text, &scene.source, &[]).unwrap_or_else(|e| {
-            panic!("{}: re-loading to_toml failed: {e}\n{text}", path.display())
-        });
+        let again = Scene::from_toml_str(&text, &scene.source, &[])
+            .unwrap_or_else(|e| panic!("{}: re-loading to_toml failed: {e}\n{text}", path.display()));
         assert_eq!(again, scene, "{}:\n{text}", path.display());
     }
 }
@@ -333,8 +314,7 @@ fn set_overrides_array_elements_by_index_and_by_name() {
     .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.fluids[1].density, 500.0);
     assert_eq!(s.fluids[0].conductivity, Some(0.5));
-    let s = load_with("two_materials", &["regions.0.circle.radius=2.0e-4"])
-        .unwrap_or_else(|e| panic!("{e}"));
+    let s = load_with("two_materials", &["regions.0.circle.radius=2.0e-4"]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
         s.regions[0].shape,
         Shape::Circle {
@@ -372,8 +352,7 @@ fn set_creates_tables_and_applies_in_order() {
     )
     .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.effects.enabled(), vec!["heat", "flow"]);
-    let s = load_with("minimal", &["run.end_time=1.0", "run.end_time=2.0"])
-        .unwrap_or_else(|e| panic!("{e}"));
+    let s = load_with("minimal", &["run.end_time=1.0", "run.end_time=2.0"]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.run.end_time, 2.0);
     assert_eq!(s.run.output_interval, 2.0);
 }
@@ -432,7 +411,10 @@ fn load_scene_refuses_unimplemented_effects() {
     let e = s
         .require_effects_implemented(&[])
         .expect_err("nothing implemented");
-    assert_eq!(key_message(&e), "effects.heat: effect `heat` is not implemented yet in this version of pddo (implemented: none)");
+    assert_eq!(
+        key_message(&e),
+        "effects.heat: effect `heat` is not implemented yet in this version of pddo (implemented: none)"
+    );
     assert!(good("minimal").require_effects_implemented(&[]).is_ok());
 }
 
@@ -456,10 +438,7 @@ fn missing_file_is_an_error_naming_it() {
 #[test]
 fn errors_display_file_key_and_message() {
     let e = SceneError::new("a/b.toml", "domain.spacing", "must be > 0, got -1.0");
-    assert_eq!(
-        e.to_string(),
-        "a/b.toml: domain.spacing: must be > 0, got -1.0"
-    );
+    assert_eq!(e.to_string(), "a/b.toml: domain.spacing: must be > 0, got -1.0");
 }
 
 /// A scene built from text, with `body` appended after a one-fluid base.

@@ -34,20 +34,38 @@ outputs = []
 }
 
 #[test]
-fn truncated_gaussian_is_cut_at_three_h() {
-    assert_eq!(truncated_gaussian(3.0001, 1.0), 0.0);
-    assert!(truncated_gaussian(2.9999, 1.0) > 0.0);
-    approx::assert_relative_eq!(truncated_gaussian(0.0, 2.0), 1.0 - (-9.0f64).exp());
+fn truncated_gaussian_is_cut_where_asked() {
+    assert_eq!(truncated_gaussian(3.0001, 1.0, 3.0), 0.0);
+    assert!(truncated_gaussian(2.9999, 1.0, 3.0) > 0.0);
+    approx::assert_relative_eq!(truncated_gaussian(0.0, 2.0, 6.0), 1.0 - (-9.0f64).exp());
+    assert!(truncated_gaussian(3.0, 1.0, 4.0) > 1e-4);
+}
+
+/// Fictitious points that belong to some fluid family (the others are never read).
+fn in_families(sim: &Simulation) -> Vec<usize> {
+    let mut seen = vec![false; sim.points.len()];
+    for &j in sim.neighbours.indices() {
+        seen[j as usize] = true;
+    }
+    (sim.points.n_fluid..sim.points.len())
+        .filter(|&i| seen[i])
+        .collect()
 }
 
 #[test]
 fn linear_rule_is_exact_for_a_linear_profile() {
+    // Dirichlet bottom/top on the profile, insulated sides along it: every fictitious value is
+    // the profile itself, corners included
     let sim = Simulation::new(scene(&linear_scene("linear", "292.0")));
     let t = sim.fields.temperature.as_ref().unwrap();
-    let n = sim.points.n_fluid;
-    for (r, x) in sim.points.position[n..].iter().enumerate() {
+    for i in in_families(&sim) {
+        let x = sim.points.position[i];
         let exact = 290.0 + 2000.0 * x.y;
-        assert!((t[n + r] - exact).abs() < 1e-9, "wall point {r} at {x:?}: {} vs {exact}", t[n + r]);
+        assert!(
+            (t[i] - exact).abs() < 1e-9,
+            "wall point {i} at {x:?}: {} vs {exact}",
+            t[i]
+        );
     }
 }
 
@@ -60,7 +78,11 @@ fn linear_steady_state_stays_steady() {
         sim.step(dt).unwrap();
     }
     let after = sim.fields.temperature.as_ref().unwrap();
-    let change = before.iter().zip(after).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let change = before
+        .iter()
+        .zip(after)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     assert!(change < 1e-9, "steady linear profile drifted by {change:e} K");
 }
 
@@ -68,33 +90,67 @@ fn linear_steady_state_stays_steady() {
 fn mirror_rule_is_not_exact_behind_the_first_layer() {
     let sim = Simulation::new(scene(&linear_scene("mirror", "292.0")));
     let t = sim.fields.temperature.as_ref().unwrap();
-    let n = sim.points.n_fluid;
-    let worst = sim.points.position[n..]
-        .iter()
-        .enumerate()
-        .map(|(r, x)| (t[n + r] - (290.0 + 2000.0 * x.y)).abs())
+    let worst = in_families(&sim)
+        .into_iter()
+        .map(|i| (t[i] - (290.0 + 2000.0 * sim.points.position[i].y)).abs())
         .fold(0.0, f64::max);
-    assert!(worst > 1e-3, "the plain mirror should not be linear-exact ({worst:e})");
+    assert!(
+        worst > 1e-3,
+        "the plain mirror should not be linear-exact ({worst:e})"
+    );
+}
+
+fn insulated(rule: &str) -> Simulation {
+    let text = linear_scene(rule, "292.0").replace("[walls.bottom]\ntemperature = 290.0\n", "");
+    let text = text.replace("[walls.top]\ntemperature = 292.0\n", "");
+    Simulation::new(scene(&text))
 }
 
 #[test]
-fn insulated_walls_take_the_fluid_average() {
-    // no Dirichlet wall at all: every fictitious point is the Eq. 115 average of its members
-    let text = linear_scene("linear", "292.0").replace("[walls.bottom]\ntemperature = 290.0\n", "");
-    let text = text.replace("[walls.top]\ntemperature = 292.0\n", "");
-    let sim = Simulation::new(scene(&text));
+fn insulated_walls_take_the_value_at_the_mirror_image() {
+    let sim = insulated("linear");
+    let t = sim.fields.temperature.as_ref().unwrap();
+    let [_, ly] = sim.points.size;
+    for i in in_families(&sim) {
+        let x = sim.points.position[i];
+        // mirrored across the bottom/top when behind them (ties in corners go to bottom/top),
+        // else across the side wall, which leaves y unchanged
+        let placement = sim.points.walls[i - sim.points.n_fluid];
+        let behind_y = if x.y < 0.0 { -x.y } else { x.y - ly };
+        let behind_x = if x.x < 0.0 { -x.x } else { x.x - sim.points.size[0] };
+        let y = if placement.y_side.is_some() && (placement.x_side.is_none() || behind_y >= behind_x) {
+            if x.y < 0.0 {
+                -x.y
+            } else {
+                2.0 * ly - x.y
+            }
+        } else {
+            x.y
+        };
+        let exact = 290.0 + 2000.0 * y;
+        assert!(
+            (t[i] - exact).abs() < 1e-9,
+            "wall point {i} at {x:?}: {} vs {exact}",
+            t[i]
+        );
+    }
+}
+
+#[test]
+fn insulated_mirror_rule_takes_the_fluid_average() {
+    let sim = insulated("mirror");
     let t = sim.fields.temperature.as_ref().unwrap();
     let n = sim.points.n_fluid;
-    let (lo, hi) = t[..n].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    for (r, x) in sim.points.position[n..].iter().enumerate() {
-        if sim.wall_neighbours.of(r).is_empty() {
-            continue;
-        }
-        assert!(t[n + r] >= lo - 1e-12 && t[n + r] <= hi + 1e-12, "wall point at {x:?} outside the fluid range");
-        if x.y < 0.0 && x.x > 0.2e-3 && x.x < 0.8e-3 {
-            // behind the bottom, far from corners: the average of a linear field over the
-            // members in front of the wall lies above the wall value
-            assert!(t[n + r] > 290.0);
-        }
+    let (lo, hi) = t[..n]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    for i in in_families(&sim) {
+        assert!(
+            t[i] >= lo - 1e-12 && t[i] <= hi + 1e-12,
+            "wall point {i}: {} outside [{lo}, {hi}]",
+            t[i]
+        );
     }
 }
