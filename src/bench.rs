@@ -106,25 +106,29 @@ pub fn heat(
     let _ = writeln!(
         s,
         "heat step, median of {repeats} (step: {STEPS_PER_REPEAT} steps per repeat)\n\
-         {:>9} {:>7} {:>11} {:>11} {:>11} {:>14} {:>16} {:>8}",
-        "points", "threads", "search ms", "build ms", "step ms", "pt-steps/s", "pt-steps/s+rebld", "speedup"
+         {:>9} {:>7} {:>11} {:>11} {:>11} {:>14} {:>16} {:>8} {:>13}",
+        "points", "threads", "search ms", "build ms", "step ms", "pt-steps/s", "pt-steps/s+rebld", "speedup",
+        "speedup+rebld"
     );
     for r in &rows {
         let base = rows
             .iter()
             .find(|b| b.points == r.points && b.threads == threads[0]);
         let speedup = base.map_or(1.0, |b| b.step / r.step);
+        let full = |row: &Row| row.step + row.search + row.build;
+        let speedup_full = base.map_or(1.0, |b| full(b) / full(r));
         let _ = writeln!(
             s,
-            "{:>9} {:>7} {:>11.3} {:>11.3} {:>11.3} {:>14.3e} {:>16.3e} {:>8.2}",
+            "{:>9} {:>7} {:>11.3} {:>11.3} {:>11.3} {:>14.3e} {:>16.3e} {:>8.2} {:>13.2}",
             r.points,
             r.threads,
             r.search * 1e3,
             r.build * 1e3,
             r.step * 1e3,
             r.points as f64 / r.step,
-            r.points as f64 / (r.step + r.search + r.build),
-            speedup
+            r.points as f64 / full(r),
+            speedup,
+            speedup_full
         );
     }
     Ok(s)

@@ -76,7 +76,7 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     let mut series = Series::default();
     let end = scene.run.end_time;
     let interval = scene.run.output_interval;
-    let bar = make_bar(progress, end);
+    let mut reporter = Reporter::new(progress, end);
 
     let snapshot = |sim: &Simulation, outputs: &mut OutputSet, series: &mut Series| {
         series.record(sim.time, &sim.diagnostics());
@@ -93,14 +93,15 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
             failure = Some(e);
             break;
         }
-        if sim.time >= target * (1.0 - 1e-12) {
+        let reached = sim.time >= target * (1.0 - 1e-12);
+        if reached {
             sim.time = target;
             snapshot(sim, &mut outputs, &mut series)?;
             next_output += 1;
-            report_progress(progress, &bar, sim, end, started);
         }
+        reporter.step(sim, reached);
     }
-    bar.finish_and_clear();
+    reporter.finish();
 
     let files = outputs.finish()?;
     let wall_seconds = started.elapsed().as_secs_f64();
@@ -173,35 +174,63 @@ fn summary_json(
     })
 }
 
-fn make_bar(progress: Progress, end: f64) -> ProgressBar {
-    if progress != Progress::Bar || end <= 0.0 {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(1_000_000);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise} < {eta_precise}]")
-            .expect("valid template"),
-    );
-    bar
+/// Progress display: a bar redrawn at most every 0.2 s, or a plain line per snapshot and at
+/// most every 10 s between snapshots.
+struct Reporter {
+    progress: Progress,
+    bar: ProgressBar,
+    end: f64,
+    started: Instant,
+    last: Instant,
 }
 
-fn report_progress(progress: Progress, bar: &ProgressBar, sim: &Simulation, end: f64, started: Instant) {
-    let elapsed = started.elapsed().as_secs_f64();
-    let rate = sim.steps as f64 / elapsed.max(1e-9);
-    let eta = if sim.time > 0.0 {
-        elapsed * (end - sim.time) / sim.time
-    } else {
-        0.0
-    };
-    match progress {
-        Progress::Bar => {
-            bar.set_position((sim.time / end * 1e6) as u64);
-            bar.set_message(format!("t = {:.4e} s, {:.0} steps/s", sim.time, rate));
+impl Reporter {
+    fn new(progress: Progress, end: f64) -> Reporter {
+        let bar = if progress == Progress::Bar && end > 0.0 {
+            let bar = ProgressBar::new(1_000_000);
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise} < {eta_precise}]")
+                    .expect("valid template"),
+            );
+            bar
+        } else {
+            ProgressBar::hidden()
+        };
+        let now = Instant::now();
+        Reporter { progress, bar, end, started: now, last: now }
+    }
+
+    /// Called after every step; `snapshot` tells whether one was just written.
+    fn step(&mut self, sim: &Simulation, snapshot: bool) {
+        let since = self.last.elapsed().as_secs_f64();
+        let due = match self.progress {
+            Progress::Bar => since > 0.2 || snapshot,
+            Progress::Lines => snapshot || since > 10.0,
+            Progress::Quiet => false,
+        };
+        if !due {
+            return;
         }
-        Progress::Lines => eprintln!(
-            "t = {:.6e} s / {:.6e} s  step {}  {:.0} steps/s  ETA {:.1} s",
-            sim.time, end, sim.steps, rate, eta
-        ),
-        Progress::Quiet => {}
+        self.last = Instant::now();
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let rate = sim.steps as f64 / elapsed.max(1e-9);
+        match self.progress {
+            Progress::Bar => {
+                self.bar.set_position((sim.time / self.end * 1e6) as u64);
+                self.bar.set_message(format!("t = {:.4e} s, {:.0} steps/s", sim.time, rate));
+            }
+            Progress::Lines => {
+                let eta = if sim.time > 0.0 { elapsed * (self.end - sim.time) / sim.time } else { 0.0 };
+                eprintln!(
+                    "t = {:.6e} s / {:.6e} s  step {}  {:.0} steps/s  ETA {:.1} s",
+                    sim.time, self.end, sim.steps, rate, eta
+                );
+            }
+            Progress::Quiet => {}
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
     }
 }
