@@ -107,7 +107,14 @@ pub fn heat(
         s,
         "heat step, median of {repeats} (step: {STEPS_PER_REPEAT} steps per repeat)\n\
          {:>9} {:>7} {:>11} {:>11} {:>11} {:>14} {:>16} {:>8} {:>13}",
-        "points", "threads", "search ms", "build ms", "step ms", "pt-steps/s", "pt-steps/s+rebld", "speedup",
+        "points",
+        "threads",
+        "search ms",
+        "build ms",
+        "step ms",
+        "pt-steps/s",
+        "pt-steps/s+rebld",
+        "speedup",
         "speedup+rebld"
     );
     for r in &rows {

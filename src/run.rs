@@ -189,15 +189,23 @@ impl Reporter {
         let bar = if progress == Progress::Bar && end > 0.0 {
             let bar = ProgressBar::new(1_000_000);
             bar.set_style(
-                ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} [{elapsed_precise} < {eta_precise}]")
-                    .expect("valid template"),
+                ProgressStyle::with_template(
+                    "{bar:40} {percent:>3}% {msg} [{elapsed_precise} < {eta_precise}]",
+                )
+                .expect("valid template"),
             );
             bar
         } else {
             ProgressBar::hidden()
         };
         let now = Instant::now();
-        Reporter { progress, bar, end, started: now, last: now }
+        Reporter {
+            progress,
+            bar,
+            end,
+            started: now,
+            last: now,
+        }
     }
 
     /// Called after every step; `snapshot` tells whether one was just written.
@@ -217,10 +225,15 @@ impl Reporter {
         match self.progress {
             Progress::Bar => {
                 self.bar.set_position((sim.time / self.end * 1e6) as u64);
-                self.bar.set_message(format!("t = {:.4e} s, {:.0} steps/s", sim.time, rate));
+                self.bar
+                    .set_message(format!("t = {:.4e} s, {:.0} steps/s", sim.time, rate));
             }
             Progress::Lines => {
-                let eta = if sim.time > 0.0 { elapsed * (self.end - sim.time) / sim.time } else { 0.0 };
+                let eta = if sim.time > 0.0 {
+                    elapsed * (self.end - sim.time) / sim.time
+                } else {
+                    0.0
+                };
                 eprintln!(
                     "t = {:.6e} s / {:.6e} s  step {}  {:.0} steps/s  ETA {:.1} s",
                     sim.time, self.end, sim.steps, rate, eta

@@ -11,6 +11,25 @@ fn pddo(args: &[&str]) -> Output {
         .expect("pddo runs")
 }
 
+/// `pddo run cases/marangoni_layer.toml --out OUT --quiet --set S...`
+fn run_layer(out: &std::path::Path, sets: &[&str]) -> Output {
+    let mut args = vec![
+        "run",
+        "cases/marangoni_layer.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    pddo(&args)
+}
+
+fn read_summary(out: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -45,17 +64,7 @@ fn scene_without_heat_has_no_temperature_and_no_thermal_limit() {
 fn run_writes_series_and_summary() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = pddo(&[
-        "run",
-        "cases/marangoni_layer.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--set",
-        "domain.spacing=3.6e-4",
-        "--set",
-        "run.end_time=0.02",
-    ]);
+    let o = run_layer(&out, &["domain.spacing=3.6e-4", "run.end_time=0.02"]);
     assert!(o.status.success(), "{}", stderr(&o));
     for f in [
         "marangoni_layer.pvd",
@@ -65,8 +74,7 @@ fn run_writes_series_and_summary() {
     ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["name"], "marangoni_layer");
     assert_eq!(summary["status"], "ok");
     assert_eq!(summary["points"]["fluid"], 256);
@@ -84,15 +92,7 @@ fn run_writes_series_and_summary() {
 fn zero_duration_run_writes_the_initial_state() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("zero");
-    let o = pddo(&[
-        "run",
-        "cases/marangoni_layer.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--set",
-        "run.end_time=0",
-    ]);
+    let o = run_layer(&out, &["run.end_time=0"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let pvd = std::fs::read_to_string(out.join("marangoni_layer.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 1, "{pvd}");
@@ -126,21 +126,15 @@ fn missing_file_exits_2() {
 fn blow_up_exits_3_and_keeps_the_good_snapshots() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("blow");
-    let o = pddo(&[
-        "run",
-        "cases/marangoni_layer.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--set",
-        "domain.spacing=3.6e-4",
-        "--set",
-        "numerics.time_step=1.0e-2",
-        "--set",
-        "run.end_time=1.0",
-        "--set",
-        "run.output_interval=0.02",
-    ]);
+    let o = run_layer(
+        &out,
+        &[
+            "domain.spacing=3.6e-4",
+            "numerics.time_step=1.0e-2",
+            "run.end_time=1.0",
+            "run.output_interval=0.02",
+        ],
+    );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(
@@ -151,8 +145,7 @@ fn blow_up_exits_3_and_keeps_the_good_snapshots() {
     assert!(!e.contains("panicked"), "{e}");
     let pvd = std::fs::read_to_string(out.join("marangoni_layer.pvd")).unwrap();
     assert!(pvd.matches("<DataSet").count() >= 1);
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["status"], "failed");
     assert!(out.join("marangoni_layer.h5").exists());
 }
