@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod check;
 pub mod effects;
+pub mod mls;
 pub mod neighbours;
 pub mod operators;
 pub mod output;

@@ -3,6 +3,7 @@
 mod cli;
 mod common;
 mod effects;
+mod mls;
 mod neighbours;
 mod operators;
 mod output;
