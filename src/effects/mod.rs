@@ -5,6 +5,7 @@
 //! no temperature output and no thermal dt limit.
 
 pub mod heat;
+pub mod surface_tension;
 
 /// A time-step restriction of one effect.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

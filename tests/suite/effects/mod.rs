@@ -1,1 +1,2 @@
 mod heat;
+mod surface_tension;

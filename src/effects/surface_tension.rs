@@ -1,0 +1,251 @@
+//! Non-local continuum-surface-force (CSF) surface tension (spec §3.3, §4.4, §4.6, §5.6;
+//! Brackbill, Kothe & Zemach 1992; Morris 2000; Adami, Hu & Adams 2010).
+//!
+//! Colour gradient (Eqs. 60–62), over the family members j of fluid point i that are fluid
+//! points of a *different* phase (spec §4.4 box: "different", not "same"):
+//!
+//!   grad c_i = sum_j dc_ij g1(xi_ij) V_j,   dc_ij = 1 (Eq. 61) or 2 rho_i / (rho_i + rho_j) (Eq. 62),
+//!
+//! and dc_ij = 0 for same-phase and fictitious members. The surface delta is
+//! delta_i = |grad c_i| (Eq. 64); the unit normal n_i = G_i / |G_i| (Eq. 63) always uses the plain
+//! gradient G_i of Eq. 61 (spec [R] note: recommended for the light phase), so that it points
+//! from the point's own phase towards the other one (spec §0.2) and is zero where G_i = 0.
+//!
+//! Reliable normals (Eq. 73, Morris 2000): N_i = 1 if delta_i > eps, eps = 0.01 / dx, on the
+//! delta actually used; fictitious points have N = 0. Curvature (Eqs. 74–78):
+//!
+//!   kappa_i = -(1 / C_i) sum_j min(N_i, N_j) (phi_ij n*_j - n*_i) . g1(xi_ij) V_j,
+//!   C_i = sum_j min(N_i, N_j) w_ij V_j / sum_j w_ij V_j,   w_ij = exp(-4 |xi_ij|^2 / delta^2),
+//!
+//! phi_ij = -1 if j is in the other phase and +1 in the same (Eq. 78), kappa_i = 0 if N_i = 0 or
+//! C_i = 0. The denominator of C_i runs over the whole family, fictitious members included: C_i
+//! is the fraction of the kernel mass carried by reliable normals, as in Morris's
+//! kernel-truncation correction, and a point next to a wall is not rescaled for the wall.
+//! With the normal convention of §0.2 a circular drop has kappa < 0 inside and > 0 outside.
+//!
+//! Normal force per unit volume (Eqs. 24, 79): F_i = gamma_i kappa_i n*_i delta_i, towards the
+//! centre of a drop on both sides of its interface; zero where delta_i = 0 or N_i = 0 (§5.6).
+//! The normals n* are the computed ones or, at a wall, the triple-line corrected ones (Eq. 70).
+//!
+//! Capillary time-step limit (Eq. 125, Brackbill 1992): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi
+//! gamma_max)), rho_bar the mean of the fluids' reference densities.
+
+use super::{DtLimit, Term};
+use crate::neighbours::NeighbourList;
+use crate::operators::Operators;
+use crate::points::MaterialPoints;
+use crate::Vec2;
+use rayon::prelude::*;
+
+/// Name of the effect in scenes, plans and reports.
+pub const EFFECT: &str = "surface_tension";
+
+/// Morris's reliable-normal threshold eps = RELIABLE_FRACTION / dx (Eq. 73).
+pub const RELIABLE_FRACTION: f64 = 0.01;
+
+/// Terms this effect adds to the step.
+pub const TERMS: &[Term] = &[
+    Term {
+        effect: EFFECT,
+        name: "colour gradient sum_j dc_ij g1 V_j over cross-phase fluid pairs, delta = |grad c|, \
+               unit normal from the plain gradient",
+        equation: "Eqs. 60-64",
+    },
+    Term {
+        effect: EFFECT,
+        name: "curvature -(1/C) sum_j min(N_i, N_j) (phi_ij n_j - n_i) . g1 V_j, reliable normals \
+               eps = 0.01/dx, correction factor C, phase-normal coefficient phi",
+        equation: "Eqs. 72-78",
+    },
+    Term {
+        effect: EFFECT,
+        name: "normal CSF force gamma kappa n delta",
+        equation: "Eq. 79",
+    },
+];
+
+/// Colour difference of a cross-phase pair (spec Eqs. 61/62).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Colour {
+    /// dc_ij = 1 (Eq. 61).
+    Plain,
+    /// dc_ij = 2 rho_i / (rho_i + rho_j) (Eq. 62, Adami et al. 2010), for large density ratios.
+    DensityWeighted,
+}
+
+/// Inputs of one evaluation. Everything per point is indexed like [`MaterialPoints`]: fluid
+/// points `0..n_fluid`, then fictitious points.
+pub struct InterfaceInput<'a> {
+    /// Positions, phase, volume, `n_fluid`, spacing and horizon.
+    pub points: &'a MaterialPoints,
+    /// Current density of the fluid points (len `n_fluid`).
+    pub density: &'a [f64],
+    /// Fluid families (row r is fluid point r).
+    pub neighbours: &'a NeighbourList,
+    /// PDDO functions of the fluid families; `gradient` (g1 V_j) must be built.
+    pub operators: &'a Operators,
+    pub colour: Colour,
+}
+
+impl InterfaceInput<'_> {
+    /// Panics if the inputs do not fit together.
+    fn check(&self) {
+        let n = self.points.n_fluid;
+        assert_eq!(self.density.len(), n, "one density per fluid point");
+        assert_eq!(self.neighbours.rows(), n, "one neighbour row per fluid point");
+        assert_eq!(
+            self.operators.gradient.len(),
+            self.neighbours.bonds(),
+            "the gradient PDDO functions must be built"
+        );
+    }
+
+    /// Plain (Eq. 61) and chosen-colour colour gradients of fluid point i, in one pass.
+    fn colour_gradients(&self, i: usize) -> (Vec2, Vec2) {
+        let points = self.points;
+        let (phase, rho) = (points.phase[i], self.density[i]);
+        let weighted = self.colour == Colour::DensityWeighted;
+        let mut plain = Vec2::zeros();
+        let mut chosen = Vec2::zeros();
+        for (b, &j) in self.neighbours.range(i).zip(self.neighbours.of(i)) {
+            let j = j as usize;
+            if j >= points.n_fluid || points.phase[j] == phase {
+                continue;
+            }
+            let g = self.operators.gradient[b];
+            plain += g;
+            if weighted {
+                chosen += g * (2.0 * rho / (rho + self.density[j]));
+            }
+        }
+        (plain, if weighted { chosen } else { plain })
+    }
+
+    /// kappa** of a reliable fluid point i (Eq. 77); 0 if its correction factor vanishes.
+    fn curvature(&self, i: usize, reliable: &[bool], normals: &[Vec2]) -> f64 {
+        let points = self.points;
+        let (xi, ni, phase) = (points.position[i], normals[i], points.phase[i]);
+        let scale = -4.0 / (points.horizon * points.horizon);
+        let mut divergence = 0.0;
+        let mut kept = 0.0;
+        let mut all = 0.0;
+        for (b, &j) in self.neighbours.range(i).zip(self.neighbours.of(i)) {
+            let j = j as usize;
+            let weight = (scale * (points.position[j] - xi).norm_squared()).exp() * points.volume[j];
+            all += weight;
+            if j < points.n_fluid && reliable[j] {
+                kept += weight;
+                let nj = if points.phase[j] == phase {
+                    normals[j]
+                } else {
+                    -normals[j]
+                };
+                divergence += (nj - ni).dot(&self.operators.gradient[b]);
+            }
+        }
+        if kept > 0.0 {
+            -divergence * all / kept
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Per-fluid-point interface quantities (len `n_fluid` each), reused between steps: after the
+/// first evaluation nothing is allocated while the number of fluid points stays the same.
+#[derive(Debug, Clone, Default)]
+pub struct Interface {
+    /// grad c with the chosen colour difference (Eq. 61 or 62).
+    pub gradient: Vec<Vec2>,
+    /// delta = |grad c| (Eq. 64).
+    pub delta: Vec<f64>,
+    /// Unit normal from the plain colour gradient (Eq. 63), from the point's own phase towards
+    /// the other; zero where the plain gradient vanishes.
+    pub normal: Vec<Vec2>,
+    /// N (Eq. 73): delta > 0.01 / dx.
+    pub reliable: Vec<bool>,
+    /// kappa** (Eqs. 74–78); 0 where not reliable or C = 0.
+    pub curvature: Vec<f64>,
+}
+
+impl Interface {
+    /// Colour gradient, delta, normals and reliable flags (first pass).
+    pub fn detect(&mut self, input: &InterfaceInput) {
+        input.check();
+        let n = input.points.n_fluid;
+        self.gradient.resize(n, Vec2::zeros());
+        self.delta.resize(n, 0.0);
+        self.normal.resize(n, Vec2::zeros());
+        self.reliable.resize(n, false);
+        let eps = RELIABLE_FRACTION / input.points.spacing;
+        (
+            &mut self.gradient,
+            &mut self.delta,
+            &mut self.normal,
+            &mut self.reliable,
+        )
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(i, (gradient, delta, normal, reliable))| {
+                let (plain, chosen) = input.colour_gradients(i);
+                *gradient = chosen;
+                *delta = chosen.norm();
+                let size = plain.norm();
+                *normal = if size > 0.0 {
+                    plain / size
+                } else {
+                    Vec2::zeros()
+                };
+                *reliable = *delta > eps;
+            });
+    }
+
+    /// Curvature from `normals` (normally `self.normal`; with wetting the corrected n*) — the
+    /// second pass, after [`Self::detect`].
+    pub fn curvature_from(&mut self, input: &InterfaceInput, normals: &[Vec2]) {
+        input.check();
+        let n = input.points.n_fluid;
+        assert_eq!(self.reliable.len(), n, "detect the interface first");
+        assert_eq!(normals.len(), n, "one normal per fluid point");
+        self.curvature.resize(n, 0.0);
+        let reliable = &self.reliable;
+        self.curvature
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, kappa)| {
+                *kappa = if reliable[i] {
+                    input.curvature(i, reliable, normals)
+                } else {
+                    0.0
+                };
+            });
+    }
+
+    /// Normal CSF force per unit volume F_i = gamma_i kappa_i n*_i delta_i (Eq. 79), added into
+    /// `force` (len `n_fluid`). `gamma`: one value per fluid point; `normals` as in
+    /// [`Self::curvature_from`].
+    pub fn add_normal_force(&self, gamma: &[f64], normals: &[Vec2], force: &mut [Vec2]) {
+        let n = self.curvature.len();
+        assert_eq!(self.delta.len(), n, "detect and curvature must be computed");
+        assert_eq!(gamma.len(), n, "one surface tension per fluid point");
+        assert_eq!(normals.len(), n, "one normal per fluid point");
+        assert_eq!(force.len(), n, "one force per fluid point");
+        (force, normals, gamma, &self.curvature, &self.delta)
+            .into_par_iter()
+            .for_each(|(f, normal, &gamma, &kappa, &delta)| {
+                if kappa != 0.0 && delta > 0.0 {
+                    *f += normal * (gamma * kappa * delta);
+                }
+            });
+    }
+}
+
+/// The capillary time-step limit (Eq. 125): 0.25 sqrt(rho_bar dx^3 / (2 pi gamma_max)), with
+/// rho_bar the mean of the fluids' reference densities (Brackbill 1992).
+pub fn capillary_limit(spacing: f64, mean_density: f64, max_gamma: f64) -> DtLimit {
+    DtLimit {
+        effect: EFFECT,
+        name: "capillary 0.25 sqrt(rho_bar dx^3 / (2 pi gamma_max)) (Eq. 125)",
+        value: 0.25 * (mean_density * spacing.powi(3) / (2.0 * std::f64::consts::PI * max_gamma)).sqrt(),
+    }
+}

@@ -1,0 +1,372 @@
+//! Non-local CSF surface tension against the reference numbers of spec App. A.2 (flat
+//! interface) and A.3 (circle), reproduced the way `derivations/interface_ref.py` computes them.
+
+use crate::common::scene;
+use pddo::effects::surface_tension::{capillary_limit, Colour, Interface, InterfaceInput, TERMS};
+use pddo::neighbours::{CellList, NeighbourList};
+use pddo::operators::{GradientOrder, OperatorRequest, Operators};
+use pddo::points::MaterialPoints;
+use pddo::solver::HORIZON_TOLERANCE;
+use pddo::Vec2;
+use std::f64::consts::PI;
+
+const DX: f64 = 0.01;
+
+/// Points, rho0 densities, fluid families and first-order gradient functions of a scene.
+struct Setup {
+    points: MaterialPoints,
+    density: Vec<f64>,
+    neighbours: NeighbourList,
+    operators: Operators,
+}
+
+impl Setup {
+    fn new(text: &str) -> Setup {
+        let scene = scene(text);
+        let points = MaterialPoints::from_scene(&scene);
+        let n = points.n_fluid;
+        let density = points.phase[..n]
+            .iter()
+            .map(|&p| scene.fluids[p as usize].density)
+            .collect();
+        let radius = points.horizon * (1.0 + HORIZON_TOLERANCE);
+        let cells = CellList::build(&points.position, radius);
+        let mut neighbours = NeighbourList::default();
+        cells.search_into(&points.position, 0..n, radius, |_| true, &mut neighbours);
+        let mut operators = Operators::default();
+        let request = OperatorRequest {
+            gradient: Some(GradientOrder::First),
+            laplacian: false,
+            hessian: false,
+        };
+        operators.rebuild(
+            &points.position,
+            &points.volume,
+            &neighbours,
+            0,
+            points.horizon,
+            &request,
+        );
+        Setup {
+            points,
+            density,
+            neighbours,
+            operators,
+        }
+    }
+
+    fn input(&self, colour: Colour) -> InterfaceInput<'_> {
+        InterfaceInput {
+            points: &self.points,
+            density: &self.density,
+            neighbours: &self.neighbours,
+            operators: &self.operators,
+            colour,
+        }
+    }
+
+    /// detect, curvature from the computed normals, and the force for gamma = 1.
+    fn evaluate(&self, colour: Colour) -> (Interface, Vec<Vec2>) {
+        let input = self.input(colour);
+        let mut interface = Interface::default();
+        interface.detect(&input);
+        let normals = interface.normal.clone();
+        interface.curvature_from(&input, &normals);
+        let n = self.points.n_fluid;
+        let mut force = vec![Vec2::zeros(); n];
+        interface.add_normal_force(&vec![1.0; n], &normals, &mut force);
+        (interface, force)
+    }
+}
+
+/// A 32 x 16 box, fluid "a" left of x = 0.16 and fluid "b" right of it.
+fn flat(rho_a: f64, rho_b: f64) -> Setup {
+    Setup::new(&format!(
+        r#"
+name = "flat"
+[domain]
+size = [0.32, 0.16]
+spacing = {DX}
+[[fluids]]
+name = "a"
+density = {rho_a}
+[[fluids]]
+name = "b"
+density = {rho_b}
+[[regions]]
+fluid = "b"
+rectangle = {{ min = [0.16, 0.0], max = [0.32, 0.16] }}
+[run]
+end_time = 0.0
+"#
+    ))
+}
+
+/// Signed distance from the flat interface in units of dx.
+fn offset(x: Vec2) -> f64 {
+    (x.x - 0.16) / DX
+}
+
+/// Rows at least 3 dx from the bottom and top walls (complete families in y).
+fn mid_row(x: Vec2) -> bool {
+    x.y > 0.03 && x.y < 0.13
+}
+
+const FLAT: [f64; 3] = [0.362346, 0.130058, 0.007597];
+
+#[test]
+fn flat_interface_delta_profile_and_normals() {
+    let s = flat(10.0, 1.0);
+    let (interface, _) = s.evaluate(Colour::Plain);
+    let mut sums = std::collections::BTreeMap::<u64, f64>::new();
+    for (i, x) in s.points.position[..s.points.n_fluid].iter().enumerate() {
+        let d = offset(*x);
+        let delta = interface.delta[i] * DX;
+        if d.abs() > 3.0 {
+            assert_eq!(interface.delta[i], 0.0, "point {i} at {d} dx from the interface");
+            continue;
+        }
+        if !mid_row(*x) {
+            continue;
+        }
+        let layer = (d.abs() - 0.5).round() as usize;
+        assert!((delta - FLAT[layer]).abs() < 1e-5, "{d} dx: {delta}");
+        let towards_other = if s.points.phase[i] == 0 { 1.0 } else { -1.0 };
+        assert!((interface.normal[i] - Vec2::new(towards_other, 0.0)).norm() < 1e-12);
+        *sums.entry(x.y.to_bits()).or_default() += delta;
+    }
+    let row: Vec<f64> = (-3..3)
+        .map(|k| {
+            let i = (0..s.points.n_fluid)
+                .find(|&i| {
+                    let x = s.points.position[i];
+                    mid_row(x) && (offset(x) - (k as f64 + 0.5)).abs() < 1e-9
+                })
+                .unwrap();
+            interface.delta[i] * DX
+        })
+        .collect();
+    println!("flat interface |grad c| dx at -2.5..2.5 dx (plain): {row:.6?}");
+    assert_eq!(sums.len(), 10);
+    for sum in sums.values() {
+        assert!((sum - 1.0).abs() < 1e-9, "band sum {sum}");
+    }
+}
+
+#[test]
+fn flat_interface_density_weighted() {
+    let s = flat(1000.0, 1.2);
+    let (interface, _) = s.evaluate(Colour::DensityWeighted);
+    let (dense, light) = ([0.7238, 0.2598, 0.0152], [0.00087, 0.00031, 0.00002]);
+    let mut sums = std::collections::BTreeMap::<u64, f64>::new();
+    let mut printed = [[0.0; 3]; 2];
+    for (i, x) in s.points.position[..s.points.n_fluid].iter().enumerate() {
+        let d = offset(*x);
+        if !mid_row(*x) || d.abs() > 3.0 {
+            continue;
+        }
+        let layer = (d.abs() - 0.5).round() as usize;
+        let phase = s.points.phase[i] as usize;
+        let (expected, digits) = if phase == 0 {
+            (dense[layer], 1e-4)
+        } else {
+            (light[layer], 1e-5)
+        };
+        let delta = interface.delta[i] * DX;
+        printed[phase][layer] = delta;
+        assert!((delta - expected).abs() <= 0.5 * digits, "phase {phase}, {d} dx: {delta}");
+        // the direction still comes from the plain gradient
+        let towards_other = if phase == 0 { 1.0 } else { -1.0 };
+        assert!((interface.normal[i] - Vec2::new(towards_other, 0.0)).norm() < 1e-12);
+        *sums.entry(x.y.to_bits()).or_default() += delta;
+    }
+    println!("density-weighted 1000:1.2, |grad c| dx dense {:.6?}, light {:.6?}", printed[0], printed[1]);
+    for sum in sums.values() {
+        assert!((sum - 1.0).abs() < 1e-9, "band sum {sum}");
+    }
+}
+
+#[test]
+fn reliable_filter_drops_the_outer_layer() {
+    let s = flat(10.0, 1.0);
+    let (interface, force) = s.evaluate(Colour::Plain);
+    for (i, x) in s.points.position[..s.points.n_fluid].iter().enumerate() {
+        if !mid_row(*x) {
+            continue;
+        }
+        let d = offset(*x).abs();
+        assert_eq!(interface.reliable[i], d < 2.0, "{d} dx");
+        if !interface.reliable[i] {
+            assert_eq!(interface.curvature[i], 0.0);
+            assert_eq!(force[i], Vec2::zeros());
+        } else {
+            // a flat interface has no curvature
+            assert!(interface.curvature[i].abs() * DX < 1e-12, "{}", interface.curvature[i]);
+        }
+    }
+}
+
+#[test]
+fn fictitious_members_never_contribute() {
+    let s = flat(10.0, 1.0);
+    let (reference, reference_force) = s.evaluate(Colour::DensityWeighted);
+    // the wall points carry phase 0 ("a"); repaint them as "b": nothing may change
+    let mut repainted = flat(10.0, 1.0);
+    let n = repainted.points.n_fluid;
+    repainted.points.phase[n..].fill(1);
+    let (other, other_force) = repainted.evaluate(Colour::DensityWeighted);
+    assert_eq!(reference.gradient, other.gradient);
+    assert_eq!(reference.normal, other.normal);
+    assert_eq!(reference.reliable, other.reliable);
+    assert_eq!(reference.curvature, other.curvature);
+    assert_eq!(reference_force, other_force);
+}
+
+#[test]
+fn evaluation_reuses_its_buffers() {
+    let s = flat(10.0, 1.0);
+    let input = s.input(Colour::Plain);
+    let mut interface = Interface::default();
+    interface.detect(&input);
+    let normals = interface.normal.clone();
+    interface.curvature_from(&input, &normals);
+    let first = interface.clone();
+    let pointers = (interface.gradient.as_ptr(), interface.curvature.as_ptr());
+    interface.detect(&input);
+    interface.curvature_from(&input, &normals);
+    assert_eq!(pointers, (interface.gradient.as_ptr(), interface.curvature.as_ptr()));
+    assert_eq!(first.delta, interface.delta);
+    assert_eq!(first.curvature, interface.curvature);
+}
+
+/// A drop of fluid "b" (rho 1, or `rho_out`) of radius `cells` dx centred in a
+/// (2 cells + 16)^2 box of fluid "a", as in interface_ref.py.
+fn drop(cells: usize, rho_out: f64) -> (Setup, Vec2) {
+    let n = 2 * cells + 16;
+    let (size, centre, radius) = (n as f64 * DX, n as f64 * DX / 2.0, cells as f64 * DX);
+    let s = Setup::new(&format!(
+        r#"
+name = "drop"
+[domain]
+size = [{size}, {size}]
+spacing = {DX}
+[[fluids]]
+name = "a"
+density = {rho_out}
+[[fluids]]
+name = "b"
+density = 1.0
+[[regions]]
+fluid = "b"
+circle = {{ center = [{centre}, {centre}], radius = {radius} }}
+[run]
+end_time = 0.0
+"#
+    ));
+    (s, Vec2::new(centre, centre))
+}
+
+/// The App. A.3 statistics of interface_ref.py.
+#[derive(Debug, PartialEq)]
+struct Circle {
+    /// mean n . e_r over reliable points inside / outside
+    normal: [f64; 2],
+    /// delta-weighted mean of kappa R_eff over reliable points inside / outside
+    curvature: [f64; 2],
+    /// -sum_reliable F_r V / (2 pi gamma) = dp R_eff / gamma
+    laplace: f64,
+    /// fraction of the points with a non-zero force that is directed towards the centre
+    inward: f64,
+}
+
+fn circle(cells: usize, rho_out: f64) -> Circle {
+    let (s, centre) = drop(cells, rho_out);
+    let (interface, force) = s.evaluate(Colour::Plain);
+    let p = &s.points;
+    let n = p.n_fluid;
+    let inside = p.phase[..n].iter().filter(|&&q| q == 1).count();
+    let r_eff = (inside as f64 * DX * DX / PI).sqrt();
+    let mut normal = [(0.0, 0.0); 2];
+    let mut curvature = [(0.0, 0.0); 2];
+    let mut radial = 0.0;
+    let (mut forced, mut inward) = (0, 0);
+    for i in 0..n {
+        let e_r = (p.position[i] - centre).normalize();
+        if interface.delta[i] == 0.0 || !interface.reliable[i] {
+            assert_eq!(force[i], Vec2::zeros(), "point {i} outside the reliable band");
+        }
+        if force[i] != Vec2::zeros() {
+            forced += 1;
+            inward += usize::from(force[i].dot(&e_r) < 0.0);
+        }
+        if !interface.reliable[i] {
+            continue;
+        }
+        let side = if p.phase[i] == 1 { 0 } else { 1 };
+        normal[side].0 += interface.normal[i].dot(&e_r);
+        normal[side].1 += 1.0;
+        curvature[side].0 += interface.curvature[i] * r_eff * interface.delta[i];
+        curvature[side].1 += interface.delta[i];
+        radial += force[i].dot(&e_r) * p.volume[i];
+    }
+    Circle {
+        normal: normal.map(|(sum, count)| sum / count),
+        curvature: curvature.map(|(sum, weight)| sum / weight),
+        laplace: -radial / (2.0 * PI),
+        inward: inward as f64 / forced as f64,
+    }
+}
+
+#[test]
+fn circle_normals_curvature_and_laplace_jump() {
+    // App. A.3: R/dx, <n.e_r> in/out, kappa R in/out, dp R / gamma
+    let reference = [
+        (8, [0.996, -0.998], [-1.156, 0.937], 1.029),
+        (16, [0.995, -0.996], [-1.139, 0.932], 1.026),
+    ];
+    for (cells, normal, curvature, laplace) in reference {
+        let c = circle(cells, 10.0);
+        println!(
+            "circle R/dx = {cells}: <n.e_r> in {:+.4} out {:+.4}; kappa R in {:+.4} out {:+.4}; \
+             dp R / gamma {:.4}; inward force fraction {:.4}",
+            c.normal[0], c.normal[1], c.curvature[0], c.curvature[1], c.laplace, c.inward
+        );
+        for side in 0..2 {
+            assert!((c.normal[side] - normal[side]).abs() <= 0.003, "{c:?}");
+            assert!((c.curvature[side] - curvature[side]).abs() <= 0.02, "{c:?}");
+        }
+        assert!((c.laplace - laplace).abs() <= 0.005, "{c:?}");
+        assert!(c.curvature[0] < 0.0 && c.curvature[1] > 0.0);
+    }
+}
+
+#[test]
+fn plain_colour_does_not_depend_on_the_density_ratio() {
+    assert_eq!(circle(8, 10.0), circle(8, 1.0));
+}
+
+#[test]
+fn drop_force_points_to_the_centre() {
+    for cells in [8, 16] {
+        let c = circle(cells, 10.0);
+        println!("R/dx = {cells}: fraction of forced points pushed towards the centre {:.4}", c.inward);
+        assert!(c.inward > 0.9, "{c:?}");
+    }
+}
+
+#[test]
+fn capillary_limit_of_the_square_drop_case() {
+    // spec §6.1: dx = 0.0125, rho 10 / 1, gamma = 1 -> 3.3e-4 s with rho_bar, 1.4e-4 with rho_min
+    let limit = capillary_limit(0.0125, 5.5, 1.0);
+    println!("capillary dt limit (§6.1): {:e} s; with rho_min {:e} s", limit.value, capillary_limit(0.0125, 1.0, 1.0).value);
+    assert_eq!(limit.effect, "surface_tension");
+    assert!((limit.value - 3.3e-4).abs() < 0.05e-4, "{}", limit.value);
+    assert!((capillary_limit(0.0125, 1.0, 1.0).value - 1.4e-4).abs() < 0.05e-4);
+}
+
+#[test]
+fn terms_cite_the_equations() {
+    let equations: Vec<&str> = TERMS.iter().map(|t| t.equation).collect();
+    assert_eq!(equations, ["Eqs. 60-64", "Eqs. 72-78", "Eq. 79"]);
+    assert!(TERMS.iter().all(|t| t.effect == "surface_tension"));
+}
