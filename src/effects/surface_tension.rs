@@ -191,11 +191,7 @@ impl Interface {
                 *gradient = chosen;
                 *delta = chosen.norm();
                 let size = plain.norm();
-                *normal = if size > 0.0 {
-                    plain / size
-                } else {
-                    Vec2::zeros()
-                };
+                *normal = if size > 0.0 { plain / size } else { Vec2::zeros() };
                 *reliable = *delta > eps;
             });
     }
@@ -209,16 +205,13 @@ impl Interface {
         assert_eq!(normals.len(), n, "one normal per fluid point");
         self.curvature.resize(n, 0.0);
         let reliable = &self.reliable;
-        self.curvature
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, kappa)| {
-                *kappa = if reliable[i] {
-                    input.curvature(i, reliable, normals)
-                } else {
-                    0.0
-                };
-            });
+        self.curvature.par_iter_mut().enumerate().for_each(|(i, kappa)| {
+            *kappa = if reliable[i] {
+                input.curvature(i, reliable, normals)
+            } else {
+                0.0
+            };
+        });
     }
 
     /// Normal CSF force per unit volume F_i = gamma_i kappa_i n*_i delta_i (Eq. 79), added into
