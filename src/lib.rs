@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod check;
+pub mod diagnostics;
 pub mod effects;
 pub mod mls;
 pub mod neighbours;
@@ -12,6 +13,7 @@ pub mod plan;
 pub mod points;
 pub mod run;
 pub mod scene;
+pub mod shifting;
 pub mod solver;
 pub mod wall_bc;
 
@@ -24,5 +26,6 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 pub fn load_scene(path: &std::path::Path, overrides: &[String]) -> Result<scene::Scene, scene::SceneError> {
     let scene = scene::Scene::load_with(path, overrides)?;
     scene.require_effects_implemented(IMPLEMENTED_EFFECTS)?;
+    plan::Plan::new(&scene)?;
     Ok(scene)
 }

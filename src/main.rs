@@ -105,7 +105,13 @@ fn run(path: PathBuf, out: Option<PathBuf>, set: &[String], quiet: bool) -> Exit
     } else {
         Progress::Lines
     };
-    let mut sim = Simulation::new(scene);
+    let mut sim = match Simulation::new(scene) {
+        Ok(sim) => sim,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
     if !sim.operators.degenerate.is_empty() {
         eprintln!(
             "warning: {} point families are degenerate (pseudo-inverse fallback)",
@@ -142,9 +148,9 @@ fn run(path: PathBuf, out: Option<PathBuf>, set: &[String], quiet: bool) -> Exit
 }
 
 fn check(path: PathBuf, set: &[String]) -> ExitCode {
-    match pddo::load_scene(&path, set) {
-        Ok(scene) => {
-            print!("{}", pddo::check::report(&Simulation::new(scene)));
+    match pddo::load_scene(&path, set).and_then(Simulation::new) {
+        Ok(sim) => {
+            print!("{}", pddo::check::report(&sim));
             ExitCode::SUCCESS
         }
         Err(e) => {

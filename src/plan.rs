@@ -1,14 +1,17 @@
 //! What a scene's effects ask of the step: terms, PDDO functions and time-step limits.
 //!
 //! The time step is the fixed `numerics.time_step` when given, otherwise the smallest limit of
-//! the enabled effects (spec §5.10, Eqs. 123–127). `pddo check` prints this plan.
+//! the enabled effects (spec §5.10, Eqs. 123–127), re-evaluated every step while points move
+//! (the acoustic limit depends on |v|max). `pddo check` prints this plan.
 
-use crate::effects::{heat, DtLimit, Term};
-use crate::operators::OperatorRequest;
-use crate::scene::Scene;
+use crate::effects::flow::FlowModel;
+use crate::effects::{flow, gravity, heat, surface_tension, DtLimit, Term};
+use crate::operators::{GradientOrder, OperatorRequest};
+use crate::scene::{Scene, SceneError};
+use crate::Vec2;
 
 /// Effects the solver can simulate in this version.
-pub const IMPLEMENTED_EFFECTS: &[&str] = &["heat"];
+pub const IMPLEMENTED_EFFECTS: &[&str] = &["heat", "flow", "gravity", "surface_tension"];
 
 /// The work a scene selects.
 #[derive(Debug, Clone)]
@@ -16,48 +19,108 @@ pub struct Plan {
     pub effects: Vec<&'static str>,
     pub terms: Vec<Term>,
     pub operators: OperatorRequest,
+    /// Flow constants (sound speeds, background pressure), with flow.
+    pub flow: Option<FlowModel>,
+    /// Body acceleration (zero without gravity).
+    pub body: Vec2,
+    /// The limits at the initial state.
     pub dt_limits: Vec<DtLimit>,
-    /// The time step the run uses (s).
+    /// The initial time step (s).
     pub time_step: f64,
-    /// Whether `time_step` was fixed by the scene.
+    /// Whether the time step is fixed by the scene.
     pub fixed_time_step: bool,
 }
 
 impl Plan {
-    pub fn new(scene: &Scene) -> Plan {
+    pub fn new(scene: &Scene) -> Result<Plan, SceneError> {
+        if let Some(st) = &scene.effects.surface_tension {
+            if st.temperature_coefficient.is_some() {
+                return Err(SceneError::new(
+                    &scene.source,
+                    "effects.surface_tension.temperature_coefficient",
+                    "a temperature-dependent surface tension is not implemented yet in this version of pddo",
+                ));
+            }
+            if scene.effects.flow.is_none() {
+                return Err(SceneError::new(&scene.source, "effects.surface_tension", "needs [effects.flow]"));
+            }
+        }
+        if scene.effects.gravity.is_some() && scene.effects.flow.is_none() {
+            return Err(SceneError::new(&scene.source, "effects.gravity", "needs [effects.flow]"));
+        }
         let effects = scene.effects.enabled();
         let mut terms = Vec::new();
-        let mut dt_limits = Vec::new();
-        let mut operators = OperatorRequest {
-            gradient: None,
-            laplacian: false,
-            hessian: false,
+        let mut operators = OperatorRequest { gradient: None, laplacian: false, hessian: false };
+        let flow = match scene.effects.flow {
+            Some(_) => Some(FlowModel::new(scene)?),
+            None => None,
         };
         if scene.effects.heat.is_some() {
             terms.extend_from_slice(heat::TERMS);
             operators.laplacian = true;
-            dt_limits.push(heat::thermal_limit(
-                scene.domain.spacing,
-                heat::max_diffusivity(scene),
-            ));
         }
-        let adaptive = dt_limits.iter().map(|l| l.value).fold(f64::INFINITY, f64::min);
-        let (time_step, fixed_time_step) = match scene.numerics.time_step {
-            Some(dt) => (dt, true),
-            None if adaptive.is_finite() => (adaptive, false),
-            None => (scene.run.end_time.max(scene.run.output_interval), false),
-        };
-        Plan {
+        if flow.is_some() {
+            terms.extend_from_slice(flow::TERMS);
+            operators.laplacian = true;
+            operators.gradient = Some(if scene.numerics.second_order_gradient {
+                GradientOrder::Second
+            } else {
+                GradientOrder::First
+            });
+        }
+        if scene.effects.gravity.is_some() {
+            terms.extend_from_slice(gravity::TERMS);
+        }
+        if scene.effects.surface_tension.is_some() {
+            terms.extend_from_slice(surface_tension::TERMS);
+        }
+        let body = gravity::body(scene);
+        let initial_speed = crate::effects::flow::max_prescribed_speed(scene);
+        let mut plan = Plan {
             effects,
             terms,
             operators,
-            dt_limits,
-            time_step,
-            fixed_time_step,
-        }
+            flow,
+            body,
+            dt_limits: Vec::new(),
+            time_step: 0.0,
+            fixed_time_step: scene.numerics.time_step.is_some(),
+        };
+        plan.dt_limits = plan.limits(scene, initial_speed);
+        plan.time_step = match scene.numerics.time_step {
+            Some(dt) => dt,
+            None => plan.adaptive(&plan.dt_limits).unwrap_or(scene.run.end_time.max(scene.run.output_interval)),
+        };
+        Ok(plan)
     }
 
-    /// The smallest limit, if any effect has one.
+    /// Every limit of the enabled effects for the largest speed `max_speed`.
+    pub fn limits(&self, scene: &Scene, max_speed: f64) -> Vec<DtLimit> {
+        let dx = scene.domain.spacing;
+        let mut limits = Vec::new();
+        if scene.effects.heat.is_some() {
+            limits.push(heat::thermal_limit(dx, heat::max_diffusivity(scene)));
+        }
+        if let Some(model) = &self.flow {
+            limits.extend(model.dt_limits(dx, scene.numerics.cfl, max_speed));
+        }
+        if let Some(st) = &scene.effects.surface_tension {
+            let mean = scene.fluids.iter().map(|f| f.density).sum::<f64>() / scene.fluids.len() as f64;
+            limits.push(surface_tension::capillary_limit(dx, mean, st.coefficient));
+        }
+        if scene.effects.gravity.is_some() {
+            limits.push(gravity::limit(dx, self.body));
+        }
+        limits
+    }
+
+    /// The smallest finite limit.
+    pub fn adaptive(&self, limits: &[DtLimit]) -> Option<f64> {
+        let dt = limits.iter().map(|l| l.value).fold(f64::INFINITY, f64::min);
+        dt.is_finite().then_some(dt)
+    }
+
+    /// The smallest initial limit, if any effect has one.
     pub fn binding_limit(&self) -> Option<&DtLimit> {
         self.dt_limits.iter().min_by(|a, b| a.value.total_cmp(&b.value))
     }

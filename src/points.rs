@@ -17,6 +17,25 @@ pub const KIND_FLUID: u8 = 0;
 /// Point kind of fictitious (wall) points.
 pub const KIND_WALL: u8 = 1;
 
+/// The fluid a lattice point at `x` gets: the last region containing it, else the first fluid.
+pub fn painted_phase(scene: &Scene, x: Vec2) -> usize {
+    scene.regions.iter().rev().find(|r| r.shape.contains([x.x, x.y])).map_or(0, |r| r.fluid)
+}
+
+/// Number of lattice points each fluid gets (without building the points).
+pub fn painted_counts(scene: &Scene) -> Vec<usize> {
+    let dx = scene.domain.spacing;
+    let [nx, ny] = scene.lattice_counts();
+    let mut counts = vec![0; scene.fluids.len()];
+    for j in 0..ny {
+        for i in 0..nx {
+            let x = Vec2::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+            counts[painted_phase(scene, x)] += 1;
+        }
+    }
+    counts
+}
+
 /// Where a fictitious point lies relative to the box: outside in x, in y, or both (corners).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallPlacement {
@@ -78,12 +97,7 @@ impl MaterialPoints {
         for j in 0..ny {
             for i in 0..nx {
                 let x = centre(i, j);
-                let phase = scene
-                    .regions
-                    .iter()
-                    .rev()
-                    .find(|r| r.shape.contains([x.x, x.y]))
-                    .map_or(0, |r| r.fluid);
+                let phase = painted_phase(scene, x);
                 let rho0 = scene.fluids[phase].density;
                 points.position.push(x);
                 points.kind.push(KIND_FLUID);

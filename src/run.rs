@@ -44,17 +44,17 @@ pub struct RunReport {
 #[derive(Debug, Default)]
 struct Series {
     time: Vec<f64>,
-    columns: Vec<(&'static str, Vec<f64>)>,
+    columns: Vec<(String, Vec<Value>)>,
 }
 
 impl Series {
-    fn record(&mut self, time: f64, values: &[(&'static str, f64)]) {
+    fn record(&mut self, time: f64, values: &[(String, Value)]) {
         self.time.push(time);
-        for (k, &(name, value)) in values.iter().enumerate() {
-            if self.columns.len() <= k {
-                self.columns.push((name, Vec::new()));
+        for (name, value) in values {
+            match self.columns.iter_mut().find(|(n, _)| n == name) {
+                Some((_, column)) => column.push(value.clone()),
+                None => self.columns.push((name.clone(), vec![value.clone()])),
             }
-            self.columns[k].1.push(value);
         }
     }
 
@@ -62,9 +62,24 @@ impl Series {
         let mut map = Map::new();
         map.insert("time".into(), json!(self.time));
         for (name, values) in &self.columns {
-            map.insert((*name).into(), json!(values));
+            insert_dotted(&mut map, name, json!(values));
         }
         Value::Object(map)
+    }
+}
+
+/// Insert `value` at the dotted path `name` ("fluids.drop.area") of a JSON object.
+fn insert_dotted(map: &mut Map<String, Value>, name: &str, value: Value) {
+    match name.split_once('.') {
+        None => {
+            map.insert(name.to_string(), value);
+        }
+        Some((head, rest)) => {
+            let entry = map.entry(head.to_string()).or_insert_with(|| Value::Object(Map::new()));
+            if let Value::Object(inner) = entry {
+                insert_dotted(inner, rest, value);
+            }
+        }
     }
 }
 
@@ -78,7 +93,7 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     let interval = scene.run.output_interval;
     let mut reporter = Reporter::new(progress, end);
 
-    let snapshot = |sim: &Simulation, outputs: &mut OutputSet, series: &mut Series| {
+    let snapshot = |sim: &mut Simulation, outputs: &mut OutputSet, series: &mut Series| {
         series.record(sim.time, &sim.diagnostics());
         write_snapshot(sim, outputs)
     };
@@ -88,7 +103,7 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     let mut failure = None;
     while sim.time < end * (1.0 - 1e-12) {
         let target = (next_output as f64 * interval).min(end);
-        let dt = sim.plan.time_step.min(target - sim.time);
+        let dt = sim.time_step().min(target - sim.time);
         if let Err(e) = sim.step(dt) {
             failure = Some(e);
             break;
@@ -122,7 +137,8 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     }
 }
 
-fn write_snapshot(sim: &Simulation, outputs: &mut OutputSet) -> Result<(), OutputError> {
+fn write_snapshot(sim: &mut Simulation, outputs: &mut OutputSet) -> Result<(), OutputError> {
+    sim.refresh_outputs();
     let fields = sim.fields.output();
     outputs.write(&Snapshot {
         time: sim.time,
@@ -140,11 +156,10 @@ fn summary_json(
     wall_seconds: f64,
     failure: Option<&NumericalFailure>,
 ) -> Value {
-    let final_values: Map<String, Value> = sim
-        .diagnostics()
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), json!(v)))
-        .collect();
+    let mut final_values = Map::new();
+    for (name, value) in sim.diagnostics() {
+        insert_dotted(&mut final_values, &name, value);
+    }
     let n_fluid = sim.points.n_fluid;
     json!({
         "name": sim.scene.name,
@@ -153,7 +168,7 @@ fn summary_json(
         "failure": failure.map(|f| f.to_string()),
         "points": { "fluid": n_fluid, "wall": sim.points.n_wall() },
         "steps": steps,
-        "time_step": sim.plan.time_step,
+        "time_step": sim.time_step(),
         "dt_limits": sim.plan.dt_limits,
         "end_time": sim.time,
         "wall_seconds": wall_seconds,
@@ -162,13 +177,7 @@ fn summary_json(
         "effects": sim.plan.effects,
         "fields": sim.fields.names(),
         "degenerate_families": sim.operators.degenerate.len(),
-        "timings": {
-            "neighbour_search": sim.timings.neighbour_search.as_secs_f64(),
-            "operators": sim.timings.operators.as_secs_f64(),
-            "boundary_conditions": sim.timings.boundary_conditions.as_secs_f64(),
-            "heat": sim.timings.heat.as_secs_f64(),
-            "update": sim.timings.update.as_secs_f64(),
-        },
+        "timings": sim.timings.parts().iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<Map<String, Value>>(),
         "series": series.to_json(),
         "final": final_values,
     })

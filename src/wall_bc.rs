@@ -35,7 +35,7 @@
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
-use crate::scene::{WallExtrapolation, WallSide, WallTemperature, Walls};
+use crate::scene::{WallExtrapolation, WallSide, WallTemperature, WallVelocity, Walls};
 use crate::Vec2;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
@@ -273,6 +273,131 @@ impl TemperatureWalls {
                 (None, Some(wall)) => wall,
                 (None, None) => *t,
             };
+        });
+    }
+}
+
+/// The velocity rule of one fictitious point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum VelocityRule {
+    /// No-slip wall moving with this velocity (Eq. 113).
+    NoSlip(Vec2),
+    /// Zero normal velocity, free tangential velocity; the inward wall normal.
+    FreeSlip(Vec2),
+}
+
+/// Inward unit normal of wall `side`.
+pub fn inward_normal(side: WallSide) -> Vec2 {
+    match side {
+        WallSide::Bottom => Vec2::new(0.0, 1.0),
+        WallSide::Top => Vec2::new(0.0, -1.0),
+        WallSide::Left => Vec2::new(1.0, 0.0),
+        WallSide::Right => Vec2::new(-1.0, 0.0),
+    }
+}
+
+/// Velocity and pressure boundary conditions of every fictitious point (Eqs. 113–116).
+///
+/// Velocity: no-slip v_i = 2 v_wall - v^_i; free-slip mirrors the normal component,
+/// v_i = v^_i - 2 (v^_i . n) n. Pressure (Eq. 116 with Adami's body-force term, walls at rest):
+/// p_i = p^_i + b . sum_j a_ij rho_j (x_i - x_j), which for the `linear` stencil is the
+/// hydrostatic extrapolation p(x_m) + rho b . (x_i - x_m) from the mirror image.
+#[derive(Debug, Clone)]
+pub struct FlowWalls {
+    rules: Vec<VelocityRule>,
+    sides: Vec<WallSide>,
+    extrapolation: WallExtrapolation,
+    stencil: WallStencil,
+}
+
+impl FlowWalls {
+    pub fn new(
+        points: &MaterialPoints,
+        walls: &Walls,
+        neighbours: &NeighbourList,
+        extrapolation: WallExtrapolation,
+    ) -> FlowWalls {
+        let no_slip = |side: WallSide| !matches!(walls.get(side).velocity, WallVelocity::FreeSlip);
+        let sides: Vec<WallSide> = (0..points.n_wall()).map(|r| choose_side(points, r, no_slip)).collect();
+        let rules = sides
+            .iter()
+            .map(|&side| match walls.get(side).velocity {
+                WallVelocity::NoSlip => VelocityRule::NoSlip(Vec2::zeros()),
+                WallVelocity::Moving(v) => VelocityRule::NoSlip(Vec2::new(v[0], v[1])),
+                WallVelocity::FreeSlip => VelocityRule::FreeSlip(inward_normal(side)),
+            })
+            .collect();
+        FlowWalls {
+            rules,
+            stencil: WallStencil::build(points, neighbours, &sides, extrapolation),
+            sides,
+            extrapolation,
+        }
+    }
+
+    /// Rebuild the stencil after the fluid points moved.
+    pub fn rebuild(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
+        self.stencil = WallStencil::build(points, neighbours, &self.sides, self.extrapolation);
+    }
+
+    /// Fill the velocities of the fictitious points (`velocity[n_fluid..]`).
+    pub fn apply_velocity(&self, neighbours: &NeighbourList, velocity: &mut [Vec2], n_fluid: usize) {
+        let (fluid, wall) = velocity.split_at_mut(n_fluid);
+        let fluid: &[Vec2] = fluid;
+        wall.par_iter_mut().enumerate().for_each(|(r, v)| {
+            let inside = self.stencil.value(neighbours, fluid, r);
+            *v = match (inside, self.rules[r]) {
+                (Some(inside), VelocityRule::NoSlip(wall)) => 2.0 * wall - inside,
+                (Some(inside), VelocityRule::FreeSlip(n)) => inside - 2.0 * inside.dot(&n) * n,
+                (None, VelocityRule::NoSlip(wall)) => wall,
+                (None, VelocityRule::FreeSlip(_)) => Vec2::zeros(),
+            };
+        });
+    }
+
+    /// Fill the pressures of the fictitious points; `density` of the fluid points, `body` the
+    /// body acceleration (zero without gravity).
+    pub fn apply_pressure(
+        &self,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        density: &[f64],
+        body: Vec2,
+        pressure: &mut [f64],
+    ) {
+        let n_fluid = points.n_fluid;
+        let (fluid, wall) = pressure.split_at_mut(n_fluid);
+        let fluid: &[f64] = fluid;
+        let x = &points.position;
+        wall.par_iter_mut().enumerate().for_each(|(r, p)| {
+            let Some(inside) = self.stencil.value(neighbours, fluid, r) else {
+                return;
+            };
+            let xi = x[n_fluid + r];
+            let hydrostatic: f64 = if body == Vec2::zeros() {
+                0.0
+            } else {
+                self.stencil.coefficients[neighbours.range(r)]
+                    .iter()
+                    .zip(neighbours.of(r))
+                    .map(|(&a, &j)| a * density[j as usize] * body.dot(&(xi - x[j as usize])))
+                    .sum()
+            };
+            *p = inside + hydrostatic;
+        });
+    }
+}
+
+impl FlowWalls {
+    /// Fill a field with zero normal gradient (the stencil value): the density of the
+    /// fictitious points, which only the outputs and the pressure-sum weights read.
+    pub fn apply_zero_gradient(&self, neighbours: &NeighbourList, values: &mut [f64], n_fluid: usize) {
+        let (fluid, wall) = values.split_at_mut(n_fluid);
+        let fluid: &[f64] = fluid;
+        wall.par_iter_mut().enumerate().for_each(|(r, v)| {
+            if let Some(inside) = self.stencil.value(neighbours, fluid, r) {
+                *v = inside;
+            }
         });
     }
 }

@@ -4,6 +4,8 @@
 //! only the effects a scene enables (see `plan`), so a scene without heat has no temperature array,
 //! no temperature output and no thermal dt limit.
 
+pub mod flow;
+pub mod gravity;
 pub mod heat;
 pub mod surface_tension;
 

@@ -31,7 +31,8 @@
 //! [effects.heat]               # present = on; no keys
 //! [effects.flow]               # no keys
 //! [effects.gravity]            # acceleration = [0.0, -9.81] (required)
-//! [effects.surface_tension]    # coefficient (required); temperature_coefficient and
+//! [effects.surface_tension]    # coefficient (required); colour = "plain" (default) |
+//!                              # "density-weighted"; temperature_coefficient and
 //!                              # reference_temperature (both or neither)
 //! [effects.marangoni]          # no keys
 //! [effects.wetting]            # contact_angle, fluid (required); walls (default all four)
@@ -42,6 +43,8 @@
 //! mls_every = 20               # default 20
 //! wall_extrapolation = "linear"  # "linear" (default) | "mirror"
 //! second_order_gradient = false  # default false
+//! pressure_sum = "own"         # "own" | "arithmetic" | "harmonic"; default "own", or
+//!                              # "arithmetic" with the density-weighted colour
 //! [run]
 //! end_time = 0.1               # required
 //! output_interval = 0.01       # default: end_time, or 1.0 when end_time = 0
@@ -197,6 +200,7 @@ pub struct RawGravity {
 #[serde(deny_unknown_fields)]
 pub struct RawSurfaceTension {
     pub coefficient: f64,
+    pub colour: Option<String>,
     pub temperature_coefficient: Option<f64>,
     pub reference_temperature: Option<f64>,
 }
@@ -218,6 +222,7 @@ pub struct RawNumerics {
     pub mls_every: Option<usize>,
     pub wall_extrapolation: Option<String>,
     pub second_order_gradient: Option<bool>,
+    pub pressure_sum: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]

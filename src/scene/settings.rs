@@ -130,8 +130,19 @@ fn surface_tension(
             format!("needs at least 2 fluids (an interface), got {}", fluids.len()),
         ));
     }
+    let colour = match raw.colour.as_deref() {
+        None | Some("plain") => ColourDifference::Plain,
+        Some("density-weighted") => ColourDifference::DensityWeighted,
+        Some(other) => {
+            return Err(ctx.err(
+                format!("{key}.colour"),
+                format!("unknown colour {}; expected \"plain\" or \"density-weighted\"", quoted(other)),
+            ))
+        }
+    };
     Ok(SurfaceTension {
         coefficient,
+        colour,
         temperature_coefficient,
         reference_temperature,
     })
@@ -184,7 +195,7 @@ fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid]) -> Result<Wetting, Sce
     })
 }
 
-pub fn numerics(ctx: &Ctx, raw: &RawNumerics) -> Result<Numerics, SceneError> {
+pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numerics, SceneError> {
     let time_step = raw
         .time_step
         .map(|dt| ctx.positive("numerics.time_step", dt))
@@ -214,6 +225,25 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics) -> Result<Numerics, SceneError> {
             ))
         }
     };
+    let weighted = effects
+        .surface_tension
+        .as_ref()
+        .is_some_and(|st| st.colour == ColourDifference::DensityWeighted);
+    let pressure_sum = match raw.pressure_sum.as_deref() {
+        None if weighted => PressureSum::Arithmetic,
+        None | Some("own") => PressureSum::Own,
+        Some("arithmetic") => PressureSum::Arithmetic,
+        Some("harmonic") => PressureSum::Harmonic,
+        Some(other) => {
+            return Err(ctx.err(
+                "numerics.pressure_sum",
+                format!(
+                    "unknown pressure sum {}; expected \"own\", \"arithmetic\" or \"harmonic\"",
+                    quoted(other)
+                ),
+            ))
+        }
+    };
     Ok(Numerics {
         time_step,
         cfl,
@@ -221,6 +251,7 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics) -> Result<Numerics, SceneError> {
         mls_every: raw.mls_every.unwrap_or(20),
         wall_extrapolation,
         second_order_gradient: raw.second_order_gradient.unwrap_or(false),
+        pressure_sum,
     })
 }
 

@@ -226,10 +226,21 @@ pub struct Gravity {
     pub acceleration: [f64; 2],
 }
 
+/// Colour difference of a cross-phase pair (spec Eqs. 61/62).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColourDifference {
+    /// Eq. 61: 1 for every cross-phase pair (default).
+    Plain,
+    /// Eq. 62: 2 rho_i / (rho_i + rho_j), for large density ratios.
+    DensityWeighted,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct SurfaceTension {
     /// gamma0, N/m (required).
     pub coefficient: f64,
+    /// Colour difference (default plain).
+    pub colour: ColourDifference,
     /// dgamma/dT, N/(m K); None = temperature-independent.
     pub temperature_coefficient: Option<f64>,
     /// T at which gamma = gamma0 (required with temperature_coefficient).
@@ -258,6 +269,18 @@ pub enum WallExtrapolation {
     Linear,
 }
 
+/// Density in the pressure sum of the momentum equation (spec §5.5 and §5.5.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PressureSum {
+    /// (1/rho_i) sum_j (p_j - p_i) g1 V_j: balances the Laplace jump with the plain colour.
+    Own,
+    /// sum_j 2/(rho_i + rho_j) (p_j - p_i) g1 V_j: the pair with the density-weighted colour.
+    Arithmetic,
+    /// sum_j (1/rho_ij) (p_j - p_i) g1 V_j, rho_ij harmonic: the literal reading of the paper;
+    /// it cannot balance a Laplace jump at high density ratio (spec §5.5.1).
+    Harmonic,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Numerics {
     /// Fixed dt (s); None = adaptive from the limits of the enabled effects.
@@ -272,6 +295,8 @@ pub struct Numerics {
     pub wall_extrapolation: WallExtrapolation,
     /// Take first derivatives from the N = 2 system instead of N = 1 (default false).
     pub second_order_gradient: bool,
+    /// Density in the pressure sum (default: own, or arithmetic with the density-weighted colour).
+    pub pressure_sum: PressureSum,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

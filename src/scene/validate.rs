@@ -26,7 +26,7 @@ pub fn resolve(raw: RawScene, file: &Path) -> Result<Scene, SceneError> {
     let regions = regions(&ctx, &raw.regions, &fluids, &domain)?;
     let initial = initial(&ctx, &raw.initial, &raw.effects, &domain)?;
     let effects = effects(&ctx, &raw.effects, &fluids)?;
-    let numerics = numerics(&ctx, &raw.numerics)?;
+    let numerics = numerics(&ctx, &raw.numerics, &effects)?;
     let run = run(&ctx, &raw.run)?;
     Ok(Scene {
         source: file.to_path_buf(),

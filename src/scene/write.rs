@@ -110,6 +110,14 @@ pub fn to_toml(scene: &Scene) -> String {
         "second_order_gradient",
         numerics.second_order_gradient.to_string(),
     );
+    out.kv(
+        "pressure_sum",
+        string(match numerics.pressure_sum {
+            PressureSum::Own => "own",
+            PressureSum::Arithmetic => "arithmetic",
+            PressureSum::Harmonic => "harmonic",
+        }),
+    );
 
     out.header("[run]");
     out.kv("end_time", float(scene.run.end_time));
@@ -144,6 +152,13 @@ fn effects(out: &mut Out, scene: &Scene) {
     if let Some(st) = &effects.surface_tension {
         out.header("[effects.surface_tension]");
         out.kv("coefficient", float(st.coefficient));
+        out.kv(
+            "colour",
+            string(match st.colour {
+                ColourDifference::Plain => "plain",
+                ColourDifference::DensityWeighted => "density-weighted",
+            }),
+        );
         if let Some(c) = st.temperature_coefficient {
             out.kv("temperature_coefficient", float(c));
         }

@@ -141,7 +141,7 @@ fn blow_up_exits_3_and_keeps_the_good_snapshots() {
         e.contains("numerical failure at step") && e.contains("temperature"),
         "{e}"
     );
-    assert!(e.contains("exceeds the thermal limit"), "{e}");
+    assert!(e.contains("exceeds the smallest time-step limit"), "{e}");
     assert!(!e.contains("panicked"), "{e}");
     let pvd = std::fs::read_to_string(out.join("marangoni_layer.pvd")).unwrap();
     assert!(pvd.matches("<DataSet").count() >= 1);

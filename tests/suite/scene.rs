@@ -133,6 +133,7 @@ fn defaults_are_filled_in() {
             mls_every: 20,
             wall_extrapolation: WallExtrapolation::Linear,
             second_order_gradient: false,
+            pressure_sum: PressureSum::Own,
         }
     );
     // end_time = 0: the output interval defaults to 1.0.
@@ -391,11 +392,12 @@ fn set_errors() {
 #[test]
 fn load_scene_refuses_unimplemented_effects() {
     let path = good_path("marangoni_all");
-    let e = pddo::load_scene(&path, &[]).expect_err("flow is not implemented");
+    let e = pddo::load_scene(&path, &[]).expect_err("marangoni is not implemented");
     assert_eq!(e.file, path);
     assert_eq!(
         key_message(&e),
-        "effects.flow: effect `flow` is not implemented yet in this version of pddo (implemented: heat)"
+        "effects.marangoni: effect `marangoni` is not implemented yet in this version of pddo \
+         (implemented: heat, flow, gravity, surface_tension)"
     );
     let s = good("marangoni_all");
     assert!(s

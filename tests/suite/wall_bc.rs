@@ -56,7 +56,7 @@ fn in_families(sim: &Simulation) -> Vec<usize> {
 fn linear_rule_is_exact_for_a_linear_profile() {
     // Dirichlet bottom/top on the profile, insulated sides along it: every fictitious value is
     // the profile itself, corners included
-    let sim = Simulation::new(scene(&linear_scene("linear", "292.0")));
+    let sim = Simulation::new(scene(&linear_scene("linear", "292.0"))).unwrap();
     let t = sim.fields.temperature.as_ref().unwrap();
     for i in in_families(&sim) {
         let x = sim.points.position[i];
@@ -71,9 +71,9 @@ fn linear_rule_is_exact_for_a_linear_profile() {
 
 #[test]
 fn linear_steady_state_stays_steady() {
-    let mut sim = Simulation::new(scene(&linear_scene("linear", "292.0")));
+    let mut sim = Simulation::new(scene(&linear_scene("linear", "292.0"))).unwrap();
     let before = sim.fields.temperature.clone().unwrap();
-    let dt = sim.plan.time_step;
+    let dt = sim.time_step();
     for _ in 0..50 {
         sim.step(dt).unwrap();
     }
@@ -88,7 +88,7 @@ fn linear_steady_state_stays_steady() {
 
 #[test]
 fn mirror_rule_is_not_exact_behind_the_first_layer() {
-    let sim = Simulation::new(scene(&linear_scene("mirror", "292.0")));
+    let sim = Simulation::new(scene(&linear_scene("mirror", "292.0"))).unwrap();
     let t = sim.fields.temperature.as_ref().unwrap();
     let worst = in_families(&sim)
         .into_iter()
@@ -103,7 +103,7 @@ fn mirror_rule_is_not_exact_behind_the_first_layer() {
 fn insulated(rule: &str) -> Simulation {
     let text = linear_scene(rule, "292.0").replace("[walls.bottom]\ntemperature = 290.0\n", "");
     let text = text.replace("[walls.top]\ntemperature = 292.0\n", "");
-    Simulation::new(scene(&text))
+    Simulation::new(scene(&text)).unwrap()
 }
 
 #[test]

@@ -11,7 +11,7 @@ const L: f64 = 5.76e-3;
 /// Advance to `end` with the plan's dt, shortening the last step.
 fn advance(sim: &mut Simulation, end: f64) {
     while sim.time < end * (1.0 - 1e-12) {
-        let dt = sim.plan.time_step.min(end - sim.time);
+        let dt = sim.time_step().min(end - sim.time);
         sim.step(dt).unwrap_or_else(|e| panic!("{e}"));
     }
 }
@@ -34,7 +34,7 @@ fn series(y: f64, t: f64, alpha: f64) -> f64 {
 fn conduction_error(cells: usize, extrapolation: &str) -> f64 {
     let spacing = format!("domain.spacing={:e}", L / cells as f64);
     let rule = format!("numerics.wall_extrapolation=\"{extrapolation}\"");
-    let mut sim = Simulation::new(case("marangoni_layer.toml", &[&spacing, &rule, "run.outputs=[]"]));
+    let mut sim = Simulation::new(case("marangoni_layer.toml", &[&spacing, &rule, "run.outputs=[]"])).unwrap();
     advance(&mut sim, 0.1);
     let alpha = 1.2e-6 / (250.0 * 0.5e-4);
     let t = sim.fields.temperature.as_ref().unwrap();
@@ -84,9 +84,10 @@ fn insulated_box_conserves_energy() {
             "walls.top.temperature=\"insulated\"",
             "run.outputs=[]",
         ],
-    ));
+    )).unwrap();
     advance(&mut sim, 0.02);
-    let d: std::collections::HashMap<_, _> = sim.diagnostics().into_iter().collect();
+    let d: std::collections::HashMap<_, _> =
+        sim.diagnostics().into_iter().map(|(k, v)| (k, v.as_f64().unwrap())).collect();
     println!("insulated inclusion: energy error {:e}", d["energy_error"]);
     // not exact: the fitted insulated-wall values are not exact mirror copies (measured 1.6e-8)
     assert!(d["energy_error"].abs() < 1e-7, "{}", d["energy_error"]);
@@ -168,7 +169,7 @@ fn two_materials_match_fine_reference() {
         .iter()
         .map(|&n| {
             let spacing = format!("domain.spacing={:e}", L / n as f64);
-            let mut sim = Simulation::new(case("conduction_layered.toml", &[&spacing, "run.outputs=[]"]));
+            let mut sim = Simulation::new(case("conduction_layered.toml", &[&spacing, "run.outputs=[]"])).unwrap();
             advance(&mut sim, 0.1);
             let t = sim.fields.temperature.as_ref().unwrap();
             (0..sim.points.n_fluid)

@@ -1,2 +1,3 @@
+mod flow;
 mod heat;
 mod surface_tension;

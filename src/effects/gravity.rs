@@ -1,0 +1,28 @@
+//! Gravity: a uniform body acceleration b added to every fluid point (spec Eq. 15, 21), the
+//! hydrostatic term of the wall pressure (Eq. 116, Adami et al. 2012) and the body-force limit
+//! dt <= 0.25 sqrt(dx / |b|) (Eq. 127).
+
+use super::{DtLimit, Term};
+use crate::scene::Scene;
+use crate::Vec2;
+
+pub const TERMS: &[Term] = &[Term {
+    effect: "gravity",
+    name: "body force b in the momentum equation and the wall pressure",
+    equation: "Eqs. 21, 116",
+}];
+
+/// The body acceleration of the scene (zero without gravity).
+pub fn body(scene: &Scene) -> Vec2 {
+    scene.effects.gravity.as_ref().map_or(Vec2::zeros(), |g| Vec2::new(g.acceleration[0], g.acceleration[1]))
+}
+
+/// Eq. 127 (infinite for a zero acceleration).
+pub fn limit(spacing: f64, body: Vec2) -> DtLimit {
+    let b = body.norm();
+    DtLimit {
+        effect: "gravity",
+        name: "body force 0.25 sqrt(dx / |b|) (Eq. 127)",
+        value: if b > 0.0 { 0.25 * (spacing / b).sqrt() } else { f64::INFINITY },
+    }
+}

@@ -1,0 +1,42 @@
+//! Material-point shifting (spec §5.11, Eqs. 128–132; Xu, Stansby & Laurence 2009).
+//!
+//!   du*_i = C alpha U_i,   alpha = |v|max dt,
+//!   U_i = sum_j (xi_bar_i^2 / |xi_ij|^2) (-xi_ij / |xi_ij|),   xi_bar_i = mean_j |xi_ij|,
+//!
+//! over the whole family, fictitious points included (so points are pushed away from walls),
+//! with the minus sign that moves points away from close neighbours (a public code's plus sign
+//! clusters them). The shift is capped at 0.2 dx (spec's optional safety cap).
+
+use crate::neighbours::NeighbourList;
+use crate::points::MaterialPoints;
+use crate::Vec2;
+use rayon::prelude::*;
+
+/// Shift the fluid points; `scratch` holds the shifts (reused between steps).
+pub fn shift(points: &mut MaterialPoints, neighbours: &NeighbourList, c: f64, alpha: f64, scratch: &mut Vec<Vec2>) {
+    let n_fluid = points.n_fluid;
+    let cap = 0.2 * points.spacing;
+    let x = &points.position;
+    scratch.resize(n_fluid, Vec2::zeros());
+    scratch.par_iter_mut().enumerate().for_each(|(i, du)| {
+        let members = neighbours.of(i);
+        if members.is_empty() {
+            *du = Vec2::zeros();
+            return;
+        }
+        let xi = x[i];
+        let mean = members.iter().map(|&j| (x[j as usize] - xi).norm()).sum::<f64>() / members.len() as f64;
+        let mut u = Vec2::zeros();
+        for &j in members {
+            let bond = x[j as usize] - xi;
+            let r = bond.norm();
+            if r > 0.0 {
+                u -= (mean * mean / (r * r)) * bond / r;
+            }
+        }
+        let d = c * alpha * u;
+        let norm = d.norm();
+        *du = if norm > cap { d * (cap / norm) } else { d };
+    });
+    points.position[..n_fluid].par_iter_mut().zip(scratch.par_iter()).for_each(|(x, du)| *x += du);
+}

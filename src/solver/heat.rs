@@ -1,0 +1,152 @@
+//! State of the heat effect inside the step: rate, explicit update (Eq. 111), wall values
+//! (Eqs. 117/118), energy balance, blow-up bounds.
+
+use super::{Fields, Timings};
+use crate::effects::heat::HeatConduction;
+use crate::neighbours::NeighbourList;
+use crate::operators::Operators;
+use crate::points::MaterialPoints;
+use crate::scene::{InitialTemperature, Scene, WallSide, WallTemperature};
+use crate::wall_bc::TemperatureWalls;
+use rayon::prelude::*;
+use serde_json::{json, Value};
+use std::time::Instant;
+
+pub(super) struct HeatState {
+    model: HeatConduction,
+    pub(super) walls: TemperatureWalls,
+    /// Whether each fictitious row is a Dirichlet point (for the energy balance).
+    dirichlet: Vec<bool>,
+    rate: Vec<f64>,
+    initial_energy: f64,
+    /// Heat received from Dirichlet walls since t = 0 (J per m of depth).
+    wall_heat: f64,
+    /// The rate of `wall_heat` at the last `rate` call.
+    wall_heat_rate: f64,
+    /// Temperatures outside [low, high] mean a blow-up (the maximum principle bounds them).
+    bounds: (f64, f64),
+}
+
+impl HeatState {
+    /// Allocates the temperature field and fills it with the initial and wall values.
+    pub(super) fn new(scene: &Scene, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) -> HeatState {
+        let initial = scene.initial.temperature.expect("validated: heat needs initial.temperature");
+        let mut temperature: Vec<f64> = points.position.iter().map(|x| initial.at([x.x, x.y])).collect();
+        let walls = TemperatureWalls::new(points, &scene.walls, walls_nbrs, scene.numerics.wall_extrapolation);
+        walls.apply(walls_nbrs, &mut temperature, points.n_fluid);
+        let model = HeatConduction::new(scene, points, walls.mirror_phase());
+        let initial_energy = model.energy(points, &temperature);
+        let dirichlet = (0..points.n_wall()).map(|r| walls.is_dirichlet(r)).collect();
+        let bounds = temperature_bounds(scene, &temperature[..points.n_fluid], initial);
+        fields.temperature = Some(temperature);
+        HeatState {
+            rate: vec![0.0; points.n_fluid],
+            bounds,
+            model,
+            walls,
+            dirichlet,
+            initial_energy,
+            wall_heat: 0.0,
+            wall_heat_rate: 0.0,
+        }
+    }
+
+    /// dT/dt at the current state.
+    pub(super) fn rate(
+        &mut self,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        operators: &Operators,
+        fields: &Fields,
+        timings: &mut Timings,
+    ) {
+        let start = Instant::now();
+        let temperature = fields.temperature.as_ref().expect("heat allocates temperature");
+        self.wall_heat_rate =
+            self.model.rate(points, neighbours, operators, temperature, &self.dirichlet, &mut self.rate);
+        timings.heat += start.elapsed();
+    }
+
+    /// T += dt dT/dt, then the wall values.
+    pub(super) fn update(
+        &mut self,
+        dt: f64,
+        points: &MaterialPoints,
+        walls_nbrs: &NeighbourList,
+        fields: &mut Fields,
+        timings: &mut Timings,
+    ) {
+        let start = Instant::now();
+        self.wall_heat += self.wall_heat_rate * dt;
+        let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
+        temperature[..points.n_fluid].par_iter_mut().zip(&self.rate).for_each(|(t, r)| *t += dt * r);
+        let updated = Instant::now();
+        timings.update += updated - start;
+        self.walls.apply(walls_nbrs, temperature, points.n_fluid);
+        timings.boundary_conditions += updated.elapsed();
+    }
+
+    /// Wall values only (after the points moved).
+    pub(super) fn boundary_values(&self, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) {
+        let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
+        self.walls.apply(walls_nbrs, temperature, points.n_fluid);
+    }
+
+    /// The worst point outside the bounds, if any: (field, point, value).
+    pub(super) fn check(&self, points: &MaterialPoints, fields: &Fields) -> Option<(&'static str, usize, f64)> {
+        let temperature = fields.temperature.as_ref()?;
+        let (low, high) = self.bounds;
+        temperature[..points.n_fluid]
+            .par_iter()
+            .enumerate()
+            .filter(|(_, t)| !(low..=high).contains(*t))
+            .map(|(i, &t)| (i, t))
+            .max_by(|a, b| badness(a.1, low, high).total_cmp(&badness(b.1, low, high)))
+            .map(|(i, t)| ("temperature", i, t))
+    }
+
+    pub(super) fn diagnostics(&self, points: &MaterialPoints, fields: &Fields) -> Vec<(String, Value)> {
+        let Some(temperature) = fields.temperature.as_ref() else {
+            return Vec::new();
+        };
+        let fluid = &temperature[..points.n_fluid];
+        let (min, max) = fluid
+            .par_iter()
+            .fold(|| (f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)))
+            .reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+        let energy = self.model.energy(points, temperature);
+        vec![
+            ("max_temperature".into(), json!(max)),
+            ("min_temperature".into(), json!(min)),
+            (
+                "energy_error".into(),
+                json!((energy - self.initial_energy - self.wall_heat) / self.initial_energy.abs()),
+            ),
+        ]
+    }
+}
+
+/// How far outside [low, high] a value is (NaN is the worst).
+fn badness(t: f64, low: f64, high: f64) -> f64 {
+    if t.is_nan() {
+        f64::INFINITY
+    } else {
+        (low - t).max(t - high)
+    }
+}
+
+/// Initial and Dirichlet temperatures bound the solution (maximum principle); leave a wide
+/// margin for overshoot so that only a blow-up trips the check.
+fn temperature_bounds(scene: &Scene, fluid: &[f64], initial: InitialTemperature) -> (f64, f64) {
+    let walls = WallSide::ALL.iter().filter_map(|&s| match scene.walls.get(s).temperature {
+        WallTemperature::Dirichlet(t) => Some(t),
+        WallTemperature::Insulated => None,
+    });
+    let seed = match initial {
+        InitialTemperature::Uniform(t) => t,
+        InitialTemperature::Linear { value, .. } => value,
+    };
+    let (low, high) = fluid.iter().copied().chain(walls).fold((seed, seed), |(lo, hi), t| (lo.min(t), hi.max(t)));
+    let margin = 10.0 * (high - low) + 1.0;
+    (low - margin, high + margin)
+}

@@ -1,0 +1,345 @@
+//! The simulation state and one time step (spec §5.13), assembled from the enabled effects.
+//!
+//! Geometry (every step once points move; once at start while they are fixed): cell-list
+//! neighbour search of the fluid families (all points within delta(1 + 1e-9), §2.1) and of the
+//! fictitious families (fluid points within delta + dx, see `wall_bc`), volumes V = m / rho, PDDO
+//! functions (Eqs. 87–94) and the wall stencils.
+//!
+//! Step with flow (velocity Verlet, §5.9/§5.13): rates at step n (continuity Eq. 95, heat
+//! Eq. 111) -> half kick v* = v + dt/2 a -> drift x += dt v* -> shifting (Eqs. 128–132) ->
+//! rho and T updates -> geometry at n+1 -> EOS (Eq. 96) and wall values (Eqs. 113–118) -> forces
+//! a(v*, p, rho) into one acceleration array -> second half kick -> MLS smoothing every
+//! `mls_every` steps (§5.12). Without flow only the heat update runs, on fixed points.
+//! See ARCHITECTURE.md for where a new effect goes.
+
+mod flow;
+mod heat;
+
+use crate::neighbours::{CellList, NeighbourList};
+use crate::operators::Operators;
+use crate::output::{Field, FieldData};
+use crate::plan::Plan;
+use crate::points::MaterialPoints;
+use crate::scene::{Scene, SceneError};
+use crate::wall_bc::wall_family_radius;
+use crate::Vec2;
+use flow::FlowState;
+use heat::HeatState;
+use std::time::{Duration, Instant};
+
+/// Relative tolerance on the horizon so that lattice neighbours at exactly delta are members.
+pub const HORIZON_TOLERANCE: f64 = 1e-9;
+
+/// Where the wall-clock time of the steps went.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timings {
+    pub neighbour_search: Duration,
+    pub operators: Duration,
+    pub boundary_conditions: Duration,
+    pub heat: Duration,
+    pub flow: Duration,
+    pub surface_tension: Duration,
+    pub shifting: Duration,
+    pub smoothing: Duration,
+    pub update: Duration,
+}
+
+impl Timings {
+    /// (name, seconds) of every part.
+    pub fn parts(&self) -> [(&'static str, f64); 9] {
+        [
+            ("neighbour_search", self.neighbour_search.as_secs_f64()),
+            ("operators", self.operators.as_secs_f64()),
+            ("boundary_conditions", self.boundary_conditions.as_secs_f64()),
+            ("heat", self.heat.as_secs_f64()),
+            ("flow", self.flow.as_secs_f64()),
+            ("surface_tension", self.surface_tension.as_secs_f64()),
+            ("shifting", self.shifting.as_secs_f64()),
+            ("smoothing", self.smoothing.as_secs_f64()),
+            ("update", self.update.as_secs_f64()),
+        ]
+    }
+}
+
+/// A NaN or a blow-up detected after a step.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "numerical failure at step {step}, t = {time:.6e} s: {field} = {value:e} at point {point} \
+     (x = {x:.6e}, y = {y:.6e} m){hint}"
+)]
+pub struct NumericalFailure {
+    pub step: u64,
+    pub time: f64,
+    pub field: &'static str,
+    pub value: f64,
+    pub point: usize,
+    pub x: f64,
+    pub y: f64,
+    pub hint: String,
+}
+
+/// Fields allocated for the enabled effects only; every array has one entry per point.
+#[derive(Debug, Clone, Default)]
+pub struct Fields {
+    /// Temperature (K), with heat.
+    pub temperature: Option<Vec<f64>>,
+    /// Density (kg/m^3), with flow.
+    pub density: Option<Vec<f64>>,
+    /// Pressure (Pa), with flow.
+    pub pressure: Option<Vec<f64>>,
+    /// Velocity (m/s), with flow.
+    pub velocity: Option<Vec<Vec2>>,
+    /// Interface normal, with surface tension (filled for the outputs).
+    pub normal: Option<Vec<Vec2>>,
+    /// Interface curvature (1/m), with surface tension (filled for the outputs).
+    pub curvature: Option<Vec<f64>>,
+    /// Surface force per unit volume (N/m^3), with surface tension (filled for the outputs).
+    pub surface_force: Option<Vec<Vec2>>,
+}
+
+impl Fields {
+    /// Output view of the allocated fields, in a fixed order.
+    pub fn output(&self) -> Vec<Field<'_>> {
+        let mut fields = Vec::new();
+        let scalars = [
+            ("temperature", &self.temperature),
+            ("density", &self.density),
+            ("pressure", &self.pressure),
+            ("curvature", &self.curvature),
+        ];
+        for (name, f) in scalars {
+            if let Some(v) = f {
+                fields.push(Field { name, data: FieldData::Scalar(v) });
+            }
+        }
+        for (name, f) in [("velocity", &self.velocity), ("normal", &self.normal), ("surface_force", &self.surface_force)] {
+            if let Some(v) = f {
+                fields.push(Field { name, data: FieldData::Vector(v) });
+            }
+        }
+        fields
+    }
+
+    /// Names of the allocated fields.
+    pub fn names(&self) -> Vec<&str> {
+        self.output().into_iter().map(|f| f.name).collect()
+    }
+}
+
+/// A running simulation.
+pub struct Simulation {
+    pub scene: Scene,
+    pub plan: Plan,
+    pub points: MaterialPoints,
+    /// Fluid families: row i = fluid point i, members among all points.
+    pub neighbours: NeighbourList,
+    /// Fictitious families: row r = point n_fluid + r, fluid members only.
+    pub wall_neighbours: NeighbourList,
+    pub operators: Operators,
+    pub fields: Fields,
+    heat: Option<HeatState>,
+    flow: Option<FlowState>,
+    pub time: f64,
+    pub steps: u64,
+    pub timings: Timings,
+}
+
+impl Simulation {
+    /// Build points, families, operators and the initial state of a validated scene.
+    pub fn new(scene: Scene) -> Result<Simulation, SceneError> {
+        let plan = Plan::new(&scene)?;
+        let points = MaterialPoints::from_scene(&scene);
+        let mut sim = Simulation {
+            plan,
+            points,
+            neighbours: NeighbourList::default(),
+            wall_neighbours: NeighbourList::default(),
+            operators: Operators::default(),
+            fields: Fields::default(),
+            heat: None,
+            flow: None,
+            time: 0.0,
+            steps: 0,
+            timings: Timings::default(),
+            scene,
+        };
+        sim.rebuild_geometry();
+        if sim.scene.effects.heat.is_some() {
+            sim.heat = Some(HeatState::new(&sim.scene, &sim.points, &sim.wall_neighbours, &mut sim.fields));
+        }
+        if let Some(model) = sim.plan.flow.clone() {
+            let flow = FlowState::new(&sim.scene, model, sim.plan.body, &sim.points, &sim.wall_neighbours, &mut sim.fields);
+            flow.sync_volumes(&mut sim.points, &sim.fields);
+            sim.flow = Some(flow);
+            sim.build_operators();
+            let flow = sim.flow.as_mut().expect("just set");
+            flow.equation_of_state(&sim.points, &mut sim.fields);
+            flow.boundary_values(&sim.points, &sim.wall_neighbours, &mut sim.fields);
+            flow.forces(&sim.points, &sim.neighbours, &sim.operators, &sim.fields, &mut sim.timings);
+        }
+        Ok(sim)
+    }
+
+    /// Neighbour search, PDDO functions and wall stencils for the current positions.
+    pub fn rebuild_geometry(&mut self) {
+        self.search_neighbours();
+        self.build_operators();
+    }
+
+    /// Cell-list search of the fluid and fictitious families.
+    pub fn search_neighbours(&mut self) {
+        let start = Instant::now();
+        let points = &self.points;
+        let radius = points.horizon * (1.0 + HORIZON_TOLERANCE);
+        let cells = CellList::build(&points.position, radius);
+        let n_fluid = points.n_fluid;
+        cells.search_into(&points.position, 0..n_fluid, radius, |_| true, &mut self.neighbours);
+        cells.search_into(
+            &points.position,
+            n_fluid..points.len(),
+            wall_family_radius(points) * (1.0 + HORIZON_TOLERANCE),
+            |j| j < n_fluid,
+            &mut self.wall_neighbours,
+        );
+        self.timings.neighbour_search += start.elapsed();
+    }
+
+    /// PDDO functions of the fluid families and the boundary stencils of the fictitious ones.
+    pub fn build_operators(&mut self) {
+        let start = Instant::now();
+        let points = &self.points;
+        self.operators.rebuild(&points.position, &points.volume, &self.neighbours, 0, points.horizon, &self.plan.operators);
+        if let Some(heat) = self.heat.as_mut() {
+            heat.walls.rebuild(points, &self.wall_neighbours);
+        }
+        if let Some(flow) = self.flow.as_mut() {
+            flow.walls.rebuild(points, &self.wall_neighbours);
+        }
+        self.timings.operators += start.elapsed();
+    }
+
+    /// The time step for the next step: fixed, or the smallest current limit.
+    pub fn time_step(&self) -> f64 {
+        if self.plan.fixed_time_step || self.flow.is_none() {
+            return self.plan.time_step;
+        }
+        let limits = self.plan.limits(&self.scene, self.max_speed());
+        self.plan.adaptive(&limits).unwrap_or(self.plan.time_step)
+    }
+
+    /// Largest fluid speed (0 without flow).
+    pub fn max_speed(&self) -> f64 {
+        self.fields.velocity.as_ref().map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid]))
+    }
+
+    /// Advance by `dt`.
+    pub fn step(&mut self, dt: f64) -> Result<(), NumericalFailure> {
+        match self.flow.is_some() {
+            true => self.flow_step(dt),
+            false => self.heat_step(dt),
+        }
+        self.time += dt;
+        self.steps += 1;
+        self.check_health(dt)
+    }
+
+    /// Heat on fixed points: explicit update and wall values.
+    fn heat_step(&mut self, dt: f64) {
+        if let Some(heat) = self.heat.as_mut() {
+            heat.rate(&self.points, &self.neighbours, &self.operators, &self.fields, &mut self.timings);
+            heat.update(dt, &self.points, &self.wall_neighbours, &mut self.fields, &mut self.timings);
+        }
+    }
+
+    /// One velocity-Verlet step (spec §5.13).
+    fn flow_step(&mut self, dt: f64) {
+        let flow = self.flow.as_mut().expect("flow step without flow");
+        let start = Instant::now();
+        flow.continuity(&self.neighbours, &self.operators, &self.fields);
+        self.timings.flow += start.elapsed();
+        if let Some(heat) = self.heat.as_mut() {
+            heat.rate(&self.points, &self.neighbours, &self.operators, &self.fields, &mut self.timings);
+        }
+        let start = Instant::now();
+        flow.half_kick_and_drift(dt, &mut self.points, &mut self.fields);
+        self.timings.update += start.elapsed();
+        let shifting = self.scene.numerics.shifting;
+        if shifting > 0.0 {
+            let start = Instant::now();
+            let alpha = self.fields.velocity.as_ref().map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid])) * dt;
+            crate::shifting::shift(&mut self.points, &self.neighbours, shifting, alpha, &mut flow.shift_scratch);
+            self.timings.shifting += start.elapsed();
+        }
+        let start = Instant::now();
+        flow.update_density(dt, &mut self.points, &mut self.fields);
+        self.timings.update += start.elapsed();
+        if let Some(heat) = self.heat.as_mut() {
+            heat.update(dt, &self.points, &self.wall_neighbours, &mut self.fields, &mut self.timings);
+        }
+        self.rebuild_geometry();
+        let flow = self.flow.as_mut().expect("flow step without flow");
+        let start = Instant::now();
+        flow.equation_of_state(&self.points, &mut self.fields);
+        flow.boundary_values(&self.points, &self.wall_neighbours, &mut self.fields);
+        if let Some(heat) = self.heat.as_mut() {
+            heat.boundary_values(&self.points, &self.wall_neighbours, &mut self.fields);
+        }
+        self.timings.boundary_conditions += start.elapsed();
+        flow.forces(&self.points, &self.neighbours, &self.operators, &self.fields, &mut self.timings);
+        let start = Instant::now();
+        flow.second_half_kick(dt, &self.points, &self.wall_neighbours, &mut self.fields);
+        self.timings.update += start.elapsed();
+        let every = self.scene.numerics.mls_every as u64;
+        if every > 0 && (self.steps + 1) % every == 0 {
+            let start = Instant::now();
+            flow.smooth(&self.points, &self.neighbours, &self.wall_neighbours, &mut self.fields);
+            self.timings.smoothing += start.elapsed();
+        }
+    }
+
+    /// Refresh the derived output fields (normals, curvature, surface force).
+    pub fn refresh_outputs(&mut self) {
+        if let Some(flow) = &self.flow {
+            flow.fill_outputs(self.points.n_fluid, &mut self.fields);
+        }
+    }
+
+    /// Fail on a NaN or a blow-up (only a blow-up can get a field out of its bounds).
+    fn check_health(&self, dt: f64) -> Result<(), NumericalFailure> {
+        let mut failure = None;
+        if let Some(heat) = &self.heat {
+            failure = heat.check(&self.points, &self.fields);
+        }
+        if failure.is_none() {
+            if let Some(flow) = &self.flow {
+                failure = flow.check(&self.points, &self.fields);
+            }
+        }
+        match failure {
+            None => Ok(()),
+            Some((field, point, value)) => {
+                let x = self.points.position[point];
+                let limit = self.plan.adaptive(&self.plan.limits(&self.scene, self.max_speed()));
+                let hint = match limit {
+                    Some(l) if dt > l * (1.0 + 1e-9) => {
+                        format!("; dt = {dt:.3e} s exceeds the smallest time-step limit {l:.3e} s (pddo check lists them)")
+                    }
+                    _ => String::new(),
+                };
+                Err(NumericalFailure { step: self.steps, time: self.time, field, value, point, x: x.x, y: x.y, hint })
+            }
+        }
+    }
+
+    /// Diagnostics of the enabled effects at the current time (dotted name, value).
+    pub fn diagnostics(&self) -> Vec<(String, serde_json::Value)> {
+        let mut out = Vec::new();
+        if let Some(heat) = &self.heat {
+            out.extend(heat.diagnostics(&self.points, &self.fields));
+        }
+        if let Some(flow) = &self.flow {
+            out.extend(crate::diagnostics::flow(&self.scene, &self.points, &self.neighbours, &self.fields, flow.initial_mass));
+        }
+        out
+    }
+}
