@@ -37,12 +37,35 @@ pub enum GradientOrder {
     Second,
 }
 
+/// The PDDO weight as a function of q = |xi| / delta.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Weight {
+    /// Eq. 9: w = exp(-4 q^2). It is exp(-4) = 0.018 at the horizon, so a member crossing the
+    /// horizon changes the operator by a jump: fine on fixed points, impulsive on moving ones.
+    #[default]
+    Gaussian,
+    /// w = exp(-4 q^2) - exp(-4), continuous (zero) at the horizon.
+    Tapered,
+}
+
+impl Weight {
+    /// w at q^2 = |xi|^2 / delta^2 (0 beyond the horizon).
+    #[inline(always)]
+    pub fn at(self, q2: f64) -> f64 {
+        match self {
+            Weight::Gaussian => (-4.0 * q2).exp(),
+            Weight::Tapered => ((-4.0 * q2).exp() - (-4.0f64).exp()).max(0.0),
+        }
+    }
+}
+
 /// The operators to build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct OperatorRequest {
     pub gradient: Option<GradientOrder>,
     pub laplacian: bool,
     pub hessian: bool,
+    pub weight: Weight,
 }
 
 /// Per-bond PD functions multiplied by the neighbour volume V_j, aligned with the bonds of a
@@ -57,6 +80,8 @@ pub struct Operators {
     pub hessian: Vec<[f64; 3]>,
     /// Query rows whose moment matrix needed the pseudo-inverse fallback, ascending.
     pub degenerate: Vec<u32>,
+    /// The weight the functions were built with.
+    pub weight: Weight,
 }
 
 /// Inverse of a symmetric positive definite moment matrix, or its SVD pseudo-inverse when
@@ -105,6 +130,7 @@ struct RowJob<'a> {
     positions: &'a [Vec2],
     volumes: &'a [f64],
     inv_delta: f64,
+    weight: Weight,
     /// The 2x2 system gives the gradient.
     first: bool,
     /// The 5x5 system is needed, and whether it also gives the gradient.
@@ -118,7 +144,7 @@ impl RowJob<'_> {
     fn bond(&self, xi: &Vec2, j: u32) -> (Vec2, f64) {
         let j = j as usize;
         let s = (self.positions[j] - xi) * self.inv_delta;
-        (s, (-4.0 * s.norm_squared()).exp() * self.volumes[j])
+        (s, self.weight.at(s.norm_squared()) * self.volumes[j])
     }
 
     /// Fills the per-bond values of point i; returns whether a fallback was needed.
@@ -237,11 +263,13 @@ impl Operators {
         self.hessian.clear();
         self.hessian.resize(resize(request.hessian), [0.0; 3]);
 
+        self.weight = request.weight;
         let second_gradient = request.gradient == Some(GradientOrder::Second);
         let job = RowJob {
             positions,
             volumes,
             inv_delta: 1.0 / horizon,
+            weight: request.weight,
             first: request.gradient == Some(GradientOrder::First),
             second: second_gradient || request.laplacian || request.hessian,
             second_gradient,

@@ -6,8 +6,8 @@
 
 use crate::effects::flow::FlowModel;
 use crate::effects::{flow, gravity, heat, surface_tension, DtLimit, Term};
-use crate::operators::{GradientOrder, OperatorRequest};
-use crate::scene::{Scene, SceneError};
+use crate::operators::{GradientOrder, OperatorRequest, Weight};
+use crate::scene::{PddoWeight, Scene, SceneError};
 use crate::Vec2;
 
 /// Effects the solver can simulate in this version.
@@ -50,7 +50,15 @@ impl Plan {
         }
         let effects = scene.effects.enabled();
         let mut terms = Vec::new();
-        let mut operators = OperatorRequest { gradient: None, laplacian: false, hessian: false };
+        let mut operators = OperatorRequest {
+            gradient: None,
+            laplacian: false,
+            hessian: false,
+            weight: match scene.numerics.pddo_weight {
+                PddoWeight::Gaussian => Weight::Gaussian,
+                PddoWeight::Tapered => Weight::Tapered,
+            },
+        };
         let flow = match scene.effects.flow {
             Some(_) => Some(FlowModel::new(scene)?),
             None => None,

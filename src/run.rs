@@ -87,6 +87,8 @@ fn insert_dotted(map: &mut Map<String, Value>, name: &str, value: Value) {
 pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<RunReport, RunError> {
     let started = Instant::now();
     let scene = sim.scene.clone();
+    std::fs::create_dir_all(out_dir)
+        .map_err(|source| RunError::Summary { path: out_dir.to_path_buf(), source })?;
     let mut outputs = OutputSet::create(out_dir, &scene.name, &scene.run.outputs, &scene.to_toml())?;
     let mut series = Series::default();
     let end = scene.run.end_time;

@@ -125,13 +125,14 @@ impl InterfaceInput<'_> {
     fn curvature(&self, i: usize, reliable: &[bool], normals: &[Vec2]) -> f64 {
         let points = self.points;
         let (xi, ni, phase) = (points.position[i], normals[i], points.phase[i]);
-        let scale = -4.0 / (points.horizon * points.horizon);
+        let inv_delta2 = 1.0 / (points.horizon * points.horizon);
+        let w = self.operators.weight;
         let mut divergence = 0.0;
         let mut kept = 0.0;
         let mut all = 0.0;
         for (b, &j) in self.neighbours.range(i).zip(self.neighbours.of(i)) {
             let j = j as usize;
-            let weight = (scale * (points.position[j] - xi).norm_squared()).exp() * points.volume[j];
+            let weight = w.at((points.position[j] - xi).norm_squared() * inv_delta2) * points.volume[j];
             all += weight;
             if j < points.n_fluid && reliable[j] {
                 kept += weight;

@@ -45,6 +45,7 @@
 //! second_order_gradient = false  # default false
 //! pressure_sum = "own"         # "own" | "arithmetic" | "harmonic"; default "own", or
 //!                              # "arithmetic" with the density-weighted colour
+//! pddo_weight = "tapered"      # "gaussian" | "tapered"; default "tapered" with flow
 //! [run]
 //! end_time = 0.1               # required
 //! output_interval = 0.01       # default: end_time, or 1.0 when end_time = 0
@@ -223,6 +224,7 @@ pub struct RawNumerics {
     pub wall_extrapolation: Option<String>,
     pub second_order_gradient: Option<bool>,
     pub pressure_sum: Option<String>,
+    pub pddo_weight: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -244,6 +244,17 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
             ))
         }
     };
+    let pddo_weight = match raw.pddo_weight.as_deref() {
+        None if effects.flow.is_some() => PddoWeight::Tapered,
+        None | Some("gaussian") => PddoWeight::Gaussian,
+        Some("tapered") => PddoWeight::Tapered,
+        Some(other) => {
+            return Err(ctx.err(
+                "numerics.pddo_weight",
+                format!("unknown PDDO weight {}; expected \"gaussian\" or \"tapered\"", quoted(other)),
+            ))
+        }
+    };
     Ok(Numerics {
         time_step,
         cfl,
@@ -252,6 +263,7 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         wall_extrapolation,
         second_order_gradient: raw.second_order_gradient.unwrap_or(false),
         pressure_sum,
+        pddo_weight,
     })
 }
 

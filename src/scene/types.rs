@@ -269,6 +269,15 @@ pub enum WallExtrapolation {
     Linear,
 }
 
+/// The PDDO weight function (spec Eq. 9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PddoWeight {
+    /// exp(-4 |xi|^2 / delta^2), Eq. 9 as printed.
+    Gaussian,
+    /// The same minus its horizon value, so that members crossing the horizon enter smoothly.
+    Tapered,
+}
+
 /// Density in the pressure sum of the momentum equation (spec §5.5 and §5.5.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PressureSum {
@@ -297,6 +306,8 @@ pub struct Numerics {
     pub second_order_gradient: bool,
     /// Density in the pressure sum (default: own, or arithmetic with the density-weighted colour).
     pub pressure_sum: PressureSum,
+    /// PDDO weight (default: tapered with flow, Gaussian on fixed points).
+    pub pddo_weight: PddoWeight,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -118,6 +118,13 @@ pub fn to_toml(scene: &Scene) -> String {
             PressureSum::Harmonic => "harmonic",
         }),
     );
+    out.kv(
+        "pddo_weight",
+        string(match numerics.pddo_weight {
+            PddoWeight::Gaussian => "gaussian",
+            PddoWeight::Tapered => "tapered",
+        }),
+    );
 
     out.header("[run]");
     out.kv("end_time", float(scene.run.end_time));

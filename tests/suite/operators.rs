@@ -2,7 +2,7 @@
 
 use crate::neighbours::lattice;
 use pddo::neighbours::{CellList, NeighbourList};
-use pddo::operators::{GradientOrder, OperatorRequest, Operators};
+use pddo::operators::{GradientOrder, OperatorRequest, Operators, Weight};
 use pddo::Vec2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -12,12 +12,14 @@ const ALL: OperatorRequest = OperatorRequest {
     gradient: Some(GradientOrder::First),
     laplacian: true,
     hessian: true,
+    weight: Weight::Gaussian,
 };
 
 const SECOND: OperatorRequest = OperatorRequest {
     gradient: Some(GradientOrder::Second),
     laplacian: true,
     hessian: true,
+    weight: Weight::Gaussian,
 };
 
 /// Families with the inclusive horizon 3 dx (1 + 1e-9).

@@ -134,6 +134,7 @@ fn defaults_are_filled_in() {
             wall_extrapolation: WallExtrapolation::Linear,
             second_order_gradient: false,
             pressure_sum: PressureSum::Own,
+            pddo_weight: PddoWeight::Gaussian,
         }
     );
     // end_time = 0: the output interval defaults to 1.0.

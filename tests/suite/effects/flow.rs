@@ -158,3 +158,35 @@ fn square_droplet_relaxes_to_the_laplace_circle() {
     assert!(deviation < 0.01, "{deviation}");
     assert!(number(&d, "mass_error") < 1e-12);
 }
+
+/// Max |u - u_exact(y)| / max |u_exact| over the fluid points, and |v| max / max |u_exact|.
+fn profile_error(sim: &Simulation, exact: impl Fn(f64) -> f64) -> (f64, f64) {
+    let v = sim.fields.velocity.as_ref().unwrap();
+    let n = sim.points.n_fluid;
+    let scale = (0..n).map(|i| exact(sim.points.position[i].y).abs()).fold(0.0, f64::max);
+    let du = (0..n).map(|i| (v[i].x - exact(sim.points.position[i].y)).abs()).fold(0.0, f64::max);
+    let dv = (0..n).map(|i| v[i].y.abs()).fold(0.0, f64::max);
+    (du / scale, dv / scale)
+}
+
+#[test]
+fn poiseuille_flow_reaches_the_parabolic_profile() {
+    let mut sim = Simulation::new(case("poiseuille.toml", &["run.outputs=[]"])).unwrap();
+    advance(&mut sim, 1.0, |_| {});
+    let (force, nu, h) = (1.0e-4, 1.0e-6, 1.0e-3);
+    let (du, dv) = profile_error(&sim, |y| force / (2.0 * nu) * y * (h - y));
+    println!("Poiseuille: max |u - u_exact| / u_max = {du:.3e}, max |v| / u_max = {dv:.3e}");
+    assert!(du < 0.01, "{du}");
+    assert!(dv < 0.01, "{dv}");
+}
+
+#[test]
+fn couette_flow_reaches_the_linear_profile() {
+    let mut sim = Simulation::new(case("couette.toml", &["run.outputs=[]"])).unwrap();
+    advance(&mut sim, 1.0, |_| {});
+    let (u, h) = (1.25e-5, 1.0e-3);
+    let (du, dv) = profile_error(&sim, |y| u * y / h);
+    println!("Couette: max |u - u_exact| / U = {du:.3e}, max |v| / U = {dv:.3e}");
+    assert!(du < 0.01, "{du}");
+    assert!(dv < 0.01, "{dv}");
+}

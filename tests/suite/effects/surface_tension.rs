@@ -4,7 +4,7 @@
 use crate::common::scene;
 use pddo::effects::surface_tension::{capillary_limit, Colour, Interface, InterfaceInput, TERMS};
 use pddo::neighbours::{CellList, NeighbourList};
-use pddo::operators::{GradientOrder, OperatorRequest, Operators};
+use pddo::operators::{GradientOrder, OperatorRequest, Operators, Weight};
 use pddo::points::MaterialPoints;
 use pddo::solver::HORIZON_TOLERANCE;
 use pddo::Vec2;
@@ -38,6 +38,7 @@ impl Setup {
             gradient: Some(GradientOrder::First),
             laplacian: false,
             hessian: false,
+            weight: Weight::Gaussian,
         };
         operators.rebuild(
             &points.position,
