@@ -11,7 +11,9 @@
 //! spacing = 9.0e-5             # initial lattice spacing dx (required)
 //! horizon = 3.0                # delta/dx, default 3
 //! wall_layers = 3              # fictitious layers around the box, default 3
+//! periodic = ["x"]             # periodic directions ("x", "y"), default none; no walls there
 //! [walls.bottom]               # also top, left, right; every table and key optional
+//!                              # (left/right must be absent when periodic in x, bottom/top in y)
 //! velocity = "no-slip"         # "no-slip" (default) | "free-slip" | [u, v] (moving no-slip wall)
 //! temperature = 289.424        # number = Dirichlet (K) | "insulated" (default)
 //! [[fluids]]                   # at least one; the first fills the box
@@ -77,19 +79,16 @@ pub struct RawDomain {
     pub spacing: f64,
     pub horizon: Option<f64>,
     pub wall_layers: Option<usize>,
+    pub periodic: Option<Vec<String>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawWalls {
-    #[serde(default)]
-    pub bottom: RawWall,
-    #[serde(default)]
-    pub top: RawWall,
-    #[serde(default)]
-    pub left: RawWall,
-    #[serde(default)]
-    pub right: RawWall,
+    pub bottom: Option<RawWall>,
+    pub top: Option<RawWall>,
+    pub left: Option<RawWall>,
+    pub right: Option<RawWall>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -49,7 +49,12 @@ pub fn initial(
     })
 }
 
-pub fn effects(ctx: &Ctx, raw: &RawEffects, fluids: &[Fluid]) -> Result<Effects, SceneError> {
+pub fn effects(
+    ctx: &Ctx,
+    raw: &RawEffects,
+    fluids: &[Fluid],
+    domain: &Domain,
+) -> Result<Effects, SceneError> {
     let gravity = match &raw.gravity {
         Some(g) => Some(Gravity {
             acceleration: ctx.finite2("effects.gravity.acceleration", g.acceleration)?,
@@ -80,7 +85,7 @@ pub fn effects(ctx: &Ctx, raw: &RawEffects, fluids: &[Fluid]) -> Result<Effects,
             if surface_tension.is_none() {
                 return Err(ctx.err("effects.wetting", "needs [effects.surface_tension]"));
             }
-            Some(wetting(ctx, w, fluids)?)
+            Some(wetting(ctx, w, fluids, domain)?)
         }
         None => None,
     };
@@ -137,7 +142,7 @@ fn surface_tension(
     })
 }
 
-fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid]) -> Result<Wetting, SceneError> {
+fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid], domain: &Domain) -> Result<Wetting, SceneError> {
     let contact_angle = ctx.within(
         "effects.wetting.contact_angle",
         raw.contact_angle,
@@ -145,8 +150,17 @@ fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid]) -> Result<Wetting, Sce
         "(0, 180) degrees",
     )?;
     let fluid = fluid_ref(ctx, "effects.wetting.fluid", &raw.fluid, fluids)?;
+    if domain.periodic == [true, true] {
+        return Err(ctx.err(
+            "effects.wetting",
+            "needs a wall, but the domain is periodic in x and y (domain.periodic)",
+        ));
+    }
     let walls = match &raw.walls {
-        None => WallSide::ALL.to_vec(),
+        None => WallSide::ALL
+            .into_iter()
+            .filter(|&s| domain.has_wall(s))
+            .collect(),
         Some(names) if names.is_empty() => {
             return Err(ctx.err(
                 "effects.wetting.walls",
@@ -171,6 +185,16 @@ fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid]) -> Result<Wetting, Sce
                     })?;
                 if walls.contains(&side) {
                     return Err(ctx.err(key, format!("duplicate wall {}", quoted(name))));
+                }
+                if !domain.has_wall(side) {
+                    let direction = ["x", "y"][side.axis()];
+                    return Err(ctx.err(
+                        key,
+                        format!(
+                            "there is no {} wall: the domain is periodic in {direction} (domain.periodic)",
+                            quoted(name)
+                        ),
+                    ));
                 }
                 walls.push(side);
             }

@@ -33,11 +33,20 @@ pub struct Domain {
     pub spacing: f64,
     /// delta / dx (default 3).
     pub horizon: f64,
-    /// Number of fictitious layers around the box (default 3).
+    /// Number of fictitious layers around the box (default 3), on the non-periodic sides.
     pub wall_layers: usize,
+    /// Whether the box is periodic in x and in y (default neither); periodic sides have no walls.
+    pub periodic: [bool; 2],
 }
 
-/// The four walls of the box.
+impl Domain {
+    /// Whether `side` is a wall, i.e. not on a periodic side.
+    pub fn has_wall(&self, side: WallSide) -> bool {
+        !self.periodic[side.axis()]
+    }
+}
+
+/// The four walls of the box; those on periodic sides keep the defaults and are never used.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Walls {
     pub bottom: Wall,
@@ -57,6 +66,14 @@ pub enum WallSide {
 
 impl WallSide {
     pub const ALL: [WallSide; 4] = [WallSide::Bottom, WallSide::Top, WallSide::Left, WallSide::Right];
+
+    /// The axis the wall is normal to: 0 (x) for left and right, 1 (y) for bottom and top.
+    pub fn axis(self) -> usize {
+        match self {
+            WallSide::Left | WallSide::Right => 0,
+            WallSide::Bottom | WallSide::Top => 1,
+        }
+    }
 
     pub fn name(self) -> &'static str {
         match self {
@@ -245,7 +262,7 @@ pub struct Wetting {
     pub contact_angle: f64,
     /// Index into `Scene::fluids`.
     pub fluid: usize,
-    /// Walls where the contact angle is prescribed (default: all four).
+    /// Walls where the contact angle is prescribed (default: all walls, periodic sides excluded).
     pub walls: Vec<WallSide>,
 }
 

@@ -21,11 +21,11 @@ pub fn resolve(raw: RawScene, file: &Path) -> Result<Scene, SceneError> {
     let ctx = Ctx { file };
     let name = scene_name(&ctx, raw.name)?;
     let domain = domain(&ctx, &raw.domain)?;
-    let walls = walls(&ctx, &raw.walls)?;
+    let walls = walls(&ctx, &raw.walls, &domain)?;
     let fluids = fluids(&ctx, &raw.fluids, &raw.effects)?;
     let regions = regions(&ctx, &raw.regions, &fluids, &domain)?;
     let initial = initial(&ctx, &raw.initial, &raw.effects, &domain)?;
-    let effects = effects(&ctx, &raw.effects, &fluids)?;
+    let effects = effects(&ctx, &raw.effects, &fluids, &domain)?;
     let numerics = numerics(&ctx, &raw.numerics)?;
     let run = run(&ctx, &raw.run)?;
     Ok(Scene {
@@ -106,9 +106,11 @@ fn domain(ctx: &Ctx, raw: &RawDomain) -> Result<Domain, SceneError> {
             format!("must be >= 1 (it is delta/dx), got {}", num(horizon)),
         ));
     }
+    let periodic = periodic(ctx, raw, size, spacing, horizon)?;
     let wall_layers = raw.wall_layers.unwrap_or(3);
     let needed = (horizon * (1.0 + 1e-9)).floor();
-    if (wall_layers as f64) < needed {
+    // Without any wall (periodic in x and y) there are no layers to check.
+    if periodic != [true, true] && (wall_layers as f64) < needed {
         let given = if raw.wall_layers.is_some() {
             "got"
         } else {
@@ -128,15 +130,79 @@ fn domain(ctx: &Ctx, raw: &RawDomain) -> Result<Domain, SceneError> {
         spacing,
         horizon,
         wall_layers,
+        periodic,
     })
 }
 
-fn walls(ctx: &Ctx, raw: &RawWalls) -> Result<Walls, SceneError> {
+/// The periodic directions. A period must exceed twice the wall family radius delta + dx
+/// (`wall_bc::wall_family_radius`), so that no point meets two images of another.
+fn periodic(
+    ctx: &Ctx,
+    raw: &RawDomain,
+    size: [f64; 2],
+    spacing: f64,
+    horizon: f64,
+) -> Result<[bool; 2], SceneError> {
+    let mut periodic = [false; 2];
+    for (i, name) in raw.periodic.iter().flatten().enumerate() {
+        let key = format!("domain.periodic[{i}]");
+        let axis = match name.as_str() {
+            "x" => 0,
+            "y" => 1,
+            _ => {
+                return Err(ctx.err(
+                    key,
+                    format!("unknown direction {}; expected \"x\" or \"y\"", quoted(name)),
+                ))
+            }
+        };
+        if periodic[axis] {
+            return Err(ctx.err(key, format!("duplicate direction {}", quoted(name))));
+        }
+        let spacings = (size[axis] / spacing).round();
+        let needed = 2.0 * (horizon + 1.0);
+        if spacings <= needed * (1.0 + 1e-9) {
+            return Err(ctx.err(
+                key,
+                format!(
+                    "the box must span more than 2 (domain.horizon + 1) = {} lattice spacings in a \
+                     periodic direction, so that no point meets two images of another; domain.size[{axis}] \
+                     spans {spacings}",
+                    num(needed)
+                ),
+            ));
+        }
+        periodic[axis] = true;
+    }
+    Ok(periodic)
+}
+
+fn walls(ctx: &Ctx, raw: &RawWalls, domain: &Domain) -> Result<Walls, SceneError> {
+    let given = [
+        (WallSide::Bottom, &raw.bottom),
+        (WallSide::Top, &raw.top),
+        (WallSide::Left, &raw.left),
+        (WallSide::Right, &raw.right),
+    ];
+    for (side, wall) in given {
+        if wall.is_some() && !domain.has_wall(side) {
+            let direction = ["x", "y"][side.axis()];
+            return Err(ctx.err(
+                format!("walls.{}", side.name()),
+                format!(
+                    "must not be given: the domain is periodic in {direction} (domain.periodic), \
+                     so there is no {} wall",
+                    side.name()
+                ),
+            ));
+        }
+    }
+    let default = RawWall::default();
     Ok(Walls {
-        bottom: wall(ctx, "bottom", &raw.bottom)?,
-        top: wall(ctx, "top", &raw.top)?,
-        left: wall(ctx, "left", &raw.left)?,
-        right: wall(ctx, "right", &raw.right)?,
+        bottom: wall(ctx, "bottom", raw.bottom.as_ref().unwrap_or(&default))?,
+        top: wall(ctx, "top", raw.top.as_ref().unwrap_or(&default))?,
+        left: wall(ctx, "left", raw.left.as_ref().unwrap_or(&default))?,
+        right: wall(ctx, "right", raw.right.as_ref().unwrap_or(&default))?,
     })
 }
 

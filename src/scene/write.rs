@@ -16,8 +16,15 @@ pub fn to_toml(scene: &Scene) -> String {
     out.kv("spacing", float(scene.domain.spacing));
     out.kv("horizon", float(scene.domain.horizon));
     out.kv("wall_layers", scene.domain.wall_layers.to_string());
+    let periodic: Vec<String> = ["x", "y"]
+        .into_iter()
+        .zip(scene.domain.periodic)
+        .filter(|&(_, on)| on)
+        .map(|(name, _)| string(name))
+        .collect();
+    out.kv("periodic", format!("[{}]", periodic.join(", ")));
 
-    for side in WallSide::ALL {
+    for side in WallSide::ALL.into_iter().filter(|&s| scene.domain.has_wall(s)) {
         let wall = scene.walls.get(side);
         out.header(&format!("[walls.{}]", side.name()));
         out.kv(

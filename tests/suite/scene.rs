@@ -378,7 +378,7 @@ fn set_errors() {
             "domain.size[0]: must span at most 1e7 lattice spacings, got 0.002 / 1e-300 = 2e297",
         ),
         ("domain.spacing=-1e-4", "domain.spacing: must be > 0, got -0.0001"),
-        ("domain.spacin=1e-4", "domain.spacin: unknown key; expected one of: size, spacing, horizon, wall_layers"),
+        ("domain.spacin=1e-4", "domain.spacin: unknown key; expected one of: size, spacing, horizon, wall_layers, periodic"),
         ("effects.heat.rate=1", "effects.heat.rate: unknown key; this table takes no keys"),
     ];
     for (arg, expected) in cases {
