@@ -7,6 +7,7 @@ pub mod effects;
 pub mod neighbours;
 pub mod operators;
 pub mod output;
+pub mod periodic;
 pub mod plan;
 pub mod points;
 pub mod run;

@@ -8,12 +8,14 @@
 //! own, k = ceil(radius / h) (k = 1 for h = radius).
 //!
 //! Membership is decided by one rounding-free test, `dx * dx + dy * dy <= radius * radius`
-//! with dx = x_j - x_i, dy = y_j - y_i evaluated in the same order everywhere, so that the cell
-//! list and the O(N^2) oracle [`naive_search`] return exactly the same families.
+//! with (dx, dy) = x_j - x_i evaluated in the same order everywhere, so that the cell list and
+//! the O(N^2) oracle [`naive_search`] return exactly the same families. In periodic directions
+//! the bond is the minimum image ([`Periodicity::bond`]) and the cells wrap around the period.
 //!
 //! The result is a compressed-row [`NeighbourList`] built in parallel (rayon) by a count pass,
 //! a prefix sum and a fill pass, without per-point allocations.
 
+use crate::periodic::Periodicity;
 use crate::Vec2;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -65,38 +67,75 @@ impl NeighbourList {
     }
 }
 
-/// Uniform grid of square cells with the points binned in cell order (row-major cells).
+/// Uniform grid of cells with the points binned in cell order (row-major cells). Cells are
+/// square except along a periodic direction, where the period is split into a whole number of
+/// cells.
 #[derive(Debug, Clone)]
 pub struct CellList {
     origin: Vec2,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    /// Rounding bound of a computed cell coordinate, in cell units.
-    slack: f64,
+    /// Cell side in x and in y.
+    cell: [f64; 2],
+    /// Number of cells in x and in y.
+    counts: [usize; 2],
+    /// Rounding bound of a computed cell coordinate, in cell units, in x and in y.
+    slack: [f64; 2],
+    periodicity: Periodicity,
     /// `cell_start[c]..cell_start[c + 1]` are the entries of cell c in `order` / `sorted`.
     cell_start: Vec<usize>,
     order: Vec<u32>,
     sorted: Vec<Vec2>,
 }
 
-/// The membership test shared by every search: |x_j - x_i|^2 <= radius^2.
+/// The membership test shared by every search: |bond(x_i, x_j)|^2 <= radius^2.
 #[inline(always)]
-fn within(xi: &Vec2, xj: &Vec2, radius2: f64) -> bool {
-    let dx = xj.x - xi.x;
-    let dy = xj.y - xi.y;
-    dx * dx + dy * dy <= radius2
+fn within(periodicity: &Periodicity, xi: &Vec2, xj: &Vec2, radius2: f64) -> bool {
+    let d = periodicity.bond(*xi, *xj);
+    d.x * d.x + d.y * d.y <= radius2
+}
+
+/// The cells within `reach` of cell `c` on an axis of `n` cells: one range, or two across a
+/// periodic seam. When the stencil 2 reach + 1 covers a periodic axis, every cell once.
+fn around(c: usize, reach: usize, n: usize, periodic: bool) -> [Range<usize>; 2] {
+    if !periodic {
+        [c.saturating_sub(reach)..(c + reach).min(n - 1) + 1, 0..0]
+    } else if 2 * reach + 1 >= n {
+        [0..n, 0..0]
+    } else if c < reach {
+        [0..c + reach + 1, n + c - reach..n]
+    } else if c + reach >= n {
+        [c - reach..n, 0..c + reach + 1 - n]
+    } else {
+        [c - reach..c + reach + 1, 0..0]
+    }
 }
 
 impl CellList {
     /// Bins `positions` (which must be finite) into cells of side at least `cell_size`.
     ///
-    /// The grid covers the bounding box. Its cell count is capped at about 4 N + 64, the
-    /// cell size growing as needed, so that outliers cannot blow up the memory.
-    pub fn build(positions: &[Vec2], cell_size: f64) -> CellList {
+    /// Along a non-periodic direction the grid covers the bounding box of the points. Along a
+    /// periodic direction of period L it covers [0, L) with floor(L / cell_size) cells (at least
+    /// one) and the points are binned by their wrapped positions; the search then wraps the
+    /// candidate cells around, and when the stencil of a query spans the whole period (a period
+    /// shorter than 2 k + 1 cells, e.g. 3 cells for k = 1) it visits every cell of that
+    /// direction exactly once, so that no member is found twice and none is missed. Members are
+    /// tested with the minimum-image bond: a point is found once, by its nearest image, so the
+    /// period should exceed twice the search radius (the scene validation guarantees it).
+    ///
+    /// The cell count is capped at about 4 N + 64, the cell size growing as needed, so that
+    /// outliers cannot blow up the memory.
+    pub fn build(positions: &[Vec2], cell_size: f64, periodicity: Periodicity) -> CellList {
         assert!(
             cell_size.is_finite() && cell_size > 0.0,
             "cell size must be positive and finite, got {cell_size}"
+        );
+        assert!(
+            periodicity
+                .period
+                .iter()
+                .flatten()
+                .all(|l| l.is_finite() && *l > 0.0),
+            "periods must be positive and finite, got {:?}",
+            periodicity.period
         );
         assert!(
             u32::try_from(positions.len()).is_ok(),
@@ -109,10 +148,10 @@ impl CellList {
         if positions.is_empty() {
             return CellList {
                 origin: Vec2::zeros(),
-                cell: cell_size,
-                nx: 1,
-                ny: 1,
-                slack: 0.0,
+                cell: [cell_size; 2],
+                counts: [1, 1],
+                slack: [0.0; 2],
+                periodicity,
                 cell_start: vec![0, 0],
                 order: Vec::new(),
                 sorted: Vec::new(),
@@ -123,23 +162,35 @@ impl CellList {
             extent.x.is_finite() && extent.y.is_finite(),
             "positions must be finite"
         );
+        let period = periodicity.period;
         let cap = (4 * positions.len() + 64) as f64;
         let mut cell = cell_size * (1.0 + CELL_GUARD);
-        let counts = |cell: f64| ((extent.x / cell).floor() + 1.0, (extent.y / cell).floor() + 1.0);
-        let (mut fx, mut fy) = counts(cell);
+        let count = |cell: f64, a: usize| match period[a] {
+            Some(l) => (l / cell).floor().max(1.0),
+            None => (extent[a] / cell).floor() + 1.0,
+        };
+        let (mut fx, mut fy) = (count(cell, 0), count(cell, 1));
         while fx * fy > cap {
             cell *= (fx * fy / cap).sqrt().max(1.0 + 1e-6);
-            (fx, fy) = counts(cell);
+            (fx, fy) = (count(cell, 0), count(cell, 1));
         }
-        let (nx, ny) = (fx as usize, fy as usize);
-        let magnitude = lo.abs().max().max(hi.abs().max());
-        let slack = 8.0 * f64::EPSILON * (2.0 * magnitude / cell + 1.0);
+        let counts = [fx as usize, fy as usize];
+        let side = [0, 1].map(|a| period[a].map_or(cell, |l| l / counts[a] as f64));
+        let origin = Vec2::new(
+            if period[0].is_some() { 0.0 } else { lo.x },
+            if period[1].is_some() { 0.0 } else { lo.y },
+        );
+        let magnitude = period
+            .iter()
+            .flatten()
+            .fold(lo.abs().max().max(hi.abs().max()), |m, l| m.max(*l));
+        let slack = side.map(|h| 8.0 * f64::EPSILON * (2.0 * magnitude / h + 1.0));
         let mut grid = CellList {
-            origin: lo,
-            cell,
-            nx,
-            ny,
+            origin,
+            cell: side,
+            counts,
             slack,
+            periodicity,
             cell_start: Vec::new(),
             order: Vec::new(),
             sorted: Vec::new(),
@@ -150,18 +201,19 @@ impl CellList {
 
     /// Counting sort of the points by cell (stable: ascending index within a cell).
     fn bin(&mut self, positions: &[Vec2]) {
+        let [nx, ny] = self.counts;
         let ids: Vec<u32> = positions
             .par_iter()
             .map(|p| {
                 let (cx, cy) = self.cell_of(p);
-                (cy * self.nx + cx) as u32
+                (cy * nx + cx) as u32
             })
             .collect();
-        let mut start = vec![0usize; self.nx * self.ny + 1];
+        let mut start = vec![0usize; nx * ny + 1];
         for &c in &ids {
             start[c as usize + 1] += 1;
         }
-        for c in 0..self.nx * self.ny {
+        for c in 0..nx * ny {
             start[c + 1] += start[c];
         }
         let mut next = start.clone();
@@ -178,20 +230,21 @@ impl CellList {
         self.sorted = sorted;
     }
 
-    /// Cell coordinates of a point, clamped to the grid.
+    /// Cell coordinates of a point (wrapped in periodic directions), clamped to the grid.
     #[inline]
     fn cell_of(&self, p: &Vec2) -> (usize, usize) {
+        let p = self.periodicity.wrap(*p);
         let clamp = |u: f64, n: usize| (u.max(0.0) as usize).min(n - 1);
         (
-            clamp((p.x - self.origin.x) / self.cell, self.nx),
-            clamp((p.y - self.origin.y) / self.cell, self.ny),
+            clamp((p.x - self.origin.x) / self.cell[0], self.counts[0]),
+            clamp((p.y - self.origin.y) / self.cell[1], self.counts[1]),
         )
     }
 
-    /// Stencil half-width (in cells) that contains every point within `radius`.
-    fn reach(&self, radius: f64) -> usize {
-        let k = (radius / self.cell * (1.0 + 4.0 * f64::EPSILON) + 2.0 * self.slack).ceil();
-        (k as usize).min(self.nx.max(self.ny))
+    /// Stencil half-width (in cells) along axis `a` that contains every point within `radius`.
+    fn reach(&self, radius: f64, a: usize) -> usize {
+        let k = (radius / self.cell[a] * (1.0 + 4.0 * f64::EPSILON) + 2.0 * self.slack[a]).ceil();
+        (k as usize).min(self.counts[0].max(self.counts[1]))
     }
 
     /// Calls `visit(j)` for every member j of the family of point i, in cell order.
@@ -201,19 +254,23 @@ impl CellList {
         positions: &[Vec2],
         i: usize,
         radius2: f64,
-        reach: usize,
+        reach: [usize; 2],
         accept: &(impl Fn(usize) -> bool + Sync),
         mut visit: impl FnMut(u32),
     ) {
         let xi = &positions[i];
         let (cx, cy) = self.cell_of(xi);
-        let (x0, x1) = (cx.saturating_sub(reach), (cx + reach).min(self.nx - 1));
-        for yy in cy.saturating_sub(reach)..=(cy + reach).min(self.ny - 1) {
-            let row = yy * self.nx;
-            let span = self.cell_start[row + x0]..self.cell_start[row + x1 + 1];
-            for (xj, &j) in self.sorted[span.clone()].iter().zip(&self.order[span]) {
-                if within(xi, xj, radius2) && j as usize != i && accept(j as usize) {
-                    visit(j);
+        let [nx, ny] = self.counts;
+        let [px, py] = self.periodicity.period.map(|p| p.is_some());
+        let columns = around(cx, reach[0], nx, px);
+        for yy in around(cy, reach[1], ny, py).into_iter().flatten() {
+            let row = yy * nx;
+            for x in &columns {
+                let span = self.cell_start[row + x.start]..self.cell_start[row + x.end];
+                for (xj, &j) in self.sorted[span.clone()].iter().zip(&self.order[span]) {
+                    if within(&self.periodicity, xi, xj, radius2) && j as usize != i && accept(j as usize) {
+                        visit(j);
+                    }
                 }
             }
         }
@@ -250,7 +307,7 @@ impl CellList {
         );
         assert!(queries.start <= queries.end && queries.end <= positions.len());
         let radius2 = radius * radius;
-        let reach = self.reach(radius);
+        let reach = [self.reach(radius, 0), self.reach(radius, 1)];
         let first = queries.start;
         let rows = queries.len();
 
@@ -346,11 +403,13 @@ pub(crate) fn for_each_row_block<D: BondSlices, R: Send>(
     split(offsets, 0..rows, data, work)
 }
 
-/// O(N^2) oracle with the same semantics as [`CellList::search`], for tests and tiny problems.
+/// O(N^2) oracle with the same semantics as [`CellList::search`] on a list built with
+/// `periodicity`, for tests and tiny problems.
 pub fn naive_search(
     positions: &[Vec2],
     queries: Range<usize>,
     radius: f64,
+    periodicity: Periodicity,
     accept: impl Fn(usize) -> bool + Sync,
 ) -> NeighbourList {
     assert!(queries.start <= queries.end && queries.end <= positions.len());
@@ -359,7 +418,9 @@ pub fn naive_search(
         .into_par_iter()
         .map(|i| {
             (0..positions.len())
-                .filter(|&j| within(&positions[i], &positions[j], radius2) && j != i && accept(j))
+                .filter(|&j| {
+                    within(&periodicity, &positions[i], &positions[j], radius2) && j != i && accept(j)
+                })
                 .map(|j| j as u32)
                 .collect()
         })

@@ -2,7 +2,8 @@
 //!
 //! Madenci, Barut & Futch (2016) CMAME 304; Madenci, Barut & Dorduncu (2019), book; spec
 //! §2, Eqs. (1)–(13), discrete form §2.1, Eqs. (≈87)–(≈94). For point i with family H_i and
-//! bond xi_ij = x_j - x_i, derivatives are sums over the family in the difference form (Eq. 1),
+//! bond xi_ij = x_j - x_i (the minimum image in periodic directions, see `periodic`),
+//! derivatives are sums over the family in the difference form (Eq. 1),
 //!
 //!   (d^P f)_i = sum_j (f_j - f_i) g_N^P(xi_ij) V_j,
 //!
@@ -21,6 +22,7 @@
 //! the Laplacian, the Hessian and (for [`GradientOrder::Second`]) the gradient together.
 
 use crate::neighbours::{for_each_row_block, NeighbourList};
+use crate::periodic::Periodicity;
 use crate::Vec2;
 use nalgebra::{Const, DMatrix, DimMin, SMatrix, SVector};
 use std::ops::Range;
@@ -103,6 +105,7 @@ fn spd_inverse<const D: usize>(l: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
 /// What one row has to compute.
 struct RowJob<'a> {
     positions: &'a [Vec2],
+    periodicity: Periodicity,
     volumes: &'a [f64],
     inv_delta: f64,
     /// The 2x2 system gives the gradient.
@@ -117,7 +120,7 @@ impl RowJob<'_> {
     #[inline(always)]
     fn bond(&self, xi: &Vec2, j: u32) -> (Vec2, f64) {
         let j = j as usize;
-        let s = (self.positions[j] - xi) * self.inv_delta;
+        let s = self.periodicity.bond(*xi, self.positions[j]) * self.inv_delta;
         (s, (-4.0 * s.norm_squared()).exp() * self.volumes[j])
     }
 
@@ -214,7 +217,8 @@ fn bond_rows<'a, T>(out: &'a mut [T], bonds: &Range<usize>) -> &'a mut [T] {
 
 impl Operators {
     /// Rebuilds the requested operators for all rows of `neighbours`; row r is point
-    /// `first_query + r`, `volumes[j]` is V_j and `horizon` is delta. Reuses the allocations.
+    /// `first_query + r`, `volumes[j]` is V_j and `horizon` is delta; bonds are the minimum
+    /// images of `periodicity`. Reuses the allocations.
     pub fn rebuild(
         &mut self,
         positions: &[Vec2],
@@ -223,6 +227,7 @@ impl Operators {
         first_query: usize,
         horizon: f64,
         request: &OperatorRequest,
+        periodicity: Periodicity,
     ) {
         assert_eq!(positions.len(), volumes.len(), "one volume per point");
         assert!(first_query + neighbours.rows() <= positions.len());
@@ -240,6 +245,7 @@ impl Operators {
         let second_gradient = request.gradient == Some(GradientOrder::Second);
         let job = RowJob {
             positions,
+            periodicity,
             volumes,
             inv_delta: 1.0 / horizon,
             first: request.gradient == Some(GradientOrder::First),

@@ -6,9 +6,14 @@
 //! of fixed fictitious points, on the same lattice, wrap the box; they keep V = dx^2 and get their
 //! values from the boundary conditions (Eqs. 113–118, see `wall_bc`).
 //!
+//! Periodic directions (`domain.periodic`) have no wall layers: with periodic x there are only
+//! bottom and top layers, spanning exactly the period 0 < x < Lx (no corners); with periodic x
+//! and y there are no fictitious points at all. Bonds then follow [`MaterialPoints::periodicity`].
+//!
 //! Storage order: all fluid points first (row-major, y outer), then all wall points, so that a
 //! point index `i < n_fluid` is fluid and `i >= n_fluid` is fictitious.
 
+use crate::periodic::Periodicity;
 use crate::scene::{Scene, WallSide};
 use crate::Vec2;
 
@@ -48,6 +53,8 @@ pub struct MaterialPoints {
     pub spacing: f64,
     /// Horizon delta (m).
     pub horizon: f64,
+    /// Minimum-image bonds in the periodic directions of the scene.
+    pub periodicity: Periodicity,
 }
 
 impl MaterialPoints {
@@ -56,9 +63,10 @@ impl MaterialPoints {
         let dx = scene.domain.spacing;
         let [nx, ny] = scene.lattice_counts();
         let layers = scene.domain.wall_layers as i64;
+        let [lx, ly] = scene.domain.periodic.map(|p| if p { 0 } else { layers });
         let (nx, ny) = (nx as i64, ny as i64);
         let fluid_count = (nx * ny) as usize;
-        let wall_count = ((nx + 2 * layers) * (ny + 2 * layers)) as usize - fluid_count;
+        let wall_count = ((nx + 2 * lx) * (ny + 2 * ly)) as usize - fluid_count;
         let total = fluid_count + wall_count;
 
         let mut points = MaterialPoints {
@@ -72,6 +80,7 @@ impl MaterialPoints {
             size: scene.domain.size,
             spacing: dx,
             horizon: scene.domain.horizon * dx,
+            periodicity: Periodicity::new(scene.domain.size, scene.domain.periodic),
         };
         let centre = |i: i64, j: i64| Vec2::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
 
@@ -92,8 +101,8 @@ impl MaterialPoints {
                 points.volume.push(dx * dx);
             }
         }
-        for j in -layers..ny + layers {
-            for i in -layers..nx + layers {
+        for j in -ly..ny + ly {
+            for i in -lx..nx + lx {
                 let x_side = if i < 0 {
                     Some(WallSide::Left)
                 } else if i >= nx {

@@ -143,7 +143,7 @@ impl Simulation {
         let start = Instant::now();
         let points = &self.points;
         let radius = points.horizon * (1.0 + HORIZON_TOLERANCE);
-        let cells = CellList::build(&points.position, radius);
+        let cells = CellList::build(&points.position, radius, points.periodicity);
         let n_fluid = points.n_fluid;
         cells.search_into(
             &points.position,
@@ -173,6 +173,7 @@ impl Simulation {
             0,
             points.horizon,
             &self.plan.operators,
+            points.periodicity,
         );
         if let Some(heat) = self.heat.as_mut() {
             heat.walls.rebuild(points, &self.wall_neighbours);

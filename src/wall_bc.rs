@@ -29,6 +29,10 @@
 //! (|xi| <= delta inclusive). So fictitious families reach R = `wall_family_radius` = delta + dx:
 //! every fictitious point inside a fluid family gets a positive weight sum.
 //!
+//! Distances between points are minimum-image bonds (`points.periodicity`), so that the stencils
+//! of the bottom and top layers of a box periodic in x reach across the seam; periodic sides
+//! have no fictitious points, and a mirror image keeps the periodic coordinate of its point.
+//!
 //! Corner points lie behind two walls. They follow a Dirichlet wall over an insulated one (spec:
 //! "no-slip and Dirichlet dominate"), otherwise the wall they lie farther behind (ties: the bottom
 //! or top wall).
@@ -89,6 +93,7 @@ impl WallStencil {
         let h = points.horizon / 3.0;
         let cut = wall_family_radius(points) * (1.0 + 1e-6);
         let x = &points.position;
+        let bond = |from: Vec2, to: u32| points.periodicity.bond(from, x[to as usize]);
         let n_fluid = points.n_fluid;
         let mut coefficients = vec![0.0; neighbours.bonds()];
         let mut rows: Vec<&mut [f64]> = Vec::with_capacity(neighbours.rows());
@@ -106,7 +111,7 @@ impl WallStencil {
                 let members = neighbours.of(r);
                 let mut sum = 0.0;
                 for (a, &j) in row.iter_mut().zip(members) {
-                    *a = truncated_gaussian((x[j as usize] - xi).norm(), h, cut);
+                    *a = truncated_gaussian(bond(xi, j).norm(), h, cut);
                     sum += *a;
                 }
                 if sum <= 0.0 {
@@ -116,18 +121,14 @@ impl WallStencil {
                 let xm = mirror_image(points, sides[r], xi);
                 let nearest = members
                     .iter()
-                    .min_by(|&&a, &&b| {
-                        (x[a as usize] - xm)
-                            .norm_squared()
-                            .total_cmp(&(x[b as usize] - xm).norm_squared())
-                    })
+                    .min_by(|&&a, &&b| bond(xm, a).norm_squared().total_cmp(&bond(xm, b).norm_squared()))
                     .expect("a reached row has members");
                 let phase = points.phase[*nearest as usize];
                 if extrapolation == WallExtrapolation::Mirror {
                     return (true, false, phase);
                 }
-                let fitted = fit_at(xm, h, members, x, |j| points.phase[j as usize] == phase, row)
-                    || fit_at(xm, h, members, x, |_| true, row);
+                let fitted = fit_at(xm, h, members, &bond, |j| points.phase[j as usize] == phase, row)
+                    || fit_at(xm, h, members, &bond, |_| true, row);
                 (true, !fitted, phase)
             })
             .collect();
@@ -158,17 +159,18 @@ impl WallStencil {
 }
 
 /// Replace the weights `row` by the coefficients of a linear least-squares fit of the members,
-/// weighted by a Gaussian of width `h` around `xm` and evaluated at `xm`. Returns false (and
-/// leaves the weights) if the members span no plane.
+/// weighted by a Gaussian of width `h` around `xm` and evaluated at `xm`; `bond(xm, j)` is the
+/// bond from `xm` to member j. Returns false (and leaves the weights) if the members span no
+/// plane.
 fn fit_at(
     xm: Vec2,
     h: f64,
     members: &[u32],
-    x: &[Vec2],
+    bond: &impl Fn(Vec2, u32) -> Vec2,
     include: impl Fn(u32) -> bool,
     row: &mut [f64],
 ) -> bool {
-    let d = |j: u32| (x[j as usize] - xm) / h;
+    let d = |j: u32| bond(xm, j) / h;
     let p = |j: u32| Vector3::new(1.0, d(j).x, d(j).y);
     let w = |j: u32| {
         if include(j) {

@@ -1,6 +1,7 @@
 //! Cell-list neighbour search against the O(N^2) oracle.
 
 use pddo::neighbours::{naive_search, CellList, NeighbourList};
+use pddo::periodic::Periodicity;
 use pddo::Vec2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -25,9 +26,9 @@ fn check_with(
     cell: f64,
     accept: impl Fn(usize) -> bool + Sync + Copy,
 ) -> NeighbourList {
-    let grid = CellList::build(positions, cell);
+    let grid = CellList::build(positions, cell, Periodicity::NONE);
     let fast = grid.search(positions, queries.clone(), radius, accept);
-    let slow = naive_search(positions, queries.clone(), radius, accept);
+    let slow = naive_search(positions, queries.clone(), radius, Periodicity::NONE, accept);
     assert_eq!(fast, slow);
     assert_eq!(fast.rows(), queries.len());
     assert_eq!(fast.offsets().len(), queries.len() + 1);

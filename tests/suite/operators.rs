@@ -3,6 +3,7 @@
 use crate::neighbours::lattice;
 use pddo::neighbours::{CellList, NeighbourList};
 use pddo::operators::{GradientOrder, OperatorRequest, Operators};
+use pddo::periodic::Periodicity;
 use pddo::Vec2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -23,7 +24,7 @@ const SECOND: OperatorRequest = OperatorRequest {
 /// Families with the inclusive horizon 3 dx (1 + 1e-9).
 fn families(points: &[Vec2], dx: f64, queries: Range<usize>) -> NeighbourList {
     let radius = 3.0 * dx * (1.0 + 1e-9);
-    CellList::build(points, radius).search(points, queries, radius, |_| true)
+    CellList::build(points, radius, Periodicity::NONE).search(points, queries, radius, |_| true)
 }
 
 fn build(
@@ -35,7 +36,15 @@ fn build(
 ) -> (NeighbourList, Operators) {
     let list = families(points, dx, queries.clone());
     let mut ops = Operators::default();
-    ops.rebuild(points, volumes, &list, queries.start, 3.0 * dx, request);
+    ops.rebuild(
+        points,
+        volumes,
+        &list,
+        queries.start,
+        3.0 * dx,
+        request,
+        Periodicity::NONE,
+    );
     (list, ops)
 }
 
@@ -301,16 +310,16 @@ fn degenerate_families_are_reported_not_hidden() {
         gradient: Some(GradientOrder::First),
         ..OperatorRequest::default()
     };
-    ops.rebuild(&few, &volumes, &list, 0, 1.5, &gradient_only);
+    ops.rebuild(&few, &volumes, &list, 0, 1.5, &gradient_only, Periodicity::NONE);
     assert!(ops.degenerate.is_empty());
     assert!(ops.laplacian.is_empty() && ops.hessian.is_empty());
     let f: Vec<f64> = few.iter().map(|p| 3.0 * p.x - p.y).collect();
     assert!((ops.gradient_at(&list, 0, &f, 0) - Vec2::new(3.0, -1.0)).norm() < 1e-12);
-    ops.rebuild(&few, &volumes, &list, 0, 1.5, &ALL);
+    ops.rebuild(&few, &volumes, &list, 0, 1.5, &ALL, Periodicity::NONE);
     assert_eq!(ops.degenerate, vec![0]);
     assert!(ops.laplacian.iter().all(|v| v.is_finite()));
     let list = families(&few, 0.5, 3..4);
-    ops.rebuild(&few, &volumes, &list, 3, 1.5, &ALL);
+    ops.rebuild(&few, &volumes, &list, 3, 1.5, &ALL, Periodicity::NONE);
     assert_eq!((list.bonds(), ops.degenerate.clone()), (0, vec![0]));
 }
 
@@ -329,11 +338,19 @@ fn rebuild_reuse_gives_identical_results() {
         laplacian: true,
         ..OperatorRequest::default()
     };
-    ops.rebuild(&points, &volumes, &list, 0, 3.0 * dx, &lap_only);
+    ops.rebuild(
+        &points,
+        &volumes,
+        &list,
+        0,
+        3.0 * dx,
+        &lap_only,
+        Periodicity::NONE,
+    );
     assert!(ops.gradient.is_empty() && ops.hessian.is_empty());
     assert_eq!(ops.laplacian, fresh.laplacian);
     for _ in 0..2 {
-        ops.rebuild(&points, &volumes, &list, 0, 3.0 * dx, &ALL);
+        ops.rebuild(&points, &volumes, &list, 0, 3.0 * dx, &ALL, Periodicity::NONE);
         assert_eq!(ops.gradient, fresh.gradient);
         assert_eq!(ops.laplacian, fresh.laplacian);
         assert_eq!(ops.hessian, fresh.hessian);
