@@ -219,6 +219,10 @@ impl Operators {
     /// Rebuilds the requested operators for all rows of `neighbours`; row r is point
     /// `first_query + r`, `volumes[j]` is V_j and `horizon` is delta; bonds are the minimum
     /// images of `periodicity`. Reuses the allocations.
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the geometry, the rows and the request of one build; callers name them all"
+    )]
     pub fn rebuild(
         &mut self,
         positions: &[Vec2],

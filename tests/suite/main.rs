@@ -6,6 +6,7 @@ mod effects;
 mod neighbours;
 mod operators;
 mod output;
+mod periodic;
 mod points;
 mod scene;
 mod wall_bc;

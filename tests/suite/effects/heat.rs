@@ -4,12 +4,12 @@
 use crate::common::case;
 use pddo::solver::Simulation;
 
-const T_BOTTOM: f64 = 289.424;
-const T_TOP: f64 = 290.576;
-const L: f64 = 5.76e-3;
+pub(crate) const T_BOTTOM: f64 = 289.424;
+pub(crate) const T_TOP: f64 = 290.576;
+pub(crate) const L: f64 = 5.76e-3;
 
 /// Advance to `end` with the plan's dt, shortening the last step.
-fn advance(sim: &mut Simulation, end: f64) {
+pub(crate) fn advance(sim: &mut Simulation, end: f64) {
     while sim.time < end * (1.0 - 1e-12) {
         let dt = sim.plan.time_step.min(end - sim.time);
         sim.step(dt).unwrap_or_else(|e| panic!("{e}"));
@@ -17,7 +17,7 @@ fn advance(sim: &mut Simulation, end: f64) {
 }
 
 /// Spec §6.4: T(y, t) for a uniform initial T_bottom, Dirichlet bottom/top.
-fn series(y: f64, t: f64, alpha: f64) -> f64 {
+pub(crate) fn series(y: f64, t: f64, alpha: f64) -> f64 {
     let dt = T_TOP - T_BOTTOM;
     let mut sum = T_BOTTOM + dt * y / L;
     for n in 1..400 {

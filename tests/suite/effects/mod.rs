@@ -1,1 +1,1 @@
-mod heat;
+pub(crate) mod heat;
