@@ -86,10 +86,16 @@ pub struct CellList {
     sorted: Vec<Vec2>,
 }
 
-/// The membership test shared by every search: |bond(x_i, x_j)|^2 <= radius^2.
+/// The membership test shared by every search: |bond(x_i, x_j)|^2 <= radius^2. `PERIODIC =
+/// false` skips the minimum image, which is the identity without periodic directions (a faster
+/// path for the same bits).
 #[inline(always)]
-fn within(periodicity: &Periodicity, xi: &Vec2, xj: &Vec2, radius2: f64) -> bool {
-    let d = periodicity.bond(*xi, *xj);
+fn within<const PERIODIC: bool>(periodicity: &Periodicity, xi: &Vec2, xj: &Vec2, radius2: f64) -> bool {
+    let d = if PERIODIC {
+        periodicity.bond(*xi, *xj)
+    } else {
+        xj - xi
+    };
     d.x * d.x + d.y * d.y <= radius2
 }
 
@@ -205,7 +211,7 @@ impl CellList {
         let ids: Vec<u32> = positions
             .par_iter()
             .map(|p| {
-                let (cx, cy) = self.cell_of(p);
+                let (cx, cy) = self.cell_of::<true>(p);
                 (cy * nx + cx) as u32
             })
             .collect();
@@ -230,10 +236,11 @@ impl CellList {
         self.sorted = sorted;
     }
 
-    /// Cell coordinates of a point (wrapped in periodic directions), clamped to the grid.
+    /// Cell coordinates of a point (wrapped in periodic directions if `PERIODIC`), clamped to
+    /// the grid.
     #[inline]
-    fn cell_of(&self, p: &Vec2) -> (usize, usize) {
-        let p = self.periodicity.wrap(*p);
+    fn cell_of<const PERIODIC: bool>(&self, p: &Vec2) -> (usize, usize) {
+        let p = if PERIODIC { self.periodicity.wrap(*p) } else { *p };
         let clamp = |u: f64, n: usize| (u.max(0.0) as usize).min(n - 1);
         (
             clamp((p.x - self.origin.x) / self.cell[0], self.counts[0]),
@@ -247,9 +254,10 @@ impl CellList {
         (k as usize).min(self.counts[0].max(self.counts[1]))
     }
 
-    /// Calls `visit(j)` for every member j of the family of point i, in cell order.
+    /// Calls `visit(j)` for every member j of the family of point i, in cell order. `PERIODIC`
+    /// must be true if the list has a periodic direction.
     #[inline]
-    fn family(
+    fn family<const PERIODIC: bool>(
         &self,
         positions: &[Vec2],
         i: usize,
@@ -259,7 +267,7 @@ impl CellList {
         mut visit: impl FnMut(u32),
     ) {
         let xi = &positions[i];
-        let (cx, cy) = self.cell_of(xi);
+        let (cx, cy) = self.cell_of::<PERIODIC>(xi);
         let [nx, ny] = self.counts;
         let [px, py] = self.periodicity.period.map(|p| p.is_some());
         let columns = around(cx, reach[0], nx, px);
@@ -268,7 +276,10 @@ impl CellList {
             for x in &columns {
                 let span = self.cell_start[row + x.start]..self.cell_start[row + x.end];
                 for (xj, &j) in self.sorted[span.clone()].iter().zip(&self.order[span]) {
-                    if within(&self.periodicity, xi, xj, radius2) && j as usize != i && accept(j as usize) {
+                    if within::<PERIODIC>(&self.periodicity, xi, xj, radius2)
+                        && j as usize != i
+                        && accept(j as usize)
+                    {
                         visit(j);
                     }
                 }
@@ -308,6 +319,7 @@ impl CellList {
         assert!(queries.start <= queries.end && queries.end <= positions.len());
         let radius2 = radius * radius;
         let reach = [self.reach(radius, 0), self.reach(radius, 1)];
+        let periodic = self.periodicity != Periodicity::NONE;
         let first = queries.start;
         let rows = queries.len();
 
@@ -319,7 +331,12 @@ impl CellList {
             .for_each(|(chunk, counts)| {
                 for (k, count) in counts.iter_mut().enumerate() {
                     let i = first + chunk * ROWS_PER_TASK + k;
-                    self.family(positions, i, radius2, reach, &accept, |_| *count += 1);
+                    let visit = |_| *count += 1;
+                    if periodic {
+                        self.family::<true>(positions, i, radius2, reach, &accept, visit);
+                    } else {
+                        self.family::<false>(positions, i, radius2, reach, &accept, visit);
+                    }
                 }
             });
         for r in 0..rows {
@@ -333,10 +350,15 @@ impl CellList {
             for r in rows {
                 let slot = &mut block[out.offsets[r] - base..out.offsets[r + 1] - base];
                 let mut n = 0;
-                self.family(positions, first + r, radius2, reach, &accept, |j| {
+                let visit = |j| {
                     slot[n] = j;
                     n += 1;
-                });
+                };
+                if periodic {
+                    self.family::<true>(positions, first + r, radius2, reach, &accept, visit);
+                } else {
+                    self.family::<false>(positions, first + r, radius2, reach, &accept, visit);
+                }
                 debug_assert_eq!(n, slot.len(), "accept must be deterministic");
                 slot.sort_unstable();
             }
@@ -419,7 +441,7 @@ pub fn naive_search(
         .map(|i| {
             (0..positions.len())
                 .filter(|&j| {
-                    within(&periodicity, &positions[i], &positions[j], radius2) && j != i && accept(j)
+                    within::<true>(&periodicity, &positions[i], &positions[j], radius2) && j != i && accept(j)
                 })
                 .map(|j| j as u32)
                 .collect()
