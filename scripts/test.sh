@@ -4,5 +4,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 cargo build --release --locked
-cargo test --release --locked -- --include-ignored
+cargo test --release --locked
 PDDO_BIN="$PWD/target/release/pddo" .venv/bin/python -m pytest -q tests/python

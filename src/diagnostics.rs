@@ -37,24 +37,40 @@ pub fn flow(
     initial_mass: f64,
 ) -> Vec<(String, Value)> {
     let n = points.n_fluid;
-    let (Some(velocity), Some(density), Some(pressure)) = (&fields.velocity, &fields.density, &fields.pressure)
+    let (Some(velocity), Some(density), Some(pressure)) =
+        (&fields.velocity, &fields.density, &fields.pressure)
     else {
         return Vec::new();
     };
     let phase = &points.phase;
     let rest = |i: usize| scene.fluids[phase[i] as usize].density;
-    let kinetic: f64 = (0..n).into_par_iter().map(|i| 0.5 * points.mass[i] * velocity[i].norm_squared()).sum();
-    let max_speed = velocity[..n].par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max);
-    let deviation = (0..n).into_par_iter().map(|i| (density[i] / rest(i) - 1.0).abs()).reduce(|| 0.0, f64::max);
+    let kinetic: f64 = (0..n)
+        .into_par_iter()
+        .map(|i| 0.5 * points.mass[i] * velocity[i].norm_squared())
+        .sum();
+    let max_speed = velocity[..n]
+        .par_iter()
+        .map(|v| v.norm())
+        .reduce(|| 0.0, f64::max);
+    let deviation = (0..n)
+        .into_par_iter()
+        .map(|i| (density[i] / rest(i) - 1.0).abs())
+        .reduce(|| 0.0, f64::max);
     let mass: f64 = points.mass[..n].iter().sum();
     let volume: f64 = points.volume[..n].iter().sum();
     let [lx, ly] = points.size;
-    let outside = points.position[..n].iter().filter(|x| x.x < 0.0 || x.x > lx || x.y < 0.0 || x.y > ly).count();
+    let outside = points.position[..n]
+        .iter()
+        .filter(|x| x.x < 0.0 || x.x > lx || x.y < 0.0 || x.y > ly)
+        .count();
     let mut out = vec![
         ("kinetic_energy".to_string(), json!(kinetic)),
         ("max_speed".to_string(), json!(max_speed)),
         ("max_density_deviation".to_string(), json!(deviation)),
-        ("mass_error".to_string(), json!((mass - initial_mass).abs() / initial_mass)),
+        (
+            "mass_error".to_string(),
+            json!((mass - initial_mass).abs() / initial_mass),
+        ),
         ("volume_error".to_string(), json!(volume / (lx * ly) - 1.0)),
         ("points_outside".to_string(), json!(outside)),
     ];
@@ -69,12 +85,22 @@ pub fn flow(
         s.volume += points.volume[i];
         s.first_moment += m * points.position[i];
         s.momentum += m * velocity[i];
-        if neighbours.of(i).iter().all(|&j| (j as usize) < n && phase[j as usize] == phase[i]) {
+        if neighbours
+            .of(i)
+            .iter()
+            .all(|&j| (j as usize) < n && phase[j as usize] == phase[i])
+        {
             s.bulk_pressure += pressure[i];
             s.bulk_points += 1;
         }
     }
-    let bulk = |s: &PhaseSums| if s.bulk_points > 0 { s.bulk_pressure / s.bulk_points as f64 } else { f64::NAN };
+    let bulk = |s: &PhaseSums| {
+        if s.bulk_points > 0 {
+            s.bulk_pressure / s.bulk_points as f64
+        } else {
+            f64::NAN
+        }
+    };
     let outer = bulk(&sums[0]);
     for (k, fluid) in scene.fluids.iter().enumerate().skip(1) {
         let s = &sums[k];
@@ -89,7 +115,10 @@ pub fn flow(
         let u = s.momentum / s.mass;
         out.push((key("velocity"), json!([u.x, u.y])));
         out.push((key("pressure"), json!(bulk(s))));
-        out.push((key("roundness"), json!(roundness(points, neighbours, k as u8, centroid))));
+        out.push((
+            key("roundness"),
+            json!(roundness(points, neighbours, k as u8, centroid)),
+        ));
         out.push((format!("pressure_jump.{}", fluid.name), json!(bulk(s) - outer)));
     }
     out
@@ -104,7 +133,13 @@ fn roundness(points: &MaterialPoints, neighbours: &NeighbourList, phase: u8, cen
         .filter(|&i| {
             neighbours.of(i).iter().any(|&j| {
                 let j = j as usize;
-                j < n && points.phase[j] != phase && (points.position[j] - points.position[i]).norm() < reach
+                j < n
+                    && points.phase[j] != phase
+                    && points
+                        .periodicity
+                        .bond(points.position[i], points.position[j])
+                        .norm()
+                        < reach
             })
         })
         .map(|i| (points.position[i] - centroid).norm())

@@ -9,6 +9,7 @@ pub mod mls;
 pub mod neighbours;
 pub mod operators;
 pub mod output;
+pub mod periodic;
 pub mod plan;
 pub mod points;
 pub mod run;

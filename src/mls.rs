@@ -59,7 +59,11 @@ struct RowJob<'a> {
 impl RowJob<'_> {
     /// Dimensionless offset [1, x_ij / h, y_ij / h] of member j from point i.
     fn basis(&self, i: usize, j: usize) -> Vector3<f64> {
-        let d = (self.points.position[i] - self.points.position[j]) / self.h;
+        let d = self
+            .points
+            .periodicity
+            .bond(self.points.position[j], self.points.position[i])
+            / self.h;
         Vector3::new(1.0, d.x, d.y)
     }
 
@@ -75,7 +79,10 @@ impl RowJob<'_> {
             let j = j as usize;
             *w = 0.0;
             if j < n_fluid && points.phase[j] == points.phase[i] {
-                let r = (points.position[i] - points.position[j]).norm();
+                let r = points
+                    .periodicity
+                    .bond(points.position[j], points.position[i])
+                    .norm();
                 *w = truncated_gaussian(r, self.h, self.cut) * points.volume[j];
             }
             if *w > 0.0 {

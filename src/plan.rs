@@ -42,11 +42,19 @@ impl Plan {
                 ));
             }
             if scene.effects.flow.is_none() {
-                return Err(SceneError::new(&scene.source, "effects.surface_tension", "needs [effects.flow]"));
+                return Err(SceneError::new(
+                    &scene.source,
+                    "effects.surface_tension",
+                    "needs [effects.flow]",
+                ));
             }
         }
         if scene.effects.gravity.is_some() && scene.effects.flow.is_none() {
-            return Err(SceneError::new(&scene.source, "effects.gravity", "needs [effects.flow]"));
+            return Err(SceneError::new(
+                &scene.source,
+                "effects.gravity",
+                "needs [effects.flow]",
+            ));
         }
         let effects = scene.effects.enabled();
         let mut terms = Vec::new();
@@ -97,7 +105,9 @@ impl Plan {
         plan.dt_limits = plan.limits(scene, initial_speed);
         plan.time_step = match scene.numerics.time_step {
             Some(dt) => dt,
-            None => plan.adaptive(&plan.dt_limits).unwrap_or(scene.run.end_time.max(scene.run.output_interval)),
+            None => plan
+                .adaptive(&plan.dt_limits)
+                .unwrap_or(scene.run.end_time.max(scene.run.output_interval)),
         };
         Ok(plan)
     }

@@ -13,7 +13,13 @@ use crate::Vec2;
 use rayon::prelude::*;
 
 /// Shift the fluid points; `scratch` holds the shifts (reused between steps).
-pub fn shift(points: &mut MaterialPoints, neighbours: &NeighbourList, c: f64, alpha: f64, scratch: &mut Vec<Vec2>) {
+pub fn shift(
+    points: &mut MaterialPoints,
+    neighbours: &NeighbourList,
+    c: f64,
+    alpha: f64,
+    scratch: &mut Vec<Vec2>,
+) {
     let n_fluid = points.n_fluid;
     let cap = 0.2 * points.spacing;
     let x = &points.position;
@@ -25,18 +31,23 @@ pub fn shift(points: &mut MaterialPoints, neighbours: &NeighbourList, c: f64, al
             return;
         }
         let xi = x[i];
-        let mean = members.iter().map(|&j| (x[j as usize] - xi).norm()).sum::<f64>() / members.len() as f64;
+        let bond = |j: u32| points.periodicity.bond(xi, x[j as usize]);
+        let mean = members.iter().map(|&j| bond(j).norm()).sum::<f64>() / members.len() as f64;
         let mut u = Vec2::zeros();
         for &j in members {
-            let bond = x[j as usize] - xi;
-            let r = bond.norm();
+            let b = bond(j);
+            let r = b.norm();
             if r > 0.0 {
-                u -= (mean * mean / (r * r)) * bond / r;
+                u -= (mean * mean / (r * r)) * b / r;
             }
         }
         let d = c * alpha * u;
         let norm = d.norm();
         *du = if norm > cap { d * (cap / norm) } else { d };
     });
-    points.position[..n_fluid].par_iter_mut().zip(scratch.par_iter()).for_each(|(x, du)| *x += du);
+    let periodicity = points.periodicity;
+    points.position[..n_fluid]
+        .par_iter_mut()
+        .zip(scratch.par_iter())
+        .for_each(|(x, du)| *x = periodicity.wrap(*x + du));
 }

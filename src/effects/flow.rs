@@ -26,11 +26,31 @@ use rayon::prelude::*;
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[
-    Term { effect: "flow", name: "continuity -rho sum (v_j - v_i) . g1 V_j", equation: "Eq. 95" },
-    Term { effect: "flow", name: "linear equation of state, common background pressure", equation: "Eqs. 96-97" },
-    Term { effect: "flow", name: "pressure gradient -(1/rho) sum w_ij (p_j - p_i) g1 V_j", equation: "§5.5" },
-    Term { effect: "flow", name: "viscosity (1/rho) sum mu_ij (v_j - v_i) (g2^20 + g2^02) V_j", equation: "Eqs. 109-110" },
-    Term { effect: "flow", name: "velocity Verlet, shifting, MLS smoothing", equation: "§5.9, Eqs. 128-141" },
+    Term {
+        effect: "flow",
+        name: "continuity -rho sum (v_j - v_i) . g1 V_j",
+        equation: "Eq. 95",
+    },
+    Term {
+        effect: "flow",
+        name: "linear equation of state, common background pressure",
+        equation: "Eqs. 96-97",
+    },
+    Term {
+        effect: "flow",
+        name: "pressure gradient -(1/rho) sum w_ij (p_j - p_i) g1 V_j",
+        equation: "§5.5",
+    },
+    Term {
+        effect: "flow",
+        name: "viscosity (1/rho) sum mu_ij (v_j - v_i) (g2^20 + g2^02) V_j",
+        equation: "Eqs. 109-110",
+    },
+    Term {
+        effect: "flow",
+        name: "velocity Verlet, shifting, MLS smoothing",
+        equation: "§5.9, Eqs. 128-141",
+    },
 ];
 
 /// Target maximum density variation eta of Eq. 34.
@@ -53,10 +73,16 @@ impl FlowModel {
     pub fn new(scene: &Scene) -> Result<FlowModel, SceneError> {
         let rho0: Vec<f64> = scene.fluids.iter().map(|f| f.density).collect();
         let dense = rho0.iter().copied().fold(0.0, f64::max);
-        let given = scene.fluids.iter().filter_map(|f| Some(f.density * f.sound_speed?.powi(2)));
+        let given = scene
+            .fluids
+            .iter()
+            .filter_map(|f| Some(f.density * f.sound_speed?.powi(2)));
         let given_scale = given.fold(0.0, f64::max);
         let (scale, origin) = if given_scale > 0.0 {
-            (given_scale, "B = max rho0 c0^2 of the fluids that give sound_speed (Eq. 38)".to_string())
+            (
+                given_scale,
+                "B = max rho0 c0^2 of the fluids that give sound_speed (Eq. 38)".to_string(),
+            )
         } else {
             let (dp, why) = driving_pressure(scene);
             let v = max_prescribed_speed(scene);
@@ -70,9 +96,15 @@ impl FlowModel {
                 ));
             }
             if dp / ETA >= kinematic {
-                (dp / ETA, format!("B = Delta p / 0.01 with Delta p = {dp:.4e} Pa ({why}) (Eqs. 34/38)"))
+                (
+                    dp / ETA,
+                    format!("B = Delta p / 0.01 with Delta p = {dp:.4e} Pa ({why}) (Eqs. 34/38)"),
+                )
             } else {
-                (kinematic, format!("B = rho0 (10 |v|max)^2 with |v|max = {v:.4e} m/s (Eqs. 34/38)"))
+                (
+                    kinematic,
+                    format!("B = rho0 (10 |v|max)^2 with |v|max = {v:.4e} m/s (Eqs. 34/38)"),
+                )
             }
         };
         let sound_speed = scene
@@ -83,7 +115,11 @@ impl FlowModel {
         Ok(FlowModel {
             rest_density: rho0,
             sound_speed,
-            viscosity: scene.fluids.iter().map(|f| f.viscosity.expect("validated: flow needs viscosity")).collect(),
+            viscosity: scene
+                .fluids
+                .iter()
+                .map(|f| f.viscosity.expect("validated: flow needs viscosity"))
+                .collect(),
             background_pressure: ETA * scale,
             pressure_sum: scene.numerics.pressure_sum,
             sound_speed_origin: origin,
@@ -150,7 +186,11 @@ impl FlowModel {
                 let j = j as usize;
                 let (mu_ij, rho_j) = if j < n_fluid {
                     let mu_j = self.viscosity[phase[j] as usize];
-                    let mu = if mu_i + mu_j > 0.0 { 2.0 * mu_i * mu_j / (mu_i + mu_j) } else { 0.0 };
+                    let mu = if mu_i + mu_j > 0.0 {
+                        2.0 * mu_i * mu_j / (mu_i + mu_j)
+                    } else {
+                        0.0
+                    };
                     (mu, density[j])
                 } else {
                     (mu_i, rho_i)
@@ -189,7 +229,11 @@ impl FlowModel {
             DtLimit {
                 effect: "flow",
                 name: "viscous 0.125 dx^2 / nu_max (Eq. 124)",
-                value: if nu > 0.0 { 0.125 * spacing * spacing / nu } else { f64::INFINITY },
+                value: if nu > 0.0 {
+                    0.125 * spacing * spacing / nu
+                } else {
+                    f64::INFINITY
+                },
             },
         ]
     }
@@ -211,7 +255,8 @@ fn driving_pressure(scene: &Scene) -> (f64, String) {
     }
     if let Some(g) = &scene.effects.gravity {
         let dense = scene.fluids.iter().map(|f| f.density).fold(0.0, f64::max);
-        let hydrostatic = dense * Vec2::new(g.acceleration[0], g.acceleration[1]).norm() * scene.domain.size[1];
+        let hydrostatic =
+            dense * Vec2::new(g.acceleration[0], g.acceleration[1]).norm() * scene.domain.size[1];
         if hydrostatic > dp {
             dp = hydrostatic;
             why = "hydrostatic rho g H".to_string();

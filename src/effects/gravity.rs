@@ -14,7 +14,11 @@ pub const TERMS: &[Term] = &[Term {
 
 /// The body acceleration of the scene (zero without gravity).
 pub fn body(scene: &Scene) -> Vec2 {
-    scene.effects.gravity.as_ref().map_or(Vec2::zeros(), |g| Vec2::new(g.acceleration[0], g.acceleration[1]))
+    scene
+        .effects
+        .gravity
+        .as_ref()
+        .map_or(Vec2::zeros(), |g| Vec2::new(g.acceleration[0], g.acceleration[1]))
 }
 
 /// Eq. 127 (infinite for a zero acceleration).
@@ -23,6 +27,10 @@ pub fn limit(spacing: f64, body: Vec2) -> DtLimit {
     DtLimit {
         effect: "gravity",
         name: "body force 0.25 sqrt(dx / |b|) (Eq. 127)",
-        value: if b > 0.0 { 0.25 * (spacing / b).sqrt() } else { f64::INFINITY },
+        value: if b > 0.0 {
+            0.25 * (spacing / b).sqrt()
+        } else {
+            f64::INFINITY
+        },
     }
 }

@@ -132,7 +132,8 @@ impl InterfaceInput<'_> {
         let mut all = 0.0;
         for (b, &j) in self.neighbours.range(i).zip(self.neighbours.of(i)) {
             let j = j as usize;
-            let weight = w.at((points.position[j] - xi).norm_squared() * inv_delta2) * points.volume[j];
+            let weight = w.at(points.periodicity.bond(xi, points.position[j]).norm_squared() * inv_delta2)
+                * points.volume[j];
             all += weight;
             if j < points.n_fluid && reliable[j] {
                 kept += weight;

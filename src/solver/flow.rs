@@ -57,13 +57,23 @@ impl FlowState {
     ) -> FlowState {
         let n = points.n_fluid;
         let mut rest: Vec<f64> = (0..points.len())
-            .map(|i| if i < n { model.rest_density[points.phase[i] as usize] } else { 0.0 })
+            .map(|i| {
+                if i < n {
+                    model.rest_density[points.phase[i] as usize]
+                } else {
+                    0.0
+                }
+            })
             .collect();
         if body.x == 0.0 && body.y != 0.0 {
             hydrostatic_density(scene, &model, points, body.y, &mut rest);
         }
         let v0 = Vec2::new(scene.initial.velocity[0], scene.initial.velocity[1]);
-        fields.velocity = Some((0..points.len()).map(|i| if i < n { v0 } else { Vec2::zeros() }).collect());
+        fields.velocity = Some(
+            (0..points.len())
+                .map(|i| if i < n { v0 } else { Vec2::zeros() })
+                .collect(),
+        );
         fields.pressure = Some(vec![model.background_pressure; points.len()]);
         fields.density = Some(rest);
         let surface = scene.effects.surface_tension.as_ref().map(|st| {
@@ -82,7 +92,12 @@ impl FlowState {
             }
         });
         FlowState {
-            walls: FlowWalls::new(points, &scene.walls, walls_nbrs, scene.numerics.wall_extrapolation),
+            walls: FlowWalls::new(
+                points,
+                &scene.walls,
+                walls_nbrs,
+                scene.numerics.wall_extrapolation,
+            ),
             initial_mass: points.mass[..n].iter().sum(),
             model,
             body,
@@ -95,26 +110,34 @@ impl FlowState {
     }
 
     /// Velocity, pressure and density of the fictitious points.
-    pub(super) fn boundary_values(&self, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) {
+    pub(super) fn boundary_values(
+        &self,
+        points: &MaterialPoints,
+        walls_nbrs: &NeighbourList,
+        fields: &mut Fields,
+    ) {
         let n = points.n_fluid;
         let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
         self.walls.apply_velocity(walls_nbrs, velocity, n);
         let density = fields.density.as_mut().expect("flow allocates density");
         self.walls.apply_zero_gradient(walls_nbrs, density, n);
         let pressure = fields.pressure.as_mut().expect("flow allocates pressure");
-        self.walls.apply_pressure(points, walls_nbrs, &density[..n], self.body, pressure);
+        self.walls
+            .apply_pressure(points, walls_nbrs, &density[..n], self.body, pressure);
     }
 
     /// drho/dt at step n (Eq. 95).
     pub(super) fn continuity(&mut self, neighbours: &NeighbourList, operators: &Operators, fields: &Fields) {
         let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
         let density = fields.density.as_ref().expect("flow allocates density");
-        self.model.continuity(neighbours, operators, velocity, density, &mut self.density_rate);
+        self.model
+            .continuity(neighbours, operators, velocity, density, &mut self.density_rate);
     }
 
     /// v* = v + dt/2 a; x += dt v*.
     pub(super) fn half_kick_and_drift(&self, dt: f64, points: &mut MaterialPoints, fields: &mut Fields) {
         let n = points.n_fluid;
+        let periodicity = points.periodicity;
         let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
         velocity[..n]
             .par_iter_mut()
@@ -122,7 +145,7 @@ impl FlowState {
             .zip(self.acceleration.par_iter())
             .for_each(|((v, x), a)| {
                 *v += 0.5 * dt * a;
-                *x += dt * *v;
+                *x = periodicity.wrap(*x + dt * *v);
             });
     }
 
@@ -153,7 +176,8 @@ impl FlowState {
     pub(super) fn equation_of_state(&self, points: &MaterialPoints, fields: &mut Fields) {
         let density = fields.density.as_ref().expect("flow allocates density");
         let pressure = fields.pressure.as_mut().expect("flow allocates pressure");
-        self.model.equation_of_state(points, &density[..points.n_fluid], pressure);
+        self.model
+            .equation_of_state(points, &density[..points.n_fluid], pressure);
     }
 
     /// Every force into the one acceleration array.
@@ -182,12 +206,20 @@ impl FlowState {
         let computed = Instant::now();
         timings.flow += computed - start;
         if let Some(surface) = self.surface.as_mut() {
-            let input = InterfaceInput { points, density, neighbours, operators, colour: surface.colour };
+            let input = InterfaceInput {
+                points,
+                density,
+                neighbours,
+                operators,
+                colour: surface.colour,
+            };
             surface.interface.detect(&input);
             surface.normals.copy_from_slice(&surface.interface.normal);
             surface.interface.curvature_from(&input, &surface.normals);
             surface.force.iter_mut().for_each(|f| *f = Vec2::zeros());
-            surface.interface.add_normal_force(&surface.gamma, &surface.normals, &mut surface.force);
+            surface
+                .interface
+                .add_normal_force(&surface.gamma, &surface.normals, &mut surface.force);
             self.acceleration
                 .par_iter_mut()
                 .zip(surface.force.par_iter().zip(density.par_iter()))
@@ -206,7 +238,10 @@ impl FlowState {
     ) {
         let n = points.n_fluid;
         let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
-        velocity[..n].par_iter_mut().zip(self.acceleration.par_iter()).for_each(|(v, a)| *v += 0.5 * dt * a);
+        velocity[..n]
+            .par_iter_mut()
+            .zip(self.acceleration.par_iter())
+            .for_each(|(v, a)| *v += 0.5 * dt * a);
         self.walls.apply_velocity(walls_nbrs, velocity, n);
     }
 
@@ -219,8 +254,14 @@ impl FlowState {
         fields: &mut Fields,
     ) {
         self.mls.rebuild(points, neighbours);
-        self.mls.smooth(neighbours, fields.density.as_mut().expect("flow allocates density"));
-        self.mls.smooth(neighbours, fields.velocity.as_mut().expect("flow allocates velocity"));
+        self.mls.smooth(
+            neighbours,
+            fields.density.as_mut().expect("flow allocates density"),
+        );
+        self.mls.smooth(
+            neighbours,
+            fields.velocity.as_mut().expect("flow allocates velocity"),
+        );
         self.equation_of_state(points, fields);
         self.boundary_values(points, walls_nbrs, fields);
     }
@@ -243,7 +284,11 @@ impl FlowState {
 
     /// A non-finite value, a density off by more than 50 %, a speed above the largest sound
     /// speed or a fluid point more than one spacing outside the box: (field, point, value).
-    pub(super) fn check(&self, points: &MaterialPoints, fields: &Fields) -> Option<(&'static str, usize, f64)> {
+    pub(super) fn check(
+        &self,
+        points: &MaterialPoints,
+        fields: &Fields,
+    ) -> Option<(&'static str, usize, f64)> {
         let n = points.n_fluid;
         let density = fields.density.as_ref()?;
         let velocity = fields.velocity.as_ref()?;
@@ -260,7 +305,11 @@ impl FlowState {
             } else if !speed.is_finite() || speed > c_max {
                 Some(("speed", i, speed))
             } else if !(x.x >= -margin && x.x <= lx + margin && x.y >= -margin && x.y <= ly + margin) {
-                Some(("distance outside the box", i, (x.x.min(x.y)).min(lx - x.x).min(ly - x.y)))
+                Some((
+                    "distance outside the box",
+                    i,
+                    (x.x.min(x.y)).min(lx - x.x).min(ly - x.y),
+                ))
             } else {
                 None
             }
@@ -270,10 +319,20 @@ impl FlowState {
 
 /// rho = rho0 + (p - p0) / c0^2 with p the hydrostatic pressure of each lattice column (points
 /// still on their initial lattice, fluid points stored row by row), zero at the free end.
-fn hydrostatic_density(scene: &Scene, model: &FlowModel, points: &MaterialPoints, gy: f64, density: &mut [f64]) {
+fn hydrostatic_density(
+    scene: &Scene,
+    model: &FlowModel,
+    points: &MaterialPoints,
+    gy: f64,
+    density: &mut [f64],
+) {
     let [nx, ny] = scene.lattice_counts();
     let dx = points.spacing;
-    let rows: Vec<usize> = if gy < 0.0 { (0..ny).rev().collect() } else { (0..ny).collect() };
+    let rows: Vec<usize> = if gy < 0.0 {
+        (0..ny).rev().collect()
+    } else {
+        (0..ny).collect()
+    };
     for i in 0..nx {
         let mut above = 0.0;
         for &j in &rows {

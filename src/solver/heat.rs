@@ -29,10 +29,23 @@ pub(super) struct HeatState {
 
 impl HeatState {
     /// Allocates the temperature field and fills it with the initial and wall values.
-    pub(super) fn new(scene: &Scene, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) -> HeatState {
-        let initial = scene.initial.temperature.expect("validated: heat needs initial.temperature");
+    pub(super) fn new(
+        scene: &Scene,
+        points: &MaterialPoints,
+        walls_nbrs: &NeighbourList,
+        fields: &mut Fields,
+    ) -> HeatState {
+        let initial = scene
+            .initial
+            .temperature
+            .expect("validated: heat needs initial.temperature");
         let mut temperature: Vec<f64> = points.position.iter().map(|x| initial.at([x.x, x.y])).collect();
-        let walls = TemperatureWalls::new(points, &scene.walls, walls_nbrs, scene.numerics.wall_extrapolation);
+        let walls = TemperatureWalls::new(
+            points,
+            &scene.walls,
+            walls_nbrs,
+            scene.numerics.wall_extrapolation,
+        );
         walls.apply(walls_nbrs, &mut temperature, points.n_fluid);
         let model = HeatConduction::new(scene, points, walls.mirror_phase());
         let initial_energy = model.energy(points, &temperature);
@@ -62,8 +75,14 @@ impl HeatState {
     ) {
         let start = Instant::now();
         let temperature = fields.temperature.as_ref().expect("heat allocates temperature");
-        self.wall_heat_rate =
-            self.model.rate(points, neighbours, operators, temperature, &self.dirichlet, &mut self.rate);
+        self.wall_heat_rate = self.model.rate(
+            points,
+            neighbours,
+            operators,
+            temperature,
+            &self.dirichlet,
+            &mut self.rate,
+        );
         timings.heat += start.elapsed();
     }
 
@@ -79,7 +98,10 @@ impl HeatState {
         let start = Instant::now();
         self.wall_heat += self.wall_heat_rate * dt;
         let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
-        temperature[..points.n_fluid].par_iter_mut().zip(&self.rate).for_each(|(t, r)| *t += dt * r);
+        temperature[..points.n_fluid]
+            .par_iter_mut()
+            .zip(&self.rate)
+            .for_each(|(t, r)| *t += dt * r);
         let updated = Instant::now();
         timings.update += updated - start;
         self.walls.apply(walls_nbrs, temperature, points.n_fluid);
@@ -87,13 +109,22 @@ impl HeatState {
     }
 
     /// Wall values only (after the points moved).
-    pub(super) fn boundary_values(&self, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) {
+    pub(super) fn boundary_values(
+        &self,
+        points: &MaterialPoints,
+        walls_nbrs: &NeighbourList,
+        fields: &mut Fields,
+    ) {
         let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
         self.walls.apply(walls_nbrs, temperature, points.n_fluid);
     }
 
     /// The worst point outside the bounds, if any: (field, point, value).
-    pub(super) fn check(&self, points: &MaterialPoints, fields: &Fields) -> Option<(&'static str, usize, f64)> {
+    pub(super) fn check(
+        &self,
+        points: &MaterialPoints,
+        fields: &Fields,
+    ) -> Option<(&'static str, usize, f64)> {
         let temperature = fields.temperature.as_ref()?;
         let (low, high) = self.bounds;
         temperature[..points.n_fluid]
@@ -112,8 +143,14 @@ impl HeatState {
         let fluid = &temperature[..points.n_fluid];
         let (min, max) = fluid
             .par_iter()
-            .fold(|| (f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &t| (lo.min(t), hi.max(t)))
-            .reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+            .fold(
+                || (f64::INFINITY, f64::NEG_INFINITY),
+                |(lo, hi), &t| (lo.min(t), hi.max(t)),
+            )
+            .reduce(
+                || (f64::INFINITY, f64::NEG_INFINITY),
+                |a, b| (a.0.min(b.0), a.1.max(b.1)),
+            );
         let energy = self.model.energy(points, temperature);
         vec![
             ("max_temperature".into(), json!(max)),
@@ -138,15 +175,21 @@ fn badness(t: f64, low: f64, high: f64) -> f64 {
 /// Initial and Dirichlet temperatures bound the solution (maximum principle); leave a wide
 /// margin for overshoot so that only a blow-up trips the check.
 fn temperature_bounds(scene: &Scene, fluid: &[f64], initial: InitialTemperature) -> (f64, f64) {
-    let walls = WallSide::ALL.iter().filter_map(|&s| match scene.walls.get(s).temperature {
-        WallTemperature::Dirichlet(t) => Some(t),
-        WallTemperature::Insulated => None,
-    });
+    let walls = WallSide::ALL
+        .iter()
+        .filter_map(|&s| match scene.walls.get(s).temperature {
+            WallTemperature::Dirichlet(t) => Some(t),
+            WallTemperature::Insulated => None,
+        });
     let seed = match initial {
         InitialTemperature::Uniform(t) => t,
         InitialTemperature::Linear { value, .. } => value,
     };
-    let (low, high) = fluid.iter().copied().chain(walls).fold((seed, seed), |(lo, hi), t| (lo.min(t), hi.max(t)));
+    let (low, high) = fluid
+        .iter()
+        .copied()
+        .chain(walls)
+        .fold((seed, seed), |(lo, hi), t| (lo.min(t), hi.max(t)));
     let margin = 10.0 * (high - low) + 1.0;
     (low - margin, high + margin)
 }

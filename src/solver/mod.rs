@@ -109,12 +109,22 @@ impl Fields {
         ];
         for (name, f) in scalars {
             if let Some(v) = f {
-                fields.push(Field { name, data: FieldData::Scalar(v) });
+                fields.push(Field {
+                    name,
+                    data: FieldData::Scalar(v),
+                });
             }
         }
-        for (name, f) in [("velocity", &self.velocity), ("normal", &self.normal), ("surface_force", &self.surface_force)] {
+        for (name, f) in [
+            ("velocity", &self.velocity),
+            ("normal", &self.normal),
+            ("surface_force", &self.surface_force),
+        ] {
             if let Some(v) = f {
-                fields.push(Field { name, data: FieldData::Vector(v) });
+                fields.push(Field {
+                    name,
+                    data: FieldData::Vector(v),
+                });
             }
         }
         fields
@@ -165,17 +175,35 @@ impl Simulation {
         };
         sim.rebuild_geometry();
         if sim.scene.effects.heat.is_some() {
-            sim.heat = Some(HeatState::new(&sim.scene, &sim.points, &sim.wall_neighbours, &mut sim.fields));
+            sim.heat = Some(HeatState::new(
+                &sim.scene,
+                &sim.points,
+                &sim.wall_neighbours,
+                &mut sim.fields,
+            ));
         }
         if let Some(model) = sim.plan.flow.clone() {
-            let flow = FlowState::new(&sim.scene, model, sim.plan.body, &sim.points, &sim.wall_neighbours, &mut sim.fields);
+            let flow = FlowState::new(
+                &sim.scene,
+                model,
+                sim.plan.body,
+                &sim.points,
+                &sim.wall_neighbours,
+                &mut sim.fields,
+            );
             flow.sync_volumes(&mut sim.points, &sim.fields);
             sim.flow = Some(flow);
             sim.build_operators();
             let flow = sim.flow.as_mut().expect("just set");
             flow.equation_of_state(&sim.points, &mut sim.fields);
             flow.boundary_values(&sim.points, &sim.wall_neighbours, &mut sim.fields);
-            flow.forces(&sim.points, &sim.neighbours, &sim.operators, &sim.fields, &mut sim.timings);
+            flow.forces(
+                &sim.points,
+                &sim.neighbours,
+                &sim.operators,
+                &sim.fields,
+                &mut sim.timings,
+            );
         }
         Ok(sim)
     }
@@ -191,9 +219,15 @@ impl Simulation {
         let start = Instant::now();
         let points = &self.points;
         let radius = points.horizon * (1.0 + HORIZON_TOLERANCE);
-        let cells = CellList::build(&points.position, radius);
+        let cells = CellList::build(&points.position, radius, points.periodicity);
         let n_fluid = points.n_fluid;
-        cells.search_into(&points.position, 0..n_fluid, radius, |_| true, &mut self.neighbours);
+        cells.search_into(
+            &points.position,
+            0..n_fluid,
+            radius,
+            |_| true,
+            &mut self.neighbours,
+        );
         cells.search_into(
             &points.position,
             n_fluid..points.len(),
@@ -208,7 +242,15 @@ impl Simulation {
     pub fn build_operators(&mut self) {
         let start = Instant::now();
         let points = &self.points;
-        self.operators.rebuild(&points.position, &points.volume, &self.neighbours, 0, points.horizon, &self.plan.operators);
+        self.operators.rebuild(
+            &points.position,
+            &points.volume,
+            &self.neighbours,
+            0,
+            points.horizon,
+            &self.plan.operators,
+            points.periodicity,
+        );
         if let Some(heat) = self.heat.as_mut() {
             heat.walls.rebuild(points, &self.wall_neighbours);
         }
@@ -229,7 +271,10 @@ impl Simulation {
 
     /// Largest fluid speed (0 without flow).
     pub fn max_speed(&self) -> f64 {
-        self.fields.velocity.as_ref().map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid]))
+        self.fields
+            .velocity
+            .as_ref()
+            .map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid]))
     }
 
     /// Advance by `dt`.
@@ -246,8 +291,20 @@ impl Simulation {
     /// Heat on fixed points: explicit update and wall values.
     fn heat_step(&mut self, dt: f64) {
         if let Some(heat) = self.heat.as_mut() {
-            heat.rate(&self.points, &self.neighbours, &self.operators, &self.fields, &mut self.timings);
-            heat.update(dt, &self.points, &self.wall_neighbours, &mut self.fields, &mut self.timings);
+            heat.rate(
+                &self.points,
+                &self.neighbours,
+                &self.operators,
+                &self.fields,
+                &mut self.timings,
+            );
+            heat.update(
+                dt,
+                &self.points,
+                &self.wall_neighbours,
+                &mut self.fields,
+                &mut self.timings,
+            );
         }
     }
 
@@ -258,7 +315,13 @@ impl Simulation {
         flow.continuity(&self.neighbours, &self.operators, &self.fields);
         self.timings.flow += start.elapsed();
         if let Some(heat) = self.heat.as_mut() {
-            heat.rate(&self.points, &self.neighbours, &self.operators, &self.fields, &mut self.timings);
+            heat.rate(
+                &self.points,
+                &self.neighbours,
+                &self.operators,
+                &self.fields,
+                &mut self.timings,
+            );
         }
         let start = Instant::now();
         flow.half_kick_and_drift(dt, &mut self.points, &mut self.fields);
@@ -266,15 +329,32 @@ impl Simulation {
         let shifting = self.scene.numerics.shifting;
         if shifting > 0.0 {
             let start = Instant::now();
-            let alpha = self.fields.velocity.as_ref().map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid])) * dt;
-            crate::shifting::shift(&mut self.points, &self.neighbours, shifting, alpha, &mut flow.shift_scratch);
+            let alpha = self
+                .fields
+                .velocity
+                .as_ref()
+                .map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid]))
+                * dt;
+            crate::shifting::shift(
+                &mut self.points,
+                &self.neighbours,
+                shifting,
+                alpha,
+                &mut flow.shift_scratch,
+            );
             self.timings.shifting += start.elapsed();
         }
         let start = Instant::now();
         flow.update_density(dt, &mut self.points, &mut self.fields);
         self.timings.update += start.elapsed();
         if let Some(heat) = self.heat.as_mut() {
-            heat.update(dt, &self.points, &self.wall_neighbours, &mut self.fields, &mut self.timings);
+            heat.update(
+                dt,
+                &self.points,
+                &self.wall_neighbours,
+                &mut self.fields,
+                &mut self.timings,
+            );
         }
         self.rebuild_geometry();
         let flow = self.flow.as_mut().expect("flow step without flow");
@@ -285,14 +365,25 @@ impl Simulation {
             heat.boundary_values(&self.points, &self.wall_neighbours, &mut self.fields);
         }
         self.timings.boundary_conditions += start.elapsed();
-        flow.forces(&self.points, &self.neighbours, &self.operators, &self.fields, &mut self.timings);
+        flow.forces(
+            &self.points,
+            &self.neighbours,
+            &self.operators,
+            &self.fields,
+            &mut self.timings,
+        );
         let start = Instant::now();
         flow.second_half_kick(dt, &self.points, &self.wall_neighbours, &mut self.fields);
         self.timings.update += start.elapsed();
         let every = self.scene.numerics.mls_every as u64;
         if every > 0 && (self.steps + 1) % every == 0 {
             let start = Instant::now();
-            flow.smooth(&self.points, &self.neighbours, &self.wall_neighbours, &mut self.fields);
+            flow.smooth(
+                &self.points,
+                &self.neighbours,
+                &self.wall_neighbours,
+                &mut self.fields,
+            );
             self.timings.smoothing += start.elapsed();
         }
     }
@@ -319,14 +410,25 @@ impl Simulation {
             None => Ok(()),
             Some((field, point, value)) => {
                 let x = self.points.position[point];
-                let limit = self.plan.adaptive(&self.plan.limits(&self.scene, self.max_speed()));
+                let limit = self
+                    .plan
+                    .adaptive(&self.plan.limits(&self.scene, self.max_speed()));
                 let hint = match limit {
                     Some(l) if dt > l * (1.0 + 1e-9) => {
                         format!("; dt = {dt:.3e} s exceeds the smallest time-step limit {l:.3e} s (pddo check lists them)")
                     }
                     _ => String::new(),
                 };
-                Err(NumericalFailure { step: self.steps, time: self.time, field, value, point, x: x.x, y: x.y, hint })
+                Err(NumericalFailure {
+                    step: self.steps,
+                    time: self.time,
+                    field,
+                    value,
+                    point,
+                    x: x.x,
+                    y: x.y,
+                    hint,
+                })
             }
         }
     }
@@ -338,7 +440,13 @@ impl Simulation {
             out.extend(heat.diagnostics(&self.points, &self.fields));
         }
         if let Some(flow) = &self.flow {
-            out.extend(crate::diagnostics::flow(&self.scene, &self.points, &self.neighbours, &self.fields, flow.initial_mass));
+            out.extend(crate::diagnostics::flow(
+                &self.scene,
+                &self.points,
+                &self.neighbours,
+                &self.fields,
+                flow.initial_mass,
+            ));
         }
         out
     }

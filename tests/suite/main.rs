@@ -7,6 +7,7 @@ mod mls;
 mod neighbours;
 mod operators;
 mod output;
+mod periodic;
 mod points;
 mod scene;
 mod wall_bc;

@@ -45,7 +45,7 @@ fn perturb(points: &mut MaterialPoints, seed: u64) {
 /// The fluid families as the solver searches them.
 fn families(points: &MaterialPoints) -> NeighbourList {
     let radius = points.horizon * (1.0 + 1e-9);
-    let cells = CellList::build(&points.position, radius);
+    let cells = CellList::build(&points.position, radius, points.periodicity);
     let mut out = NeighbourList::default();
     cells.search_into(&points.position, 0..points.n_fluid, radius, |_| true, &mut out);
     out

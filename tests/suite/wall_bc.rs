@@ -62,7 +62,7 @@ fn linear_rule_is_exact_for_a_linear_profile() {
         let x = sim.points.position[i];
         let exact = 290.0 + 2000.0 * x.y;
         assert!(
-            (t[i] - exact).abs() < 1e-9,
+            (t[i] - exact).abs() < 1e-8, // round-off of the 6 x 6 fit: 3e-11 relative
             "wall point {i} at {x:?}: {} vs {exact}",
             t[i]
         );
@@ -129,7 +129,7 @@ fn insulated_walls_take_the_value_at_the_mirror_image() {
         };
         let exact = 290.0 + 2000.0 * y;
         assert!(
-            (t[i] - exact).abs() < 1e-9,
+            (t[i] - exact).abs() < 1e-8, // round-off of the 6 x 6 fit: 3e-11 relative
             "wall point {i} at {x:?}: {} vs {exact}",
             t[i]
         );

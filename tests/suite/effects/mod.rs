@@ -1,3 +1,3 @@
 mod flow;
-mod heat;
+pub(crate) mod heat;
 mod surface_tension;

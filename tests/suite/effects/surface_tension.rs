@@ -30,7 +30,7 @@ impl Setup {
             .map(|&p| scene.fluids[p as usize].density)
             .collect();
         let radius = points.horizon * (1.0 + HORIZON_TOLERANCE);
-        let cells = CellList::build(&points.position, radius);
+        let cells = CellList::build(&points.position, radius, points.periodicity);
         let mut neighbours = NeighbourList::default();
         cells.search_into(&points.position, 0..n, radius, |_| true, &mut neighbours);
         let mut operators = Operators::default();
@@ -47,6 +47,7 @@ impl Setup {
             0,
             points.horizon,
             &request,
+            points.periodicity,
         );
         Setup {
             points,
