@@ -153,8 +153,8 @@ impl FlowState {
     pub(super) fn sync_volumes(&self, points: &mut MaterialPoints, fields: &Fields) {
         let n = points.n_fluid;
         let density = fields.density.as_ref().expect("flow allocates density");
-        for i in 0..n {
-            points.volume[i] = points.mass[i] / density[i];
+        for ((v, m), rho) in points.volume[..n].iter_mut().zip(&points.mass[..n]).zip(&density[..n]) {
+            *v = m / rho;
         }
     }
 

@@ -376,7 +376,7 @@ impl Simulation {
         flow.second_half_kick(dt, &self.points, &self.wall_neighbours, &mut self.fields);
         self.timings.update += start.elapsed();
         let every = self.scene.numerics.mls_every as u64;
-        if every > 0 && (self.steps + 1) % every == 0 {
+        if every > 0 && (self.steps + 1).is_multiple_of(every) {
             let start = Instant::now();
             flow.smooth(
                 &self.points,

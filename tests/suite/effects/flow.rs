@@ -54,8 +54,8 @@ fn static_drop(ratio: f64, extra: &[&str]) -> (f64, f64) {
     let mut sets = vec![spacing.as_str(), "run.outputs=[]"];
     sets.extend_from_slice(extra);
     let mut sim = Simulation::new(case("static_drop.toml", &sets)).unwrap();
-    let gamma = 1.0;
-    let capillary_time = (10.0 * r.powi(3) / gamma as f64).sqrt();
+    let gamma: f64 = 1.0;
+    let capillary_time = (10.0 * r.powi(3) / gamma).sqrt();
     let mut jumps = Vec::new();
     let mut last_sample = 0.0;
     advance(&mut sim, capillary_time, |sim| {
