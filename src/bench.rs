@@ -140,3 +140,91 @@ pub fn heat(
     }
     Ok(s)
 }
+
+/// One measured row of a scene benchmark: per-step milliseconds of each part.
+#[derive(Debug, Clone)]
+struct SceneRow {
+    spacing: f64,
+    points: usize,
+    threads: usize,
+    total: f64,
+    search: f64,
+    build: f64,
+    tension: f64,
+}
+
+/// `pddo bench --scene FILE`: `steps` steps of the scene at each spacing and thread count
+/// (after 5 warm-up steps), timed by part: neighbour search, PDDO build (with the wall
+/// stencils), surface tension, and the rest (flow terms, boundary values, shifting, smoothing,
+/// updates).
+pub fn scene(
+    path: &Path,
+    spacings: &[f64],
+    steps: usize,
+    threads: &[usize],
+) -> Result<String, Box<dyn std::error::Error>> {
+    let mut rows = Vec::new();
+    for &spacing in spacings {
+        for &t in threads {
+            let sets = [format!("domain.spacing={spacing:e}"), "run.outputs=[]".to_string()];
+            let scene = crate::load_scene(path, &sets)?;
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
+            let row = pool.install(|| -> Result<SceneRow, Box<dyn std::error::Error + Send + Sync>> {
+                let mut sim = Simulation::new(scene)?;
+                for _ in 0..5 {
+                    sim.step(sim.time_step())?;
+                }
+                sim.timings = Default::default();
+                let start = Instant::now();
+                for _ in 0..steps.max(1) {
+                    sim.step(sim.time_step())?;
+                }
+                let per = |d: Duration| secs(d) * 1e3 / steps.max(1) as f64;
+                Ok(SceneRow {
+                    spacing,
+                    points: sim.points.n_fluid,
+                    threads: t,
+                    total: secs(start.elapsed()) * 1e3 / steps.max(1) as f64,
+                    search: per(sim.timings.neighbour_search),
+                    build: per(sim.timings.operators),
+                    tension: per(sim.timings.surface_tension),
+                })
+            });
+            rows.push(row.map_err(|e| e.to_string())?);
+        }
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} ({steps} steps after 5 warm-up steps; ms per step)\n{:>10} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}",
+        path.display(),
+        "spacing",
+        "points",
+        "threads",
+        "total",
+        "search",
+        "build",
+        "tension",
+        "rest",
+        "pt-steps/s",
+        "speedup"
+    );
+    for r in &rows {
+        let base = rows.iter().find(|b| b.spacing == r.spacing && b.threads == threads[0]);
+        let _ = writeln!(
+            s,
+            "{:>10.3e} {:>8} {:>7} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>12.3e} {:>8.2}",
+            r.spacing,
+            r.points,
+            r.threads,
+            r.total,
+            r.search,
+            r.build,
+            r.tension,
+            r.total - r.search - r.build - r.tension,
+            r.points as f64 / (r.total * 1e-3),
+            base.map_or(1.0, |b| b.total / r.total)
+        );
+    }
+    Ok(s)
+}

@@ -42,8 +42,17 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
-    /// Benchmark the heat step at several point counts on 1 and 2 threads.
+    /// Benchmark the heat step at several point counts, or a scene at several spacings, on 1 and 2 threads.
     Bench {
+        /// Benchmark this scene (timed by part) instead of the heat step.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Spacings of the scene benchmark.
+        #[arg(long, value_delimiter = ',')]
+        spacings: Vec<f64>,
+        /// Steps per measurement of the scene benchmark.
+        #[arg(long, default_value_t = 100)]
+        steps: usize,
         /// Fluid point counts.
         #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000])]
         points: Vec<usize>,
@@ -72,11 +81,10 @@ fn main() -> ExitCode {
             quiet,
         } => run(scene, out, &set, quiet),
         Command::Check { scene, set } => check(scene, &set),
-        Command::Bench {
-            points,
-            repeats,
-            threads,
-        } => match pddo::bench::heat(&points, repeats, &threads) {
+        Command::Bench { scene, spacings, steps, points, repeats, threads } => match match scene {
+            Some(path) => pddo::bench::scene(&path, &spacings, steps, &threads),
+            None => pddo::bench::heat(&points, repeats, &threads),
+        } {
             Ok(table) => {
                 println!("{table}");
                 ExitCode::SUCCESS
