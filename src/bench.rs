@@ -154,7 +154,7 @@ struct SceneRow {
 }
 
 /// `pddo bench --scene FILE`: `steps` steps of the scene at each spacing and thread count
-/// (after 5 warm-up steps), timed by part: neighbour search, PDDO build (with the wall
+/// (after 5 warm-up steps) with the adaptive time step, timed by part: neighbour search, PDDO build (with the wall
 /// stencils), surface tension, and the rest (flow terms, boundary values, shifting, smoothing,
 /// updates).
 pub fn scene(
@@ -167,7 +167,9 @@ pub fn scene(
     for &spacing in spacings {
         for &t in threads {
             let sets = [format!("domain.spacing={spacing:e}"), "run.outputs=[]".to_string()];
-            let scene = crate::load_scene(path, &sets)?;
+            let mut scene = crate::load_scene(path, &sets)?;
+            // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
+            scene.numerics.time_step = None;
             let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
             let row = pool.install(|| -> Result<SceneRow, Box<dyn std::error::Error + Send + Sync>> {
                 let mut sim = Simulation::new(scene)?;
