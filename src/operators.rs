@@ -160,10 +160,17 @@ impl RowJob<'_> {
         hessian: &mut [[f64; 3]],
     ) -> bool {
         let xi = &self.positions[i];
+        // Scaled bonds and weights of the first pass, kept for the second (families up to CACHE).
+        const CACHE: usize = 64;
+        let mut cache = [(Vec2::zeros(), 0.0f64); CACHE];
+        let cached = family.len() <= CACHE;
         // Weighted moments sum w V s1^a s2^b: m20 m11 m02 | m30 m21 m12 m03 | m40 m31 m22 m13 m04.
         let mut m = [0.0f64; 12];
-        for &j in family {
+        for (k, &j) in family.iter().enumerate() {
             let (s, wv) = self.bond(xi, j);
+            if cached {
+                cache[k] = (s, wv);
+            }
             let (x, y) = (s.x, s.y);
             let (wxx, wxy, wyy) = (wv * x * x, wv * x * y, wv * y * y);
             m[0] += wxx;
@@ -208,20 +215,22 @@ impl RowJob<'_> {
 
         let d1 = self.inv_delta;
         let d2 = d1 * d1;
+        // Only the rows of A^-1 b that an output needs: the Laplacian is one dot product per bond.
+        let row = |r: usize| inv5.row(r).transpose();
+        let lap_row = (row(2) + row(4)) * (2.0 * d2);
         for (k, &j) in family.iter().enumerate() {
-            let (s, wv) = self.bond(xi, j);
+            let (s, wv) = if cached { cache[k] } else { self.bond(xi, j) };
             if self.second {
                 let p = SVector::<f64, 5>::new(s.x, s.y, s.x * s.x, s.x * s.y, s.y * s.y);
-                let c = inv5 * p * wv;
                 if self.second_gradient {
-                    gradient[k] = Vec2::new(c[0], c[1]) * d1;
+                    gradient[k] = Vec2::new(row(0).dot(&p), row(1).dot(&p)) * (wv * d1);
                 }
-                let (gxx, gyy, gxy) = (2.0 * c[2] * d2, 2.0 * c[4] * d2, c[3] * d2);
                 if !laplacian.is_empty() {
-                    laplacian[k] = gxx + gyy;
+                    laplacian[k] = lap_row.dot(&p) * wv;
                 }
                 if !hessian.is_empty() {
-                    hessian[k] = [gxx, gyy, gxy];
+                    let c = inv5 * p * wv;
+                    hessian[k] = [2.0 * c[2] * d2, 2.0 * c[4] * d2, c[3] * d2];
                 }
             }
             if self.first {
