@@ -166,7 +166,10 @@ pub fn scene(
     let mut rows = Vec::new();
     for &spacing in spacings {
         for &t in threads {
-            let sets = [format!("domain.spacing={spacing:e}"), "run.outputs=[]".to_string()];
+            let sets = [
+                format!("domain.spacing={spacing:e}"),
+                "run.outputs=[]".to_string(),
+            ];
             let mut scene = crate::load_scene(path, &sets)?;
             // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
             scene.numerics.time_step = None;
@@ -212,7 +215,9 @@ pub fn scene(
         "speedup"
     );
     for r in &rows {
-        let base = rows.iter().find(|b| b.spacing == r.spacing && b.threads == threads[0]);
+        let base = rows
+            .iter()
+            .find(|b| b.spacing == r.spacing && b.threads == threads[0]);
         let _ = writeln!(
             s,
             "{:>10.3e} {:>8} {:>7} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>12.3e} {:>8.2}",

@@ -81,7 +81,14 @@ fn main() -> ExitCode {
             quiet,
         } => run(scene, out, &set, quiet),
         Command::Check { scene, set } => check(scene, &set),
-        Command::Bench { scene, spacings, steps, points, repeats, threads } => match match scene {
+        Command::Bench {
+            scene,
+            spacings,
+            steps,
+            points,
+            repeats,
+            threads,
+        } => match match scene {
             Some(path) => pddo::bench::scene(&path, &spacings, steps, &threads),
             None => pddo::bench::heat(&points, repeats, &threads),
         } {

@@ -153,7 +153,11 @@ impl FlowState {
     pub(super) fn sync_volumes(&self, points: &mut MaterialPoints, fields: &Fields) {
         let n = points.n_fluid;
         let density = fields.density.as_ref().expect("flow allocates density");
-        for ((v, m), rho) in points.volume[..n].iter_mut().zip(&points.mass[..n]).zip(&density[..n]) {
+        for ((v, m), rho) in points.volume[..n]
+            .iter_mut()
+            .zip(&points.mass[..n])
+            .zip(&density[..n])
+        {
             *v = m / rho;
         }
     }
