@@ -75,8 +75,6 @@ pub struct WallStencil {
     coefficients: Vec<f64>,
     /// Whether a row has members with a positive weight sum (points far from all fluid do not).
     reached: Vec<bool>,
-    /// Rows of the `linear` stencil that fell back to the weighted average.
-    pub fallbacks: usize,
     /// Phase found at the mirror image of each row (the phase of the member nearest to it; 0 for
     /// rows without members): the material a fictitious point stands for.
     pub mirror_phase: Vec<u8>,
@@ -103,7 +101,7 @@ impl WallStencil {
             rows.push(row);
             rest = tail;
         }
-        let outcome: Vec<(bool, bool, u8)> = rows
+        let outcome: Vec<(bool, u8)> = rows
             .into_par_iter()
             .enumerate()
             .map(|(r, row)| {
@@ -115,7 +113,7 @@ impl WallStencil {
                     sum += *a;
                 }
                 if sum <= 0.0 {
-                    return (false, false, 0);
+                    return (false, 0);
                 }
                 row.iter_mut().for_each(|a| *a /= sum);
                 let xm = mirror_image(points, sides[r], xi);
@@ -125,18 +123,18 @@ impl WallStencil {
                     .expect("a reached row has members");
                 let phase = points.phase[*nearest as usize];
                 if extrapolation == WallExtrapolation::Mirror {
-                    return (true, false, phase);
+                    return (true, phase);
                 }
-                let fitted = fit_at(xm, h, members, &bond, |j| points.phase[j as usize] == phase, row)
+                // a row whose members span no plane keeps the weighted average
+                let _ = fit_at(xm, h, members, &bond, |j| points.phase[j as usize] == phase, row)
                     || fit_at(xm, h, members, &bond, |_| true, row);
-                (true, !fitted, phase)
+                (true, phase)
             })
             .collect();
         WallStencil {
             coefficients,
             reached: outcome.iter().map(|o| o.0).collect(),
-            fallbacks: outcome.iter().filter(|o| o.1).count(),
-            mirror_phase: outcome.iter().map(|o| o.2).collect(),
+            mirror_phase: outcome.iter().map(|o| o.1).collect(),
         }
     }
 
@@ -251,11 +249,6 @@ impl TemperatureWalls {
     /// Whether fictitious row `r` carries a Dirichlet temperature.
     pub fn is_dirichlet(&self, r: usize) -> bool {
         self.rules[r].is_some()
-    }
-
-    /// Rows of the linear stencil that fell back to the weighted average.
-    pub fn fallbacks(&self) -> usize {
-        self.stencil.fallbacks
     }
 
     /// The phase each fictitious row stands for (found at its mirror image).
