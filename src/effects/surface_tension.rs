@@ -11,6 +11,17 @@
 //! gradient G_i of Eq. 61 (spec [R] note: recommended for the light phase), so that it points
 //! from the point's own phase towards the other one (spec §0.2) and is zero where G_i = 0.
 //!
+//! Smoothed normals (`normals = "smoothed"`, the default): on the initial lattice a circle is a
+//! staircase, and Eq. 63 gives normals off the radial direction by 5° RMS at R/dx = 16, whose
+//! divergence flips the sign of kappa at a third of the band's points. As in CSF proper
+//! (Brackbill 1992 takes the normal of a smoothed colour field) the normal is taken from the
+//! kernel average of the family's plain colour gradients, each turned towards i's other phase:
+//!
+//!   n_i = S_i / |S_i|,   S_i = w(0) V_i G_i + sum_{j fluid} s_ij w_ij V_j G_j,   s_ij = +-1,
+//!
+//! which halves that error (test `smoothed_normals_halve_the_staircase_error`) and keeps a flat
+//! interface exact. `normals = "raw"` is Eq. 63 as printed.
+//!
 //! Reliable normals (Eq. 73, Morris 2000): N_i = 1 if delta_i > eps, eps = 0.01 / dx, on the
 //! delta actually used; fictitious points have N = 0. Curvature (Eqs. 74–78):
 //!
@@ -23,6 +34,24 @@
 //! kernel-truncation correction, and a point next to a wall is not rescaled for the wall.
 //! With the normal convention of §0.2 a circular drop has kappa < 0 inside and > 0 outside.
 //!
+//! That scalar C (`curvature = "kernel-fraction"`) is not the default. The members it drops sit
+//! off the interface along the normal, so the partial sum loses the moments of the family
+//! anisotropically and dividing by one kernel-mass fraction biases kappa, and the bias does not
+//! fall with resolution: with the exact radial normals of a lattice circle the delta-weighted
+//! mean of kappa R is 1.038, 1.027, 1.024 at R/dx = 8, 16, 32 (test
+//! `reliable_family_divergence_removes_the_curvature_bias`); it is the excess of the Laplace jump
+//! measured with it (+4.6 % at R/dx = 16).
+//! The default (`"reliable-family"`) takes the divergence with the PDDO functions of the family
+//! restricted to the reliable members instead. For N = 1 those are g~ = B^-1 g1 with the moment
+//! matrix B = sum_j min(N_i, N_j) g1(xi_ij) V_j xi_ij^T of the kept members (B = I over a full
+//! family), so that
+//!
+//!   kappa_i = -tr(G_i B_i^-T),   G_i = sum_j min(N_i, N_j) (phi_ij n*_j - n*_i) (g1(xi_ij) V_j)^T,
+//!
+//! exact for linear normal fields on any kept subset; the same circles give 1.017, 1.004, 1.001
+//! (second order). Where B is near singular (det B <= 1e-3: the kept bonds lie close to one
+//! line) C is used.
+//!
 //! Normal force per unit volume (Eqs. 24, 79): F_i = gamma_i kappa_i n*_i delta_i, towards the
 //! centre of a drop on both sides of its interface; zero where delta_i = 0 or N_i = 0 (§5.6).
 //! The normals n* are the computed ones or, at a wall, the triple-line corrected ones (Eq. 70).
@@ -34,7 +63,9 @@ use super::{DtLimit, Term};
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
+use crate::scene::{CurvatureCorrection, NormalEstimate};
 use crate::Vec2;
+use nalgebra::Matrix2;
 use rayon::prelude::*;
 
 /// Name of the effect in scenes, plans and reports.
@@ -42,6 +73,10 @@ pub const EFFECT: &str = "surface_tension";
 
 /// Morris's reliable-normal threshold eps = RELIABLE_FRACTION / dx (Eq. 73).
 pub const RELIABLE_FRACTION: f64 = 0.01;
+
+/// Smallest det B (B = I for a full family) for which the reliable-family divergence is used;
+/// below it the kept bonds are too close to one line and the kernel fraction C is used.
+pub const MIN_MOMENT_DETERMINANT: f64 = 1e-3;
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[
@@ -53,8 +88,9 @@ pub const TERMS: &[Term] = &[
     },
     Term {
         effect: EFFECT,
-        name: "curvature -(1/C) sum_j min(N_i, N_j) (phi_ij n_j - n_i) . g1 V_j, reliable normals \
-               eps = 0.01/dx, correction factor C, phase-normal coefficient phi",
+        name: "curvature: divergence of phi_ij n_j over the reliable members (eps = 0.01/dx), \
+               PDDO functions of the reliable family or the correction factor C, phase-normal \
+               coefficient phi",
         equation: "Eqs. 72-78",
     },
     Term {
@@ -85,6 +121,8 @@ pub struct InterfaceInput<'a> {
     /// PDDO functions of the fluid families; `gradient` (g1 V_j) must be built.
     pub operators: &'a Operators,
     pub colour: Colour,
+    pub normals: NormalEstimate,
+    pub correction: CurvatureCorrection,
 }
 
 impl InterfaceInput<'_> {
@@ -121,7 +159,34 @@ impl InterfaceInput<'_> {
         (plain, if weighted { chosen } else { plain })
     }
 
-    /// kappa** of a reliable fluid point i (Eq. 77); 0 if its correction factor vanishes.
+    /// Unit normal of fluid point i from the kernel average of the plain colour gradients of its
+    /// fluid family, each turned towards i's other phase (`plain[i]` must be non-zero).
+    fn smoothed_normal(&self, i: usize, plain: &[Vec2]) -> Vec2 {
+        let points = self.points;
+        let (xi, phase) = (points.position[i], points.phase[i]);
+        let inv_delta2 = 1.0 / (points.horizon * points.horizon);
+        let w = self.operators.weight;
+        let mut sum = plain[i] * (w.at(0.0) * points.volume[i]);
+        for &j in self.neighbours.of(i) {
+            let j = j as usize;
+            if j >= points.n_fluid || plain[j] == Vec2::zeros() {
+                continue;
+            }
+            let weight = w.at(points.periodicity.bond(xi, points.position[j]).norm_squared() * inv_delta2)
+                * points.volume[j];
+            let towards_other = if points.phase[j] == phase { 1.0 } else { -1.0 };
+            sum += plain[j] * (towards_other * weight);
+        }
+        let size = sum.norm();
+        if size > 0.0 {
+            sum / size
+        } else {
+            plain[i].normalize()
+        }
+    }
+
+    /// kappa** of a reliable fluid point i (Eq. 77, or the reliable-family divergence); 0 if no
+    /// member is kept.
     fn curvature(&self, i: usize, reliable: &[bool], normals: &[Vec2]) -> f64 {
         let points = self.points;
         let (xi, ni, phase) = (points.position[i], normals[i], points.phase[i]);
@@ -130,10 +195,12 @@ impl InterfaceInput<'_> {
         let mut divergence = 0.0;
         let mut kept = 0.0;
         let mut all = 0.0;
+        let mut jacobian = Matrix2::zeros();
+        let mut moments = Matrix2::zeros();
         for (b, &j) in self.neighbours.range(i).zip(self.neighbours.of(i)) {
             let j = j as usize;
-            let weight = w.at(points.periodicity.bond(xi, points.position[j]).norm_squared() * inv_delta2)
-                * points.volume[j];
+            let bond = points.periodicity.bond(xi, points.position[j]);
+            let weight = w.at(bond.norm_squared() * inv_delta2) * points.volume[j];
             all += weight;
             if j < points.n_fluid && reliable[j] {
                 kept += weight;
@@ -142,13 +209,24 @@ impl InterfaceInput<'_> {
                 } else {
                     -normals[j]
                 };
-                divergence += (nj - ni).dot(&self.operators.gradient[b]);
+                let g = self.operators.gradient[b];
+                divergence += (nj - ni).dot(&g);
+                jacobian += (nj - ni) * g.transpose();
+                moments += g * bond.transpose();
             }
         }
-        if kept > 0.0 {
-            -divergence * all / kept
-        } else {
-            0.0
+        if kept == 0.0 {
+            return 0.0;
+        }
+        let restricted = match self.correction {
+            CurvatureCorrection::ReliableFamily if moments.determinant() > MIN_MOMENT_DETERMINANT => {
+                moments.transpose().try_inverse()
+            }
+            _ => None,
+        };
+        match restricted {
+            Some(inverse) => -(jacobian * inverse).trace(),
+            None => -divergence * all / kept,
         }
     }
 }
@@ -159,10 +237,12 @@ impl InterfaceInput<'_> {
 pub struct Interface {
     /// grad c with the chosen colour difference (Eq. 61 or 62).
     pub gradient: Vec<Vec2>,
+    /// grad c with the plain colour difference (Eq. 61), which gives the normals.
+    pub plain: Vec<Vec2>,
     /// delta = |grad c| (Eq. 64).
     pub delta: Vec<f64>,
-    /// Unit normal from the plain colour gradient (Eq. 63), from the point's own phase towards
-    /// the other; zero where the plain gradient vanishes.
+    /// Unit normal from the plain colour gradient (Eq. 63, smoothed or raw), from the point's
+    /// own phase towards the other; zero where the point's plain gradient vanishes.
     pub normal: Vec<Vec2>,
     /// N (Eq. 73): delta > 0.01 / dx.
     pub reliable: Vec<bool>,
@@ -176,26 +256,36 @@ impl Interface {
         input.check();
         let n = input.points.n_fluid;
         self.gradient.resize(n, Vec2::zeros());
+        self.plain.resize(n, Vec2::zeros());
         self.delta.resize(n, 0.0);
         self.normal.resize(n, Vec2::zeros());
         self.reliable.resize(n, false);
         let eps = RELIABLE_FRACTION / input.points.spacing;
         (
             &mut self.gradient,
+            &mut self.plain,
             &mut self.delta,
-            &mut self.normal,
-            &mut self.reliable,
+            (&mut self.normal, &mut self.reliable),
         )
             .into_par_iter()
             .enumerate()
-            .for_each(|(i, (gradient, delta, normal, reliable))| {
+            .for_each(|(i, (gradient, plain_gradient, delta, (normal, reliable)))| {
                 let (plain, chosen) = input.colour_gradients(i);
                 *gradient = chosen;
+                *plain_gradient = plain;
                 *delta = chosen.norm();
                 let size = plain.norm();
                 *normal = if size > 0.0 { plain / size } else { Vec2::zeros() };
                 *reliable = *delta > eps;
             });
+        if input.normals == NormalEstimate::Smoothed {
+            let plain = &self.plain;
+            self.normal.par_iter_mut().enumerate().for_each(|(i, normal)| {
+                if plain[i] != Vec2::zeros() {
+                    *normal = input.smoothed_normal(i, plain);
+                }
+            });
+        }
     }
 
     /// Curvature from `normals` (normally `self.normal`; with wetting the corrected n*) — the

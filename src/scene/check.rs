@@ -95,4 +95,33 @@ impl Ctx<'_> {
             Err(self.err(key, format!("must be in {interval}, got {}", num(x))))
         }
     }
+
+    /// One of the named `options`, `default` when `value` is absent; anything else is
+    /// `unknown WHAT "x"; expected "a", "b" or "c"`.
+    pub fn choice<T: Copy>(
+        &self,
+        key: &str,
+        what: &str,
+        value: Option<&str>,
+        default: T,
+        options: &[(&str, T)],
+    ) -> Result<T, SceneError> {
+        let Some(value) = value else {
+            return Ok(default);
+        };
+        if let Some(&(_, choice)) = options.iter().find(|(name, _)| *name == value) {
+            return Ok(choice);
+        }
+        let names: Vec<String> = options.iter().map(|(name, _)| quoted(name)).collect();
+        let (last, rest) = names.split_last().expect("at least one option");
+        let expected = if rest.is_empty() {
+            last.clone()
+        } else {
+            format!("{} or {last}", rest.join(", "))
+        };
+        Err(self.err(
+            key,
+            format!("unknown {what} {}; expected {expected}", quoted(value)),
+        ))
+    }
 }

@@ -34,7 +34,9 @@
 //! [effects.flow]               # no keys
 //! [effects.gravity]            # acceleration = [0.0, -9.81] (required)
 //! [effects.surface_tension]    # coefficient (required); colour = "plain" (default) |
-//!                              # "density-weighted"; temperature_coefficient and
+//!                              # "density-weighted"; normals = "smoothed" (default) |
+//!                              # "raw"; curvature = "reliable-family" (default) |
+//!                              # "kernel-fraction"; temperature_coefficient and
 //!                              # reference_temperature (both or neither)
 //! [effects.marangoni]          # no keys
 //! [effects.wetting]            # contact_angle, fluid (required); walls (default all four)
@@ -201,6 +203,8 @@ pub struct RawGravity {
 pub struct RawSurfaceTension {
     pub coefficient: f64,
     pub colour: Option<String>,
+    pub normals: Option<String>,
+    pub curvature: Option<String>,
     pub temperature_coefficient: Option<f64>,
     pub reference_temperature: Option<f64>,
 }

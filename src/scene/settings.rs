@@ -135,22 +135,41 @@ fn surface_tension(
             format!("needs at least 2 fluids (an interface), got {}", fluids.len()),
         ));
     }
-    let colour = match raw.colour.as_deref() {
-        None | Some("plain") => ColourDifference::Plain,
-        Some("density-weighted") => ColourDifference::DensityWeighted,
-        Some(other) => {
-            return Err(ctx.err(
-                format!("{key}.colour"),
-                format!(
-                    "unknown colour {}; expected \"plain\" or \"density-weighted\"",
-                    quoted(other)
-                ),
-            ))
-        }
-    };
+    let colour = ctx.choice(
+        &format!("{key}.colour"),
+        "colour",
+        raw.colour.as_deref(),
+        ColourDifference::Plain,
+        &[
+            ("plain", ColourDifference::Plain),
+            ("density-weighted", ColourDifference::DensityWeighted),
+        ],
+    )?;
+    let normals = ctx.choice(
+        &format!("{key}.normals"),
+        "normals",
+        raw.normals.as_deref(),
+        NormalEstimate::Smoothed,
+        &[
+            ("smoothed", NormalEstimate::Smoothed),
+            ("raw", NormalEstimate::Raw),
+        ],
+    )?;
+    let curvature = ctx.choice(
+        &format!("{key}.curvature"),
+        "curvature correction",
+        raw.curvature.as_deref(),
+        CurvatureCorrection::ReliableFamily,
+        &[
+            ("reliable-family", CurvatureCorrection::ReliableFamily),
+            ("kernel-fraction", CurvatureCorrection::KernelFraction),
+        ],
+    )?;
     Ok(SurfaceTension {
         coefficient,
         colour,
+        normals,
+        curvature,
         temperature_coefficient,
         reference_temperature,
     })
@@ -239,52 +258,49 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         |c| (0.0..=1.0).contains(&c),
         "[0, 1]",
     )?;
-    let wall_extrapolation = match raw.wall_extrapolation.as_deref() {
-        None | Some("linear") => WallExtrapolation::Linear,
-        Some("mirror") => WallExtrapolation::Mirror,
-        Some(other) => {
-            return Err(ctx.err(
-                "numerics.wall_extrapolation",
-                format!(
-                    "unknown wall extrapolation {}; expected \"linear\" or \"mirror\"",
-                    quoted(other)
-                ),
-            ))
-        }
-    };
+    let wall_extrapolation = ctx.choice(
+        "numerics.wall_extrapolation",
+        "wall extrapolation",
+        raw.wall_extrapolation.as_deref(),
+        WallExtrapolation::Linear,
+        &[
+            ("linear", WallExtrapolation::Linear),
+            ("mirror", WallExtrapolation::Mirror),
+        ],
+    )?;
     let weighted = effects
         .surface_tension
         .as_ref()
         .is_some_and(|st| st.colour == ColourDifference::DensityWeighted);
-    let pressure_sum = match raw.pressure_sum.as_deref() {
-        None if weighted => PressureSum::Arithmetic,
-        None | Some("own") => PressureSum::Own,
-        Some("arithmetic") => PressureSum::Arithmetic,
-        Some("harmonic") => PressureSum::Harmonic,
-        Some(other) => {
-            return Err(ctx.err(
-                "numerics.pressure_sum",
-                format!(
-                    "unknown pressure sum {}; expected \"own\", \"arithmetic\" or \"harmonic\"",
-                    quoted(other)
-                ),
-            ))
-        }
-    };
-    let pddo_weight = match raw.pddo_weight.as_deref() {
-        None if effects.flow.is_some() => PddoWeight::Tapered,
-        None | Some("gaussian") => PddoWeight::Gaussian,
-        Some("tapered") => PddoWeight::Tapered,
-        Some(other) => {
-            return Err(ctx.err(
-                "numerics.pddo_weight",
-                format!(
-                    "unknown PDDO weight {}; expected \"gaussian\" or \"tapered\"",
-                    quoted(other)
-                ),
-            ))
-        }
-    };
+    let pressure_sum = ctx.choice(
+        "numerics.pressure_sum",
+        "pressure sum",
+        raw.pressure_sum.as_deref(),
+        if weighted {
+            PressureSum::Arithmetic
+        } else {
+            PressureSum::Own
+        },
+        &[
+            ("own", PressureSum::Own),
+            ("arithmetic", PressureSum::Arithmetic),
+            ("harmonic", PressureSum::Harmonic),
+        ],
+    )?;
+    let pddo_weight = ctx.choice(
+        "numerics.pddo_weight",
+        "PDDO weight",
+        raw.pddo_weight.as_deref(),
+        if effects.flow.is_some() {
+            PddoWeight::Tapered
+        } else {
+            PddoWeight::Gaussian
+        },
+        &[
+            ("gaussian", PddoWeight::Gaussian),
+            ("tapered", PddoWeight::Tapered),
+        ],
+    )?;
     Ok(Numerics {
         time_step,
         cfl,

@@ -252,12 +252,36 @@ pub enum ColourDifference {
     DensityWeighted,
 }
 
+/// Where the interface normals come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NormalEstimate {
+    /// Kernel average of the neighbours' colour gradients (default; see
+    /// `effects/surface_tension.rs`).
+    Smoothed,
+    /// Eq. 63 as printed: the point's own colour gradient.
+    Raw,
+}
+
+/// How the curvature sum over reliable normals is corrected for the members it leaves out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CurvatureCorrection {
+    /// PDDO functions of the family restricted to reliable members: exact for linear normal
+    /// fields (default; see `effects/surface_tension.rs`).
+    ReliableFamily,
+    /// Eq. 77 as printed: divide by the kernel-mass fraction C of the reliable members (Morris 2000).
+    KernelFraction,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct SurfaceTension {
     /// gamma0, N/m (required).
     pub coefficient: f64,
     /// Colour difference (default plain).
     pub colour: ColourDifference,
+    /// Normals (default smoothed).
+    pub normals: NormalEstimate,
+    /// Curvature correction (default reliable-family).
+    pub curvature: CurvatureCorrection,
     /// dgamma/dT, N/(m K); None = temperature-independent.
     pub temperature_coefficient: Option<f64>,
     /// T at which gamma = gamma0 (required with temperature_coefficient).

@@ -173,6 +173,20 @@ fn effects(out: &mut Out, scene: &Scene) {
                 ColourDifference::DensityWeighted => "density-weighted",
             }),
         );
+        out.kv(
+            "normals",
+            string(match st.normals {
+                NormalEstimate::Smoothed => "smoothed",
+                NormalEstimate::Raw => "raw",
+            }),
+        );
+        out.kv(
+            "curvature",
+            string(match st.curvature {
+                CurvatureCorrection::ReliableFamily => "reliable-family",
+                CurvatureCorrection::KernelFraction => "kernel-fraction",
+            }),
+        );
         if let Some(c) = st.temperature_coefficient {
             out.kv("temperature_coefficient", float(c));
         }

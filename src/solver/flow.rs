@@ -15,7 +15,7 @@ use crate::mls::MlsSmoother;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
-use crate::scene::{ColourDifference, Scene};
+use crate::scene::{ColourDifference, CurvatureCorrection, NormalEstimate, Scene};
 use crate::wall_bc::FlowWalls;
 use crate::Vec2;
 use rayon::prelude::*;
@@ -25,6 +25,8 @@ use std::time::Instant;
 struct SurfaceState {
     interface: Interface,
     colour: Colour,
+    normal_estimate: NormalEstimate,
+    correction: CurvatureCorrection,
     /// gamma of every fluid point.
     gamma: Vec<f64>,
     /// The normals the curvature and the force use.
@@ -95,6 +97,8 @@ impl FlowState {
                     ColourDifference::Plain => Colour::Plain,
                     ColourDifference::DensityWeighted => Colour::DensityWeighted,
                 },
+                normal_estimate: st.normals,
+                correction: st.curvature,
                 gamma: vec![st.coefficient; n],
                 normals: vec![Vec2::zeros(); n],
                 force: vec![Vec2::zeros(); n],
@@ -226,6 +230,8 @@ impl FlowState {
                 neighbours,
                 operators,
                 colour: surface.colour,
+                normals: surface.normal_estimate,
+                correction: surface.correction,
             };
             surface.interface.detect(&input);
             surface.normals.copy_from_slice(&surface.interface.normal);

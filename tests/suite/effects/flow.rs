@@ -78,7 +78,6 @@ fn static_drop(ratio: f64, extra: &[&str]) -> (f64, f64) {
 }
 
 #[test]
-#[ignore = "issue 3 target not met yet: measured +5.3 % (R/dx 8) and +4.6 % (R/dx 16), target < 3 %; Ca rises 1.0e-2 -> 1.5e-2"]
 fn static_drop_pressure_jump_and_spurious_currents_fall_with_resolution() {
     let coarse = static_drop(8.0, &[]);
     let fine = static_drop(16.0, &[]);

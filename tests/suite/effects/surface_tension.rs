@@ -6,6 +6,7 @@ use pddo::effects::surface_tension::{capillary_limit, Colour, Interface, Interfa
 use pddo::neighbours::{CellList, NeighbourList};
 use pddo::operators::{GradientOrder, OperatorRequest, Operators, Weight};
 use pddo::points::MaterialPoints;
+use pddo::scene::{CurvatureCorrection, NormalEstimate};
 use pddo::solver::HORIZON_TOLERANCE;
 use pddo::Vec2;
 use std::f64::consts::PI;
@@ -57,23 +58,47 @@ impl Setup {
         }
     }
 
-    fn input(&self, colour: Colour) -> InterfaceInput<'_> {
+    fn input(
+        &self,
+        colour: Colour,
+        normals: NormalEstimate,
+        correction: CurvatureCorrection,
+    ) -> InterfaceInput<'_> {
         InterfaceInput {
             points: &self.points,
             density: &self.density,
             neighbours: &self.neighbours,
             operators: &self.operators,
             colour,
+            normals,
+            correction,
         }
     }
 
-    /// detect, curvature from the computed normals, and the force for gamma = 1.
-    fn evaluate(&self, colour: Colour) -> (Interface, Vec<Vec2>) {
-        let input = self.input(colour);
+    /// detect, then the curvature from the computed normals.
+    fn interface(&self, input: &InterfaceInput) -> Interface {
         let mut interface = Interface::default();
-        interface.detect(&input);
+        interface.detect(input);
         let normals = interface.normal.clone();
-        interface.curvature_from(&input, &normals);
+        interface.curvature_from(input, &normals);
+        interface
+    }
+
+    /// The defaults: smoothed normals, reliable-family curvature.
+    fn defaults(&self) -> InterfaceInput<'_> {
+        self.input(
+            Colour::Plain,
+            NormalEstimate::Smoothed,
+            CurvatureCorrection::ReliableFamily,
+        )
+    }
+
+    /// [`Self::interface`] with Eqs. 63 and 77 as printed (the App. A reference numbers), and
+    /// the force for gamma = 1.
+    fn evaluate(&self, colour: Colour) -> (Interface, Vec<Vec2>) {
+        let interface =
+            self.interface(&self.input(colour, NormalEstimate::Raw, CurvatureCorrection::KernelFraction));
+        let normals = interface.normal.clone();
         let n = self.points.n_fluid;
         let mut force = vec![Vec2::zeros(); n];
         interface.add_normal_force(&vec![1.0; n], &normals, &mut force);
@@ -83,12 +108,18 @@ impl Setup {
 
 /// A 32 x 16 box, fluid "a" left of x = 0.16 and fluid "b" right of it.
 fn flat(rho_a: f64, rho_b: f64) -> Setup {
+    flat_in(rho_a, rho_b, "")
+}
+
+/// `flat` with extra `[domain]` lines.
+fn flat_in(rho_a: f64, rho_b: f64, domain: &str) -> Setup {
     Setup::new(&format!(
         r#"
 name = "flat"
 [domain]
 size = [0.32, 0.16]
 spacing = {DX}
+{domain}
 [[fluids]]
 name = "a"
 density = {rho_a}
@@ -240,11 +271,9 @@ fn fictitious_members_never_contribute() {
 #[test]
 fn evaluation_reuses_its_buffers() {
     let s = flat(10.0, 1.0);
-    let input = s.input(Colour::Plain);
-    let mut interface = Interface::default();
-    interface.detect(&input);
+    let input = s.defaults();
+    let mut interface = s.interface(&input);
     let normals = interface.normal.clone();
-    interface.curvature_from(&input, &normals);
     let first = interface.clone();
     let pointers = (interface.gradient.as_ptr(), interface.curvature.as_ptr());
     interface.detect(&input);
@@ -356,6 +385,106 @@ fn circle_normals_curvature_and_laplace_jump() {
         }
         assert!((c.laplace - laplace).abs() <= 0.005, "{c:?}");
         assert!(c.curvature[0] < 0.0 && c.curvature[1] > 0.0);
+    }
+}
+
+/// delta-weighted mean of kappa R_eff over the reliable points of a R/dx = `cells` drop, the
+/// curvature taken from the exact radial normals (so that only the divergence is tested).
+fn curvature_of_exact_normals(cells: usize, correction: CurvatureCorrection) -> f64 {
+    let (s, centre) = drop(cells, 10.0);
+    let input = s.input(Colour::Plain, NormalEstimate::Raw, correction);
+    let mut interface = Interface::default();
+    interface.detect(&input);
+    let p = &s.points;
+    let normals: Vec<Vec2> = (0..p.n_fluid)
+        .map(|i| {
+            let towards_other = if p.phase[i] == 1 { 1.0 } else { -1.0 };
+            (p.position[i] - centre).normalize() * towards_other
+        })
+        .collect();
+    interface.curvature_from(&input, &normals);
+    let inside = p.phase[..p.n_fluid].iter().filter(|&&q| q == 1).count();
+    let r_eff = (inside as f64 * DX * DX / PI).sqrt();
+    let (mut sum, mut weight) = (0.0, 0.0);
+    for i in (0..p.n_fluid).filter(|&i| interface.reliable[i]) {
+        sum += interface.curvature[i].abs() * r_eff * interface.delta[i];
+        weight += interface.delta[i];
+    }
+    sum / weight
+}
+
+#[test]
+fn reliable_family_divergence_removes_the_curvature_bias() {
+    for cells in [8, 16, 32] {
+        let family = curvature_of_exact_normals(cells, CurvatureCorrection::ReliableFamily);
+        let fraction = curvature_of_exact_normals(cells, CurvatureCorrection::KernelFraction);
+        println!(
+            "exact normals, R/dx = {cells}: delta-weighted kappa R = {family:.4} (reliable family), \
+             {fraction:.4} (kernel fraction C, Eq. 77)"
+        );
+        assert!(
+            (family - 1.0).abs() < 0.02 * 8.0 / cells as f64,
+            "R/dx = {cells}: {family}"
+        );
+        // the scalar correction leaves the bias this test exists for
+        assert!(fraction - 1.0 > 0.02, "R/dx = {cells}: {fraction}");
+    }
+}
+
+/// RMS angle (degrees) between the normals and the exact radial ones over the reliable points
+/// of a R/dx = `cells` lattice drop.
+fn normal_error(cells: usize, normals: NormalEstimate) -> f64 {
+    let (s, centre) = drop(cells, 10.0);
+    let input = s.input(Colour::Plain, normals, CurvatureCorrection::ReliableFamily);
+    let mut interface = Interface::default();
+    interface.detect(&input);
+    let p = &s.points;
+    let (mut sum, mut count) = (0.0, 0.0);
+    for i in (0..p.n_fluid).filter(|&i| interface.reliable[i]) {
+        let towards_other = if p.phase[i] == 1 { 1.0 } else { -1.0 };
+        let exact = (p.position[i] - centre).normalize() * towards_other;
+        sum += interface.normal[i]
+            .dot(&exact)
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees()
+            .powi(2);
+        count += 1.0;
+    }
+    (sum / count).sqrt()
+}
+
+#[test]
+fn smoothed_normals_halve_the_staircase_error() {
+    for cells in [8, 16, 32] {
+        let raw = normal_error(cells, NormalEstimate::Raw);
+        let smoothed = normal_error(cells, NormalEstimate::Smoothed);
+        println!(
+            "lattice circle R/dx = {cells}: normal error {raw:.2} deg (Eq. 63), {smoothed:.2} deg (smoothed)"
+        );
+        assert!(smoothed < 0.6 * raw, "R/dx = {cells}: {raw} -> {smoothed}");
+    }
+}
+
+#[test]
+fn smoothed_normals_keep_a_flat_interface_exact() {
+    // periodic in y: no wall truncates a family
+    let s = flat_in(10.0, 1.0, r#"periodic = ["y"]"#);
+    let interface = s.interface(&s.defaults());
+    for (i, x) in s.points.position[..s.points.n_fluid].iter().enumerate() {
+        if interface.delta[i] == 0.0 {
+            assert!(offset(*x).abs() > 3.0, "{x}");
+            continue;
+        }
+        let towards_other = if s.points.phase[i] == 0 { 1.0 } else { -1.0 };
+        assert!((interface.normal[i] - Vec2::new(towards_other, 0.0)).norm() < 1e-12);
+        if interface.reliable[i] {
+            assert!(
+                interface.curvature[i].abs() * DX < 1e-12,
+                "{}",
+                interface.curvature[i]
+            );
+        }
     }
 }
 
