@@ -90,7 +90,7 @@ fn static_drop_pressure_jump_and_spurious_currents_fall_with_resolution() {
 }
 
 #[test]
-#[ignore = "issue 3 target, not yet verified (R/dx = 32, minutes)"]
+#[ignore = "long (R/dx = 32, about 6 min); CI runs it (scripts/test.sh --include-ignored)"]
 fn static_drop_at_r_over_dx_32() {
     let fine = static_drop(16.0, &[]);
     let finest = static_drop(32.0, &[]);
