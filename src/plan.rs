@@ -5,13 +5,13 @@
 //! (the acoustic limit depends on |v|max). `pddo check` prints this plan.
 
 use crate::effects::flow::FlowModel;
-use crate::effects::{flow, gravity, heat, surface_tension, DtLimit, Term};
+use crate::effects::{flow, gravity, heat, surface_tension, wetting, DtLimit, Term};
 use crate::operators::{GradientOrder, OperatorRequest, Weight};
 use crate::scene::{PddoWeight, Scene, SceneError};
 use crate::Vec2;
 
 /// Effects the solver can simulate in this version.
-pub const IMPLEMENTED_EFFECTS: &[&str] = &["heat", "flow", "gravity", "surface_tension"];
+pub const IMPLEMENTED_EFFECTS: &[&str] = &["heat", "flow", "gravity", "surface_tension", "wetting"];
 
 /// The work a scene selects.
 #[derive(Debug, Clone)]
@@ -89,6 +89,9 @@ impl Plan {
         }
         if scene.effects.surface_tension.is_some() {
             terms.extend_from_slice(surface_tension::TERMS);
+        }
+        if scene.effects.wetting.is_some() {
+            terms.extend_from_slice(wetting::TERMS);
         }
         let body = gravity::body(scene);
         let initial_speed = crate::effects::flow::max_prescribed_speed(scene);

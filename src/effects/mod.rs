@@ -8,6 +8,7 @@ pub mod flow;
 pub mod gravity;
 pub mod heat;
 pub mod surface_tension;
+pub mod wetting;
 
 /// A time-step restriction of one effect.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

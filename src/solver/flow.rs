@@ -11,6 +11,7 @@
 use super::{Fields, Timings};
 use crate::effects::flow::FlowModel;
 use crate::effects::surface_tension::{Colour, Interface, InterfaceInput};
+use crate::effects::wetting::TripleLine;
 use crate::mls::MlsSmoother;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
@@ -33,6 +34,8 @@ struct SurfaceState {
     normals: Vec<Vec2>,
     /// Surface force per unit volume of every fluid point.
     force: Vec<Vec2>,
+    /// The contact-angle correction of the normals, with wetting.
+    triple_line: Option<TripleLine>,
 }
 
 pub(super) struct FlowState {
@@ -91,6 +94,10 @@ impl FlowState {
             fields.normal = Some(vec![Vec2::zeros(); points.len()]);
             fields.curvature = Some(vec![0.0; points.len()]);
             fields.surface_force = Some(vec![Vec2::zeros(); points.len()]);
+            if scene.effects.wetting.is_some() {
+                fields.raw_normal = Some(vec![Vec2::zeros(); points.len()]);
+                fields.wall_normal = Some(vec![Vec2::zeros(); points.len()]);
+            }
             SurfaceState {
                 interface: Interface::default(),
                 colour: match st.colour {
@@ -102,6 +109,7 @@ impl FlowState {
                 gamma: vec![st.coefficient; n],
                 normals: vec![Vec2::zeros(); n],
                 force: vec![Vec2::zeros(); n],
+                triple_line: scene.effects.wetting.as_ref().map(TripleLine::new),
             }
         });
         FlowState {
@@ -235,6 +243,11 @@ impl FlowState {
             };
             surface.interface.detect(&input);
             surface.normals.copy_from_slice(&surface.interface.normal);
+            if let Some(triple_line) = surface.triple_line.as_mut() {
+                triple_line.detect_walls(points, neighbours, operators);
+                let plain = &surface.interface.plain;
+                triple_line.correct(&points.phase, |i| plain[i] != Vec2::zeros(), &mut surface.normals);
+            }
             surface.interface.curvature_from(&input, &surface.normals);
             surface.force.iter_mut().for_each(|f| *f = Vec2::zeros());
             surface
@@ -311,6 +324,14 @@ impl FlowState {
         }
         if let Some(force) = fields.surface_force.as_mut() {
             force[..n].copy_from_slice(&surface.force);
+        }
+        if let Some(triple_line) = &surface.triple_line {
+            if let Some(raw) = fields.raw_normal.as_mut() {
+                raw[..n].copy_from_slice(&surface.interface.normal);
+            }
+            if let Some(wall) = fields.wall_normal.as_mut() {
+                wall[..n].copy_from_slice(&triple_line.wall_normal);
+            }
         }
     }
 

@@ -89,12 +89,17 @@ pub struct Fields {
     pub pressure: Option<Vec<f64>>,
     /// Velocity (m/s), with flow.
     pub velocity: Option<Vec<Vec2>>,
-    /// Interface normal, with surface tension (filled for the outputs).
+    /// Interface normal the curvature and force use (with wetting the corrected n* of Eq. 70),
+    /// with surface tension (filled for the outputs).
     pub normal: Option<Vec<Vec2>>,
     /// Interface curvature (1/m), with surface tension (filled for the outputs).
     pub curvature: Option<Vec<f64>>,
     /// Surface force per unit volume (N/m^3), with surface tension (filled for the outputs).
     pub surface_force: Option<Vec<Vec2>>,
+    /// Interface normal before the triple-line correction (Eq. 63), with wetting.
+    pub raw_normal: Option<Vec<Vec2>>,
+    /// Wall normal n_sf (Eq. 66; zero away from the wetting walls), with wetting.
+    pub wall_normal: Option<Vec<Vec2>>,
 }
 
 impl Fields {
@@ -119,6 +124,8 @@ impl Fields {
             ("velocity", &self.velocity),
             ("normal", &self.normal),
             ("surface_force", &self.surface_force),
+            ("raw_normal", &self.raw_normal),
+            ("wall_normal", &self.wall_normal),
         ] {
             if let Some(v) = f {
                 fields.push(Field {

@@ -1,3 +1,4 @@
 mod flow;
 pub(crate) mod heat;
 mod surface_tension;
+mod wetting;

@@ -1,0 +1,168 @@
+//! Wetting: the contact angle prescribed at the triple line (spec §4.5, Eqs. 65–71; Breinlinger
+//! et al. 2013; Meier, Fuchs, Hart & Wall 2021 and their 4C code for the two-phase handling).
+//!
+//! Solid–fluid colour gradient and wall normal (Eqs. 66–68): c_sf(x_j) - c_sf(x_i) = 1 when both
+//! points are fluid (any fluid) and 0 otherwise, so that
+//!
+//!   grad c_sf,i = sum_{j fluid} g1(xi_ij) V_j,   n_sf,i = grad c_sf,i / |grad c_sf,i|,
+//!
+//! which points from the solid into the fluid and vanishes in the bulk. Only fluid points whose
+//! family holds fictitious points of a wall the scene lists, and whose |grad c_sf| exceeds
+//! Morris's 0.01 / dx (Eq. 73's threshold), get a wall normal: with the tapered weight the
+//! fictitious members of the third layer sit at the horizon with zero weight, so their
+//! grad c_sf is round-off with a random direction (it gave n* 80° off on §6.2 before the cut).
+//!
+//! Wall distance (spec [R], Meier/4C): d_w,i = min_{j fictitious, listed wall} (-xi_ij . n_sf,i)
+//! - dx, the projected distance to the nearest fictitious point minus one spacing; on the lattice
+//! the first three fluid layers get d_w = 0, dx, 2 dx. Transition (Eq. 71, linear form):
+//! f_w = 1 - d_w / d_max clamped to [0, 1], d_max = 2 dx.
+//!
+//! Prescribed normal (Eqs. 65, 69), with s = +1 for points of the wetting fluid (the phase the
+//! angle theta is measured in) and -1 for the others: the liquid-oriented normal n_l = s n_i is
+//! projected on the wall plane, n_t = (n_l - (n_l . n_sf) n_sf) / |...| (n_l is kept when the
+//! projection is shorter than 1e-12), and
+//!
+//!   n_cor,i = s (n_sf cos theta + n_t sin theta),
+//!   n*_i = (f_w n_cor,i + (1 - f_w) n_i) / |f_w n_cor,i + (1 - f_w) n_i|        (Eq. 70).
+//!
+//! This is applied to interface points (non-zero colour gradient) with a wall normal; elsewhere
+//! n* = n. The curvature and the normal force then use n* (`surface_tension.rs`), which drives
+//! the contact line towards theta.
+
+use super::surface_tension::RELIABLE_FRACTION;
+use super::Term;
+use crate::neighbours::NeighbourList;
+use crate::operators::Operators;
+use crate::points::{MaterialPoints, WallPlacement};
+use crate::scene::{WallSide, Wetting};
+use crate::Vec2;
+use rayon::prelude::*;
+
+/// Name of the effect in scenes, plans and reports.
+pub const EFFECT: &str = "wetting";
+
+/// d_max of Eq. 71 in spacings.
+pub const TRANSITION_SPACINGS: f64 = 2.0;
+
+/// Terms this effect adds to the step.
+pub const TERMS: &[Term] = &[
+    Term {
+        effect: EFFECT,
+        name: "wall normal from the solid-fluid colour gradient, wall distance to the nearest \
+               fictitious point",
+        equation: "Eqs. 66-68",
+    },
+    Term {
+        effect: EFFECT,
+        name: "prescribed normal n_sf cos theta + n_t sin theta (liquid orientation), blended \
+               with the computed one by f_w = 1 - d_w / 2dx",
+        equation: "Eqs. 65, 69-71",
+    },
+];
+
+/// Whether a fictitious point belongs to one of `walls` (corner points to both of theirs).
+fn listed(walls: &[WallSide], placement: &WallPlacement) -> bool {
+    [placement.x_side, placement.y_side]
+        .iter()
+        .flatten()
+        .any(|side| walls.contains(side))
+}
+
+/// The triple-line treatment of one wetting fluid, with its per-fluid-point buffers.
+#[derive(Debug, Clone)]
+pub struct TripleLine {
+    /// Phase index of the wetting fluid.
+    pub liquid: u8,
+    cos: f64,
+    sin: f64,
+    walls: Vec<WallSide>,
+    /// n_sf of every fluid point (zero where its family holds no fictitious point of a listed
+    /// wall).
+    pub wall_normal: Vec<Vec2>,
+    /// f_w of Eq. 71 (zero where there is no wall normal).
+    pub blend: Vec<f64>,
+}
+
+impl TripleLine {
+    pub fn new(wetting: &Wetting) -> TripleLine {
+        let theta = wetting.contact_angle.to_radians();
+        TripleLine {
+            liquid: wetting.fluid as u8,
+            cos: theta.cos(),
+            sin: theta.sin(),
+            walls: wetting.walls.clone(),
+            wall_normal: Vec::new(),
+            blend: Vec::new(),
+        }
+    }
+
+    /// Wall normals and blend weights of all fluid points for the current positions.
+    pub fn detect_walls(
+        &mut self,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        operators: &Operators,
+    ) {
+        let n = points.n_fluid;
+        self.wall_normal.resize(n, Vec2::zeros());
+        self.blend.resize(n, 0.0);
+        let d_max = TRANSITION_SPACINGS * points.spacing;
+        let threshold = RELIABLE_FRACTION / points.spacing;
+        let walls = &self.walls;
+        let listed = |j: usize| j >= n && listed(walls, &points.walls[j - n]);
+        (&mut self.wall_normal, &mut self.blend)
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(i, (wall_normal, blend))| {
+                *wall_normal = Vec2::zeros();
+                *blend = 0.0;
+                let members = neighbours.of(i);
+                if !members.iter().any(|&j| listed(j as usize)) {
+                    return;
+                }
+                let mut gradient = Vec2::zeros();
+                for (b, &j) in neighbours.range(i).zip(members) {
+                    if (j as usize) < n {
+                        gradient += operators.gradient[b];
+                    }
+                }
+                let size = gradient.norm();
+                if size <= threshold {
+                    return;
+                }
+                let normal = gradient / size;
+                let xi = points.position[i];
+                let nearest = members
+                    .iter()
+                    .map(|&j| j as usize)
+                    .filter(|&j| listed(j))
+                    .map(|j| -points.periodicity.bond(xi, points.position[j]).dot(&normal))
+                    .fold(f64::INFINITY, f64::min);
+                *wall_normal = normal;
+                *blend = (1.0 - (nearest - points.spacing) / d_max).clamp(0.0, 1.0);
+            });
+    }
+
+    /// n* (Eq. 70) of the interface points near listed walls, in place; `phase` of the fluid
+    /// points, `band[i]` whether point i has a non-zero colour gradient.
+    pub fn correct(&self, phase: &[u8], band: impl Fn(usize) -> bool + Sync, normals: &mut [Vec2]) {
+        normals.par_iter_mut().enumerate().for_each(|(i, normal)| {
+            let blend = self.blend[i];
+            if blend == 0.0 || !band(i) {
+                return;
+            }
+            let wall = self.wall_normal[i];
+            let s = if phase[i] == self.liquid { 1.0 } else { -1.0 };
+            let liquid = *normal * s;
+            let along = liquid - wall * liquid.dot(&wall);
+            let size = along.norm();
+            let tangent = if size < 1e-12 { liquid } else { along / size };
+            let prescribed = (wall * self.cos + tangent * self.sin) * s;
+            let blended = prescribed * blend + *normal * (1.0 - blend);
+            let size = blended.norm();
+            if size > 0.0 {
+                *normal = blended / size;
+            }
+        });
+    }
+}

@@ -1,0 +1,82 @@
+//! Wetting: the triple-line normal correction of spec §6.2 (Eqs. 65–71) against the exact
+//! normals of the circular caps the scenes paint.
+
+use crate::common::case;
+use pddo::solver::Simulation;
+use pddo::Vec2;
+
+/// Angle between two unit vectors, degrees.
+fn angle(a: Vec2, b: Vec2) -> f64 {
+    a.dot(&b).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+/// Largest deviation from the exact cap normal of the raw (Eq. 63) and the corrected (Eq. 70)
+/// normals over the first fluid layer of the interface band within 2 dx of a contact point,
+/// for a cap of radius `radius` centred at (0.05, `centre_y`) on the bottom wall.
+fn triple_line_deviation(name: &str, centre_y: f64, radius: f64) -> (f64, f64, usize) {
+    let mut sim = Simulation::new(case(name, &[])).unwrap();
+    sim.refresh_outputs();
+    let p = &sim.points;
+    let dx = p.spacing;
+    let raw = sim.fields.raw_normal.as_ref().unwrap();
+    let corrected = sim.fields.normal.as_ref().unwrap();
+    let wall = sim.fields.wall_normal.as_ref().unwrap();
+    let centre = Vec2::new(0.05, centre_y);
+    let half_base = (radius * radius - centre_y * centre_y).sqrt();
+    let (mut before, mut after, mut count) = (0.0f64, 0.0f64, 0);
+    for i in 0..p.n_fluid {
+        let x = p.position[i];
+        let first_layer = (x.y - 0.5 * dx).abs() < 1e-9 * dx;
+        let at_contact = ((x.x - centre.x).abs() - half_base).abs() <= 2.0 * dx;
+        if !first_layer || !at_contact || raw[i] == Vec2::zeros() {
+            continue;
+        }
+        assert!(
+            (wall[i] - Vec2::new(0.0, 1.0)).norm() < 1e-9,
+            "wall normal {}",
+            wall[i]
+        );
+        let radial = (x - centre).normalize();
+        let exact = if p.phase[i] == 1 { radial } else { -radial };
+        before = before.max(angle(raw[i], exact));
+        after = after.max(angle(corrected[i], exact));
+        count += 1;
+    }
+    println!(
+        "{name}: {count} first-layer points within 2 dx of the contact points: max deviation from \
+         the exact cap normal {before:.1} deg before, {after:.1} deg after the correction"
+    );
+    (before, after, count)
+}
+
+#[test]
+fn triple_line_normals_follow_the_prescribed_angle() {
+    // 90°: r = 12.5 mm centred on the wall; 30°: the equal-area cap of cases/triple_line_30.toml
+    for (name, centre_y, radius) in [
+        ("triple_line_90.toml", 0.0, 0.0125),
+        ("triple_line_30.toml", -0.0450785, 0.0520522),
+    ] {
+        let (before, after, count) = triple_line_deviation(name, centre_y, radius);
+        assert!(count >= 6, "{name}: {count} points");
+        assert!(after < 5.0, "{name}: {after} deg after");
+        assert!(
+            before > 10.0 && after < 0.5 * before,
+            "{name}: {before} -> {after}"
+        );
+    }
+}
+
+#[test]
+fn wetting_outputs_the_three_normals() {
+    let sim = Simulation::new(case("triple_line_90.toml", &[])).unwrap();
+    let names = sim.fields.names();
+    for field in ["normal", "raw_normal", "wall_normal"] {
+        assert!(names.contains(&field), "{names:?}");
+    }
+    let plain = Simulation::new(case("static_drop.toml", &["domain.spacing=0.0625"])).unwrap();
+    let names = plain.fields.names();
+    assert!(
+        !names.contains(&"raw_normal") && !names.contains(&"wall_normal"),
+        "{names:?}"
+    );
+}
