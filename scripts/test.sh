@@ -5,4 +5,9 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 cargo build --release --locked
 cargo test --release --locked
+# the long validation runs (ignored in a plain `cargo test`); the ignored tests not named here
+# are targets not met yet (see their reasons)
+cargo test --release --locked --test suite -- --ignored \
+    static_drop_at_r_over_dx_32 square_droplet_relaxes_to_the_laplace_circle \
+    ten_times_the_surface_tension_stays_stable
 PDDO_BIN="$PWD/target/release/pddo" .venv/bin/python -m pytest -q tests/python

@@ -120,7 +120,7 @@ fn stays_stable(sets: &[&str], gamma: f64, rho_outer: f64) {
 }
 
 #[test]
-#[ignore = "issue 3 target, not yet verified (20 capillary times)"]
+#[ignore = "issue 3 target not met: fails at t = 41 s (10.4 capillary times), density deviation 50 % in the light drop"]
 fn density_ratio_1000_with_weighted_colour_stays_stable() {
     stays_stable(
         &[
@@ -134,14 +134,14 @@ fn density_ratio_1000_with_weighted_colour_stays_stable() {
 }
 
 #[test]
-#[ignore = "issue 3 target, not yet verified (20 capillary times)"]
+#[ignore = "long (20 capillary times, about 1 min); CI runs it (scripts/test.sh)"]
 fn ten_times_the_surface_tension_stays_stable() {
     stays_stable(&["effects.surface_tension.coefficient=10.0"], 10.0, 10.0);
 }
 
-#[test]
-#[ignore = "issue 3 target, not yet verified (spec §6.1, 32 000 steps)"]
-fn square_droplet_relaxes_to_the_laplace_circle() {
+/// The spec §6.1 run to 2.56 s: (final radius, roundness, mean jump over the last 0.5 s, max
+/// density deviation over t >= 1.5 s, mass error).
+fn square_droplet() -> (f64, f64, f64, f64, f64) {
     let mut sim = Simulation::new(case("square_droplet.toml", &["run.outputs=[]"])).unwrap();
     let mut jumps = Vec::new();
     let mut deviation: f64 = 0.0;
@@ -150,7 +150,9 @@ fn square_droplet_relaxes_to_the_laplace_circle() {
         if sim.time >= next {
             next += 0.02;
             let d = diagnostics(sim);
-            deviation = deviation.max(number(&d, "max_density_deviation"));
+            if sim.time >= 1.5 {
+                deviation = deviation.max(number(&d, "max_density_deviation"));
+            }
             if sim.time >= 2.06 {
                 jumps.push(number(&d, "pressure_jump.drop"));
             }
@@ -160,15 +162,30 @@ fn square_droplet_relaxes_to_the_laplace_circle() {
     let radius = number(&d, "fluids.drop.radius");
     let roundness = number(&d, "fluids.drop.roundness");
     let jump = jumps.iter().sum::<f64>() / jumps.len() as f64;
+    let mass = number(&d, "mass_error");
     println!(
-        "square droplet: R = {radius:.5} m, roundness {roundness:.4}, jump {jump:.4} Pa (gamma/R = 2.954), max density deviation {deviation:.4}, mass error {:e}",
-        number(&d, "mass_error")
+        "square droplet: R = {radius:.5} m, roundness {roundness:.4}, jump {jump:.4} Pa (gamma/R = 2.954), \
+         max density deviation for t >= 1.5 s {deviation:.4}, mass error {mass:e}"
     );
+    (radius, roundness, jump, deviation, mass)
+}
+
+#[test]
+#[ignore = "long (32 000 steps, about 6 min); CI runs it (scripts/test.sh)"]
+fn square_droplet_relaxes_to_the_laplace_circle() {
+    let (radius, roundness, jump, _, mass) = square_droplet();
     assert!((radius / 0.33851 - 1.0).abs() < 0.005, "{radius}");
     assert!(roundness < 0.02, "{roundness}");
     assert!((jump / 2.954 - 1.0).abs() < 0.03, "{jump}");
+    assert!(mass < 1e-12, "{mass}");
+}
+
+#[test]
+#[ignore = "issue 3 target not met: 1.20 % for t >= 1.5 s, in the interface band (bulk 0.62 %); \
+            4.8 % at t = 0.04 s at the corners, where gamma kappa is several times the Laplace jump"]
+fn square_droplet_density_deviation_stays_under_one_percent() {
+    let (_, _, _, deviation, _) = square_droplet();
     assert!(deviation < 0.01, "{deviation}");
-    assert!(number(&d, "mass_error") < 1e-12);
 }
 
 /// Max |u - u_exact(y)| / max |u_exact| over the fluid points, and |v| max / max |u_exact|.
