@@ -9,7 +9,10 @@
 //!   another phase or a wall within the horizon), `roundness` = RMS / mean of the distances from
 //!   the centroid of its interface points (those with a member of another phase closer than
 //!   1.5 dx); and `pressure_jump.NAME` = its bulk pressure minus that of the first fluid.
+//! * With wetting, for the wetting fluid: `contact_angle_deg.NAME`, `cap_height.NAME`,
+//!   `base_width.NAME` from a circle fitted to its interface (see `contact_angle.rs`).
 
+use crate::contact_angle;
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
 use crate::scene::Scene;
@@ -120,6 +123,14 @@ pub fn flow(
             json!(roundness(points, neighbours, k as u8, centroid)),
         ));
         out.push((format!("pressure_jump.{}", fluid.name), json!(bulk(s) - outer)));
+    }
+    if let Some(wetting) = &scene.effects.wetting {
+        let contact = contact_angle::measure(points, neighbours, wetting);
+        let name = &scene.fluids[wetting.fluid].name;
+        let value = |f: fn(&contact_angle::Contact) -> f64| json!(contact.as_ref().map_or(f64::NAN, f));
+        out.push((format!("contact_angle_deg.{name}"), value(|c| c.angle_deg)));
+        out.push((format!("cap_height.{name}"), value(|c| c.cap_height)));
+        out.push((format!("base_width.{name}"), value(|c| c.base_width)));
     }
     out
 }

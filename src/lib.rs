@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod check;
+pub mod contact_angle;
 pub mod diagnostics;
 pub mod effects;
 pub mod mls;

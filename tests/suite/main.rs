@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod contact_angle;
 mod effects;
 mod mls;
 mod neighbours;
