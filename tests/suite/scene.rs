@@ -398,7 +398,7 @@ fn load_scene_refuses_unimplemented_effects() {
     assert_eq!(
         key_message(&e),
         "effects.marangoni: effect `marangoni` is not implemented yet in this version of pddo \
-         (implemented: heat, flow, gravity, surface_tension)"
+         (implemented: heat, flow, gravity, surface_tension, wetting)"
     );
     let s = good("marangoni_all");
     assert!(s
