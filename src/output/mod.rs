@@ -17,6 +17,7 @@
 //! fields, under the same names in both formats.
 
 mod hdf5;
+pub mod read;
 mod vtk;
 
 use std::fs;

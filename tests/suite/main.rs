@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod compare;
 mod effects;
 mod mls;
 mod neighbours;

@@ -1,0 +1,135 @@
+//! Reading back the HDF5 file of a run (layout in [`super::hdf5`]): the scene TOML, the version
+//! and every snapshot, with its fields as owned arrays. Used by the Python bindings
+//! (`pddo.open`) and the tests.
+
+use std::path::{Path, PathBuf};
+
+use hdf5::types::VarLenUnicode;
+use hdf5::{File, Group};
+use ndarray::{Array1, Array2};
+
+/// Values of one field read back: N scalars or N x 2 vectors.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FieldValues {
+    Scalar(Vec<f64>),
+    Vector(Vec<[f64; 2]>),
+}
+
+/// One snapshot read back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredSnapshot {
+    pub time: f64,
+    pub position: Vec<[f64; 2]>,
+    pub kind: Vec<u8>,
+    pub phase: Vec<u8>,
+    /// Fields in the order of the file (alphabetical).
+    pub fields: Vec<(String, FieldValues)>,
+}
+
+/// The contents of a run's HDF5 file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredRun {
+    pub path: PathBuf,
+    /// The resolved scene as TOML (root attribute `scene`).
+    pub scene: String,
+    pub version: String,
+    /// In snapshot order.
+    pub snapshots: Vec<StoredSnapshot>,
+}
+
+/// Why a file could not be read back; the message names the file.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {message}", path.display())]
+pub struct ReadError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+/// The one `*.h5` file of an output directory (a run's `NAME.h5`).
+pub fn find_hdf5(dir: &Path) -> Result<PathBuf, ReadError> {
+    let fail = |message: String| ReadError {
+        path: dir.to_path_buf(),
+        message,
+    };
+    let entries = std::fs::read_dir(dir).map_err(|e| fail(format!("cannot list the directory: {e}")))?;
+    let mut found: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "h5") && p.is_file())
+        .collect();
+    found.sort();
+    match found.len() {
+        1 => Ok(found.remove(0)),
+        0 => Err(fail(
+            "no .h5 file (was the run made with run.outputs including \"hdf5\"?)".into(),
+        )),
+        n => Err(fail(format!("{n} .h5 files; expected one"))),
+    }
+}
+
+/// Read a whole HDF5 file written by a run.
+pub fn read_hdf5(path: &Path) -> Result<StoredRun, ReadError> {
+    let fail = |e: hdf5::Error| ReadError {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let file = File::open(path).map_err(fail)?;
+    let scene = string_attr(&file, "scene").map_err(fail)?;
+    let version = string_attr(&file, "version").map_err(fail)?;
+    let group = file.group("snapshots").map_err(fail)?;
+    let mut names = group.member_names().map_err(fail)?;
+    names.sort();
+    let snapshots = names
+        .iter()
+        .map(|name| read_snapshot(&group.group(name)?))
+        .collect::<hdf5::Result<Vec<_>>>()
+        .map_err(fail)?;
+    Ok(StoredRun {
+        path: path.to_path_buf(),
+        scene,
+        version,
+        snapshots,
+    })
+}
+
+fn string_attr(file: &File, name: &str) -> hdf5::Result<String> {
+    Ok(file
+        .attr(name)?
+        .read_scalar::<VarLenUnicode>()?
+        .as_str()
+        .to_string())
+}
+
+fn read_snapshot(group: &Group) -> hdf5::Result<StoredSnapshot> {
+    let time = group.attr("time")?.read_scalar::<f64>()?;
+    let position = pairs(group.dataset("position")?.read_2d::<f64>()?, "position")?;
+    let kind = group.dataset("kind")?.read_raw::<u8>()?;
+    let phase = group.dataset("phase")?.read_raw::<u8>()?;
+    let mut names = group.member_names()?;
+    names.sort();
+    let mut fields = Vec::new();
+    for name in names
+        .into_iter()
+        .filter(|n| !["position", "kind", "phase"].contains(&n.as_str()))
+    {
+        let dataset = group.dataset(&name)?;
+        let values = match dataset.ndim() {
+            1 => FieldValues::Scalar(dataset.read_1d::<f64>().map(Array1::into_raw_vec_and_offset)?.0),
+            _ => FieldValues::Vector(pairs(dataset.read_2d::<f64>()?, &name)?),
+        };
+        fields.push((name, values));
+    }
+    Ok(StoredSnapshot {
+        time,
+        position,
+        kind,
+        phase,
+        fields,
+    })
+}
+
+fn pairs(array: Array2<f64>, name: &str) -> hdf5::Result<Vec<[f64; 2]>> {
+    if array.ncols() != 2 {
+        return Err(format!("dataset `{name}` has {} columns, expected 2", array.ncols()).into());
+    }
+    Ok(array.rows().into_iter().map(|r| [r[0], r[1]]).collect())
+}
