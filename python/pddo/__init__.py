@@ -1,0 +1,36 @@
+"""pddo: the PDDO particle solver from Python.
+
+Scenes (``Scene.load``, ``scene.set``, ``scene.to_toml``), runs (``run`` -> ``Result`` with
+``summary``, ``times`` and ``snapshot(i)`` as numpy arrays; ``open(out_dir)`` reads a finished run
+back from its HDF5 file), the comparison interpolator and norms (``pddo.compare``), and the
+heat-conduction cross-checks: ``pddo.fipy.setup(scene)`` (finite volumes) and
+``pddo.skfem.setup(scene)`` (finite elements), ``python -m pddo.crosscheck`` (what
+``pddo crosscheck`` runs).
+
+Errors in scenes raise ``SceneError`` with the message of the command line,
+``FILE: KEY: MESSAGE``; a NaN or blow-up during a run raises ``NumericalFailure``.
+"""
+
+from ._pddo import (
+    NumericalFailure,
+    Result,
+    Scene,
+    SceneError,
+    Snapshot,
+    __version__,
+    open,
+    run,
+)
+from . import compare
+
+__all__ = [
+    "NumericalFailure",
+    "Result",
+    "Scene",
+    "SceneError",
+    "Snapshot",
+    "__version__",
+    "compare",
+    "open",
+    "run",
+]

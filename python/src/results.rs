@@ -1,0 +1,262 @@
+//! `pddo.run`, `pddo.open` and the `Result` / `Snapshot` classes: a run's snapshots as numpy
+//! arrays, read from its HDF5 file (`pddo::output::read`), and its `summary.json` as a dict.
+
+use crate::scene::{scene_error, Scene};
+use crate::NumericalFailure;
+use numpy::ndarray::Array2;
+use numpy::{PyArray1, PyArray2};
+use pddo::output::read::{find_hdf5, read_hdf5, FieldValues, StoredRun, StoredSnapshot};
+use pddo::run::{Progress, RunError};
+use pddo::scene::{OutputFormat, Scene as RustScene};
+use pddo::solver::Simulation;
+use pyo3::exceptions::{PyIndexError, PyKeyError, PyOSError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+fn pairs<'py>(py: Python<'py>, values: &[[f64; 2]]) -> Bound<'py, PyArray2<f64>> {
+    let flat = values.iter().flatten().copied().collect();
+    let array = Array2::from_shape_vec((values.len(), 2), flat).expect("two columns");
+    PyArray2::from_owned_array(py, array)
+}
+
+fn field_array<'py>(py: Python<'py>, values: &FieldValues) -> Bound<'py, PyAny> {
+    match values {
+        FieldValues::Scalar(v) => PyArray1::from_slice(py, v).into_any(),
+        FieldValues::Vector(v) => pairs(py, v).into_any(),
+    }
+}
+
+/// The state of all points at one output time.
+#[pyclass(module = "pddo", frozen)]
+pub struct Snapshot {
+    pub data: Arc<StoredSnapshot>,
+    /// The scene's lattice spacing (m): the kernel length of `compare.interpolate`.
+    #[pyo3(get)]
+    pub spacing: f64,
+}
+
+#[pymethods]
+impl Snapshot {
+    /// Simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.data.time
+    }
+
+    /// Point positions, (N, 2) float64 (m).
+    #[getter]
+    fn position<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        pairs(py, &self.data.position)
+    }
+
+    /// 0 fluid point, 1 fictitious wall point, (N,) uint8.
+    #[getter]
+    fn kind<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
+        PyArray1::from_slice(py, &self.data.kind)
+    }
+
+    /// Index into the scene's fluids, (N,) uint8.
+    #[getter]
+    fn phase<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
+        PyArray1::from_slice(py, &self.data.phase)
+    }
+
+    /// {name: array}: (N,) for scalar fields, (N, 2) for vector fields.
+    #[getter]
+    fn fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let dict = PyDict::new(py);
+        for (name, values) in &self.data.fields {
+            dict.set_item(name, field_array(py, values))?;
+        }
+        Ok(dict)
+    }
+
+    /// Names of the fields.
+    #[getter]
+    fn field_names(&self) -> Vec<String> {
+        self.data.fields.iter().map(|(n, _)| n.clone()).collect()
+    }
+
+    /// `snapshot["temperature"]`: one field (or "position", "kind", "phase").
+    fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        match name {
+            "position" => Ok(self.position(py).into_any()),
+            "kind" => Ok(self.kind(py).into_any()),
+            "phase" => Ok(self.phase(py).into_any()),
+            _ => self
+                .data
+                .fields
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, v)| field_array(py, v))
+                .ok_or_else(|| {
+                    PyKeyError::new_err(format!(
+                        "no field {name:?} in this snapshot (fields: {})",
+                        self.field_names().join(", ")
+                    ))
+                }),
+        }
+    }
+
+    fn __len__(&self) -> usize {
+        self.data.position.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Snapshot(time={:e}, points={}, fields={:?})",
+            self.data.time,
+            self.data.position.len(),
+            self.field_names()
+        )
+    }
+}
+
+/// A finished run: its scene, `summary` (summary.json), snapshot `times` and `snapshot(i)`.
+#[pyclass(module = "pddo", frozen)]
+pub struct Result {
+    scene: RustScene,
+    snapshots: Vec<Arc<StoredSnapshot>>,
+    summary: String,
+    /// The output directory, or None for a run into a temporary directory.
+    #[pyo3(get)]
+    out: Option<PathBuf>,
+}
+
+#[pymethods]
+impl Result {
+    /// The resolved scene of the run.
+    #[getter]
+    fn scene(&self) -> Scene {
+        Scene {
+            inner: self.scene.clone(),
+        }
+    }
+
+    /// summary.json as a dict (empty if the directory has none).
+    #[getter]
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("json")?.call_method1("loads", (self.summary.as_str(),))
+    }
+
+    /// Snapshot times (s), (S,) float64.
+    #[getter]
+    fn times<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let times: Vec<f64> = self.snapshots.iter().map(|s| s.time).collect();
+        PyArray1::from_vec(py, times)
+    }
+
+    /// Snapshot `i` (negative counts from the end).
+    fn snapshot(&self, i: isize) -> PyResult<Snapshot> {
+        let n = self.snapshots.len() as isize;
+        let index = if i < 0 { i + n } else { i };
+        if !(0..n).contains(&index) {
+            return Err(PyIndexError::new_err(format!(
+                "snapshot {i} out of range ({n} snapshots)"
+            )));
+        }
+        Ok(Snapshot {
+            data: Arc::clone(&self.snapshots[index as usize]),
+            spacing: self.scene.domain.spacing,
+        })
+    }
+
+    fn __len__(&self) -> usize {
+        self.snapshots.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Result(scene={:?}, snapshots={}, out={:?})",
+            self.scene.name,
+            self.snapshots.len(),
+            self.out.as_ref().map(|p| p.display().to_string())
+        )
+    }
+}
+
+fn os_error(e: impl std::fmt::Display) -> PyErr {
+    PyOSError::new_err(e.to_string())
+}
+
+fn result_from(py: Python<'_>, stored: StoredRun, summary: String, out: Option<PathBuf>) -> PyResult<Result> {
+    let scene =
+        RustScene::from_toml_str(&stored.scene, &stored.path, &[]).map_err(|e| scene_error(py, &e))?;
+    Ok(Result {
+        scene,
+        snapshots: stored.snapshots.into_iter().map(Arc::new).collect(),
+        summary,
+        out,
+    })
+}
+
+fn read_summary(dir: &Path) -> PyResult<String> {
+    let path = dir.join("summary.json");
+    match std::fs::read_to_string(&path) {
+        Ok(text) => Ok(text),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok("{}".to_string()),
+        Err(e) => Err(os_error(format!("{}: {e}", path.display()))),
+    }
+}
+
+/// Read a finished run's output directory (its NAME.h5 and summary.json).
+#[pyfunction]
+pub fn open(py: Python<'_>, out_dir: PathBuf) -> PyResult<Result> {
+    let path = find_hdf5(&out_dir).map_err(os_error)?;
+    let stored = py.detach(|| read_hdf5(&path)).map_err(os_error)?;
+    let summary = read_summary(&out_dir)?;
+    result_from(py, stored, summary, Some(out_dir))
+}
+
+/// Run `scene` to its end time. With `out`, write the scene's outputs there (HDF5 is always
+/// written, since the result is read from it); without, run in a temporary directory with HDF5
+/// only, removed once read. `progress` shows a bar on a terminal, plain lines otherwise.
+#[pyfunction]
+#[pyo3(signature = (scene, out = None, progress = true))]
+pub fn run(py: Python<'_>, scene: &Scene, out: Option<PathBuf>, progress: bool) -> PyResult<Result> {
+    let mut rust_scene = scene.inner.clone();
+    let temporary = match out {
+        Some(_) => None,
+        None => Some(tempfile::tempdir().map_err(os_error)?),
+    };
+    let dir = match (&out, &temporary) {
+        (Some(dir), _) => dir.clone(),
+        (None, Some(t)) => t.path().to_path_buf(),
+        (None, None) => unreachable!("a temporary directory is made without out"),
+    };
+    if temporary.is_some() {
+        rust_scene.run.outputs = vec![OutputFormat::Hdf5];
+    } else if !rust_scene.run.outputs.contains(&OutputFormat::Hdf5) {
+        rust_scene.run.outputs.push(OutputFormat::Hdf5);
+    }
+    let progress = match (progress, std::io::stderr().is_terminal()) {
+        (false, _) => Progress::Quiet,
+        (true, true) => Progress::Bar,
+        (true, false) => Progress::Lines,
+    };
+    let outcome = py.detach(|| -> std::result::Result<(String, StoredRun), PyErrState> {
+        let mut sim = Simulation::new(rust_scene).map_err(PyErrState::Scene)?;
+        let report = pddo::run::run(&mut sim, &dir, progress).map_err(PyErrState::Run)?;
+        let stored = find_hdf5(&dir)
+            .and_then(|path| read_hdf5(&path))
+            .map_err(|e| PyErrState::Io(e.to_string()))?;
+        Ok((report.summary.to_string(), stored))
+    });
+    let (summary, stored) = outcome.map_err(|e| match e {
+        PyErrState::Scene(e) => scene_error(py, &e),
+        PyErrState::Run(RunError::Numerical(e)) => NumericalFailure::new_err(e.to_string()),
+        PyErrState::Run(e) => os_error(e),
+        PyErrState::Io(e) => os_error(e),
+    })?;
+    result_from(py, stored, summary, out)
+}
+
+/// Errors made without the GIL, turned into Python exceptions after it is taken back.
+enum PyErrState {
+    Scene(pddo::scene::SceneError),
+    Run(RunError),
+    Io(String),
+}
