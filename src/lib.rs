@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod check;
 pub mod compare;
+pub mod crosscheck;
 pub mod diagnostics;
 pub mod effects;
 pub mod mls;

@@ -1,4 +1,4 @@
-//! `pddo` command line: run a scene, check a scene, benchmark.
+//! `pddo` command line: run a scene, check a scene, benchmark, cross-check heat conduction.
 //!
 //! Exit codes: 0 ok; 2 invalid input (the message names the file, the key and the problem);
 //! 3 numerical failure (NaN or blow-up; the outputs written before it are kept); 1 other errors
@@ -42,6 +42,35 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+    /// Cross-check a heat-only scene against FiPy and/or scikit-fem (runs python -m pddo.crosscheck).
+    Crosscheck {
+        /// heat = FiPy and scikit-fem.
+        #[arg(value_enum)]
+        solvers: pddo::crosscheck::Solvers,
+        scene: PathBuf,
+        /// Report directory (default runs/crosscheck-NAME).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Largest accepted difference (K) between any two solvers, and from the analytic solution.
+        #[arg(long, default_value_t = 1e-3)]
+        tolerance: f64,
+        /// Norm of the tolerance.
+        #[arg(long, default_value = "linf", value_parser = ["linf", "l2", "l1"])]
+        metric: String,
+        /// Resolutions: cells across Lx (comma-separated); default the scene's spacing.
+        #[arg(long, value_delimiter = ',')]
+        cells: Vec<usize>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Time steps of FiPy and scikit-fem per output interval.
+        #[arg(long, default_value_t = 20)]
+        steps_per_output: usize,
+        /// Python interpreter with the pddo package (default: PDDO_PYTHON, else .venv/bin/python).
+        #[arg(long)]
+        python: Option<PathBuf>,
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Benchmark the heat step at several point counts, or a scene at several spacings, on 1 and 2 threads.
     Bench {
         /// Benchmark this scene (timed by part) instead of the heat step.
@@ -81,6 +110,31 @@ fn main() -> ExitCode {
             quiet,
         } => run(scene, out, &set, quiet),
         Command::Check { scene, set } => check(scene, &set),
+        Command::Crosscheck {
+            solvers,
+            scene,
+            out,
+            tolerance,
+            metric,
+            cells,
+            set,
+            steps_per_output,
+            python,
+            quiet,
+        } => crosscheck(
+            pddo::crosscheck::Request {
+                solvers,
+                scene,
+                out,
+                tolerance,
+                metric,
+                cells,
+                set,
+                steps_per_output,
+                quiet,
+            },
+            python,
+        ),
         Command::Bench {
             scene,
             spacings,
@@ -171,6 +225,32 @@ fn check(path: PathBuf, set: &[String]) -> ExitCode {
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)
+        }
+    }
+}
+
+fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> ExitCode {
+    if let Err(e) = pddo::load_scene(&request.scene, &request.set) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    if !(request.tolerance > 0.0 && request.tolerance.is_finite()) {
+        eprintln!(
+            "error: --tolerance: must be a positive number, got {}",
+            request.tolerance
+        );
+        return ExitCode::from(2);
+    }
+    if request.steps_per_output == 0 {
+        eprintln!("error: --steps-per-output: must be at least 1");
+        return ExitCode::from(2);
+    }
+    let python = pddo::crosscheck::python(python.as_deref());
+    match pddo::crosscheck::run(&request, &python) {
+        Ok(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
         }
     }
 }

@@ -1,0 +1,114 @@
+//! `pddo crosscheck heat|fipy|skfem SCENE`: the heat-conduction cross-check against FiPy
+//! (finite volumes) and scikit-fem (finite elements), run by the Python package of `python/`
+//! (`python -m pddo.crosscheck`, which drives pddo through its bindings, the two external
+//! solvers, the phase-aware MLS comparison of `compare` and the plots).
+//!
+//! This module validates the scene first (the same errors and exit code 2 as `pddo run`), then
+//! finds the interpreter and runs the module as a subprocess with the same arguments, passing its
+//! exit status through: 0 agreement within the tolerance, 1 worse, 2 invalid input.
+//!
+//! Interpreter: `--python PATH`, else `$PDDO_PYTHON`, else the `.venv/bin/python` of the
+//! repository the binary was built in (`scripts/setup.sh` makes it), else `.venv/bin/python` in
+//! the working directory, else `python3` on the PATH.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Which external solvers run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Solvers {
+    /// FiPy and scikit-fem.
+    Heat,
+    Fipy,
+    Skfem,
+}
+
+impl Solvers {
+    fn name(self) -> &'static str {
+        match self {
+            Solvers::Heat => "heat",
+            Solvers::Fipy => "fipy",
+            Solvers::Skfem => "skfem",
+        }
+    }
+}
+
+/// What the Python side is asked to do.
+#[derive(Debug, Clone)]
+pub struct Request {
+    pub solvers: Solvers,
+    pub scene: PathBuf,
+    pub out: Option<PathBuf>,
+    pub tolerance: f64,
+    pub metric: String,
+    pub cells: Vec<usize>,
+    pub set: Vec<String>,
+    pub steps_per_output: usize,
+    pub quiet: bool,
+}
+
+/// Why the cross-check could not run (its own exit status is passed through otherwise).
+#[derive(Debug, thiserror::Error)]
+pub enum CrosscheckError {
+    #[error("cannot start {python}: {source} (run scripts/setup.sh to create .venv with the pddo package, or pass --python)")]
+    Spawn { python: PathBuf, source: std::io::Error },
+    #[error("{python} -m pddo.crosscheck was stopped by a signal")]
+    Signal { python: PathBuf },
+}
+
+/// The interpreter that has the `pddo` package.
+pub fn python(explicit: Option<&Path>) -> PathBuf {
+    if let Some(p) = explicit {
+        return p.to_path_buf();
+    }
+    if let Some(p) = std::env::var_os("PDDO_PYTHON").filter(|p| !p.is_empty()) {
+        return PathBuf::from(p);
+    }
+    let built_in = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
+    let local = PathBuf::from(".venv/bin/python");
+    [built_in, local]
+        .into_iter()
+        .find(|p| p.exists())
+        .unwrap_or_else(|| PathBuf::from("python3"))
+}
+
+/// The arguments of `python -m pddo.crosscheck` for a request.
+pub fn arguments(request: &Request) -> Vec<String> {
+    let mut args = vec![
+        "-m".to_string(),
+        "pddo.crosscheck".to_string(),
+        request.solvers.name().to_string(),
+        request.scene.display().to_string(),
+        format!("--tolerance={:e}", request.tolerance),
+        format!("--metric={}", request.metric),
+        format!("--steps-per-output={}", request.steps_per_output),
+    ];
+    if let Some(out) = &request.out {
+        args.push(format!("--out={}", out.display()));
+    }
+    if !request.cells.is_empty() {
+        let cells: Vec<String> = request.cells.iter().map(usize::to_string).collect();
+        args.push(format!("--cells={}", cells.join(",")));
+    }
+    for s in &request.set {
+        args.push(format!("--set={s}"));
+    }
+    if request.quiet {
+        args.push("--quiet".to_string());
+    }
+    args
+}
+
+/// Run the Python cross-check; its exit status.
+pub fn run(request: &Request, python: &Path) -> Result<i32, CrosscheckError> {
+    let status = Command::new(python)
+        .args(arguments(request))
+        .status()
+        .map_err(|source| CrosscheckError::Spawn {
+            python: python.to_path_buf(),
+            source,
+        })?;
+    status.code().ok_or_else(|| CrosscheckError::Signal {
+        python: python.to_path_buf(),
+    })
+}
