@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Install what pddo needs on a fresh Debian machine (idempotent): the HDF5 C library for the
-# hdf5 crate, and a Python virtual environment (.venv) with the packages the Python tests use.
+# hdf5 crate, and a Python virtual environment (.venv) with numpy, h5py, meshio, matplotlib,
+# FiPy, scikit-fem, pytest and maturin, into which the pddo Python package (python/) is built.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -18,7 +19,12 @@ if [ ! -x .venv/bin/python ]; then
     echo "setup: creating .venv"
     python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import meshio, h5py, numpy, pytest" >/dev/null 2>&1; then
+if ! .venv/bin/python -c "import meshio, h5py, numpy, pytest, matplotlib, fipy, skfem, maturin" >/dev/null 2>&1; then
     echo "setup: installing Python packages into .venv"
     .venv/bin/pip install -q --disable-pip-version-check -r python/requirements-test.txt
 fi
+
+# The pddo package (pyo3 extension + python/pddo), editable: rebuilt on every call, which cargo
+# keeps quick when nothing changed.
+echo "setup: building the pddo Python package into .venv (maturin)"
+VIRTUAL_ENV="$PWD/.venv" .venv/bin/maturin develop --release --locked -q -m python/Cargo.toml
