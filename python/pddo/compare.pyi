@@ -1,0 +1,31 @@
+from typing import Any, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+from ._pddo import Snapshot
+
+class Stencil:
+    fallbacks: int
+    def apply(self, values: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+    def __len__(self) -> int: ...
+
+class Interpolator:
+    spacing: float
+    def __init__(
+        self,
+        positions: npt.NDArray[np.float64],
+        phases: Optional[npt.NDArray[np.uint8]] = None,
+        spacing: Optional[float] = None,
+    ) -> None: ...
+    def weights(self, points: npt.NDArray[np.float64], phases: Optional[npt.NDArray[np.uint8]] = None) -> Stencil: ...
+
+def interpolate(
+    snapshot: Snapshot,
+    points: npt.NDArray[np.float64],
+    field: Optional[str] = None,
+    phases: Optional[npt.NDArray[np.uint8]] = None,
+) -> Any: ...
+def norms(
+    a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], weights: Optional[npt.NDArray[np.float64]] = None
+) -> dict[str, float]: ...
