@@ -3,7 +3,9 @@
 
 pub mod bench;
 pub mod check;
+pub mod compare;
 pub mod contact_angle;
+pub mod crosscheck;
 pub mod diagnostics;
 pub mod effects;
 pub mod mls;

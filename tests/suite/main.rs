@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod compare;
 mod contact_angle;
 mod effects;
 mod mls;
