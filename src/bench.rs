@@ -64,6 +64,8 @@ fn secs(d: Duration) -> f64 {
 
 fn measure(points: usize, repeats: usize) -> Result<(usize, f64, f64, f64), SceneError> {
     let mut sim = Simulation::new(heat_scene(points)?)?;
+    // time the full cell-list search, not the filtering of the Verlet candidates
+    sim.neighbour_skin = 0.0;
     let dt = sim.plan.time_step;
     let (mut search, mut build, mut step) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..repeats.max(1) {

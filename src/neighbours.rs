@@ -13,7 +13,8 @@
 //! the bond is the minimum image ([`Periodicity::bond`]) and the cells wrap around the period.
 //!
 //! The result is a compressed-row [`NeighbourList`] built in parallel (rayon) by a count pass,
-//! a prefix sum and a fill pass, without per-point allocations.
+//! a prefix sum and a fill pass, without per-point allocations. Moving points reuse candidate
+//! families found with a skin ([`VerletLists`]) and only filter them at each step.
 
 use crate::periodic::Periodicity;
 use crate::Vec2;
@@ -455,5 +456,180 @@ pub fn naive_search(
     NeighbourList {
         offsets,
         indices: families.concat(),
+    }
+}
+
+impl NeighbourList {
+    /// The sub-list of the members within `radius` of their query point, in the same order: row
+    /// r is point `first_query + r` and keeps its members j with |bond(x_i, x_j)|^2 <= radius^2,
+    /// the test of [`CellList::search`]. Filtering candidates found with a larger radius thus
+    /// gives exactly the list a search with `radius` would give, as long as the candidates
+    /// contain every member (see [`VerletLists`]). `flags` is scratch storage.
+    pub fn filter_into(
+        &self,
+        positions: &[Vec2],
+        first_query: usize,
+        radius: f64,
+        periodicity: Periodicity,
+        flags: &mut Vec<bool>,
+        out: &mut NeighbourList,
+    ) {
+        assert!(first_query + self.rows() <= positions.len());
+        if periodicity == Periodicity::NONE {
+            self.filter_pass::<false>(positions, first_query, radius * radius, periodicity, flags, out);
+        } else {
+            self.filter_pass::<true>(positions, first_query, radius * radius, periodicity, flags, out);
+        }
+    }
+
+    fn filter_pass<const PERIODIC: bool>(
+        &self,
+        positions: &[Vec2],
+        first_query: usize,
+        radius2: f64,
+        periodicity: Periodicity,
+        flags: &mut Vec<bool>,
+        out: &mut NeighbourList,
+    ) {
+        flags.clear();
+        flags.resize(self.bonds(), false);
+        let offsets = &self.offsets;
+        let counts = for_each_row_block(offsets, &mut flags[..], &|rows, block: &mut [bool]| {
+            let base = offsets[rows.start];
+            rows.map(|r| {
+                let xi = &positions[first_query + r];
+                let row = &mut block[offsets[r] - base..offsets[r + 1] - base];
+                let mut n = 0;
+                for (flag, &j) in row.iter_mut().zip(self.of(r)) {
+                    *flag = within::<PERIODIC>(&periodicity, xi, &positions[j as usize], radius2);
+                    n += usize::from(*flag);
+                }
+                n
+            })
+            .collect()
+        });
+        out.offsets.clear();
+        out.offsets.reserve(self.rows() + 1);
+        out.offsets.push(0);
+        let mut total = 0;
+        for n in counts {
+            total += n;
+            out.offsets.push(total);
+        }
+        out.indices.clear();
+        out.indices.resize(total, 0);
+        let flags = &flags[..];
+        for_each_row_block(&out.offsets, &mut out.indices[..], &|rows, block: &mut [u32]| {
+            let mut slots = block.iter_mut();
+            for r in rows {
+                for (&flag, &j) in flags[self.range(r)].iter().zip(self.of(r)) {
+                    if flag {
+                        *slots.next().expect("one slot per kept member") = j;
+                    }
+                }
+            }
+            Vec::<()>::new()
+        });
+    }
+}
+
+/// One family search of [`VerletLists::update`]: the rows `rows` (query points), their radius
+/// and which members they accept (deterministic).
+pub struct Query<'a> {
+    pub rows: Range<usize>,
+    pub radius: f64,
+    pub accept: &'a (dyn Fn(usize) -> bool + Sync),
+}
+
+/// Families of moving points by Verlet lists (Verlet 1967; Allen & Tildesley, "Computer
+/// Simulation of Liquids", §5.2): a cell-list search with the radius enlarged by a skin s gives
+/// candidate families, and while every point has moved by at most d_max since that search with
+/// 2 d_max <= s, every pair within the radius now was within radius + s then (triangle
+/// inequality, also for minimum-image bonds), so the families are the candidates filtered by the
+/// exact membership test ([`NeighbourList::filter_into`]): the same lists, bit for bit, as a
+/// fresh search. The bound keeps a relative margin far above the rounding of the bonds; a
+/// non-finite displacement forces a new search.
+#[derive(Debug, Clone, Default)]
+pub struct VerletLists {
+    /// Positions at the last candidate search (empty: none yet).
+    reference: Vec<Vec2>,
+    /// Skin, rows and radii of the candidates.
+    skin: f64,
+    queries: Vec<(Range<usize>, f64)>,
+    candidates: Vec<NeighbourList>,
+    flags: Vec<bool>,
+    /// Cell-list searches done so far.
+    pub searches: u64,
+}
+
+impl VerletLists {
+    /// Fills `out[k]` with the families of `queries[k]` at `positions`, searching again only when
+    /// the points moved too far since the last search. `skin` is an absolute length; 0 searches
+    /// every time. The cells are sized for the radius of the first query.
+    pub fn update(
+        &mut self,
+        positions: &[Vec2],
+        periodicity: Periodicity,
+        skin: f64,
+        queries: &[Query<'_>],
+        out: &mut [&mut NeighbourList],
+    ) {
+        assert_eq!(queries.len(), out.len(), "one output per query");
+        assert!(
+            skin >= 0.0 && skin.is_finite(),
+            "skin must be finite and non-negative"
+        );
+        if queries.is_empty() {
+            return;
+        }
+        if skin == 0.0 {
+            let cells = CellList::build(positions, queries[0].radius, periodicity);
+            for (q, o) in queries.iter().zip(out.iter_mut()) {
+                cells.search_into(positions, q.rows.clone(), q.radius, q.accept, o);
+            }
+            self.reference.clear();
+            self.searches += 1;
+            return;
+        }
+        let same: Vec<(Range<usize>, f64)> = queries.iter().map(|q| (q.rows.clone(), q.radius)).collect();
+        if self.skin != skin || self.queries != same || !self.within_skin(positions, periodicity) {
+            let cells = CellList::build(positions, queries[0].radius + skin, periodicity);
+            self.candidates.resize_with(queries.len(), NeighbourList::default);
+            for (q, c) in queries.iter().zip(self.candidates.iter_mut()) {
+                cells.search_into(positions, q.rows.clone(), q.radius + skin, q.accept, c);
+            }
+            self.reference.clear();
+            self.reference.extend_from_slice(positions);
+            self.skin = skin;
+            self.queries = same;
+            self.searches += 1;
+        }
+        for ((q, c), o) in queries.iter().zip(&self.candidates).zip(out.iter_mut()) {
+            c.filter_into(positions, q.rows.start, q.radius, periodicity, &mut self.flags, o);
+        }
+    }
+
+    /// Whether twice the largest displacement since the reference search, with a margin, is
+    /// within the skin.
+    fn within_skin(&self, positions: &[Vec2], periodicity: Periodicity) -> bool {
+        if self.reference.len() != positions.len() {
+            return false;
+        }
+        let (moved2, magnitude) = positions
+            .par_iter()
+            .zip(&self.reference)
+            .map(|(x, x0)| {
+                let d2 = periodicity.bond(*x0, *x).norm_squared();
+                let m = x.abs().max();
+                if d2.is_finite() && m.is_finite() {
+                    (d2, m)
+                } else {
+                    (f64::INFINITY, f64::INFINITY)
+                }
+            })
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+        let largest = self.queries.iter().fold(0.0f64, |m, q| m.max(q.1)) + self.skin;
+        let margin = 1e-6 * self.skin + 64.0 * f64::EPSILON * (magnitude + largest);
+        2.0 * moved2.sqrt() <= self.skin - margin
     }
 }

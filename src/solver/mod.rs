@@ -15,7 +15,7 @@
 mod flow;
 mod heat;
 
-use crate::neighbours::{CellList, NeighbourList};
+use crate::neighbours::{NeighbourList, Query, VerletLists};
 use crate::operators::Operators;
 use crate::output::{Field, FieldData};
 use crate::plan::Plan;
@@ -29,6 +29,10 @@ use std::time::{Duration, Instant};
 
 /// Relative tolerance on the horizon so that lattice neighbours at exactly delta are members.
 pub const HORIZON_TOLERANCE: f64 = 1e-9;
+
+/// Default Verlet skin of the neighbour search, relative to the horizon (see
+/// [`Simulation::neighbour_skin`]).
+pub const NEIGHBOUR_SKIN: f64 = 0.1;
 
 /// Where the wall-clock time of the steps went.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -147,6 +151,12 @@ pub struct Simulation {
     pub wall_neighbours: NeighbourList,
     pub operators: Operators,
     pub fields: Fields,
+    /// Verlet skin of the neighbour search relative to the horizon: the cell lists are searched
+    /// with the radius enlarged by it, and only filtered while the points move less than half
+    /// of it (identical families, see [`VerletLists`]); 0 searches at every rebuild.
+    pub neighbour_skin: f64,
+    /// The candidate families of the skin.
+    pub verlet: VerletLists,
     heat: Option<HeatState>,
     flow: Option<FlowState>,
     pub time: f64,
@@ -166,6 +176,8 @@ impl Simulation {
             wall_neighbours: NeighbourList::default(),
             operators: Operators::default(),
             fields: Fields::default(),
+            neighbour_skin: NEIGHBOUR_SKIN,
+            verlet: VerletLists::default(),
             heat: None,
             flow: None,
             time: 0.0,
@@ -214,26 +226,29 @@ impl Simulation {
         self.build_operators();
     }
 
-    /// Cell-list search of the fluid and fictitious families.
+    /// Fluid and fictitious families (cell lists with a Verlet skin).
     pub fn search_neighbours(&mut self) {
         let start = Instant::now();
         let points = &self.points;
-        let radius = points.horizon * (1.0 + HORIZON_TOLERANCE);
-        let cells = CellList::build(&points.position, radius, points.periodicity);
         let n_fluid = points.n_fluid;
-        cells.search_into(
+        let queries = [
+            Query {
+                rows: 0..n_fluid,
+                radius: points.horizon * (1.0 + HORIZON_TOLERANCE),
+                accept: &|_| true,
+            },
+            Query {
+                rows: n_fluid..points.len(),
+                radius: wall_family_radius(points) * (1.0 + HORIZON_TOLERANCE),
+                accept: &|j| j < n_fluid,
+            },
+        ];
+        self.verlet.update(
             &points.position,
-            0..n_fluid,
-            radius,
-            |_| true,
-            &mut self.neighbours,
-        );
-        cells.search_into(
-            &points.position,
-            n_fluid..points.len(),
-            wall_family_radius(points) * (1.0 + HORIZON_TOLERANCE),
-            |j| j < n_fluid,
-            &mut self.wall_neighbours,
+            points.periodicity,
+            self.neighbour_skin * points.horizon,
+            &queries,
+            &mut [&mut self.neighbours, &mut self.wall_neighbours],
         );
         self.timings.neighbour_search += start.elapsed();
     }

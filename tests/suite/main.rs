@@ -10,4 +10,5 @@ mod output;
 mod periodic;
 mod points;
 mod scene;
+mod solver;
 mod wall_bc;
