@@ -142,35 +142,31 @@ struct RowJob<'a> {
 }
 
 impl RowJob<'_> {
-    /// Scaled bond xi / delta, and w V_j.
-    #[inline(always)]
-    fn bond(&self, xi: &Vec2, j: u32) -> (Vec2, f64) {
-        let j = j as usize;
-        let s = self.periodicity.bond(*xi, self.positions[j]) * self.inv_delta;
-        (s, self.weight.at(s.norm_squared()) * self.volumes[j])
-    }
-
-    /// Fills the per-bond values of point i; returns whether a fallback was needed.
+    /// Fills the per-bond values of point i; returns whether a fallback was needed. `bonds` is
+    /// scratch storage for the scaled bonds xi / delta and their w V_j.
     fn run(
         &self,
         i: usize,
         family: &[u32],
+        bonds: &mut Vec<(Vec2, f64)>,
         gradient: &mut [Vec2],
         laplacian: &mut [f64],
         hessian: &mut [[f64; 3]],
     ) -> bool {
-        let xi = &self.positions[i];
-        // Scaled bonds and weights of the first pass, kept for the second (families up to CACHE).
-        const CACHE: usize = 64;
-        let mut cache = [(Vec2::zeros(), 0.0f64); CACHE];
-        let cached = family.len() <= CACHE;
+        let xi = self.positions[i];
+        // Three passes, so that no sum is live across the calls of exp: the scaled bonds and
+        // |s|^2, the weights w V_j, the moments.
+        bonds.clear();
+        bonds.extend(family.iter().map(|&j| {
+            let s = self.periodicity.bond(xi, self.positions[j as usize]) * self.inv_delta;
+            (s, s.norm_squared())
+        }));
+        for (b, &j) in bonds.iter_mut().zip(family) {
+            b.1 = self.weight.at(b.1) * self.volumes[j as usize];
+        }
         // Weighted moments sum w V s1^a s2^b: m20 m11 m02 | m30 m21 m12 m03 | m40 m31 m22 m13 m04.
         let mut m = [0.0f64; 12];
-        for (k, &j) in family.iter().enumerate() {
-            let (s, wv) = self.bond(xi, j);
-            if cached {
-                cache[k] = (s, wv);
-            }
+        for &(s, wv) in bonds.iter() {
             let (x, y) = (s.x, s.y);
             let (wxx, wxy, wyy) = (wv * x * x, wv * x * y, wv * y * y);
             m[0] += wxx;
@@ -218,8 +214,7 @@ impl RowJob<'_> {
         // Only the rows of A^-1 b that an output needs: the Laplacian is one dot product per bond.
         let row = |r: usize| inv5.row(r).transpose();
         let lap_row = (row(2) + row(4)) * (2.0 * d2);
-        for (k, &j) in family.iter().enumerate() {
-            let (s, wv) = if cached { cache[k] } else { self.bond(xi, j) };
+        for (k, &(s, wv)) in bonds.iter().enumerate() {
             if self.second {
                 let p = SVector::<f64, 5>::new(s.x, s.y, s.x * s.x, s.x * s.y, s.y * s.y);
                 if self.second_gradient {
@@ -272,13 +267,11 @@ impl Operators {
         assert!(first_query + neighbours.rows() <= positions.len());
         assert!(horizon > 0.0 && horizon.is_finite(), "horizon must be positive");
         let bonds = neighbours.bonds();
+        // every bond of a requested output is written below: no clearing
         let resize = |on: bool| if on { bonds } else { 0 };
-        self.gradient.clear();
         self.gradient
             .resize(resize(request.gradient.is_some()), Vec2::zeros());
-        self.laplacian.clear();
         self.laplacian.resize(resize(request.laplacian), 0.0);
-        self.hessian.clear();
         self.hessian.resize(resize(request.hessian), [0.0; 3]);
 
         self.weight = request.weight;
@@ -302,11 +295,13 @@ impl Operators {
         self.degenerate = for_each_row_block(offsets, data, &|rows, (g, l, h)| {
             let base = offsets[rows.start];
             let mut degenerate = Vec::new();
+            let mut scratch = Vec::new();
             for r in rows {
                 let bonds = offsets[r] - base..offsets[r + 1] - base;
                 let bad = job.run(
                     first_query + r,
                     neighbours.of(r),
+                    &mut scratch,
                     bond_rows(g, &bonds),
                     bond_rows(l, &bonds),
                     bond_rows(h, &bonds),
