@@ -24,27 +24,32 @@ pub fn shift(
     let cap = 0.2 * points.spacing;
     let x = &points.position;
     scratch.resize(n_fluid, Vec2::zeros());
-    scratch.par_iter_mut().enumerate().for_each(|(i, du)| {
-        let members = neighbours.of(i);
-        if members.is_empty() {
-            *du = Vec2::zeros();
-            return;
-        }
-        let xi = x[i];
-        let bond = |j: u32| points.periodicity.bond(xi, x[j as usize]);
-        let mean = members.iter().map(|&j| bond(j).norm()).sum::<f64>() / members.len() as f64;
-        let mut u = Vec2::zeros();
-        for &j in members {
-            let b = bond(j);
-            let r = b.norm();
-            if r > 0.0 {
-                u -= (mean * mean / (r * r)) * b / r;
+    scratch
+        .par_iter_mut()
+        .enumerate()
+        .for_each_init(Vec::new, |buf: &mut Vec<(Vec2, f64)>, (i, du)| {
+            // bonds and their lengths, computed once per member (per-task scratch)
+            let xi = x[i];
+            buf.clear();
+            buf.extend(neighbours.of(i).iter().map(|&j| {
+                let b = points.periodicity.bond(xi, x[j as usize]);
+                (b, b.norm())
+            }));
+            if buf.is_empty() {
+                *du = Vec2::zeros();
+                return;
             }
-        }
-        let d = c * alpha * u;
-        let norm = d.norm();
-        *du = if norm > cap { d * (cap / norm) } else { d };
-    });
+            let mean = buf.iter().map(|b| b.1).sum::<f64>() / buf.len() as f64;
+            let mut u = Vec2::zeros();
+            for &(b, r) in buf.iter() {
+                if r > 0.0 {
+                    u -= (mean * mean / (r * r)) * b / r;
+                }
+            }
+            let d = c * alpha * u;
+            let norm = d.norm();
+            *du = if norm > cap { d * (cap / norm) } else { d };
+        });
     let periodicity = points.periodicity;
     points.position[..n_fluid]
         .par_iter_mut()
