@@ -190,43 +190,46 @@ impl InterfaceInput<'_> {
     fn curvature(&self, i: usize, reliable: &[bool], normals: &[Vec2]) -> f64 {
         let points = self.points;
         let (xi, ni, phase) = (points.position[i], normals[i], points.phase[i]);
-        let inv_delta2 = 1.0 / (points.horizon * points.horizon);
-        let w = self.operators.weight;
-        let mut divergence = 0.0;
-        let mut kept = 0.0;
-        let mut all = 0.0;
+        let kept = |j: usize| j < points.n_fluid && reliable[j];
         let mut jacobian = Matrix2::zeros();
         let mut moments = Matrix2::zeros();
         for (b, &j) in self.neighbours.range(i).zip(self.neighbours.of(i)) {
             let j = j as usize;
-            let bond = points.periodicity.bond(xi, points.position[j]);
-            let weight = w.at(bond.norm_squared() * inv_delta2) * points.volume[j];
-            all += weight;
-            if j < points.n_fluid && reliable[j] {
-                kept += weight;
+            if kept(j) {
                 let nj = if points.phase[j] == phase {
                     normals[j]
                 } else {
                     -normals[j]
                 };
                 let g = self.operators.gradient[b];
-                divergence += (nj - ni).dot(&g);
                 jacobian += (nj - ni) * g.transpose();
-                moments += g * bond.transpose();
+                moments += g * points.periodicity.bond(xi, points.position[j]).transpose();
             }
         }
-        if kept == 0.0 {
-            return 0.0;
-        }
-        let restricted = match self.correction {
-            CurvatureCorrection::ReliableFamily if moments.determinant() > MIN_MOMENT_DETERMINANT => {
-                moments.transpose().try_inverse()
+        if self.correction == CurvatureCorrection::ReliableFamily
+            && moments.determinant() > MIN_MOMENT_DETERMINANT
+        {
+            if let Some(inverse) = moments.transpose().try_inverse() {
+                return -(jacobian * inverse).trace();
             }
-            _ => None,
-        };
-        match restricted {
-            Some(inverse) => -(jacobian * inverse).trace(),
-            None => -divergence * all / kept,
+        }
+        // the kernel fraction C: weights only where it is used
+        let inv_delta2 = 1.0 / (points.horizon * points.horizon);
+        let w = self.operators.weight;
+        let (mut kept_weight, mut all) = (0.0, 0.0);
+        for &j in self.neighbours.of(i) {
+            let j = j as usize;
+            let q2 = points.periodicity.bond(xi, points.position[j]).norm_squared() * inv_delta2;
+            let weight = w.at(q2) * points.volume[j];
+            all += weight;
+            if kept(j) {
+                kept_weight += weight;
+            }
+        }
+        if kept_weight > 0.0 {
+            -jacobian.trace() * all / kept_weight
+        } else {
+            0.0
         }
     }
 }
