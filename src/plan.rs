@@ -5,13 +5,21 @@
 //! (the acoustic limit depends on |v|max). `pddo check` prints this plan.
 
 use crate::effects::flow::FlowModel;
+use crate::effects::marangoni::{self, SurfaceTensionLaw};
 use crate::effects::{flow, gravity, heat, surface_tension, wetting, DtLimit, Term};
 use crate::operators::{GradientOrder, OperatorRequest, Weight};
-use crate::scene::{PddoWeight, Scene, SceneError};
+use crate::scene::{ColourDifference, InitialTemperature, PddoWeight, Scene, SceneError, WallSide, WallTemperature};
 use crate::Vec2;
 
 /// Effects the solver can simulate in this version.
-pub const IMPLEMENTED_EFFECTS: &[&str] = &["heat", "flow", "gravity", "surface_tension", "wetting"];
+pub const IMPLEMENTED_EFFECTS: &[&str] = &[
+    "heat",
+    "flow",
+    "gravity",
+    "surface_tension",
+    "marangoni",
+    "wetting",
+];
 
 /// The work a scene selects.
 #[derive(Debug, Clone)]
@@ -29,25 +37,26 @@ pub struct Plan {
     pub time_step: f64,
     /// Whether the time step is fixed by the scene.
     pub fixed_time_step: bool,
+    /// The surface tension law and the largest gamma over the scene's temperature range.
+    pub surface_tension: Option<(SurfaceTensionLaw, f64)>,
 }
 
 impl Plan {
     pub fn new(scene: &Scene) -> Result<Plan, SceneError> {
-        if let Some(st) = &scene.effects.surface_tension {
-            if st.temperature_coefficient.is_some() {
-                return Err(SceneError::new(
-                    &scene.source,
-                    "effects.surface_tension.temperature_coefficient",
-                    "a temperature-dependent surface tension is not implemented yet in this version of pddo",
-                ));
-            }
-            if scene.effects.flow.is_none() {
-                return Err(SceneError::new(
-                    &scene.source,
-                    "effects.surface_tension",
-                    "needs [effects.flow]",
-                ));
-            }
+        let surface_tension = match SurfaceTensionLaw::of(scene) {
+            Some(law) => Some((law, max_surface_tension(scene, &law)?)),
+            None => None,
+        };
+        if scene.effects.surface_tension.is_some()
+            && scene.effects.flow.is_none()
+            && scene.effects.marangoni.is_none()
+        {
+            return Err(SceneError::new(
+                &scene.source,
+                "effects.surface_tension",
+                "needs [effects.flow] (without flow only [effects.marangoni] uses the interface, \
+                 evaluated on fixed points)",
+            ));
         }
         if scene.effects.gravity.is_some() && scene.effects.flow.is_none() {
             return Err(SceneError::new(
@@ -87,8 +96,14 @@ impl Plan {
         if scene.effects.gravity.is_some() {
             terms.extend_from_slice(gravity::TERMS);
         }
-        if scene.effects.surface_tension.is_some() {
+        if scene.effects.surface_tension.is_some() && flow.is_some() {
             terms.extend_from_slice(surface_tension::TERMS);
+        } else if scene.effects.surface_tension.is_some() {
+            terms.push(surface_tension::TERMS[0].clone());
+        }
+        if scene.effects.marangoni.is_some() {
+            terms.extend_from_slice(marangoni::TERMS);
+            operators.gradient.get_or_insert(GradientOrder::First);
         }
         if scene.effects.wetting.is_some() {
             terms.extend_from_slice(wetting::TERMS);
@@ -104,6 +119,7 @@ impl Plan {
             dt_limits: Vec::new(),
             time_step: 0.0,
             fixed_time_step: scene.numerics.time_step.is_some(),
+            surface_tension,
         };
         plan.dt_limits = plan.limits(scene, initial_speed);
         plan.time_step = match scene.numerics.time_step {
@@ -125,9 +141,18 @@ impl Plan {
         if let Some(model) = &self.flow {
             limits.extend(model.dt_limits(dx, scene.numerics.cfl, max_speed));
         }
-        if let Some(st) = &scene.effects.surface_tension {
+        if let (Some((law, max_gamma)), Some(_)) = (&self.surface_tension, &self.flow) {
             let mean = scene.fluids.iter().map(|f| f.density).sum::<f64>() / scene.fluids.len() as f64;
-            limits.push(surface_tension::capillary_limit(dx, mean, st.coefficient));
+            limits.push(surface_tension::capillary_limit(dx, mean, *max_gamma));
+            if scene.effects.marangoni.is_some() {
+                let min_density = scene.fluids.iter().map(|f| f.density).fold(f64::INFINITY, f64::min);
+                let max_colour = match scene.effects.surface_tension.as_ref().map(|st| st.colour) {
+                    Some(ColourDifference::DensityWeighted) => 2.0,
+                    _ => 1.0,
+                };
+                let gradient = marangoni::imposed_gradient(scene).norm().max(initial_gradient(scene));
+                limits.push(marangoni::limit(dx, law, gradient, max_colour, min_density));
+            }
         }
         if scene.effects.gravity.is_some() {
             limits.push(gravity::limit(dx, self.body));
@@ -145,4 +170,50 @@ impl Plan {
     pub fn binding_limit(&self) -> Option<&DtLimit> {
         self.dt_limits.iter().min_by(|a, b| a.value.total_cmp(&b.value))
     }
+}
+
+/// The norm of the gradient of a linear initial temperature (0 for a uniform one).
+fn initial_gradient(scene: &Scene) -> f64 {
+    match scene.initial.temperature {
+        Some(InitialTemperature::Linear { gradient, .. }) => gradient[0].hypot(gradient[1]),
+        _ => 0.0,
+    }
+}
+
+/// The largest gamma(T) over the temperatures the scene can reach (the maximum principle bounds
+/// them by the initial field in the box and the Dirichlet wall values); an error if gamma falls
+/// to zero or below in that range.
+fn max_surface_tension(scene: &Scene, law: &SurfaceTensionLaw) -> Result<f64, SceneError> {
+    let Some(initial) = scene.initial.temperature.filter(|_| law.varies()) else {
+        return Ok(law.coefficient);
+    };
+    let [lx, ly] = scene.domain.size;
+    let corners = [[0.0, 0.0], [lx, 0.0], [0.0, ly], [lx, ly]].map(|c| initial.at(c));
+    let walls = WallSide::ALL
+        .iter()
+        .filter_map(|&s| match scene.walls.get(s).temperature {
+            WallTemperature::Dirichlet(t) => Some(t),
+            WallTemperature::Insulated => None,
+        });
+    let (low, high) = corners
+        .into_iter()
+        .chain(walls)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| (lo.min(t), hi.max(t)));
+    let (min_gamma, at) = [low, high]
+        .map(|t| (law.at(t), t))
+        .into_iter()
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("two values");
+    if min_gamma <= 0.0 {
+        return Err(SceneError::new(
+            &scene.source,
+            "effects.surface_tension.temperature_coefficient",
+            format!(
+                "gamma(T) = coefficient + temperature_coefficient (T - reference_temperature) falls to \
+                 {min_gamma:e} N/m at T = {at} K, within the temperatures of the scene ({low} to {high} K); \
+                 it must stay positive"
+            ),
+        ));
+    }
+    Ok(law.at(low).max(law.at(high)))
 }

@@ -100,6 +100,7 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     let mut reporter = Reporter::new(progress, end);
 
     let snapshot = |sim: &mut Simulation, outputs: &mut OutputSet, series: &mut Series| {
+        sim.refresh_outputs();
         series.record(sim.time, &sim.diagnostics());
         write_snapshot(sim, outputs)
     };
@@ -143,8 +144,8 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     }
 }
 
-fn write_snapshot(sim: &mut Simulation, outputs: &mut OutputSet) -> Result<(), OutputError> {
-    sim.refresh_outputs();
+/// Write the current state (the derived fields refreshed by the caller).
+fn write_snapshot(sim: &Simulation, outputs: &mut OutputSet) -> Result<(), OutputError> {
     let fields = sim.fields.output();
     outputs.write(&Snapshot {
         time: sim.time,

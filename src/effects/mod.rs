@@ -7,6 +7,7 @@
 pub mod flow;
 pub mod gravity;
 pub mod heat;
+pub mod marangoni;
 pub mod surface_tension;
 pub mod wetting;
 

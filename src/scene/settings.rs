@@ -80,6 +80,14 @@ pub fn effects(
             return Err(ctx.err("effects.marangoni", "needs [effects.heat] (a temperature field)"));
         }
     }
+    if let Some(st) = &surface_tension {
+        if st.temperature_coefficient.is_some() && raw.heat.is_none() {
+            return Err(ctx.err(
+                "effects.surface_tension.temperature_coefficient",
+                "needs [effects.heat] (a temperature field)",
+            ));
+        }
+    }
     let wetting = match &raw.wetting {
         Some(w) => {
             if surface_tension.is_none() {

@@ -1,5 +1,5 @@
 //! State of the flow inside the step: density, velocity, pressure, the one acceleration array
-//! all forces add into, wall values, surface tension, MLS smoothing, blow-up checks.
+//! all forces add into, wall values, MLS smoothing, blow-up checks.
 //!
 //! MLS smoothing (spec §5.12) leaves the density of the interface band (points with a nonzero
 //! colour gradient) as it is: there the density carries the pressure gradient that balances the
@@ -10,41 +10,22 @@
 
 use super::{Fields, Timings};
 use crate::effects::flow::FlowModel;
-use crate::effects::surface_tension::{Colour, Interface, InterfaceInput};
-use crate::effects::wetting::TripleLine;
 use crate::mls::MlsSmoother;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
-use crate::scene::{ColourDifference, CurvatureCorrection, NormalEstimate, Scene};
+use crate::scene::Scene;
 use crate::wall_bc::FlowWalls;
 use crate::Vec2;
 use rayon::prelude::*;
 use std::time::Instant;
-
-/// Surface tension with a constant coefficient.
-struct SurfaceState {
-    interface: Interface,
-    colour: Colour,
-    normal_estimate: NormalEstimate,
-    correction: CurvatureCorrection,
-    /// gamma of every fluid point.
-    gamma: Vec<f64>,
-    /// The normals the curvature and the force use.
-    normals: Vec<Vec2>,
-    /// Surface force per unit volume of every fluid point.
-    force: Vec<Vec2>,
-    /// The contact-angle correction of the normals, with wetting.
-    triple_line: Option<TripleLine>,
-}
 
 pub(super) struct FlowState {
     model: FlowModel,
     pub(super) walls: FlowWalls,
     body: Vec2,
     density_rate: Vec<f64>,
-    acceleration: Vec<Vec2>,
-    surface: Option<SurfaceState>,
+    pub(super) acceleration: Vec<Vec2>,
     mls: MlsSmoother,
     pub(super) shift_scratch: Vec<Vec2>,
     /// Densities of the interface band, kept through the MLS smoothing.
@@ -90,28 +71,6 @@ impl FlowState {
         );
         fields.pressure = Some(vec![model.background_pressure; points.len()]);
         fields.density = Some(rest);
-        let surface = scene.effects.surface_tension.as_ref().map(|st| {
-            fields.normal = Some(vec![Vec2::zeros(); points.len()]);
-            fields.curvature = Some(vec![0.0; points.len()]);
-            fields.surface_force = Some(vec![Vec2::zeros(); points.len()]);
-            if scene.effects.wetting.is_some() {
-                fields.raw_normal = Some(vec![Vec2::zeros(); points.len()]);
-                fields.wall_normal = Some(vec![Vec2::zeros(); points.len()]);
-            }
-            SurfaceState {
-                interface: Interface::default(),
-                colour: match st.colour {
-                    ColourDifference::Plain => Colour::Plain,
-                    ColourDifference::DensityWeighted => Colour::DensityWeighted,
-                },
-                normal_estimate: st.normals,
-                correction: st.curvature,
-                gamma: vec![st.coefficient; n],
-                normals: vec![Vec2::zeros(); n],
-                force: vec![Vec2::zeros(); n],
-                triple_line: scene.effects.wetting.as_ref().map(TripleLine::new),
-            }
-        });
         FlowState {
             walls: FlowWalls::new(
                 points,
@@ -124,7 +83,6 @@ impl FlowState {
             body,
             density_rate: vec![0.0; n],
             acceleration: vec![Vec2::zeros(); n],
-            surface,
             mls: MlsSmoother::default(),
             shift_scratch: Vec::new(),
             band_scratch: Vec::new(),
@@ -206,7 +164,8 @@ impl FlowState {
             .equation_of_state(points, &density[..points.n_fluid], pressure);
     }
 
-    /// Every force into the one acceleration array.
+    /// Pressure, viscous and body forces into the one acceleration array (the interface forces
+    /// are added after it, `solver/surface.rs`).
     pub(super) fn forces(
         &mut self,
         points: &MaterialPoints,
@@ -229,36 +188,7 @@ impl FlowState {
             self.body,
             &mut self.acceleration,
         );
-        let computed = Instant::now();
-        timings.flow += computed - start;
-        if let Some(surface) = self.surface.as_mut() {
-            let input = InterfaceInput {
-                points,
-                density,
-                neighbours,
-                operators,
-                colour: surface.colour,
-                normals: surface.normal_estimate,
-                correction: surface.correction,
-            };
-            surface.interface.detect(&input);
-            surface.normals.copy_from_slice(&surface.interface.normal);
-            if let Some(triple_line) = surface.triple_line.as_mut() {
-                triple_line.detect_walls(points, neighbours, operators);
-                let plain = &surface.interface.plain;
-                triple_line.correct(&points.phase, |i| plain[i] != Vec2::zeros(), &mut surface.normals);
-            }
-            surface.interface.curvature_from(&input, &surface.normals);
-            surface.force.iter_mut().for_each(|f| *f = Vec2::zeros());
-            surface
-                .interface
-                .add_normal_force(&surface.gamma, &surface.normals, &mut surface.force);
-            self.acceleration
-                .par_iter_mut()
-                .zip(surface.force.par_iter().zip(density.par_iter()))
-                .for_each(|(a, (f, rho))| *a += f / *rho);
-            timings.surface_tension += computed.elapsed();
-        }
+        timings.flow += start.elapsed();
     }
 
     /// v = v* + dt/2 a, and the wall velocities for the next step.
@@ -285,18 +215,14 @@ impl FlowState {
         points: &MaterialPoints,
         neighbours: &NeighbourList,
         walls_nbrs: &NeighbourList,
+        band: Option<&[f64]>,
         fields: &mut Fields,
     ) {
         self.mls.rebuild(points, neighbours);
         let density = fields.density.as_mut().expect("flow allocates density");
         self.band_scratch.clear();
-        if let Some(surface) = &self.surface {
-            let band = surface
-                .interface
-                .delta
-                .iter()
-                .enumerate()
-                .filter(|(_, d)| **d > 0.0);
+        if let Some(band) = band {
+            let band = band.iter().enumerate().filter(|(_, d)| **d > 0.0);
             self.band_scratch.extend(band.map(|(i, _)| (i, density[i])));
         }
         self.mls.smooth(neighbours, density);
@@ -309,30 +235,6 @@ impl FlowState {
         );
         self.equation_of_state(points, fields);
         self.boundary_values(points, walls_nbrs, fields);
-    }
-
-    /// Copy the interface quantities into the output fields.
-    pub(super) fn fill_outputs(&self, n: usize, fields: &mut Fields) {
-        let Some(surface) = &self.surface else {
-            return;
-        };
-        if let Some(normal) = fields.normal.as_mut() {
-            normal[..n].copy_from_slice(&surface.normals);
-        }
-        if let Some(curvature) = fields.curvature.as_mut() {
-            curvature[..n].copy_from_slice(&surface.interface.curvature);
-        }
-        if let Some(force) = fields.surface_force.as_mut() {
-            force[..n].copy_from_slice(&surface.force);
-        }
-        if let Some(triple_line) = &surface.triple_line {
-            if let Some(raw) = fields.raw_normal.as_mut() {
-                raw[..n].copy_from_slice(&surface.interface.normal);
-            }
-            if let Some(wall) = fields.wall_normal.as_mut() {
-                wall[..n].copy_from_slice(&triple_line.wall_normal);
-            }
-        }
     }
 
     /// A non-finite value, a density off by more than 50 %, a speed above the largest sound

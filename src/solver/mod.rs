@@ -14,6 +14,7 @@
 
 mod flow;
 mod heat;
+mod surface;
 
 use crate::neighbours::{NeighbourList, Query, VerletLists};
 use crate::operators::Operators;
@@ -25,6 +26,7 @@ use crate::wall_bc::wall_family_radius;
 use crate::Vec2;
 use flow::FlowState;
 use heat::HeatState;
+use surface::{SurfaceInput, SurfaceState};
 use std::time::{Duration, Instant};
 
 /// Relative tolerance on the horizon so that lattice neighbours at exactly delta are members.
@@ -43,6 +45,7 @@ pub struct Timings {
     pub heat: Duration,
     pub flow: Duration,
     pub surface_tension: Duration,
+    pub marangoni: Duration,
     pub shifting: Duration,
     pub smoothing: Duration,
     pub update: Duration,
@@ -50,7 +53,7 @@ pub struct Timings {
 
 impl Timings {
     /// (name, seconds) of every part.
-    pub fn parts(&self) -> [(&'static str, f64); 9] {
+    pub fn parts(&self) -> [(&'static str, f64); 10] {
         [
             ("neighbour_search", self.neighbour_search.as_secs_f64()),
             ("operators", self.operators.as_secs_f64()),
@@ -58,6 +61,7 @@ impl Timings {
             ("heat", self.heat.as_secs_f64()),
             ("flow", self.flow.as_secs_f64()),
             ("surface_tension", self.surface_tension.as_secs_f64()),
+            ("marangoni", self.marangoni.as_secs_f64()),
             ("shifting", self.shifting.as_secs_f64()),
             ("smoothing", self.smoothing.as_secs_f64()),
             ("update", self.update.as_secs_f64()),
@@ -104,6 +108,9 @@ pub struct Fields {
     pub raw_normal: Option<Vec<Vec2>>,
     /// Wall normal n_sf (Eq. 66; zero away from the wetting walls), with wetting.
     pub wall_normal: Option<Vec<Vec2>>,
+    /// Tangential (Marangoni) force per unit volume (N/m^3, Eq. 83), with Marangoni (filled for
+    /// the outputs).
+    pub marangoni_force: Option<Vec<Vec2>>,
 }
 
 impl Fields {
@@ -130,6 +137,7 @@ impl Fields {
             ("surface_force", &self.surface_force),
             ("raw_normal", &self.raw_normal),
             ("wall_normal", &self.wall_normal),
+            ("marangoni_force", &self.marangoni_force),
         ] {
             if let Some(v) = f {
                 fields.push(Field {
@@ -166,6 +174,9 @@ pub struct Simulation {
     pub verlet: VerletLists,
     heat: Option<HeatState>,
     flow: Option<FlowState>,
+    surface: Option<SurfaceState>,
+    /// Rest density of every fluid point: the colour difference of the interface without flow.
+    rest_density: Vec<f64>,
     pub time: f64,
     pub steps: u64,
     pub timings: Timings,
@@ -187,6 +198,8 @@ impl Simulation {
             verlet: VerletLists::default(),
             heat: None,
             flow: None,
+            surface: None,
+            rest_density: Vec::new(),
             time: 0.0,
             steps: 0,
             timings: Timings::default(),
@@ -201,6 +214,7 @@ impl Simulation {
                 &mut sim.fields,
             ));
         }
+        sim.surface = SurfaceState::new(&sim.scene, &sim.points, &mut sim.fields);
         if let Some(model) = sim.plan.flow.clone() {
             let flow = FlowState::new(
                 &sim.scene,
@@ -216,15 +230,58 @@ impl Simulation {
             let flow = sim.flow.as_mut().expect("just set");
             flow.equation_of_state(&sim.points, &mut sim.fields);
             flow.boundary_values(&sim.points, &sim.wall_neighbours, &mut sim.fields);
-            flow.forces(
-                &sim.points,
-                &sim.neighbours,
-                &sim.operators,
-                &sim.fields,
-                &mut sim.timings,
-            );
+            sim.forces();
+        } else if sim.surface.is_some() {
+            let points = &sim.points;
+            sim.rest_density = points.phase[..points.n_fluid]
+                .iter()
+                .map(|&p| sim.scene.fluids[p as usize].density)
+                .collect();
+            let input = SurfaceInput {
+                points,
+                neighbours: &sim.neighbours,
+                operators: &sim.operators,
+                density: &sim.rest_density,
+                temperature: sim.fields.temperature.as_deref(),
+            };
+            let start = Instant::now();
+            sim.surface.as_mut().expect("checked").detect(&input);
+            sim.timings.surface_tension += start.elapsed();
         }
         Ok(sim)
+    }
+
+    /// Every force of the flow into its one acceleration array: pressure, viscosity and body
+    /// (`effects/flow.rs`), then the interface forces F_s / rho (`surface.rs`).
+    fn forces(&mut self) {
+        let flow = self.flow.as_mut().expect("forces need flow");
+        flow.forces(
+            &self.points,
+            &self.neighbours,
+            &self.operators,
+            &self.fields,
+            &mut self.timings,
+        );
+        let Some(surface) = self.surface.as_mut() else {
+            return;
+        };
+        let density = &self.fields.density.as_ref().expect("flow allocates density")[..self.points.n_fluid];
+        let input = SurfaceInput {
+            points: &self.points,
+            neighbours: &self.neighbours,
+            operators: &self.operators,
+            density,
+            temperature: self.fields.temperature.as_deref(),
+        };
+        let start = Instant::now();
+        surface.detect(&input);
+        let detected = Instant::now();
+        self.timings.surface_tension += detected - start;
+        surface.marangoni(&input);
+        self.timings.marangoni += detected.elapsed();
+        let start = Instant::now();
+        surface.add_acceleration(density, &mut flow.acceleration);
+        self.timings.surface_tension += start.elapsed();
     }
 
     /// Neighbour search, PDDO functions and wall stencils for the current positions.
@@ -387,13 +444,8 @@ impl Simulation {
             heat.boundary_values(&self.points, &self.wall_neighbours, &mut self.fields);
         }
         self.timings.boundary_conditions += start.elapsed();
-        flow.forces(
-            &self.points,
-            &self.neighbours,
-            &self.operators,
-            &self.fields,
-            &mut self.timings,
-        );
+        self.forces();
+        let flow = self.flow.as_mut().expect("flow step without flow");
         let start = Instant::now();
         flow.second_half_kick(dt, &self.points, &self.wall_neighbours, &mut self.fields);
         self.timings.update += start.elapsed();
@@ -404,17 +456,33 @@ impl Simulation {
                 &self.points,
                 &self.neighbours,
                 &self.wall_neighbours,
+                self.surface.as_ref().map(SurfaceState::band),
                 &mut self.fields,
             );
             self.timings.smoothing += start.elapsed();
         }
     }
 
-    /// Refresh the derived output fields (normals, curvature, surface force).
+    /// Refresh the derived output fields (normals, curvature, surface and Marangoni forces);
+    /// without flow this is where the Marangoni force on the fixed points is evaluated.
     pub fn refresh_outputs(&mut self) {
-        if let Some(flow) = &self.flow {
-            flow.fill_outputs(self.points.n_fluid, &mut self.fields);
+        let n = self.points.n_fluid;
+        let Some(surface) = self.surface.as_mut() else {
+            return;
+        };
+        if self.flow.is_none() {
+            let input = SurfaceInput {
+                points: &self.points,
+                neighbours: &self.neighbours,
+                operators: &self.operators,
+                density: &self.rest_density,
+                temperature: self.fields.temperature.as_deref(),
+            };
+            let start = Instant::now();
+            surface.marangoni(&input);
+            self.timings.marangoni += start.elapsed();
         }
+        surface.fill_outputs(n, &mut self.fields);
     }
 
     /// Fail on a NaN or a blow-up (only a blow-up can get a field out of its bounds).
@@ -469,6 +537,9 @@ impl Simulation {
                 &self.fields,
                 flow.initial_mass,
             ));
+        }
+        if let Some(surface) = &self.surface {
+            out.extend(surface.diagnostics(&self.points, &self.fields, self.time));
         }
         out
     }

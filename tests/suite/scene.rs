@@ -391,26 +391,20 @@ fn set_errors() {
 }
 
 #[test]
-fn load_scene_refuses_unimplemented_effects() {
+fn every_effect_is_implemented_and_a_missing_one_is_named() {
     let path = good_path("marangoni_all");
-    let e = pddo::load_scene(&path, &[]).expect_err("marangoni is not implemented");
+    pddo::load_scene(&path, &[]).expect("every effect is implemented");
+    let s = good("marangoni_all");
+    let e = s
+        .require_effects_implemented(&["heat", "flow", "gravity", "surface_tension", "wetting"])
+        .expect_err("marangoni left out");
     assert_eq!(e.file, path);
     assert_eq!(
         key_message(&e),
         "effects.marangoni: effect `marangoni` is not implemented yet in this version of pddo \
          (implemented: heat, flow, gravity, surface_tension, wetting)"
     );
-    let s = good("marangoni_all");
-    assert!(s
-        .require_effects_implemented(&[
-            "heat",
-            "flow",
-            "gravity",
-            "surface_tension",
-            "marangoni",
-            "wetting"
-        ])
-        .is_ok());
+    assert!(s.require_effects_implemented(pddo::plan::IMPLEMENTED_EFFECTS).is_ok());
     let e = s
         .require_effects_implemented(&[])
         .expect_err("nothing implemented");

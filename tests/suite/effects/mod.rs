@@ -1,4 +1,5 @@
 mod flow;
 pub(crate) mod heat;
+mod marangoni;
 mod surface_tension;
 mod wetting;
