@@ -1,5 +1,7 @@
 //! `pddo bench`: point-steps per second of the heat step, split into neighbour search, PDDO
-//! build and the conduction term, at several point counts and thread counts.
+//! build and the conduction term, at several point counts and thread counts; with `--scene`,
+//! of any scene at several spacings, split by part (search, build, heat, surface tension,
+//! Marangoni, the rest), and with `--ablate` the same with each effect switched off.
 //!
 //! The scene is the §6.4 conduction square (Dirichlet top and bottom, insulated sides) resized
 //! to the requested number of fluid points. Every figure is the median of `repeats` runs; the
@@ -146,24 +148,65 @@ pub fn heat(
 /// One measured row of a scene benchmark: per-step milliseconds of each part.
 #[derive(Debug, Clone)]
 struct SceneRow {
+    variant: &'static str,
     spacing: f64,
     points: usize,
     threads: usize,
     total: f64,
     search: f64,
     build: f64,
+    heat: f64,
     tension: f64,
+    marangoni: f64,
+}
+
+/// A variant of the scene with some effects switched off (the cost of an effect is the time
+/// the full scene takes over the time without it).
+type Variant = (&'static str, fn(&mut Scene));
+
+/// The full scene, then each interface and heat effect it enables switched off in turn (with
+/// what depends on it: Marangoni and gamma(T) need heat, Marangoni and wetting need surface
+/// tension).
+fn ablations(scene: &Scene) -> Vec<Variant> {
+    let e = &scene.effects;
+    let mut variants: Vec<Variant> = vec![("all", |_| {})];
+    if e.marangoni.is_some() {
+        variants.push(("no marangoni", |s| s.effects.marangoni = None));
+    }
+    if e.heat.is_some() && e.flow.is_some() {
+        variants.push(("no heat", |s| {
+            s.effects.heat = None;
+            s.effects.marangoni = None;
+            if let Some(st) = s.effects.surface_tension.as_mut() {
+                st.temperature_coefficient = None;
+                st.reference_temperature = None;
+            }
+        }));
+    }
+    if e.wetting.is_some() {
+        variants.push(("no wetting", |s| s.effects.wetting = None));
+    }
+    if e.surface_tension.is_some() && e.flow.is_some() {
+        variants.push(("no surface tension", |s| {
+            s.effects.surface_tension = None;
+            s.effects.marangoni = None;
+            s.effects.wetting = None;
+        }));
+    }
+    variants
 }
 
 /// `pddo bench --scene FILE`: `steps` steps of the scene at each spacing and thread count
-/// (after 5 warm-up steps) with the adaptive time step, timed by part: neighbour search, PDDO build (with the wall
-/// stencils), surface tension, and the rest (flow terms, boundary values, shifting, smoothing,
-/// updates).
+/// (after 5 warm-up steps) with the adaptive time step, timed by part: neighbour search, PDDO
+/// build (with the wall stencils), heat, surface tension, Marangoni, and the rest (flow terms,
+/// boundary values, shifting, smoothing, updates). With `ablate` every spacing and thread count
+/// is also run with each effect switched off (see [`ablations`]).
 pub fn scene(
     path: &Path,
     spacings: &[f64],
     steps: usize,
     threads: &[usize],
+    ablate: bool,
 ) -> Result<String, Box<dyn std::error::Error>> {
     let mut rows = Vec::new();
     for &spacing in spacings {
@@ -172,68 +215,105 @@ pub fn scene(
                 format!("domain.spacing={spacing:e}"),
                 "run.outputs=[]".to_string(),
             ];
-            let mut scene = crate::load_scene(path, &sets)?;
+            let mut base = crate::load_scene(path, &sets)?;
             // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
-            scene.numerics.time_step = None;
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
-            let row = pool.install(|| -> Result<SceneRow, Box<dyn std::error::Error + Send + Sync>> {
-                let mut sim = Simulation::new(scene)?;
-                for _ in 0..5 {
-                    sim.step(sim.time_step())?;
-                }
-                sim.timings = Default::default();
-                let start = Instant::now();
-                for _ in 0..steps.max(1) {
-                    sim.step(sim.time_step())?;
-                }
-                let per = |d: Duration| secs(d) * 1e3 / steps.max(1) as f64;
-                Ok(SceneRow {
+            base.numerics.time_step = None;
+            let variants = if ablate {
+                ablations(&base)
+            } else {
+                vec![("all", (|_| {}) as fn(&mut Scene))]
+            };
+            for (variant, switch_off) in variants {
+                let mut scene = base.clone();
+                switch_off(&mut scene);
+                let row = measure_scene(scene, steps, t)?;
+                rows.push(SceneRow {
+                    variant,
                     spacing,
-                    points: sim.points.n_fluid,
                     threads: t,
-                    total: secs(start.elapsed()) * 1e3 / steps.max(1) as f64,
-                    search: per(sim.timings.neighbour_search),
-                    build: per(sim.timings.operators),
-                    tension: per(sim.timings.surface_tension),
-                })
-            });
-            rows.push(row.map_err(|e| e.to_string())?);
+                    ..row
+                });
+            }
         }
     }
+    Ok(scene_table(path, steps, threads, &rows))
+}
+
+/// Time `steps` steps of `scene` on `threads` threads after 5 warm-up steps.
+fn measure_scene(scene: Scene, steps: usize, threads: usize) -> Result<SceneRow, Box<dyn std::error::Error>> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    let row = pool.install(|| -> Result<SceneRow, Box<dyn std::error::Error + Send + Sync>> {
+        let mut sim = Simulation::new(scene)?;
+        for _ in 0..5 {
+            sim.step(sim.time_step())?;
+        }
+        sim.timings = Default::default();
+        let start = Instant::now();
+        for _ in 0..steps.max(1) {
+            sim.step(sim.time_step())?;
+        }
+        let per = |d: Duration| secs(d) * 1e3 / steps.max(1) as f64;
+        Ok(SceneRow {
+            variant: "all",
+            spacing: sim.points.spacing,
+            points: sim.points.n_fluid,
+            threads,
+            total: secs(start.elapsed()) * 1e3 / steps.max(1) as f64,
+            search: per(sim.timings.neighbour_search),
+            build: per(sim.timings.operators),
+            heat: per(sim.timings.heat),
+            tension: per(sim.timings.surface_tension),
+            marangoni: per(sim.timings.marangoni),
+        })
+    });
+    row.map_err(|e| e.to_string().into())
+}
+
+fn scene_table(path: &Path, steps: usize, threads: &[usize], rows: &[SceneRow]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{} ({steps} steps after 5 warm-up steps; ms per step)\n{:>10} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}",
+        "{} ({steps} steps after 5 warm-up steps; ms per step)\n{:<18} {:>10} {:>7} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>11} {:>7} {:>7}",
         path.display(),
+        "variant",
         "spacing",
         "points",
         "threads",
         "total",
         "search",
         "build",
+        "heat",
         "tension",
+        "marang.",
         "rest",
         "pt-steps/s",
-        "speedup"
+        "speedup",
+        "vs all"
     );
-    for r in &rows {
-        let base = rows
+    for r in rows {
+        let same = |b: &&SceneRow| b.spacing == r.spacing && b.variant == r.variant;
+        let base = rows.iter().find(|b| same(b) && b.threads == threads[0]);
+        let all = rows
             .iter()
-            .find(|b| b.spacing == r.spacing && b.threads == threads[0]);
+            .find(|b| b.spacing == r.spacing && b.threads == r.threads && b.variant == "all");
         let _ = writeln!(
             s,
-            "{:>10.3e} {:>8} {:>7} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>12.3e} {:>8.2}",
+            "{:<18} {:>10.3e} {:>7} {:>7} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>11.3e} {:>7.2} {:>7.3}",
+            r.variant,
             r.spacing,
             r.points,
             r.threads,
             r.total,
             r.search,
             r.build,
+            r.heat,
             r.tension,
-            r.total - r.search - r.build - r.tension,
+            r.marangoni,
+            r.total - r.search - r.build - r.heat - r.tension - r.marangoni,
             r.points as f64 / (r.total * 1e-3),
-            base.map_or(1.0, |b| b.total / r.total)
+            base.map_or(1.0, |b| b.total / r.total),
+            all.map_or(1.0, |a| r.total / a.total)
         );
     }
-    Ok(s)
+    s
 }

@@ -22,7 +22,7 @@ pub fn report(sim: &Simulation) -> String {
         let _ = writeln!(w, "  (none: the points keep their initial state)");
     }
     for t in &plan.terms {
-        let _ = writeln!(w, "  {:<8} {} [{}]", t.effect, t.name, t.equation);
+        let _ = writeln!(w, "  {:<15} {} [{}]", t.effect, t.name, t.equation);
     }
     let fields = sim.fields.names();
     let fields = if fields.is_empty() {
@@ -68,7 +68,7 @@ pub fn report(sim: &Simulation) -> String {
     let binding = plan.binding_limit();
     for l in &plan.dt_limits {
         let mark = if Some(l) == binding { "  (binding)" } else { "" };
-        let _ = writeln!(w, "  {:<8} {:<60} {:.4e} s{mark}", l.effect, l.name, l.value);
+        let _ = writeln!(w, "  {:<15} {:<60} {:.4e} s{mark}", l.effect, l.name, l.value);
     }
     let kind = if plan.fixed_time_step {
         "fixed by numerics.time_step"

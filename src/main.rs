@@ -82,6 +82,9 @@ enum Command {
         /// Steps per measurement of the scene benchmark.
         #[arg(long, default_value_t = 100)]
         steps: usize,
+        /// Also run the scene with each of its effects switched off (the cost of each effect).
+        #[arg(long)]
+        ablate: bool,
         /// Fluid point counts.
         #[arg(long, value_delimiter = ',', default_values_t = [10_000usize, 100_000, 1_000_000])]
         points: Vec<usize>,
@@ -139,11 +142,12 @@ fn main() -> ExitCode {
             scene,
             spacings,
             steps,
+            ablate,
             points,
             repeats,
             threads,
         } => match match scene {
-            Some(path) => pddo::bench::scene(&path, &spacings, steps, &threads),
+            Some(path) => pddo::bench::scene(&path, &spacings, steps, &threads, ablate),
             None => pddo::bench::heat(&points, repeats, &threads),
         } {
             Ok(table) => {

@@ -1,6 +1,7 @@
-"""The heat problem of a heat-only scene, shared by the FiPy and scikit-fem adapters.
+"""The heat problem of a scene without flow, shared by the FiPy and scikit-fem adapters.
 
-A scene with only ``[effects.heat]`` describes
+A scene with ``[effects.heat]`` and no ``[effects.flow]`` (surface tension and Marangoni may be on:
+on fixed points they are evaluated from T and do not change it) describes
 
     rho(x) cp(x) dT/dt = div(k(x) grad T)   in the box [0, Lx] x [0, Ly],
 
@@ -43,12 +44,12 @@ class HeatProblem:
 
     @staticmethod
     def from_scene(scene) -> "HeatProblem":
-        """Read a ``pddo.Scene``; ``ValueError`` if it is not a heat-only, non-periodic box."""
+        """Read a ``pddo.Scene``; ``ValueError`` if it has flow, no heat, or a periodic box."""
         effects = sorted(scene.effects)
-        if effects != ["heat"]:
+        if "heat" not in effects or "flow" in effects:
             raise ValueError(
-                f"{scene.source}: effects: the heat cross-check needs a heat-only scene, "
-                f"this one enables {', '.join(effects) or 'nothing'}"
+                f"{scene.source}: effects: the heat cross-check needs heat on fixed points "
+                f"(heat without flow), this one enables {', '.join(effects) or 'nothing'}"
             )
         domain = scene.domain
         if domain.get("periodic"):

@@ -98,7 +98,7 @@ def test_material_maps_match_the_pddo_points():
 
 def test_non_heat_scenes_are_refused():
     s = pddo.Scene.load(REPO / "cases/hydrostatic.toml")
-    with pytest.raises(ValueError, match="heat-only"):
+    with pytest.raises(ValueError, match="heat without flow"):
         pddo.fipy.setup(s)
     with pytest.raises(ValueError, match="steps_per_output"):
         pddo.skfem.setup(scene("marangoni_layer.toml", 8), steps_per_output=0)

@@ -122,3 +122,125 @@ fn transient_layer_temperature_and_traction_at_a_tenth_of_a_second() {
     let expected = 0.002 * (T_TOP - T_BOTTOM) / L;
     assert!((-ty / expected - 1.0).abs() < 0.01, "traction {ty}, expected -{expected}");
 }
+
+/// A thermo-capillary migration run, sampled every `every` seconds.
+struct Migration {
+    t_star: Vec<f64>,
+    u_star: Vec<f64>,
+    jump: Vec<f64>,
+    rise: f64,
+    mass_error: f64,
+    max_density_deviation: f64,
+    max_kinetic_energy: f64,
+}
+
+impl Migration {
+    fn run(case_name: &str, sets: &[&str], end: f64, every: f64) -> Migration {
+        let mut sets = sets.to_vec();
+        sets.push("run.outputs=[]");
+        let mut sim = Simulation::new(case(case_name, &sets)).unwrap();
+        let centroid = |sim: &Simulation| diagnostic(sim, "fluids.drop.centroid")[1].as_f64().unwrap();
+        let start = centroid(&sim);
+        let mut run = Migration {
+            t_star: Vec::new(),
+            u_star: Vec::new(),
+            jump: Vec::new(),
+            rise: 0.0,
+            mass_error: 0.0,
+            max_density_deviation: 0.0,
+            max_kinetic_energy: 0.0,
+        };
+        let mut next = 0.0;
+        while sim.time < end * (1.0 - 1e-12) {
+            let target = (next + every).min(end);
+            let dt = sim.time_step().min(target - sim.time);
+            sim.step(dt).unwrap_or_else(|e| panic!("{e}"));
+            if sim.time >= target * (1.0 - 1e-12) {
+                next = target;
+                let number = |name: &str| diagnostic(&sim, name).as_f64().unwrap();
+                run.t_star.push(number("t_star"));
+                run.u_star.push(number("U_star"));
+                run.jump.push(number("pressure_jump.drop"));
+                run.max_density_deviation = run.max_density_deviation.max(number("max_density_deviation"));
+                run.mass_error = run.mass_error.max(number("mass_error"));
+                let energy = number("kinetic_energy");
+                assert!(energy.is_finite());
+                run.max_kinetic_energy = run.max_kinetic_energy.max(energy);
+            }
+        }
+        run.rise = centroid(&sim) - start;
+        run
+    }
+
+    /// Mean of a series over t* >= from.
+    fn mean_after(&self, values: &[f64], from: f64) -> f64 {
+        let kept: Vec<f64> = self
+            .t_star
+            .iter()
+            .zip(values)
+            .filter(|(t, _)| **t >= from - 1e-9)
+            .map(|(_, v)| *v)
+            .collect();
+        kept.iter().sum::<f64>() / kept.len() as f64
+    }
+}
+
+#[test]
+fn coarse_migration_rises_towards_the_hot_side() {
+    // R/dx = 8, one reference time
+    let run = Migration::run("thermocapillary_migration.toml", &["domain.spacing=1.8e-4"], 0.06, 0.004);
+    println!("R/dx = 8: U* {:?}, rise {:e} m", run.u_star, run.rise);
+    assert!(run.u_star.iter().skip(1).all(|u| *u > 0.0), "{:?}", run.u_star);
+    assert!(run.rise > 0.0);
+    assert!(run.mass_error < 1e-12);
+}
+
+#[test]
+#[ignore = "long (spec 6.5 at R/dx = 16, 12 000 steps, about 2 min); CI runs it (scripts/test.sh)"]
+fn thermocapillary_migration_reaches_the_confined_plateau() {
+    let run = Migration::run("thermocapillary_migration.toml", &[], 0.12, 0.004);
+    let plateau = run.mean_after(&run.u_star, 1.0);
+    let jump = run.mean_after(&run.jump, 1.0);
+    println!(
+        "spec 6.5, R/dx = 16: plateau U* (t* 1-2) {plateau:.4}, jump {jump:.4} Pa (gamma0/R = 6.944), \
+         rise {:.3e} m, max density deviation {:.4}, U*(t*) {:?}",
+        run.rise, run.max_density_deviation, run.u_star
+    );
+    assert!((0.14..=0.16).contains(&plateau), "plateau {plateau}");
+    assert!((jump / (0.01 / 1.44e-3) - 1.0).abs() < 0.03, "jump {jump}");
+    assert!(run.rise > 0.0, "the drop moves towards the hot top");
+    assert!(run.mass_error < 1e-12);
+}
+
+/// Hard case: stable for 2 t_r, density deviation under 3 %, kinetic energy below that of the
+/// whole box moving at U_r, the drop still rising.
+fn stays_stable(sets: &[&str], reference_time: f64, reference_velocity: f64) {
+    let run = Migration::run("thermocapillary_migration.toml", sets, 2.0 * reference_time, reference_time / 15.0);
+    let sim = Simulation::new(case("thermocapillary_migration.toml", sets)).unwrap();
+    let box_mass: f64 = sim.points.mass[..sim.points.n_fluid].iter().sum();
+    let bound = 0.5 * box_mass * reference_velocity.powi(2);
+    println!(
+        "hard case {sets:?}: U* {:?}, max density deviation {:.4}, max kinetic energy {:.3e} (bound {bound:.3e})",
+        run.u_star, run.max_density_deviation, run.max_kinetic_energy
+    );
+    assert!(run.max_density_deviation < 0.03, "{}", run.max_density_deviation);
+    assert!(run.max_kinetic_energy < bound);
+    assert!(*run.u_star.last().unwrap() > 0.0 && run.rise > 0.0);
+    assert!(run.mass_error < 1e-12);
+}
+
+#[test]
+fn ten_times_the_marangoni_and_reynolds_numbers_stay_stable() {
+    // |dgamma/dT| 10x: U_r = 0.24 m/s, Re = Ma = 7.2; gamma0 3x keeps gamma(T) > 0 in the box,
+    // sound speeds from Eqs. 34/38 with gamma0 / R = 20.8 Pa
+    stays_stable(
+        &[
+            "effects.surface_tension.temperature_coefficient=-0.02",
+            "effects.surface_tension.coefficient=0.03",
+            "fluids.matrix.sound_speed=2.041",
+            "fluids.drop.sound_speed=2.887",
+        ],
+        0.006,
+        0.24,
+    );
+}
