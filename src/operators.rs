@@ -86,6 +86,24 @@ pub struct Operators {
     pub weight: Weight,
 }
 
+/// Inverse of the 2x2 moment matrix [[a, b], [b, c]] in closed form when it is positive
+/// definite (a > 0, ac - b^2 > 0: exactly when Cholesky succeeds) and its reciprocal 1-norm
+/// condition number is at least `MIN_RCOND`; otherwise the general path of [`invert`].
+fn invert2(m: &SMatrix<f64, 2, 2>) -> (SMatrix<f64, 2, 2>, bool) {
+    let (a, b, c) = (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
+    let det = a * c - b * b;
+    if a > 0.0 && det > 0.0 && det.is_finite() {
+        let inv = SMatrix::<f64, 2, 2>::new(c, -b, -b, a) / det;
+        // symmetric: the 1-norm is the largest row sum of |entries|
+        let norm = (a.abs() + b.abs()).max(b.abs() + c.abs());
+        let inv_norm = (c.abs() + b.abs()).max(b.abs() + a.abs()) / det;
+        if 1.0 / (norm * inv_norm) >= MIN_RCOND {
+            return (inv, false);
+        }
+    }
+    invert(m)
+}
+
 /// Inverse of a symmetric positive definite moment matrix, or its SVD pseudo-inverse when
 /// Cholesky fails or the matrix is badly conditioned, zero if it is not finite (second value
 /// `true` in both fallbacks).
@@ -202,7 +220,7 @@ impl RowJob<'_> {
             SMatrix::zeros()
         };
         let inv2 = if self.first {
-            let (inv, bad) = invert(&a2);
+            let (inv, bad) = invert2(&a2);
             degenerate |= bad;
             inv
         } else {

@@ -43,7 +43,9 @@ pub fn shift(
             let mut u = Vec2::zeros();
             for &(b, r) in buf.iter() {
                 if r > 0.0 {
-                    u -= (mean * mean / (r * r)) * b / r;
+                    // (mean^2 / r^2) b / r with one division
+                    let inv = 1.0 / r;
+                    u -= b * (mean * mean * inv * inv * inv);
                 }
             }
             let d = c * alpha * u;

@@ -275,10 +275,12 @@ impl Simulation {
         };
         let start = Instant::now();
         surface.detect(&input);
-        let detected = Instant::now();
-        self.timings.surface_tension += detected - start;
-        surface.marangoni(&input);
-        self.timings.marangoni += detected.elapsed();
+        self.timings.surface_tension += start.elapsed();
+        if surface.has_marangoni() {
+            let start = Instant::now();
+            surface.marangoni(&input);
+            self.timings.marangoni += start.elapsed();
+        }
         let start = Instant::now();
         surface.add_acceleration(density, &mut flow.acceleration);
         self.timings.surface_tension += start.elapsed();

@@ -143,6 +143,11 @@ impl SurfaceState {
             .add_normal_force(&self.gamma, &self.normals, &mut self.force);
     }
 
+    /// Whether the Marangoni force is on.
+    pub(super) fn has_marangoni(&self) -> bool {
+        self.marangoni.is_some()
+    }
+
     /// The Marangoni force from the current temperature (after [`Self::detect`]).
     pub(super) fn marangoni(&mut self, input: &SurfaceInput) {
         let Some(state) = self.marangoni.as_mut() else {

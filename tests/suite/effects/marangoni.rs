@@ -212,10 +212,10 @@ fn thermocapillary_migration_reaches_the_confined_plateau() {
     assert!(run.mass_error < 1e-12);
 }
 
-/// Hard case: stable for 2 t_r, density deviation under 3 %, kinetic energy below that of the
+/// Hard case: stable until `end`, density deviation under 3 %, kinetic energy below that of the
 /// whole box moving at U_r, the drop still rising.
-fn stays_stable(sets: &[&str], reference_time: f64, reference_velocity: f64) {
-    let run = Migration::run("thermocapillary_migration.toml", sets, 2.0 * reference_time, reference_time / 15.0);
+fn stays_stable(sets: &[&str], end: f64, reference_velocity: f64) {
+    let run = Migration::run("thermocapillary_migration.toml", sets, end, end / 30.0);
     let sim = Simulation::new(case("thermocapillary_migration.toml", sets)).unwrap();
     let box_mass: f64 = sim.points.mass[..sim.points.n_fluid].iter().sum();
     let bound = 0.5 * box_mass * reference_velocity.powi(2);
@@ -240,7 +240,26 @@ fn ten_times_the_marangoni_and_reynolds_numbers_stay_stable() {
             "fluids.matrix.sound_speed=2.041",
             "fluids.drop.sound_speed=2.887",
         ],
-        0.006,
+        2.0 * 0.006,
         0.24,
+    );
+}
+
+#[test]
+#[ignore = "long (R/dx = 8, 50 000 steps at the light drop's acoustic limit, about 3 min); CI runs it (scripts/test.sh)"]
+fn density_ratio_1000_migration_stays_stable() {
+    // one t_r; drop 1000x lighter than the matrix, rho cp kept (so the thermal limit stays), lambda =
+    // 0.005 (a gas bubble), the density-weighted colour (Eq. 62), c from Eq. 38
+    stays_stable(
+        &[
+            "domain.spacing=1.8e-4",
+            "fluids.drop.density=0.5",
+            "fluids.drop.sound_speed=37.25",
+            "fluids.drop.heat_capacity=0.025",
+            "fluids.drop.viscosity=1.2e-4",
+            "effects.surface_tension.colour=\"density-weighted\"",
+        ],
+        0.06,
+        0.024,
     );
 }
