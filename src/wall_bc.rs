@@ -36,6 +36,11 @@
 //! Corner points lie behind two walls. They follow a Dirichlet wall over an insulated one (spec:
 //! "no-slip and Dirichlet dominate"), otherwise the wall they lie farther behind (ties: the bottom
 //! or top wall).
+//!
+//! Pressure with several fluids (`FlowWalls`): one value per fluid k,
+//! p_i^(k) = sum_{j in fluid k} a^(k)_ij p_j, the stencil built from the members of fluid k alone,
+//! limited to [min p_j, max p_j] over them where the family also holds other fluids; a fluid point
+//! of fluid k reads p_i^(k).
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
@@ -88,10 +93,34 @@ impl WallStencil {
         sides: &[WallSide],
         extrapolation: WallExtrapolation,
     ) -> WallStencil {
+        Self::build_restricted(points, neighbours, sides, extrapolation, None)
+    }
+
+    /// Build from the members of phase `phase` only: phi^ is then the continuation of that
+    /// phase's field behind the wall (weighted average or fit of its members alone); rows without
+    /// a member of the phase are not reached.
+    pub fn for_phase(
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        sides: &[WallSide],
+        extrapolation: WallExtrapolation,
+        phase: u8,
+    ) -> WallStencil {
+        Self::build_restricted(points, neighbours, sides, extrapolation, Some(phase))
+    }
+
+    fn build_restricted(
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        sides: &[WallSide],
+        extrapolation: WallExtrapolation,
+        restrict: Option<u8>,
+    ) -> WallStencil {
         let h = points.horizon / 3.0;
         let cut = wall_family_radius(points) * (1.0 + 1e-6);
         let x = &points.position;
         let bond = |from: Vec2, to: u32| points.periodicity.bond(from, x[to as usize]);
+        let member = |j: u32| restrict.is_none_or(|k| points.phase[j as usize] == k);
         let n_fluid = points.n_fluid;
         let mut coefficients = vec![0.0; neighbours.bonds()];
         let mut rows: Vec<&mut [f64]> = Vec::with_capacity(neighbours.rows());
@@ -109,25 +138,31 @@ impl WallStencil {
                 let members = neighbours.of(r);
                 let mut sum = 0.0;
                 for (a, &j) in row.iter_mut().zip(members) {
-                    *a = truncated_gaussian(bond(xi, j).norm(), h, cut);
+                    *a = if member(j) {
+                        truncated_gaussian(bond(xi, j).norm(), h, cut)
+                    } else {
+                        0.0
+                    };
                     sum += *a;
                 }
                 if sum <= 0.0 {
-                    return (false, 0);
+                    return (false, restrict.unwrap_or(0));
                 }
                 row.iter_mut().for_each(|a| *a /= sum);
                 let xm = mirror_image(points, sides[r], xi);
-                let nearest = members
-                    .iter()
-                    .min_by(|&&a, &&b| bond(xm, a).norm_squared().total_cmp(&bond(xm, b).norm_squared()))
-                    .expect("a reached row has members");
-                let phase = points.phase[*nearest as usize];
+                let phase = restrict.unwrap_or_else(|| {
+                    let nearest = members
+                        .iter()
+                        .min_by(|&&a, &&b| bond(xm, a).norm_squared().total_cmp(&bond(xm, b).norm_squared()))
+                        .expect("a reached row has members");
+                    points.phase[*nearest as usize]
+                });
                 if extrapolation == WallExtrapolation::Mirror {
                     return (true, phase);
                 }
                 // a row whose members span no plane keeps the weighted average
                 let _ = fit_at(xm, h, members, &bond, |j| points.phase[j as usize] == phase, row)
-                    || fit_at(xm, h, members, &bond, |_| true, row);
+                    || (restrict.is_none() && fit_at(xm, h, members, &bond, |_| true, row));
                 (true, phase)
             })
             .collect();
@@ -297,12 +332,29 @@ pub fn inward_normal(side: WallSide) -> Vec2 {
 /// v_i = v^_i - 2 (v^_i . n) n. Pressure (Eq. 116 with Adami's body-force term, walls at rest):
 /// p_i = p^_i + b . sum_j a_ij rho_j (x_i - x_j), which for the `linear` stencil is the
 /// hydrostatic extrapolation p(x_m) + rho b . (x_i - x_m) from the mirror image.
+///
+/// With several fluids each fictitious point carries one pressure per fluid, p_i^(k), from the
+/// stencil of the members of fluid k alone, and a fluid point of fluid k reads p_i^(k) (the
+/// continuation of its own phase's pressure behind the wall). The pressure jump across an
+/// interface is balanced by the surface force only over the fluid pairs the colour gradient
+/// sums (fictitious points carry no colour, spec §5.8), so a fictitious point must not carry it:
+/// with one pressure per point, a gas point next to the wall under a liquid foot read the
+/// liquid's pressure at full weight, unbalanced (see `effects::flow`). Where the members of
+/// fluid k are only part of the family (the interface meets the wall), the fit of fluid k is
+/// one-sided and its extrapolation to the mirror image is not controlled (measured: -3 Pa from
+/// gas members between 6 and 15 Pa), so p_i^(k) is limited to the range of those members'
+/// pressures, as slope limiters do (no new extremum); the body-force term is added after.
 #[derive(Debug, Clone)]
 pub struct FlowWalls {
     rules: Vec<VelocityRule>,
     sides: Vec<WallSide>,
     extrapolation: WallExtrapolation,
     stencil: WallStencil,
+    /// One stencil per fluid, with more than one fluid.
+    phase_stencils: Vec<WallStencil>,
+    fluids: usize,
+    /// p_r^(k) at `r * fluids + k` for fictitious row r and fluid k.
+    phase_pressure: Vec<f64>,
 }
 
 impl FlowWalls {
@@ -311,6 +363,7 @@ impl FlowWalls {
         walls: &Walls,
         neighbours: &NeighbourList,
         extrapolation: WallExtrapolation,
+        fluids: usize,
     ) -> FlowWalls {
         let no_slip = |side: WallSide| !matches!(walls.get(side).velocity, WallVelocity::FreeSlip);
         let sides: Vec<WallSide> = (0..points.n_wall())
@@ -324,17 +377,27 @@ impl FlowWalls {
                 WallVelocity::FreeSlip => VelocityRule::FreeSlip(inward_normal(side)),
             })
             .collect();
-        FlowWalls {
+        let mut walls = FlowWalls {
             rules,
-            stencil: WallStencil::build(points, neighbours, &sides, extrapolation),
+            stencil: WallStencil::default(),
+            phase_stencils: Vec::new(),
             sides,
             extrapolation,
-        }
+            fluids,
+            phase_pressure: vec![0.0; points.n_wall() * fluids],
+        };
+        walls.rebuild(points, neighbours);
+        walls
     }
 
-    /// Rebuild the stencil after the fluid points moved.
+    /// Rebuild the stencils after the fluid points moved.
     pub fn rebuild(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
         self.stencil = WallStencil::build(points, neighbours, &self.sides, self.extrapolation);
+        if self.fluids > 1 {
+            self.phase_stencils = (0..self.fluids as u8)
+                .map(|k| WallStencil::for_phase(points, neighbours, &self.sides, self.extrapolation, k))
+                .collect();
+        }
     }
 
     /// Fill the velocities of the fictitious points (`velocity[n_fluid..]`).
@@ -352,10 +415,11 @@ impl FlowWalls {
         });
     }
 
-    /// Fill the pressures of the fictitious points; `density` of the fluid points, `body` the
-    /// body acceleration (zero without gravity).
+    /// Fill the pressures of the fictitious points, per fluid ([`FlowWalls::phase_pressure`]) and
+    /// for the outputs (`pressure[n_fluid..]`: that of the fluid found at the mirror image);
+    /// `density` of the fluid points, `body` the body acceleration (zero without gravity).
     pub fn apply_pressure(
-        &self,
+        &mut self,
         points: &MaterialPoints,
         neighbours: &NeighbourList,
         density: &[f64],
@@ -366,24 +430,56 @@ impl FlowWalls {
         let (fluid, wall) = pressure.split_at_mut(n_fluid);
         let fluid: &[f64] = fluid;
         let x = &points.position;
-        wall.par_iter_mut().enumerate().for_each(|(r, p)| {
-            let Some(inside) = self.stencil.value(neighbours, fluid, r) else {
-                return;
-            };
+        let phase = &points.phase;
+        let extrapolated = |stencil: &WallStencil, r: usize, own: Option<u8>| {
+            let mut inside = stencil.value(neighbours, fluid, r)?;
+            if let Some(k) = own {
+                let members = neighbours.of(r).iter().map(|&j| j as usize);
+                if members.clone().any(|j| phase[j] != k) {
+                    let (low, high) = members
+                        .filter(|&j| phase[j] == k)
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), j| {
+                            (l.min(fluid[j]), h.max(fluid[j]))
+                        });
+                    inside = inside.clamp(low, high);
+                }
+            }
+            if body == Vec2::zeros() {
+                return Some(inside);
+            }
             let xi = x[n_fluid + r];
-            let hydrostatic: f64 = if body == Vec2::zeros() {
-                0.0
-            } else {
-                self.stencil.coefficients[neighbours.range(r)]
-                    .iter()
-                    .zip(neighbours.of(r))
-                    .map(|(&a, &j)| {
-                        a * density[j as usize] * body.dot(&points.periodicity.bond(x[j as usize], xi))
-                    })
-                    .sum()
-            };
-            *p = inside + hydrostatic;
-        });
+            let hydrostatic: f64 = stencil.coefficients[neighbours.range(r)]
+                .iter()
+                .zip(neighbours.of(r))
+                .map(|(&a, &j)| {
+                    a * density[j as usize] * body.dot(&points.periodicity.bond(x[j as usize], xi))
+                })
+                .sum();
+            Some(inside + hydrostatic)
+        };
+        let (stencil, phase_stencils) = (&self.stencil, &self.phase_stencils);
+        self.phase_pressure
+            .par_chunks_mut(self.fluids)
+            .zip(wall.par_iter_mut())
+            .enumerate()
+            .for_each(|(r, (phases, p))| {
+                if let Some(value) = extrapolated(stencil, r, None) {
+                    *p = value;
+                }
+                if phase_stencils.is_empty() {
+                    phases[0] = *p;
+                    return;
+                }
+                for (k, out) in phases.iter_mut().enumerate() {
+                    *out = extrapolated(&phase_stencils[k], r, Some(k as u8)).unwrap_or(*p);
+                }
+                *p = phases[stencil.mirror_phase[r] as usize];
+            });
+    }
+
+    /// The pressure of every fictitious row r as fluid k reads it, at `r * fluids + k`.
+    pub fn phase_pressure(&self) -> &[f64] {
+        &self.phase_pressure
     }
 }
 

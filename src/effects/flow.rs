@@ -9,6 +9,15 @@
 //! with mu_ij = 2 mu_i mu_j / (mu_i + mu_j) (mu_i for fictitious j) and the pressure-sum weight
 //! w_ij = 1 (own), 2 rho_i / (rho_i + rho_j) (arithmetic) or rho_i / rho_ij (harmonic rho_ij,
 //! the literal reading that cannot balance a Laplace jump, §5.5.1).
+//! For a fictitious j, p_j is the pressure of i's own fluid continued behind the wall
+//! (`wall_bc::FlowWalls`, one value per fluid) and rho_j = rho_i: the surface force balances the
+//! Laplace jump only over the cross-phase fluid pairs of the colour gradient (§5.5.1), and
+//! fictitious points carry no colour, so a wall pair must carry no jump. Measured on spec §6.3
+//! (`cases/wetting_90.toml`, dx = 2e-3): with one fictitious pressure per point, the gas point
+//! next to the liquid foot read the liquid's pressure behind the wall (up to 13 Pa above its own)
+//! at weight 1, and the net of its wall and gas terms drove it into the foot at 250-400 m/s^2
+//! from t = 0.01 s; the run stopped at t = 0.033 s with a gas point through the wall (0.050 s
+//! with one pressure per fluid; issue 4 is still open).
 //! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense (10 |v|max)^2), eta = 0.01, where
 //! Delta p is the largest of gamma / R (2D Young–Laplace of the largest drop, R its area-equivalent
 //! radius) and rho_dense |g| Ly; each fluid without `sound_speed` gets c0 = sqrt(B / rho0). When
@@ -161,7 +170,8 @@ impl FlowModel {
         });
     }
 
-    /// Pressure gradient, viscosity and body force into `acceleration` (overwritten).
+    /// Pressure gradient, viscosity and body force into `acceleration` (overwritten);
+    /// `wall_pressure[r * fluids + k]` is the pressure of fictitious row r as fluid k reads it.
     #[allow(clippy::too_many_arguments)]
     pub fn acceleration(
         &self,
@@ -170,6 +180,7 @@ impl FlowModel {
         operators: &Operators,
         velocity: &[Vec2],
         pressure: &[f64],
+        wall_pressure: &[f64],
         density: &[f64],
         body: Vec2,
         acceleration: &mut [Vec2],
@@ -177,6 +188,7 @@ impl FlowModel {
         let n_fluid = points.n_fluid;
         let (g, lap) = (&operators.gradient, &operators.laplacian);
         let phase = &points.phase;
+        let fluids = self.rest_density.len();
         acceleration.par_iter_mut().enumerate().for_each(|(i, out)| {
             let (rho_i, p_i, v_i) = (density[i], pressure[i], velocity[i]);
             let mu_i = self.viscosity[phase[i] as usize];
@@ -184,23 +196,24 @@ impl FlowModel {
             let mut viscous_sum = Vec2::zeros();
             for (b, &j) in neighbours.range(i).zip(neighbours.of(i)) {
                 let j = j as usize;
-                let (mu_ij, rho_j) = if j < n_fluid {
+                let (mu_ij, rho_j, p_j) = if j < n_fluid {
                     let mu_j = self.viscosity[phase[j] as usize];
                     let mu = if mu_i + mu_j > 0.0 {
                         2.0 * mu_i * mu_j / (mu_i + mu_j)
                     } else {
                         0.0
                     };
-                    (mu, density[j])
+                    (mu, density[j], pressure[j])
                 } else {
-                    (mu_i, rho_i)
+                    let k = (j - n_fluid) * fluids + phase[i] as usize;
+                    (mu_i, rho_i, wall_pressure[k])
                 };
                 let w = match self.pressure_sum {
                     PressureSum::Own => 1.0,
                     PressureSum::Arithmetic => 2.0 * rho_i / (rho_i + rho_j),
                     PressureSum::Harmonic => (rho_i + rho_j) / (2.0 * rho_j),
                 };
-                pressure_sum += w * (pressure[j] - p_i) * g[b];
+                pressure_sum += w * (p_j - p_i) * g[b];
                 viscous_sum += mu_ij * lap[b] * (velocity[j] - v_i);
             }
             *out = (viscous_sum - pressure_sum) / rho_i + body;

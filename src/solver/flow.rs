@@ -118,6 +118,7 @@ impl FlowState {
                 &scene.walls,
                 walls_nbrs,
                 scene.numerics.wall_extrapolation,
+                scene.fluids.len(),
             ),
             initial_mass: points.mass[..n].iter().sum(),
             model,
@@ -133,7 +134,7 @@ impl FlowState {
 
     /// Velocity, pressure and density of the fictitious points.
     pub(super) fn boundary_values(
-        &self,
+        &mut self,
         points: &MaterialPoints,
         walls_nbrs: &NeighbourList,
         fields: &mut Fields,
@@ -225,6 +226,7 @@ impl FlowState {
             operators,
             velocity,
             pressure,
+            self.walls.phase_pressure(),
             density,
             self.body,
             &mut self.acceleration,

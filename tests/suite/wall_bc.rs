@@ -3,7 +3,8 @@
 
 use crate::common::scene;
 use pddo::solver::Simulation;
-use pddo::wall_bc::truncated_gaussian;
+use pddo::wall_bc::{truncated_gaussian, FlowWalls};
+use pddo::Vec2;
 
 fn linear_scene(rule: &str, top: &str) -> String {
     format!(
@@ -152,5 +153,85 @@ fn insulated_mirror_rule_takes_the_fluid_average() {
             "wall point {i}: {} outside [{lo}, {hi}]",
             t[i]
         );
+    }
+}
+
+/// A liquid block on the bottom wall of a gas box, at rest (no steps).
+fn two_fluid_scene() -> String {
+    r#"
+name = "two_fluid_walls"
+[domain]
+size = [2.0e-3, 1.0e-3]
+spacing = 1.0e-4
+[[fluids]]
+name = "gas"
+density = 1.2
+viscosity = 1.0e-3
+sound_speed = 20.0
+[[fluids]]
+name = "liquid"
+density = 1000.0
+viscosity = 1.0e-3
+sound_speed = 1.0
+[[regions]]
+fluid = "liquid"
+rectangle = { min = [0.5e-3, 0.0], max = [1.5e-3, 0.5e-3] }
+[effects.flow]
+[run]
+end_time = 0.0
+outputs = []
+"#
+    .to_string()
+}
+
+#[test]
+fn each_fluid_reads_its_own_pressure_behind_the_wall() {
+    // piecewise-constant pressure (liquid 10 Pa, gas 3 Pa): the wall points where the interface
+    // meets a wall carry both values, each continued exactly from its own fluid's members
+    for rule in ["linear", "mirror"] {
+        let text = two_fluid_scene().replace(
+            "[run]",
+            &format!("[numerics]\nwall_extrapolation = \"{rule}\"\n[run]"),
+        );
+        let sim = Simulation::new(scene(&text)).unwrap();
+        let (p, n) = (&sim.points, sim.points.n_fluid);
+        let own = [3.0, 10.0];
+        let mut pressure: Vec<f64> = (0..p.len())
+            .map(|i| if i < n { own[p.phase[i] as usize] } else { 0.0 })
+            .collect();
+        let mut walls = FlowWalls::new(
+            p,
+            &sim.scene.walls,
+            &sim.wall_neighbours,
+            sim.scene.numerics.wall_extrapolation,
+            2,
+        );
+        let density = &sim.fields.density.as_ref().unwrap()[..n];
+        walls.apply_pressure(p, &sim.wall_neighbours, density, Vec2::zeros(), &mut pressure);
+        let mut mixed = 0;
+        for r in 0..p.n_wall() {
+            let members = sim.wall_neighbours.of(r);
+            let has = |k: u8| members.iter().any(|&j| p.phase[j as usize] == k);
+            for k in 0..2u8 {
+                if has(k) {
+                    let value = walls.phase_pressure()[2 * r + k as usize];
+                    assert!(
+                        (value - own[k as usize]).abs() < 1e-9,
+                        "{rule}: row {r}, fluid {k}: {value}"
+                    );
+                }
+            }
+            if has(0) && has(1) {
+                mixed += 1;
+            }
+            if !members.is_empty() {
+                assert!(
+                    own.iter().any(|v| (pressure[n + r] - v).abs() < 1e-9),
+                    "{rule}: row {r}: output {}",
+                    pressure[n + r]
+                );
+            }
+        }
+        assert!(mixed >= 20, "{rule}: {mixed} rows see both fluids");
     }
 }

@@ -80,3 +80,30 @@ fn wetting_outputs_the_three_normals() {
         "{names:?}"
     );
 }
+
+/// Spec §6.3 at dx = 2e-3 (cases/wetting_90.toml, 1 s, about 49 000 steps): every step succeeds
+/// and every fluid point stays inside the box.
+#[test]
+#[ignore = "issue 4 target not met: at dx = 2e-3 gas points are drawn under the liquid foot along the wall and one leaves the box at t = 0.05 s"]
+fn wetting_90_coarse_keeps_every_fluid_point_in_the_box() {
+    let mut sim = Simulation::new(case(
+        "wetting_90.toml",
+        &["domain.spacing=2e-3", "run.outputs=[]"],
+    ))
+    .unwrap();
+    let [lx, ly] = sim.points.size;
+    while sim.time < 1.0 * (1.0 - 1e-12) {
+        let dt = sim.time_step().min(1.0 - sim.time);
+        sim.step(dt).unwrap_or_else(|e| panic!("{e}"));
+        let p = &sim.points;
+        if let Some(i) = (0..p.n_fluid).find(|&i| {
+            let x = p.position[i];
+            !(x.x > 0.0 && x.x < lx && x.y > 0.0 && x.y < ly)
+        }) {
+            panic!(
+                "t = {:.4e} s: fluid point {i} at {} left the box",
+                sim.time, p.position[i]
+            );
+        }
+    }
+}
