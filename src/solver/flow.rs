@@ -77,6 +77,7 @@ impl FlowState {
                 &scene.walls,
                 walls_nbrs,
                 scene.numerics.wall_extrapolation,
+                scene.fluids.len(),
             ),
             initial_mass: points.mass[..n].iter().sum(),
             model,
@@ -91,7 +92,7 @@ impl FlowState {
 
     /// Velocity, pressure and density of the fictitious points.
     pub(super) fn boundary_values(
-        &self,
+        &mut self,
         points: &MaterialPoints,
         walls_nbrs: &NeighbourList,
         fields: &mut Fields,
@@ -184,6 +185,7 @@ impl FlowState {
             operators,
             velocity,
             pressure,
+            self.walls.phase_pressure(),
             density,
             self.body,
             &mut self.acceleration,
