@@ -19,6 +19,7 @@ pub mod run;
 pub mod scene;
 pub mod shifting;
 pub mod solver;
+pub mod study;
 pub mod wall_bc;
 
 pub use plan::IMPLEMENTED_EFFECTS;

@@ -1,4 +1,5 @@
-//! `pddo` command line: run a scene, check a scene, benchmark, cross-check heat conduction.
+//! `pddo` command line: run a scene, check a scene, benchmark, cross-check heat conduction,
+//! study accuracy against cost over a grid of parameters.
 //!
 //! Exit codes: 0 ok; 2 invalid input (the message names the file, the key and the problem);
 //! 3 numerical failure (NaN or blow-up; the outputs written before it are kept); 1 other errors
@@ -71,6 +72,31 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Run a scene over a grid of parameters: metric error, wall time and memory of each run,
+    /// study.csv, study.json and plots (python -m pddo.study).
+    Study {
+        scene: PathBuf,
+        /// A parameter and its values, e.g. domain.spacing=0.02,0.01,0.005 (repeatable: grid).
+        #[arg(long = "param", value_name = "KEY=V1,V2,...", required = true)]
+        param: Vec<String>,
+        /// contact_angle | marangoni_traction | migration_plateau | pressure_jump | radius
+        /// (default: the scene's natural one).
+        #[arg(long)]
+        metric: Option<String>,
+        /// The analytic target, or the finest run.
+        #[arg(long, value_enum, default_value = "analytic")]
+        reference: pddo::study::Reference,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Study directory (default studies/NAME).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Python interpreter with the pddo package, for the plots (default as crosscheck).
+        #[arg(long)]
+        python: Option<PathBuf>,
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Benchmark the heat step at several point counts, or a scene at several spacings, on 1 and 2 threads.
     Bench {
         /// Benchmark this scene (timed by part) instead of the heat step.
@@ -138,6 +164,16 @@ fn main() -> ExitCode {
             },
             python,
         ),
+        Command::Study {
+            scene,
+            param,
+            metric,
+            reference,
+            set,
+            out,
+            python,
+            quiet,
+        } => study(scene, &param, metric, reference, set, out, python, quiet),
         Command::Bench {
             scene,
             spacings,
@@ -254,6 +290,77 @@ fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> Ex
         Ok(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
         Err(e) => {
             eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+#[expect(clippy::too_many_arguments, reason = "the options of one subcommand")]
+fn study(
+    scene: PathBuf,
+    param: &[String],
+    metric: Option<String>,
+    reference: pddo::study::Reference,
+    set: Vec<String>,
+    out: Option<PathBuf>,
+    python: Option<PathBuf>,
+    quiet: bool,
+) -> ExitCode {
+    let params: Result<Vec<_>, _> = param.iter().map(|p| pddo::study::parse_param(p)).collect();
+    let params = match params {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let name = match pddo::load_scene(&scene, &set) {
+        Ok(s) => s.name,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let request = pddo::study::Request {
+        out: out.unwrap_or_else(|| PathBuf::from("studies").join(name)),
+        scene,
+        params,
+        metric,
+        reference,
+        set,
+        quiet,
+    };
+    let exe = match std::env::current_exe() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot find the pddo executable: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let study = match pddo::study::run(&request, &exe) {
+        Ok(s) => s,
+        Err(pddo::study::StudyError::Scene(e)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    if !quiet {
+        eprint!("{}", pddo::study::csv(&study));
+    }
+    let python = pddo::crosscheck::python(python.as_deref());
+    let json = request.out.join("study.json");
+    match std::process::Command::new(&python).args(["-m", "pddo.study"]).arg(&json).status() {
+        Ok(status) if status.success() => ExitCode::SUCCESS,
+        Ok(_) => {
+            eprintln!("error: {} -m pddo.study {} failed (study.csv and study.json are written)", python.display(), json.display());
+            ExitCode::from(1)
+        }
+        Err(e) => {
+            eprintln!("error: cannot start {}: {e} (study.csv and study.json are written; run scripts/setup.sh for the plots)", python.display());
             ExitCode::from(1)
         }
     }

@@ -181,6 +181,7 @@ fn summary_json(
         "wall_seconds": wall_seconds,
         "point_steps_per_second": if wall_seconds > 0.0 { n_fluid as f64 * steps as f64 / wall_seconds } else { 0.0 },
         "threads": rayon::current_num_threads(),
+        "peak_memory_bytes": peak_memory_bytes(),
         "effects": sim.plan.effects,
         "fields": sim.fields.names(),
         "degenerate_families": sim.operators.degenerate.len(),
@@ -262,4 +263,12 @@ impl Reporter {
     fn finish(&self) {
         self.bar.finish_and_clear();
     }
+}
+
+/// The peak resident set size of this process (Linux `VmHWM`), if the platform reports it.
+pub fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }

@@ -13,4 +13,5 @@ mod periodic;
 mod points;
 mod scene;
 mod solver;
+mod study;
 mod wall_bc;
