@@ -353,10 +353,18 @@ fn study(
     }
     let python = pddo::crosscheck::python(python.as_deref());
     let json = request.out.join("study.json");
-    match std::process::Command::new(&python).args(["-m", "pddo.study"]).arg(&json).status() {
+    match std::process::Command::new(&python)
+        .args(["-m", "pddo.study"])
+        .arg(&json)
+        .status()
+    {
         Ok(status) if status.success() => ExitCode::SUCCESS,
         Ok(_) => {
-            eprintln!("error: {} -m pddo.study {} failed (study.csv and study.json are written)", python.display(), json.display());
+            eprintln!(
+                "error: {} -m pddo.study {} failed (study.csv and study.json are written)",
+                python.display(),
+                json.display()
+            );
             ExitCode::from(1)
         }
         Err(e) => {

@@ -8,7 +8,9 @@ use crate::effects::flow::FlowModel;
 use crate::effects::marangoni::{self, SurfaceTensionLaw};
 use crate::effects::{flow, gravity, heat, surface_tension, wetting, DtLimit, Term};
 use crate::operators::{GradientOrder, OperatorRequest, Weight};
-use crate::scene::{ColourDifference, InitialTemperature, PddoWeight, Scene, SceneError, WallSide, WallTemperature};
+use crate::scene::{
+    ColourDifference, InitialTemperature, PddoWeight, Scene, SceneError, WallSide, WallTemperature,
+};
 use crate::Vec2;
 
 /// Effects the solver can simulate in this version.
@@ -145,12 +147,18 @@ impl Plan {
             let mean = scene.fluids.iter().map(|f| f.density).sum::<f64>() / scene.fluids.len() as f64;
             limits.push(surface_tension::capillary_limit(dx, mean, *max_gamma));
             if scene.effects.marangoni.is_some() {
-                let min_density = scene.fluids.iter().map(|f| f.density).fold(f64::INFINITY, f64::min);
+                let min_density = scene
+                    .fluids
+                    .iter()
+                    .map(|f| f.density)
+                    .fold(f64::INFINITY, f64::min);
                 let max_colour = match scene.effects.surface_tension.as_ref().map(|st| st.colour) {
                     Some(ColourDifference::DensityWeighted) => 2.0,
                     _ => 1.0,
                 };
-                let gradient = marangoni::imposed_gradient(scene).norm().max(initial_gradient(scene));
+                let gradient = marangoni::imposed_gradient(scene)
+                    .norm()
+                    .max(initial_gradient(scene));
                 limits.push(marangoni::limit(dx, law, gradient, max_colour, min_density));
             }
         }
@@ -198,7 +206,9 @@ fn max_surface_tension(scene: &Scene, law: &SurfaceTensionLaw) -> Result<f64, Sc
     let (low, high) = corners
         .into_iter()
         .chain(walls)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| (lo.min(t), hi.max(t)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
+            (lo.min(t), hi.max(t))
+        });
     let (min_gamma, at) = [low, high]
         .map(|t| (law.at(t), t))
         .into_iter()

@@ -95,12 +95,20 @@ impl Metric {
             Some(n) => {
                 let metric = Metric::ALL.into_iter().find(|m| m.name() == n).ok_or_else(|| {
                     let names: Vec<&str> = Metric::ALL.iter().map(|m| m.name()).collect();
-                    SceneError::new(&scene.source, key, format!("unknown metric `{n}`; expected one of: {}", names.join(", ")))
+                    SceneError::new(
+                        &scene.source,
+                        key,
+                        format!("unknown metric `{n}`; expected one of: {}", names.join(", ")),
+                    )
                 })?;
                 if metric.applies(scene) {
                     Ok(metric)
                 } else {
-                    Err(SceneError::new(&scene.source, key, format!("metric `{n}` does not apply to this scene")))
+                    Err(SceneError::new(
+                        &scene.source,
+                        key,
+                        format!("metric `{n}` does not apply to this scene"),
+                    ))
                 }
             }
         }
@@ -122,19 +130,27 @@ impl Metric {
             }
             Metric::MarangoniTraction => {
                 let value = number(final_, "marangoni_traction_magnitude")?;
-                let law = crate::effects::marangoni::SurfaceTensionLaw::of(scene).ok_or("no surface tension")?;
+                let law =
+                    crate::effects::marangoni::SurfaceTensionLaw::of(scene).ok_or("no surface tension")?;
                 let g = crate::effects::marangoni::imposed_gradient(scene).norm();
                 (value, Some(law.temperature_coefficient.abs() * g))
             }
             Metric::MigrationPlateau => (plateau(series)?, None),
             Metric::PressureJump => {
-                let gamma = scene.effects.surface_tension.as_ref().map_or(0.0, |s| s.coefficient);
+                let gamma = scene
+                    .effects
+                    .surface_tension
+                    .as_ref()
+                    .map_or(0.0, |s| s.coefficient);
                 let radius = number(final_, &format!("fluids.{name}.radius"))?;
                 (late(&format!("pressure_jump.{name}"))?, Some(gamma / radius))
             }
             Metric::Radius => {
                 let radii = values(series, &format!("fluids.{name}.radius"))?;
-                (number(final_, &format!("fluids.{name}.radius"))?, radii.first().copied())
+                (
+                    number(final_, &format!("fluids.{name}.radius"))?,
+                    radii.first().copied(),
+                )
             }
         })
     }
@@ -178,7 +194,9 @@ fn late_mean(series: &Value, key: &str) -> Result<f64, String> {
         .map(|(_, x)| *x)
         .collect();
     if kept.is_empty() {
-        return Err(format!("series `{key}` has no finite value in the last quarter of the run"));
+        return Err(format!(
+            "series `{key}` has no finite value in the last quarter of the run"
+        ));
     }
     Ok(kept.iter().sum::<f64>() / kept.len() as f64)
 }
@@ -214,7 +232,10 @@ pub fn fitted_order(spacing: &[f64], error: &[f64]) -> Option<f64> {
         return None;
     }
     let n = pts.len() as f64;
-    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
     let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
     Some(sxy / sxx)
@@ -240,7 +261,11 @@ pub fn parse_param(arg: &str) -> Result<(String, Vec<String>), String> {
     let (key, vals) = arg
         .split_once('=')
         .ok_or_else(|| format!("--param {arg}: expected KEY=V1,V2,..."))?;
-    let vals: Vec<String> = vals.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect();
+    let vals: Vec<String> = vals
+        .split(',')
+        .map(|v| v.trim().to_string())
+        .filter(|v| !v.is_empty())
+        .collect();
     if key.trim().is_empty() || vals.is_empty() {
         return Err(format!("--param {arg}: expected KEY=V1,V2,..."));
     }
@@ -271,7 +296,10 @@ pub enum StudyError {
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
-    move |source| StudyError::Io { path: path.to_path_buf(), source }
+    move |source| StudyError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 /// Run the study: every run, the table, `study.csv`, `study.json`; returns the JSON.
@@ -298,15 +326,22 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
             eprintln!("study: run {}/{}: {}", k + 1, runs.len(), sets.join(" "));
         }
         let mut cmd = Command::new(pddo);
-        cmd.arg("run").arg(&request.scene).arg("--out").arg(&dir).arg("--quiet");
+        cmd.arg("run")
+            .arg(&request.scene)
+            .arg("--out")
+            .arg(&dir)
+            .arg("--quiet");
         for s in request.set.iter().chain(sets) {
             cmd.arg("--set").arg(s);
         }
         cmd.arg("--set").arg("run.outputs=[]");
-        let status = cmd.status().map_err(|e| StudyError::Run(format!("cannot start {}: {e}", pddo.display())))?;
+        let status = cmd
+            .status()
+            .map_err(|e| StudyError::Run(format!("cannot start {}: {e}", pddo.display())))?;
         let summary_path = dir.join("summary.json");
         let text = std::fs::read_to_string(&summary_path).map_err(io(&summary_path))?;
-        let summary: Value = serde_json::from_str(&text).map_err(|e| StudyError::Run(format!("{}: {e}", summary_path.display())))?;
+        let summary: Value = serde_json::from_str(&text)
+            .map_err(|e| StudyError::Run(format!("{}: {e}", summary_path.display())))?;
         let failed = !status.success();
         let (value, analytic) = match metric.evaluate(scene, &summary) {
             Ok(v) => v,
@@ -347,7 +382,12 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
     let (spacing, error): (Vec<f64>, Vec<f64>) = rows
         .iter()
         .filter(|r| r["status"] == "ok")
-        .map(|r| (r["spacing"].as_f64().unwrap_or(0.0), r["error"].as_f64().unwrap_or(f64::NAN)))
+        .map(|r| {
+            (
+                r["spacing"].as_f64().unwrap_or(0.0),
+                r["error"].as_f64().unwrap_or(f64::NAN),
+            )
+        })
         .unzip();
     let study = json!({
         "scene": request.scene,
@@ -366,10 +406,17 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
 
 /// The runs as CSV, one row per run.
 pub fn csv(study: &Value) -> String {
-    let mut s = String::from("run,set,spacing,horizon,points,steps,wall_seconds,peak_memory_bytes,status,value,reference,error\n");
+    let mut s = String::from(
+        "run,set,spacing,horizon,points,steps,wall_seconds,peak_memory_bytes,status,value,reference,error\n",
+    );
     let empty = Vec::new();
     for r in study["runs"].as_array().unwrap_or(&empty) {
-        let set: Vec<&str> = r["set"].as_array().unwrap_or(&empty).iter().filter_map(Value::as_str).collect();
+        let set: Vec<&str> = r["set"]
+            .as_array()
+            .unwrap_or(&empty)
+            .iter()
+            .filter_map(Value::as_str)
+            .collect();
         let field = |k: &str| match &r[k] {
             Value::Null => String::new(),
             Value::String(s) => s.clone(),

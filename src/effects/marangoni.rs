@@ -167,12 +167,11 @@ pub fn imposed_gradient(scene: &Scene) -> Vec2 {
         _ => [0.0, 0.0],
     };
     let [lx, ly] = scene.domain.size;
-    let along = |low: WallSide, high: WallSide, length: f64, fallback: f64| {
-        match (dirichlet(low), dirichlet(high)) {
+    let along =
+        |low: WallSide, high: WallSide, length: f64, fallback: f64| match (dirichlet(low), dirichlet(high)) {
             (Some(a), Some(b)) => (b - a) / length,
             _ => fallback,
-        }
-    };
+        };
     Vec2::new(
         along(WallSide::Left, WallSide::Right, lx, initial[0]),
         along(WallSide::Bottom, WallSide::Top, ly, initial[1]),
@@ -180,7 +179,13 @@ pub fn imposed_gradient(scene: &Scene) -> Vec2 {
 }
 
 /// The force-based limit 0.25 sqrt(dx / a_M), a_M = |dgamma/dT| G dc_max / (rho_min dx).
-pub fn limit(spacing: f64, law: &SurfaceTensionLaw, gradient: f64, max_colour: f64, min_density: f64) -> DtLimit {
+pub fn limit(
+    spacing: f64,
+    law: &SurfaceTensionLaw,
+    gradient: f64,
+    max_colour: f64,
+    min_density: f64,
+) -> DtLimit {
     let acceleration = law.temperature_coefficient.abs() * gradient * max_colour / (min_density * spacing);
     DtLimit {
         effect: EFFECT,

@@ -26,8 +26,8 @@ use crate::wall_bc::wall_family_radius;
 use crate::Vec2;
 use flow::FlowState;
 use heat::HeatState;
-use surface::{SurfaceInput, SurfaceState};
 use std::time::{Duration, Instant};
+use surface::{SurfaceInput, SurfaceState};
 
 /// Relative tolerance on the horizon so that lattice neighbours at exactly delta are members.
 pub const HORIZON_TOLERANCE: f64 = 1e-9;

@@ -124,7 +124,11 @@ impl SurfaceState {
         if let Some(triple_line) = self.triple_line.as_mut() {
             triple_line.detect_walls(input.points, input.neighbours, input.operators);
             let plain = &self.interface.plain;
-            triple_line.correct(&input.points.phase, |i| plain[i] != Vec2::zeros(), &mut self.normals);
+            triple_line.correct(
+                &input.points.phase,
+                |i| plain[i] != Vec2::zeros(),
+                &mut self.normals,
+            );
         }
         if !self.normal_force {
             return;
@@ -213,7 +217,12 @@ impl SurfaceState {
 
     /// `marangoni_traction` (vector) and `marangoni_traction_magnitude`, with Marangoni; for
     /// one migrating drop `U_star` and `t_star` (see `effects/marangoni.rs`).
-    pub(super) fn diagnostics(&self, points: &MaterialPoints, fields: &Fields, time: f64) -> Vec<(String, Value)> {
+    pub(super) fn diagnostics(
+        &self,
+        points: &MaterialPoints,
+        fields: &Fields,
+        time: f64,
+    ) -> Vec<(String, Value)> {
         let Some(state) = &self.marangoni else {
             return Vec::new();
         };

@@ -82,7 +82,13 @@ fn run_writes_series_and_summary() {
         summary["effects"],
         serde_json::json!(["heat", "surface_tension", "marangoni"])
     );
-    assert!(summary["series"]["marangoni_traction_magnitude"].as_array().unwrap().len() == 3);
+    assert!(
+        summary["series"]["marangoni_traction_magnitude"]
+            .as_array()
+            .unwrap()
+            .len()
+            == 3
+    );
     assert!(summary["steps"].as_u64().unwrap() > 0);
     assert!(summary["point_steps_per_second"].as_f64().unwrap() > 0.0);
     assert_eq!(summary["series"]["time"].as_array().unwrap().len(), 3);

@@ -404,7 +404,9 @@ fn every_effect_is_implemented_and_a_missing_one_is_named() {
         "effects.marangoni: effect `marangoni` is not implemented yet in this version of pddo \
          (implemented: heat, flow, gravity, surface_tension, wetting)"
     );
-    assert!(s.require_effects_implemented(pddo::plan::IMPLEMENTED_EFFECTS).is_ok());
+    assert!(s
+        .require_effects_implemented(pddo::plan::IMPLEMENTED_EFFECTS)
+        .is_ok());
     let e = s
         .require_effects_implemented(&[])
         .expect_err("nothing implemented");

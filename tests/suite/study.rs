@@ -27,8 +27,16 @@ fn fitted_order_recovers_a_power_law() {
     let e: Vec<f64> = h.iter().map(|h: &f64| 3.0 * h.powf(1.7)).collect();
     assert_relative_eq!(fitted_order(&h, &e).unwrap(), 1.7, max_relative = 1e-12);
     assert_eq!(fitted_order(&[0.01], &[1.0]), None);
-    assert_eq!(fitted_order(&[0.01, 0.01], &[1.0, 2.0]), None, "one spacing has no slope");
-    assert_eq!(fitted_order(&h, &[0.0, 0.0, 0.0]), None, "exact runs have no order");
+    assert_eq!(
+        fitted_order(&[0.01, 0.01], &[1.0, 2.0]),
+        None,
+        "one spacing has no slope"
+    );
+    assert_eq!(
+        fitted_order(&h, &[0.0, 0.0, 0.0]),
+        None,
+        "exact runs have no order"
+    );
 }
 
 #[test]
@@ -36,16 +44,30 @@ fn each_scene_gets_its_natural_metric() {
     let natural = |name: &str, sets: &[&str]| Metric::choose(&case(name, sets), None).map(Metric::name);
     assert_eq!(natural("static_drop.toml", &[]).unwrap(), "pressure_jump");
     assert_eq!(natural("wetting_90.toml", &[]).unwrap(), "contact_angle");
-    assert_eq!(natural("marangoni_layer.toml", &[]).unwrap(), "marangoni_traction");
-    assert_eq!(natural("thermocapillary_migration.toml", &[]).unwrap(), "migration_plateau");
+    assert_eq!(
+        natural("marangoni_layer.toml", &[]).unwrap(),
+        "marangoni_traction"
+    );
+    assert_eq!(
+        natural("thermocapillary_migration.toml", &[]).unwrap(),
+        "migration_plateau"
+    );
     let e = natural("conduction_inclusion.toml", &[]).expect_err("heat alone");
     assert!(e.to_string().contains("pddo crosscheck heat"), "{e}");
     let drop = case("static_drop.toml", &[]);
     assert_eq!(Metric::choose(&drop, Some("radius")).unwrap(), Metric::Radius);
     let e = Metric::choose(&drop, Some("contact_angle")).expect_err("no wetting");
-    assert!(e.to_string().ends_with("(study) --metric: metric `contact_angle` does not apply to this scene"), "{e}");
+    assert!(
+        e.to_string()
+            .ends_with("(study) --metric: metric `contact_angle` does not apply to this scene"),
+        "{e}"
+    );
     let e = Metric::choose(&drop, Some("speed")).expect_err("unknown");
-    assert!(e.to_string().contains("unknown metric `speed`; expected one of: contact_angle, marangoni_traction"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("unknown metric `speed`; expected one of: contact_angle, marangoni_traction"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -90,6 +112,11 @@ fn study_of_the_layer_traction_writes_csv_json_and_the_order() {
     assert!(study["order"].as_f64().unwrap() > 0.5, "{}", study["order"]);
     let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3);
-    assert!(csv.starts_with("run,set,spacing,horizon,points,steps,wall_seconds,peak_memory_bytes,status,value,reference,error\n"));
-    assert!(csv.contains("run_001,\"domain.spacing=9e-5\",0.00009,3.0,4096,0,"), "{csv}");
+    assert!(csv.starts_with(
+        "run,set,spacing,horizon,points,steps,wall_seconds,peak_memory_bytes,status,value,reference,error\n"
+    ));
+    assert!(
+        csv.contains("run_001,\"domain.spacing=9e-5\",0.00009,3.0,4096,0,"),
+        "{csv}"
+    );
 }

@@ -41,7 +41,10 @@ fn flat_interface_traction_is_dgamma_dt_grad_t_at_every_spacing() {
         println!("dx = L/{cells}: traction ({tx:e}, {ty:e}) N/m^2");
         // dgamma/dT < 0: the force points down the gradient, to the cold bottom
         assert!(ty < 0.0);
-        assert!(((-ty) / TRACTION - 1.0).abs() < 0.01, "traction {ty} at L/{cells}");
+        assert!(
+            ((-ty) / TRACTION - 1.0).abs() < 0.01,
+            "traction {ty} at L/{cells}"
+        );
         assert!(tx.abs() < 1e-9 * TRACTION, "normal component {tx}");
         let magnitude = diagnostic(&sim, "marangoni_traction_magnitude").as_f64().unwrap();
         assert_relative_eq!(magnitude, tx.hypot(ty), max_relative = 1e-12);
@@ -100,7 +103,12 @@ fn heat_with_marangoni_and_no_flow_allocates_no_flow_fields() {
     let sim = steady_layer(16);
     assert_eq!(sim.fields.names(), ["temperature", "normal", "marangoni_force"]);
     assert!(sim.plan.effects.iter().all(|e| *e != "flow"));
-    assert_eq!(sim.plan.dt_limits.len(), 1, "only the thermal limit: {:?}", sim.plan.dt_limits);
+    assert_eq!(
+        sim.plan.dt_limits.len(),
+        1,
+        "only the thermal limit: {:?}",
+        sim.plan.dt_limits
+    );
 }
 
 #[test]
@@ -120,7 +128,10 @@ fn transient_layer_temperature_and_traction_at_a_tenth_of_a_second() {
     assert!(centre_line < 1e-3, "centre line {centre_line} K");
     // averaged over the interface, dT/dy integrates to (T_top - T_bottom) / L at any time
     let expected = 0.002 * (T_TOP - T_BOTTOM) / L;
-    assert!((-ty / expected - 1.0).abs() < 0.01, "traction {ty}, expected -{expected}");
+    assert!(
+        (-ty / expected - 1.0).abs() < 0.01,
+        "traction {ty}, expected -{expected}"
+    );
 }
 
 /// A thermo-capillary migration run, sampled every `every` seconds.
@@ -188,7 +199,12 @@ impl Migration {
 #[test]
 fn coarse_migration_rises_towards_the_hot_side() {
     // R/dx = 8, one reference time
-    let run = Migration::run("thermocapillary_migration.toml", &["domain.spacing=1.8e-4"], 0.06, 0.004);
+    let run = Migration::run(
+        "thermocapillary_migration.toml",
+        &["domain.spacing=1.8e-4"],
+        0.06,
+        0.004,
+    );
     println!("R/dx = 8: U* {:?}, rise {:e} m", run.u_star, run.rise);
     assert!(run.u_star.iter().skip(1).all(|u| *u > 0.0), "{:?}", run.u_star);
     assert!(run.rise > 0.0);
