@@ -226,21 +226,21 @@ pub fn scene(
             for (variant, switch_off) in variants {
                 let mut scene = base.clone();
                 switch_off(&mut scene);
-                let row = measure_scene(scene, steps, t)?;
-                rows.push(SceneRow {
-                    variant,
-                    spacing,
-                    threads: t,
-                    ..row
-                });
+                rows.push(measure_scene(variant, scene, steps, t)?);
             }
         }
     }
     Ok(scene_table(path, steps, threads, &rows))
 }
 
-/// Time `steps` steps of `scene` on `threads` threads after 5 warm-up steps.
-fn measure_scene(scene: Scene, steps: usize, threads: usize) -> Result<SceneRow, Box<dyn std::error::Error>> {
+/// Time `steps` steps of `scene` (the `variant` of the scene benchmark) on `threads` threads
+/// after 5 warm-up steps.
+fn measure_scene(
+    variant: &'static str,
+    scene: Scene,
+    steps: usize,
+    threads: usize,
+) -> Result<SceneRow, Box<dyn std::error::Error>> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
     let row = pool.install(|| -> Result<SceneRow, Box<dyn std::error::Error + Send + Sync>> {
         let mut sim = Simulation::new(scene)?;
@@ -254,7 +254,7 @@ fn measure_scene(scene: Scene, steps: usize, threads: usize) -> Result<SceneRow,
         }
         let per = |d: Duration| secs(d) * 1e3 / steps.max(1) as f64;
         Ok(SceneRow {
-            variant: "all",
+            variant,
             spacing: sim.points.spacing,
             points: sim.points.n_fluid,
             threads,

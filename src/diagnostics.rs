@@ -9,10 +9,13 @@
 //!   another phase or a wall within the horizon), `roundness` = RMS / mean of the distances from
 //!   the centroid of its interface points (those with a member of another phase closer than
 //!   1.5 dx); and `pressure_jump.NAME` = its bulk pressure minus that of the first fluid.
+//! * For a migrating drop (see `effects/marangoni.rs`): `U_star` = its velocity along the imposed
+//!   gradient over U_r, and `t_star` = t / t_r.
 //! * With wetting, for the wetting fluid: `contact_angle_deg.NAME`, `cap_height.NAME`,
 //!   `base_width.NAME` from a circle fitted to its interface (see `contact_angle.rs`).
 
 use crate::contact_angle;
+use crate::effects::marangoni::MigrationScale;
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
 use crate::scene::Scene;
@@ -38,6 +41,7 @@ pub fn flow(
     neighbours: &NeighbourList,
     fields: &Fields,
     initial_mass: f64,
+    migration: Option<(&MigrationScale, f64)>,
 ) -> Vec<(String, Value)> {
     let n = points.n_fluid;
     let (Some(velocity), Some(density), Some(pressure)) =
@@ -117,6 +121,11 @@ pub fn flow(
         out.push((key("centroid"), json!([centroid.x, centroid.y])));
         let u = s.momentum / s.mass;
         out.push((key("velocity"), json!([u.x, u.y])));
+        if let Some((scale, time)) = migration.filter(|(s, _)| s.drop as usize == k) {
+            let (u_star, t_star) = scale.scaled(u, time);
+            out.push(("U_star".into(), json!(u_star)));
+            out.push(("t_star".into(), json!(t_star)));
+        }
         out.push((key("pressure"), json!(bulk(s))));
         out.push((
             key("roundness"),

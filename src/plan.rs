@@ -8,9 +8,7 @@ use crate::effects::flow::FlowModel;
 use crate::effects::marangoni::{self, SurfaceTensionLaw};
 use crate::effects::{flow, gravity, heat, surface_tension, wetting, DtLimit, Term};
 use crate::operators::{GradientOrder, OperatorRequest, Weight};
-use crate::scene::{
-    ColourDifference, InitialTemperature, PddoWeight, Scene, SceneError, WallSide, WallTemperature,
-};
+use crate::scene::{ColourDifference, InitialTemperature, PddoWeight, Scene, SceneError};
 use crate::Vec2;
 
 /// Effects the solver can simulate in this version.
@@ -197,12 +195,7 @@ fn max_surface_tension(scene: &Scene, law: &SurfaceTensionLaw) -> Result<f64, Sc
     };
     let [lx, ly] = scene.domain.size;
     let corners = [[0.0, 0.0], [lx, 0.0], [0.0, ly], [lx, ly]].map(|c| initial.at(c));
-    let walls = WallSide::ALL
-        .iter()
-        .filter_map(|&s| match scene.walls.get(s).temperature {
-            WallTemperature::Dirichlet(t) => Some(t),
-            WallTemperature::Insulated => None,
-        });
+    let walls = scene.walls.dirichlet_temperatures();
     let (low, high) = corners
         .into_iter()
         .chain(walls)

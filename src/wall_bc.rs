@@ -44,7 +44,7 @@
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
-use crate::scene::{WallExtrapolation, WallSide, WallTemperature, WallVelocity, Walls};
+use crate::scene::{WallExtrapolation, WallSide, WallVelocity, Walls};
 use crate::Vec2;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
@@ -261,10 +261,7 @@ impl TemperatureWalls {
         neighbours: &NeighbourList,
         extrapolation: WallExtrapolation,
     ) -> TemperatureWalls {
-        let dirichlet = |side: WallSide| match walls.get(side).temperature {
-            WallTemperature::Dirichlet(t) => Some(t),
-            WallTemperature::Insulated => None,
-        };
+        let dirichlet = |side: WallSide| walls.dirichlet_temperature(side);
         let sides: Vec<WallSide> = (0..points.n_wall())
             .map(|r| choose_side(points, r, |s| dirichlet(s).is_some()))
             .collect();

@@ -38,7 +38,7 @@ use super::{DtLimit, Term};
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
-use crate::scene::{InitialTemperature, Scene, WallSide, WallTemperature};
+use crate::scene::{InitialTemperature, Scene, WallSide};
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -158,10 +158,7 @@ pub fn traction(force: &[Vec2], delta: &[f64], volume: &[f64]) -> Vec2 {
 /// temperatures on opposite walls over the distance of the wall surfaces; where an axis has no
 /// such pair, the gradient of a linear initial field along it (zero for a uniform one).
 pub fn imposed_gradient(scene: &Scene) -> Vec2 {
-    let dirichlet = |side: WallSide| match scene.walls.get(side).temperature {
-        WallTemperature::Dirichlet(t) => Some(t),
-        WallTemperature::Insulated => None,
-    };
+    let dirichlet = |side: WallSide| scene.walls.dirichlet_temperature(side);
     let initial = match scene.initial.temperature {
         Some(InitialTemperature::Linear { gradient, .. }) => gradient,
         _ => [0.0, 0.0],

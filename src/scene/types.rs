@@ -94,6 +94,21 @@ impl Walls {
             WallSide::Right => &self.right,
         }
     }
+
+    /// The Dirichlet temperature of a wall (None where it is insulated).
+    pub fn dirichlet_temperature(&self, side: WallSide) -> Option<f64> {
+        match self.get(side).temperature {
+            WallTemperature::Dirichlet(t) => Some(t),
+            WallTemperature::Insulated => None,
+        }
+    }
+
+    /// The Dirichlet temperatures of all walls, in `WallSide::ALL` order.
+    pub fn dirichlet_temperatures(&self) -> impl Iterator<Item = f64> + '_ {
+        WallSide::ALL
+            .into_iter()
+            .filter_map(|s| self.dirichlet_temperature(s))
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -6,7 +6,7 @@ use crate::effects::heat::HeatConduction;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
-use crate::scene::{InitialTemperature, Scene, WallSide, WallTemperature};
+use crate::scene::{InitialTemperature, Scene};
 use crate::wall_bc::TemperatureWalls;
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -175,12 +175,7 @@ fn badness(t: f64, low: f64, high: f64) -> f64 {
 /// Initial and Dirichlet temperatures bound the solution (maximum principle); leave a wide
 /// margin for overshoot so that only a blow-up trips the check.
 fn temperature_bounds(scene: &Scene, fluid: &[f64], initial: InitialTemperature) -> (f64, f64) {
-    let walls = WallSide::ALL
-        .iter()
-        .filter_map(|&s| match scene.walls.get(s).temperature {
-            WallTemperature::Dirichlet(t) => Some(t),
-            WallTemperature::Insulated => None,
-        });
+    let walls = scene.walls.dirichlet_temperatures();
     let seed = match initial {
         InitialTemperature::Uniform(t) => t,
         InitialTemperature::Linear { value, .. } => value,

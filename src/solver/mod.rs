@@ -538,10 +538,14 @@ impl Simulation {
                 &self.neighbours,
                 &self.fields,
                 flow.initial_mass,
+                self.surface
+                    .as_ref()
+                    .and_then(SurfaceState::migration)
+                    .map(|scale| (scale, self.time)),
             ));
         }
         if let Some(surface) = &self.surface {
-            out.extend(surface.diagnostics(&self.points, &self.fields, self.time));
+            out.extend(surface.diagnostics(&self.points));
         }
         out
     }

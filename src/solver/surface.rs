@@ -215,34 +215,22 @@ impl SurfaceState {
         }
     }
 
-    /// `marangoni_traction` (vector) and `marangoni_traction_magnitude`, with Marangoni; for
-    /// one migrating drop `U_star` and `t_star` (see `effects/marangoni.rs`).
-    pub(super) fn diagnostics(
-        &self,
-        points: &MaterialPoints,
-        fields: &Fields,
-        time: f64,
-    ) -> Vec<(String, Value)> {
+    /// `marangoni_traction` (vector) and `marangoni_traction_magnitude`, with Marangoni.
+    pub(super) fn diagnostics(&self, points: &MaterialPoints) -> Vec<(String, Value)> {
         let Some(state) = &self.marangoni else {
             return Vec::new();
         };
         let n = points.n_fluid;
         let t = marangoni::traction(&state.force, &self.interface.delta, &points.volume[..n]);
-        let mut out = vec![
+        vec![
             ("marangoni_traction".into(), json!([t.x, t.y])),
             ("marangoni_traction_magnitude".into(), json!(t.norm())),
-        ];
-        if let (Some(scale), Some(velocity)) = (&state.migration, &fields.velocity) {
-            let (mass, momentum) = (0..n)
-                .filter(|&i| points.phase[i] == scale.drop)
-                .fold((0.0, Vec2::zeros()), |(m, p), i| {
-                    (m + points.mass[i], p + velocity[i] * points.mass[i])
-                });
-            let (u_star, t_star) = scale.scaled(momentum / mass, time);
-            out.push(("U_star".into(), json!(u_star)));
-            out.push(("t_star".into(), json!(t_star)));
-        }
-        out
+        ]
+    }
+
+    /// U_r and t_r of a migrating drop (with Marangoni, flow and one drop).
+    pub(super) fn migration(&self) -> Option<&MigrationScale> {
+        self.marangoni.as_ref()?.migration.as_ref()
     }
 
     /// The interface band (non-zero colour gradient) of the last detection.
