@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Install what pddo needs on a fresh Debian machine (idempotent): the HDF5 C library for the
-# hdf5 crate, and a Python virtual environment (.venv) with numpy, h5py, meshio, matplotlib,
-# FiPy, scikit-fem, pytest and maturin, into which the pddo Python package (python/) is built.
+# hdf5 crate, OpenFOAM v1912 (Debian's openfoam: interFoam for `pddo crosscheck openfoam`), and a
+# Python virtual environment (.venv) with numpy, h5py, meshio, matplotlib, FiPy, scikit-fem,
+# foamlib, pytest and maturin, into which the pddo Python package (python/) is built.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need_apt=()
-for pkg in libhdf5-dev pkg-config; do
+for pkg in libhdf5-dev pkg-config openfoam; do
     dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
 done
 if [ ${#need_apt[@]} -gt 0 ]; then
@@ -19,7 +20,7 @@ if [ ! -x .venv/bin/python ]; then
     echo "setup: creating .venv"
     python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import meshio, h5py, numpy, pytest, matplotlib, fipy, skfem, maturin" >/dev/null 2>&1; then
+if ! .venv/bin/python -c "import meshio, h5py, numpy, pytest, matplotlib, fipy, skfem, foamlib, maturin" >/dev/null 2>&1; then
     echo "setup: installing Python packages into .venv"
     .venv/bin/pip install -q --disable-pip-version-check -r python/requirements-test.txt
 fi

@@ -1,11 +1,14 @@
 //! `pddo crosscheck heat|fipy|skfem SCENE`: the heat-conduction cross-check against FiPy
-//! (finite volumes) and scikit-fem (finite elements), run by the Python package of `python/`
-//! (`python -m pddo.crosscheck`, which drives pddo through its bindings, the two external
-//! solvers, the phase-aware MLS comparison of `compare` and the plots).
+//! (finite volumes) and scikit-fem (finite elements), and `pddo crosscheck openfoam SCENE`: the
+//! two-fluid flow cross-check against OpenFOAM's interFoam (VOF; generated case, serial run,
+//! interface metrics, field differences), both run by the Python package of `python/`
+//! (`python -m pddo.crosscheck`, which drives pddo through its bindings, the external solvers,
+//! the phase-aware MLS comparison of `compare` and the plots; `pddo.foamcheck` for OpenFOAM).
 //!
 //! This module validates the scene first (the same errors and exit code 2 as `pddo run`), then
-//! finds the interpreter and runs the module as a subprocess with the same arguments, passing its
-//! exit status through: 0 agreement within the tolerance, 1 worse, 2 invalid input.
+//! finds the interpreter and runs the module as a subprocess with the arguments of the chosen
+//! solvers, passing its exit status through: 0 agreement within the tolerances, 1 worse, 2
+//! invalid input (3 when OpenFOAM or pddo fails during the openfoam cross-check).
 //!
 //! Interpreter: `--python PATH`, else `$PDDO_PYTHON`, else the `.venv/bin/python` of the
 //! repository the binary was built in (`scripts/setup.sh` makes it), else `.venv/bin/python` in
@@ -21,6 +24,8 @@ pub enum Solvers {
     Heat,
     Fipy,
     Skfem,
+    /// OpenFOAM interFoam (two-fluid flow scenes).
+    Openfoam,
 }
 
 impl Solvers {
@@ -29,6 +34,7 @@ impl Solvers {
             Solvers::Heat => "heat",
             Solvers::Fipy => "fipy",
             Solvers::Skfem => "skfem",
+            Solvers::Openfoam => "openfoam",
         }
     }
 }
@@ -44,6 +50,10 @@ pub struct Request {
     pub cells: Vec<usize>,
     pub set: Vec<String>,
     pub steps_per_output: usize,
+    /// openfoam: largest relative difference of the equivalent radii.
+    pub radius_tolerance: f64,
+    /// openfoam: largest relative difference of the late pressure jumps.
+    pub jump_tolerance: f64,
     pub quiet: bool,
 }
 
@@ -79,10 +89,15 @@ pub fn arguments(request: &Request) -> Vec<String> {
         "pddo.crosscheck".to_string(),
         request.solvers.name().to_string(),
         request.scene.display().to_string(),
-        format!("--tolerance={:e}", request.tolerance),
-        format!("--metric={}", request.metric),
-        format!("--steps-per-output={}", request.steps_per_output),
     ];
+    if request.solvers == Solvers::Openfoam {
+        args.push(format!("--radius-tolerance={:e}", request.radius_tolerance));
+        args.push(format!("--jump-tolerance={:e}", request.jump_tolerance));
+    } else {
+        args.push(format!("--tolerance={:e}", request.tolerance));
+        args.push(format!("--metric={}", request.metric));
+        args.push(format!("--steps-per-output={}", request.steps_per_output));
+    }
     if let Some(out) = &request.out {
         args.push(format!("--out={}", out.display()));
     }

@@ -42,9 +42,10 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
-    /// Cross-check a heat-only scene against FiPy and/or scikit-fem (runs python -m pddo.crosscheck).
+    /// Cross-check a heat-only scene against FiPy and/or scikit-fem, or a two-fluid flow scene
+    /// against OpenFOAM interFoam (runs python -m pddo.crosscheck).
     Crosscheck {
-        /// heat = FiPy and scikit-fem.
+        /// heat = FiPy and scikit-fem; openfoam = interFoam.
         #[arg(value_enum)]
         solvers: pddo::crosscheck::Solvers,
         scene: PathBuf,
@@ -65,6 +66,12 @@ enum Command {
         /// Time steps of FiPy and scikit-fem per output interval.
         #[arg(long, default_value_t = 20)]
         steps_per_output: usize,
+        /// openfoam: largest relative difference of the equivalent radii at the end time.
+        #[arg(long, default_value_t = 0.005)]
+        radius_tolerance: f64,
+        /// openfoam: largest relative difference of the late pressure jumps.
+        #[arg(long, default_value_t = 0.05)]
+        jump_tolerance: f64,
         /// Python interpreter with the pddo package (default: PDDO_PYTHON, else .venv/bin/python).
         #[arg(long)]
         python: Option<PathBuf>,
@@ -122,6 +129,8 @@ fn main() -> ExitCode {
             cells,
             set,
             steps_per_output,
+            radius_tolerance,
+            jump_tolerance,
             python,
             quiet,
         } => crosscheck(
@@ -134,6 +143,8 @@ fn main() -> ExitCode {
                 cells,
                 set,
                 steps_per_output,
+                radius_tolerance,
+                jump_tolerance,
                 quiet,
             },
             python,
@@ -238,12 +249,15 @@ fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> Ex
         eprintln!("error: {e}");
         return ExitCode::from(2);
     }
-    if !(request.tolerance > 0.0 && request.tolerance.is_finite()) {
-        eprintln!(
-            "error: --tolerance: must be a positive number, got {}",
-            request.tolerance
-        );
-        return ExitCode::from(2);
+    for (key, value) in [
+        ("--tolerance", request.tolerance),
+        ("--radius-tolerance", request.radius_tolerance),
+        ("--jump-tolerance", request.jump_tolerance),
+    ] {
+        if !(value > 0.0 && value.is_finite()) {
+            eprintln!("error: {key}: must be a positive number, got {value}");
+            return ExitCode::from(2);
+        }
     }
     if request.steps_per_output == 0 {
         eprintln!("error: --steps-per-output: must be at least 1");

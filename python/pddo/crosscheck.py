@@ -1,6 +1,7 @@
 """The heat-conduction cross-check: pddo against FiPy and scikit-fem (and the analytic series
 where one exists). ``pddo crosscheck heat|fipy|skfem SCENE`` runs this module as
-``python -m pddo.crosscheck``.
+``python -m pddo.crosscheck``; ``python -m pddo.crosscheck openfoam SCENE ...`` is the interFoam
+cross-check of two-fluid flow scenes (``pddo.foamcheck``).
 
 For each resolution (``--cells N``: dx = Lx / N; default the scene's spacing) the scene is run by
 pddo (``pddo.run``), by the FiPy model and by the scikit-fem model (``pddo.fipy``,
@@ -210,6 +211,11 @@ def markdown(report: dict) -> str:
 
 
 def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["openfoam"]:
+        from . import foamcheck
+
+        return foamcheck.main(argv[1:])
     parser = argparse.ArgumentParser(prog="pddo crosscheck", description=__doc__.split("\n\n")[0])
     parser.add_argument("solvers", choices=sorted(SOLVERS), help="heat = FiPy and scikit-fem")
     parser.add_argument("scene", type=Path)
@@ -275,12 +281,17 @@ def main(argv=None) -> int:
         ],
     }
     report["plots"] = plots(finest, out)
+    return write_report(out, report, markdown(report), args.quiet)
+
+
+def write_report(out: Path, report: dict, text: str, quiet: bool) -> int:
+    """Write report.json and report.md (``text``), print the tables; the exit status."""
     (out / "report.json").write_text(json.dumps(report, indent=2))
-    (out / "report.md").write_text(markdown(report))
-    if not args.quiet:
-        print(markdown(report).split("![fields]")[0], file=sys.stderr)
+    (out / "report.md").write_text(text)
+    if not quiet:
+        print(text.split("![")[0], file=sys.stderr)
         print(f"crosscheck: report in {out}", file=sys.stderr)
-    return 0 if passed else 1
+    return 0 if report["passed"] else 1
 
 
 if __name__ == "__main__":

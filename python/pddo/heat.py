@@ -26,6 +26,24 @@ import numpy as np
 SIDES = ("bottom", "top", "left", "right")
 
 
+def paint(regions: list[dict], fluid_names: list[str], x, y) -> np.ndarray:
+    """Index of the fluid painted at (x, y): the first fluid everywhere, then each region
+    (rectangle or circle, boundaries inside) repaints what it covers, in order (``src/points.rs``)."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    index = {name: i for i, name in enumerate(fluid_names)}
+    phase = np.zeros(np.broadcast(x, y).shape, dtype=np.uint8)
+    for region in regions:
+        if "rectangle" in region:
+            lo, hi = region["rectangle"]["min"], region["rectangle"]["max"]
+            inside = (x >= lo[0]) & (x <= hi[0]) & (y >= lo[1]) & (y <= hi[1])
+        else:
+            c, r = region["circle"]["center"], region["circle"]["radius"]
+            inside = (x - c[0]) ** 2 + (y - c[1]) ** 2 <= r * r
+        phase[inside] = index[region["fluid"]]
+    return phase
+
+
 @dataclass
 class HeatProblem:
     """Box, materials, walls, initial field and output times of a heat-only scene."""
@@ -81,19 +99,7 @@ class HeatProblem:
 
     def phase_at(self, x, y) -> np.ndarray:
         """Index of the fluid painted at (x, y) (boundaries inside, regions in order)."""
-        x = np.asarray(x, dtype=float)
-        y = np.asarray(y, dtype=float)
-        index = {name: i for i, name in enumerate(self.fluid_names)}
-        phase = np.zeros(np.broadcast(x, y).shape, dtype=np.uint8)
-        for region in self.regions:
-            if "rectangle" in region:
-                lo, hi = region["rectangle"]["min"], region["rectangle"]["max"]
-                inside = (x >= lo[0]) & (x <= hi[0]) & (y >= lo[1]) & (y <= hi[1])
-            else:
-                c, r = region["circle"]["center"], region["circle"]["radius"]
-                inside = (x - c[0]) ** 2 + (y - c[1]) ** 2 <= r * r
-            phase[inside] = index[region["fluid"]]
-        return phase
+        return paint(self.regions, self.fluid_names, x, y)
 
     def initial_at(self, x, y) -> np.ndarray:
         """The initial temperature at (x, y)."""

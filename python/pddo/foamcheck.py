@@ -1,0 +1,517 @@
+"""The OpenFOAM interFoam cross-check of two-fluid flow scenes: ``pddo crosscheck openfoam SCENE``
+runs this module through ``python -m pddo.crosscheck openfoam``.
+
+For each resolution (``--cells N``: N cells across Lx for interFoam and pddo dx = Lx / N; default
+the scene's spacing) the scene is written as an interFoam case (``pddo.openfoam``) into
+``OUT/openfoam-N/``, run there serially (its ``Allrun``), read back with foamlib (cell centres C,
+volumes V, alpha, U, p at every written time), and run by pddo (``pddo.run``, into ``OUT/pddo-N/``).
+
+Interface figures, at every output time, of the drop phase (the scene's second fluid, alpha1):
+
+- area A = sum alpha V / dz (OpenFOAM; dz the one-cell thickness), sum V of the drop points
+  (pddo, summary ``fluids.NAME.area``); equivalent radius sqrt(A / pi); centroid and velocity
+  (alpha V weighted; pddo mass weighted);
+- pressure jump: mean p of the drop's bulk minus that of the first fluid's bulk, the bulk being
+  the cells (points) with no cell of the other phase (alpha on the other side of 0.5) and no wall
+  within the pddo horizon (``domain.horizon`` dx): the definition of ``src/diagnostics.rs``;
+- the alpha = 0.5 contour of OpenFOAM against the pddo interface points (midpoints of the
+  drop-outer pairs of fluid points closer than 1.5 dx): mean and largest distance, in cells.
+
+Fields at the end time on the cell centres: pddo's velocity and pressure by the phase-aware MLS
+of ``pddo.compare.interpolate`` (each centre takes the phase of its nearest pddo point), pddo's
+phase indicator by the phase-blind MLS (a volume fraction, compared with alpha); each pressure
+relative to its own outer bulk mean (the two solvers fix the level differently: interFoam
+p = 0 in cell 0, pddo its equation of state). L1 / L2 / Linf of the differences, weighted by V.
+
+Verdict (exit status 0, else 1): at the finest resolution the two equivalent radii at the end
+time within ``--radius-tolerance`` (relative, default 0.5 %) and the late pressure jumps (mean
+over the outputs at t >= 0.8 end_time, where the weakly compressible pddo jump still carries
+acoustic oscillations) within ``--jump-tolerance`` (default 5 %) of each other: the targets of
+issue 6. Exit status 2 for invalid input (message ``FILE: KEY: MESSAGE``), 3 when a solver fails
+(the message names the log or the step).
+
+Outputs in ``--out``: ``report.md``, ``report.json`` (every output time under ``series``),
+``interface.png`` (contours over pddo's interface points), ``fields.png`` (alpha, speed and
+pressure of both and their differences), ``series.png`` (radius and jump against time, with the
+2D Young-Laplace jump sigma / R). Run times: wall seconds of each solver at the same resolution
+(interFoam serial; pddo on rayon's threads, ``RAYON_NUM_THREADS``).
+
+References: the square droplet of spec §6.1; interFoam: Deshpande, Anumolu & Trujillo, Comput.
+Sci. Disc. 5 (2012) 014016; the bulk-pressure jump: Brackbill, Kothe & Zemach (1992).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+import pddo
+
+from . import compare
+from .crosscheck import write_report
+from .openfoam import FoamProblem, write_case
+
+LATE = 0.8
+TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
+CLOCK_LINE = re.compile(r"ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s")
+
+
+class SolverFailure(RuntimeError):
+    """A solver run that did not finish."""
+
+
+@dataclass
+class FoamResult:
+    """interFoam fields at every written time."""
+
+    times: np.ndarray  # (S,)
+    centres: np.ndarray  # (M, 2)
+    area: np.ndarray  # (M,) V / dz
+    alpha: np.ndarray  # (S, M)
+    velocity: np.ndarray  # (S, M, 2)
+    pressure: np.ndarray  # (S, M); NaN at t = 0 (interFoam writes p from the first step on)
+    seconds: float  # wall time of Allrun
+    execution: float  # interFoam's own ExecutionTime (CPU s)
+
+
+def run_case(directory: Path, end_time: float, progress: bool) -> tuple[float, float]:
+    """Run ``directory/Allrun``; (wall seconds, interFoam ExecutionTime). Progress lines from
+    log.interFoam every 10 % of the end time."""
+    started = time.perf_counter()
+    process = subprocess.Popen(["sh", str(directory / "Allrun")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log = directory / "log.interFoam"
+    reported = -1
+    while process.poll() is None:
+        time.sleep(0.5)
+        if progress and log.exists():
+            now = _last_time(log)
+            if now is not None and int(10 * now / end_time) > reported:
+                reported = int(10 * now / end_time)
+                elapsed = time.perf_counter() - started
+                print(f"crosscheck: openfoam t = {now:.4g} / {end_time:g} s ({elapsed:.0f} s)", file=sys.stderr, flush=True)
+    output = process.stdout.read()
+    if process.returncode != 0:
+        raise SolverFailure(f"OpenFOAM case {directory}: {output.strip() or 'Allrun failed'}")
+    text = log.read_text()
+    clock = CLOCK_LINE.findall(text)
+    if "\nEnd\n" not in text or not clock:
+        raise SolverFailure(f"OpenFOAM case {directory}: interFoam did not reach End, see {log}")
+    return time.perf_counter() - started, float(clock[-1][0])
+
+
+def _last_time(log: Path) -> float | None:
+    with open(log, "rb") as f:
+        f.seek(0, os.SEEK_END)
+        f.seek(max(0, f.tell() - 4096))
+        lines = f.read().decode(errors="replace").splitlines()
+    for line in reversed(lines):
+        m = TIME_LINE.match(line)
+        if m:
+            return float(m.group(1))
+    return None
+
+
+def read_case(directory: Path, problem: FoamProblem, seconds: float, execution: float) -> FoamResult:
+    """Cell centres, areas, alpha, U and p of every time directory (foamlib)."""
+    from foamlib import FoamCase
+
+    case = FoamCase(directory)
+    steps = list(case)
+    first = steps[0]
+    centres = np.asarray(first["C"].internal_field)[:, :2]
+    area = np.asarray(first["V"].internal_field) / problem.spacing
+    name = f"alpha.{problem.drop}"
+    alpha, velocity, pressure = [], [], []
+    for step in steps:
+        alpha.append(np.asarray(step[name].internal_field, dtype=float))
+        velocity.append(_vector(step["U"].internal_field, len(centres))[:, :2])
+        pressure.append(np.asarray(step["p"].internal_field, dtype=float) if "p" in step else np.full(len(centres), np.nan))
+    return FoamResult(
+        times=np.array([s.time for s in steps]),
+        centres=centres,
+        area=area,
+        alpha=np.array(alpha),
+        velocity=np.array(velocity),
+        pressure=np.array(pressure),
+        seconds=seconds,
+        execution=execution,
+    )
+
+
+def _vector(field, n: int) -> np.ndarray:
+    """A uniform (3,) or nonuniform (n, 3) vector field as (n, 3)."""
+    a = np.asarray(field, dtype=float)
+    return np.broadcast_to(a, (n, 3)) if a.ndim == 1 else a
+
+
+def bulk(centres: np.ndarray, drop: np.ndarray, problem: FoamProblem) -> tuple[np.ndarray, np.ndarray]:
+    """Masks of the drop's and the outer fluid's bulk cells: no cell of the other phase and no
+    wall within the horizon."""
+    from scipy.spatial import cKDTree
+
+    margin = problem.horizon * problem.spacing
+    lx, ly = problem.size
+    x, y = centres[:, 0], centres[:, 1]
+    away = np.ones(len(centres), dtype=bool)
+    if "x" not in problem.periodic:
+        away &= (x > margin) & (lx - x > margin)
+    if "y" not in problem.periodic:
+        away &= (y > margin) & (ly - y > margin)
+    masks = []
+    for phase in (drop, ~drop):
+        other = centres[~phase]
+        if len(other) == 0:
+            masks.append(phase & away)
+            continue
+        distance, _ = cKDTree(other).query(centres[phase])
+        mask = np.zeros(len(centres), dtype=bool)
+        mask[np.flatnonzero(phase)] = distance > margin
+        masks.append(mask & away)
+    return masks[0], masks[1]
+
+
+def foam_metrics(foam: FoamResult, problem: FoamProblem, i: int) -> dict:
+    """Area, radius, centroid, velocity and pressure jump of the drop at written time i."""
+    alpha = foam.alpha[i]
+    weight = alpha * foam.area
+    area = float(weight.sum())
+    inner, outer = bulk(foam.centres, alpha >= 0.5, problem)
+    p = foam.pressure[i]
+    jump = float(p[inner].mean() - p[outer].mean()) if inner.any() and outer.any() else float("nan")
+    return {
+        "area": area,
+        "radius": float(np.sqrt(area / np.pi)),
+        "centroid": (weight @ foam.centres / area).tolist(),
+        "velocity": (weight @ foam.velocity[i] / area).tolist(),
+        "pressure_jump": jump,
+        "bulk_cells": [int(inner.sum()), int(outer.sum())],
+    }
+
+
+def pddo_metrics(result, drop: str) -> list[dict]:
+    """The same figures from pddo's summary series."""
+    series = result.summary["series"]
+    fluid = series["fluids"][drop]
+    keys = ("area", "radius", "centroid", "velocity")
+    return [
+        {**{k: fluid[k][i] for k in keys}, "pressure_jump": series["pressure_jump"][drop][i]}
+        for i in range(len(series["time"]))
+    ]
+
+
+def pddo_interface(snapshot, spacing: float) -> np.ndarray:
+    """(K, 2) midpoints of the drop-outer pairs of fluid points closer than 1.5 dx."""
+    from scipy.spatial import cKDTree
+
+    fluid = snapshot.kind == 0
+    points = snapshot.position[fluid]
+    phase = snapshot.phase[fluid]
+    drop, outer = points[phase == 1], points[phase == 0]
+    if len(drop) == 0 or len(outer) == 0:
+        return np.zeros((0, 2))
+    pairs = cKDTree(drop).query_ball_tree(cKDTree(outer), 1.5 * spacing)
+    mids = [(drop[a] + outer[b]) / 2 for a, near in enumerate(pairs) for b in near]
+    return np.array(mids) if mids else np.zeros((0, 2))
+
+
+def contour(problem: FoamProblem, alpha: np.ndarray) -> list[np.ndarray]:
+    """The alpha = 0.5 lines, each (K, 2), of a cell field (linear between centres)."""
+    import contourpy
+
+    nx, ny = problem.cells
+    dx = problem.spacing
+    gen = contourpy.contour_generator((np.arange(nx) + 0.5) * dx, (np.arange(ny) + 0.5) * dx, alpha.reshape(ny, nx))
+    return [np.asarray(line) for line in gen.lines(0.5)]
+
+
+def interface_distance(lines: list[np.ndarray], points: np.ndarray, spacing: float) -> dict:
+    """Mean and largest distance (in cells) from the points to the contour lines."""
+    from scipy.spatial import cKDTree
+
+    if not lines or len(points) == 0:
+        return {"mean": float("nan"), "max": float("nan")}
+    dense = []
+    for line in lines:
+        for a, b in zip(line[:-1], line[1:]):
+            n = max(2, int(np.ceil(np.linalg.norm(b - a) / (0.02 * spacing))))
+            dense.append(a + np.linspace(0, 1, n)[:, None] * (b - a))
+    distance, _ = cKDTree(np.concatenate(dense)).query(points)
+    return {"mean": float(distance.mean() / spacing), "max": float(distance.max() / spacing)}
+
+
+def field_differences(foam: FoamResult, problem: FoamProblem, snapshot, inner_outer) -> tuple[dict, dict]:
+    """({field: norms}, {field: (openfoam, pddo) arrays}) at the end time on the cell centres."""
+    centres = foam.centres
+    fluid = snapshot.kind == 0
+    indicator = (snapshot.phase[fluid] == 1).astype(float)
+    blind = compare.Interpolator(snapshot.position[fluid], None, snapshot.spacing).weights(centres)
+    pddo_alpha = np.clip(blind.apply(indicator), 0.0, 1.0)
+    on_centres = compare.interpolate(snapshot, centres)
+    pddo_velocity = on_centres["velocity"]
+    pddo_pressure = on_centres["pressure"]
+    _, foam_outer = inner_outer
+    pddo_drop = pddo_alpha >= 0.5
+    _, pddo_outer = bulk(centres, pddo_drop, problem)
+    foam_p = foam.pressure[-1] - foam.pressure[-1][foam_outer].mean()
+    pddo_p = pddo_pressure - pddo_pressure[pddo_outer].mean()
+    speed = np.linalg.norm(foam.velocity[-1], axis=1), np.linalg.norm(pddo_velocity, axis=1)
+    fields = {
+        "alpha": (foam.alpha[-1], pddo_alpha),
+        "speed": speed,
+        "pressure": (foam_p, pddo_p),
+    }
+    norms = {k: compare.norms(a, b, foam.area) for k, (a, b) in fields.items()}
+    du = np.linalg.norm(foam.velocity[-1] - pddo_velocity, axis=1)
+    norms["velocity"] = compare.norms(du, np.zeros_like(du), foam.area)
+    return norms, fields
+
+
+def late_mean(times, values, end_time: float) -> float:
+    times = np.asarray(times)
+    values = np.asarray(values, dtype=float)
+    late = (times >= LATE * end_time - 1e-12) & (times > 0) & np.isfinite(values)
+    return float(values[late].mean()) if late.any() else float("nan")
+
+
+def resolution(scene, cells: int, out: Path, progress: bool) -> dict:
+    """Generate, run both solvers and compare at one resolution."""
+    problem = FoamProblem.from_scene(scene, cells)
+    case = out / f"openfoam-{cells}"
+    write_case(problem, case)
+    if progress:
+        print(f"crosscheck: openfoam {problem.cells[0]}x{problem.cells[1]} cells in {case}", file=sys.stderr, flush=True)
+    seconds, execution = run_case(case, problem.end_time, progress)
+    foam = read_case(case, problem, seconds, execution)
+    if progress:
+        print(f"crosscheck: openfoam done in {seconds:.1f} s; pddo dx = {problem.spacing:.4e} m", file=sys.stderr, flush=True)
+    started = time.perf_counter()
+    result = pddo.run(scene, out=out / f"pddo-{cells}", progress=progress)
+    pddo_seconds = time.perf_counter() - started
+    foam_series = [foam_metrics(foam, problem, i) for i in range(len(foam.times))]
+    pddo_series = pddo_metrics(result, problem.drop)
+    if len(foam.times) != len(result.times) or not np.allclose(foam.times, result.times, atol=1e-9 * problem.end_time):
+        raise SolverFailure(f"output times differ: OpenFOAM {foam.times.tolist()}, pddo {result.times.tolist()}")
+    snapshot = result.snapshot(-1)
+    inner_outer = bulk(foam.centres, foam.alpha[-1] >= 0.5, problem)
+    norms, fields = field_differences(foam, problem, snapshot, inner_outer)
+    lines = contour(problem, foam.alpha[-1])
+    points = pddo_interface(snapshot, problem.spacing)
+    times = foam.times.tolist()
+    summary = {}
+    for name, series in (("openfoam", foam_series), ("pddo", pddo_series)):
+        summary[name] = {
+            "radius": series[-1]["radius"],
+            "area": series[-1]["area"],
+            "centroid": series[-1]["centroid"],
+            "velocity": series[-1]["velocity"],
+            "pressure_jump": series[-1]["pressure_jump"],
+            "late_pressure_jump": late_mean(times, [s["pressure_jump"] for s in series], problem.end_time),
+            "initial_area": series[0]["area"],
+        }
+    f, p = summary["openfoam"], summary["pddo"]
+    return {
+        "cells": list(problem.cells),
+        "spacing": problem.spacing,
+        "seconds": {"openfoam": seconds, "openfoam_execution": execution, "pddo": pddo_seconds},
+        "pddo_threads": os.environ.get("RAYON_NUM_THREADS", str(os.cpu_count())),
+        "pddo_steps": result.summary["steps"],
+        "summary": summary,
+        "radius_difference": (f["radius"] - p["radius"]) / p["radius"],
+        "jump_difference": (f["late_pressure_jump"] - p["late_pressure_jump"]) / p["late_pressure_jump"],
+        "interface_distance": interface_distance(lines, points, problem.spacing),
+        "fields": norms,
+        "series": {"time": times, "openfoam": foam_series, "pddo": pddo_series},
+        "_plot": {"problem": problem, "fields": fields, "lines": lines, "points": points, "initial": contour(problem, foam.alpha[0])},
+    }
+
+
+def plots(run: dict, sigma: float, out: Path) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    data = run["_plot"]
+    problem = data["problem"]
+    nx, ny = problem.cells
+    lx, ly = problem.size
+    extent = [0, lx, 0, ly]
+    t = run["series"]["time"][-1]
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for k, line in enumerate(data["initial"]):
+        ax.plot(line[:, 0], line[:, 1], "k:", lw=1, label="initial alpha = 0.5" if k == 0 else None)
+    for k, line in enumerate(data["lines"]):
+        ax.plot(line[:, 0], line[:, 1], "C0-", lw=2, label=f"OpenFOAM alpha = 0.5, t = {t:g} s" if k == 0 else None)
+    if len(data["points"]):
+        ax.plot(data["points"][:, 0], data["points"][:, 1], "C3.", ms=2, label="pddo interface points")
+    ax.set_aspect("equal")
+    ax.set_xlim(0, lx)
+    ax.set_ylim(0, ly)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    d = run["interface_distance"]
+    ax.set_title(f"{nx}x{ny} cells: distance pddo-contour mean {d['mean']:.2f}, max {d['max']:.2f} cells")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "interface.png", dpi=110)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(3, 3, figsize=(12.5, 11.5))
+    units = {"alpha": "", "speed": "m/s", "pressure": "Pa (minus outer bulk)"}
+    for row, (name, (a, b)) in zip(axes, data["fields"].items()):
+        a = a.reshape(ny, nx)
+        b = b.reshape(ny, nx)
+        lo, hi = min(a.min(), b.min()), max(a.max(), b.max())
+        for ax, values, title in ((row[0], a, "OpenFOAM"), (row[1], b, "pddo")):
+            im = ax.imshow(values, origin="lower", extent=extent, vmin=lo, vmax=hi, cmap="viridis")
+            ax.set_title(f"{title}: {name}")
+            fig.colorbar(im, ax=ax, label=units[name])
+        diff = a - b
+        m = max(float(np.abs(diff).max()), 1e-300)
+        im = row[2].imshow(diff, origin="lower", extent=extent, vmin=-m, vmax=m, cmap="RdBu_r")
+        row[2].set_title(f"OpenFOAM - pddo: {name}")
+        fig.colorbar(im, ax=row[2], label=units[name])
+    fig.suptitle(f"t = {t:g} s, {nx}x{ny} cells")
+    fig.tight_layout()
+    fig.savefig(out / "fields.png", dpi=100)
+    plt.close(fig)
+
+    series = run["series"]
+    fig, (ax, jax) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for name in ("openfoam", "pddo"):
+        ax.plot(series["time"], [s["radius"] for s in series[name]], label=name)
+        jax.plot(series["time"], [s["pressure_jump"] for s in series[name]], label=name)
+    if sigma > 0:
+        radius = run["summary"]["openfoam"]["radius"]
+        jax.axhline(sigma / radius, color="k", ls="--", lw=1, label="sigma / R (OpenFOAM R)")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("equivalent radius (m)")
+    ax.legend()
+    jax.set_xlabel("t (s)")
+    jax.set_ylabel("pressure jump (Pa)")
+    jax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "series.png", dpi=110)
+    plt.close(fig)
+    return ["interface.png", "fields.png", "series.png"]
+
+
+def markdown(report: dict) -> str:
+    lines = [
+        f"# OpenFOAM cross-check: {report['scene']}",
+        "",
+        f"Scene `{report['source']}`{' with ' + ', '.join(report['overrides']) if report['overrides'] else ''}: "
+        f"interFoam (OpenFOAM v1912, serial) and pddo to {report['end_time']:g} s. Drop = `{report['drop']}` "
+        f"(alpha1); late jump = mean over t >= {LATE:g} end_time.",
+        "",
+        "| cells | dx (m) | R OpenFOAM (m) | R pddo (m) | R diff | jump OpenFOAM (Pa) | jump pddo (Pa) | late jump OpenFOAM | late jump pddo | jump diff | interface distance mean / max (cells) | OpenFOAM s | pddo s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in report["resolutions"]:
+        f, p = r["summary"]["openfoam"], r["summary"]["pddo"]
+        d = r["interface_distance"]
+        lines.append(
+            f"| {r['cells'][0]}x{r['cells'][1]} | {r['spacing']:.4e} | {f['radius']:.5f} | {p['radius']:.5f} | "
+            f"{100 * r['radius_difference']:+.3f} % | {f['pressure_jump']:.4f} | {p['pressure_jump']:.4f} | "
+            f"{f['late_pressure_jump']:.4f} | {p['late_pressure_jump']:.4f} | {100 * r['jump_difference']:+.2f} % | "
+            f"{d['mean']:.2f} / {d['max']:.2f} | {r['seconds']['openfoam']:.1f} | {r['seconds']['pddo']:.1f} |"
+        )
+    finest = report["resolutions"][-1]
+    lines += [
+        "",
+        f"Run times: wall seconds at the same resolution; OpenFOAM = the whole Allrun (interFoam's own "
+        f"ExecutionTime {finest['seconds']['openfoam_execution']:.1f} s at the finest), pddo on "
+        f"{finest['pddo_threads']} thread(s), {finest['pddo_steps']} steps.",
+        "",
+        f"Fields at the end time on the cell centres ({finest['cells'][0]}x{finest['cells'][1]}), OpenFOAM - pddo:",
+        "",
+        "| field | L1 | L2 | Linf |",
+        "|---|---|---|---|",
+    ]
+    for name, n in finest["fields"].items():
+        lines.append(f"| {name} | {n['l1']:.3e} | {n['l2']:.3e} | {n['linf']:.3e} |")
+    verdict = "PASS" if report["passed"] else "FAIL"
+    lines += [
+        "",
+        f"**{verdict}**: radius difference {100 * finest['radius_difference']:+.3f} % "
+        f"(tolerance {100 * report['radius_tolerance']:g} %), late jump difference "
+        f"{100 * finest['jump_difference']:+.2f} % (tolerance {100 * report['jump_tolerance']:g} %).",
+        "",
+        "![interface](interface.png)",
+        "",
+        "![series](series.png)",
+        "",
+        "![fields](fields.png)",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="pddo crosscheck openfoam", description=__doc__.split("\n\n")[0])
+    parser.add_argument("scene", type=Path)
+    parser.add_argument("--out", type=Path, help="report directory (default runs/crosscheck-openfoam-NAME)")
+    parser.add_argument("--cells", default="", help="comma-separated cells across Lx, e.g. 40,80")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--radius-tolerance", type=float, default=0.005, help="relative (default 0.005)")
+    parser.add_argument("--jump-tolerance", type=float, default=0.05, help="relative (default 0.05)")
+    parser.add_argument("--quiet", action="store_true")
+    args = parser.parse_args(argv)
+    try:
+        for key in ("radius_tolerance", "jump_tolerance"):
+            if not (getattr(args, key) > 0):
+                raise ValueError(f"--{key.replace('_', '-')}: must be positive, got {getattr(args, key)}")
+        base = pddo.Scene.load(args.scene, args.overrides)
+        FoamProblem.from_scene(base)
+        cells = [int(c) for c in args.cells.split(",") if c.strip()] or [int(round(base.domain["size"][0] / base.domain["spacing"]))]
+        scenes = []
+        for n in cells:
+            scene = pddo.Scene.load(args.scene, args.overrides)
+            scene.set("domain.spacing", base.domain["size"][0] / n)
+            FoamProblem.from_scene(scene, n)
+            scenes.append((n, scene))
+    except (pddo.SceneError, ValueError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    out = args.out or Path("runs") / f"crosscheck-openfoam-{base.name}"
+    out.mkdir(parents=True, exist_ok=True)
+    runs = []
+    try:
+        for n, scene in scenes:
+            runs.append(resolution(scene, n, out, progress=not args.quiet))
+    except (SolverFailure, pddo.NumericalFailure) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 3
+    finest = runs[-1]
+    passed = bool(
+        abs(finest["radius_difference"]) <= args.radius_tolerance and abs(finest["jump_difference"]) <= args.jump_tolerance
+    )
+    problem = finest["_plot"]["problem"]
+    report = {
+        "scene": base.name,
+        "source": str(args.scene),
+        "overrides": args.overrides,
+        "solvers": ["openfoam", "pddo"],
+        "drop": problem.drop,
+        "end_time": problem.end_time,
+        "sigma": problem.sigma,
+        "radius_tolerance": args.radius_tolerance,
+        "jump_tolerance": args.jump_tolerance,
+        "passed": passed,
+        "resolutions": [{k: v for k, v in r.items() if k != "_plot"} for r in runs],
+    }
+    report["plots"] = plots(finest, problem.sigma, out)
+    return write_report(out, report, markdown(report), args.quiet)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,151 @@
+"""The OpenFOAM interFoam cross-check (issue 6): the case generator (`pddo.openfoam`), the
+committed cases of foam-cases/, real blockMesh / interFoam runs of generated cases, and
+`pddo crosscheck openfoam` end to end on a coarse static drop."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pddo
+from pddo import openfoam
+from pddo.openfoam import FoamProblem
+
+REPO = Path(__file__).resolve().parents[2]
+PDDO_BIN = Path(os.environ.get("PDDO_BIN", REPO / "target/release/pddo"))
+FOAM_ENV = dict(os.environ, WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"))
+
+TWO_FLUIDS = """
+name = "periodic_band"
+[domain]
+size = [0.5, 0.25]
+spacing = 0.03125
+periodic = ["x"]
+[walls.bottom]
+velocity = "free-slip"
+[walls.top]
+velocity = [0.1, 0.0]
+[[fluids]]
+name = "light"
+density = 1.0
+viscosity = 0.1
+[[fluids]]
+name = "heavy"
+density = 2.0
+viscosity = 0.2
+[[regions]]
+fluid = "heavy"
+rectangle = { min = [0.0, 0.0], max = [0.5, 0.1] }
+[effects.flow]
+[effects.gravity]
+acceleration = [0.0, -1.0]
+[effects.surface_tension]
+coefficient = 0.05
+[run]
+end_time = 0.02
+output_interval = 0.01
+"""
+
+
+def foam(case: Path, *command):
+    run = subprocess.run(list(command), cwd=case, capture_output=True, text=True, env=FOAM_ENV, timeout=300)
+    assert run.returncode == 0, f"{' '.join(command)} in {case}:\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}"
+    return run.stdout
+
+
+def test_committed_cases_are_what_the_generator_writes(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    committed = sorted(p.name for p in (REPO / "foam-cases").iterdir() if p.is_dir())
+    assert committed == ["square_droplet", "static_drop"]
+    assert openfoam.main([f"cases/{name}.toml" for name in committed] + ["--out", str(tmp_path)]) == 0
+    for name in committed:
+        want = sorted(p.relative_to(REPO / "foam-cases" / name) for p in (REPO / "foam-cases" / name).rglob("*") if p.is_file())
+        got = sorted(p.relative_to(tmp_path / name) for p in (tmp_path / name).rglob("*") if p.is_file())
+        assert got == want, name
+        for relative in want:
+            assert (tmp_path / name / relative).read_text() == (REPO / "foam-cases" / name / relative).read_text(), (
+                f"foam-cases/{name}/{relative} differs from the generator: run python -m pddo.openfoam "
+                f"cases/{name}.toml"
+            )
+
+
+def test_case_follows_the_square_droplet_scene():
+    problem = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/square_droplet.toml"))
+    assert problem.cells == (80, 80) and problem.drop == "drop" and problem.outer == "outer"
+    alpha = problem.alpha()
+    # the 0.6 m square lies on cell faces: exact fractions, 48 x 48 full cells
+    assert np.isin(alpha, [0.0, 1.0]).all() and alpha.sum() == 48 * 48
+    files = openfoam.case_files(problem)
+    transport = files["constant/transportProperties"]
+    assert "phases (drop outer);" in transport and "sigma           1;" in transport
+    # nu = mu / rho: 0.2 / 1 for the drop, 1 / 10 for the outer fluid
+    assert "nu              0.2;\n    rho             1;" in transport
+    assert "nu              0.1;\n    rho             10;" in transport
+    control = files["system/controlDict"]
+    assert "endTime         2.56;" in control and "writeInterval   0.04;" in control
+    assert "pRefCell            0;" in files["system/fvSolution"]
+    assert files["0/U"].count("noSlip") == 4 and "(80 80 1)" in files["system/blockMeshDict"]
+
+
+def test_circle_area_fractions_match_the_circle():
+    scene = pddo.Scene.load(REPO / "cases/static_drop.toml")
+    for cells in (32, 64):
+        problem = FoamProblem.from_scene(scene, cells)
+        area = problem.alpha().sum() * problem.spacing**2
+        assert abs(area / (np.pi * 0.25**2) - 1) < 1e-4, cells
+    # the cell at the centre is full, the corner empty, the cell the circle crosses at 45 degrees partial
+    alpha = FoamProblem.from_scene(scene, 32).alpha().reshape(32, 32)
+    assert alpha[16, 16] == 1.0 and alpha[0, 0] == 0.0 and 0 < alpha[21, 21] < 1
+
+
+def test_unsupported_scenes_are_refused_with_file_and_key():
+    with pytest.raises(ValueError, match=r"marangoni_layer.toml: effects.heat: interFoam cannot run it"):
+        FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"))
+    with pytest.raises(ValueError, match=r"hydrostatic.toml: fluids: interFoam is a two-phase solver, the scene has 1"):
+        FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/hydrostatic.toml"))
+    with pytest.raises(ValueError, match=r"static_drop.toml: --cells: at least 4"):
+        FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/static_drop.toml"), 2)
+    with pytest.raises(ValueError, match=r"domain.size: Ly = 0.25 m is not a whole number of cells"):
+        FoamProblem.from_scene(pddo.Scene.from_toml(TWO_FLUIDS, "band.toml"), 7)
+
+
+def test_generated_cases_run_in_openfoam(tmp_path):
+    """A periodic box with gravity, a free-slip and a moving wall, and a contact-angle wall: both
+    mesh (checkMesh) and step in interFoam with the values the scene asked for."""
+    band = FoamProblem.from_scene(pddo.Scene.from_toml(TWO_FLUIDS, "band.toml"))
+    assert band.cells == (16, 8) and band.periodic == ["x"]
+    wetting = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/wetting_60.toml", ["run.end_time=0.002", "run.output_interval=0.001"]), 20)
+    assert wetting.wetting == {"theta0": 60.0, "walls": ["bottom"]}
+    for problem in (band, wetting):
+        case = tmp_path / problem.name
+        openfoam.write_case(problem, case)
+        foam(case, "sh", "Allrun")
+        assert "Mesh OK." in foam(case, "checkMesh")
+        log = (case / "log.interFoam").read_text()
+        assert "\nEnd\n" in log
+    assert "(0.1 0 0)" in (tmp_path / "periodic_band/0.02/U").read_text().split("top")[1].split("}")[0]
+    assert "type            cyclic;" in (tmp_path / "periodic_band/0.02/U").read_text()
+    assert "(0 -1 0)" in (tmp_path / "periodic_band/constant/g").read_text()
+    alpha = (tmp_path / "wetting_60/0.002/alpha.liquid").read_text()
+    assert "constantAlphaContactAngle" in alpha and "theta0          60;" in alpha
+
+
+def crosscheck(*args, timeout=1200):
+    if not PDDO_BIN.exists():
+        pytest.fail(f"pddo binary {PDDO_BIN} not built (set PDDO_BIN)")
+    if shutil.which("interFoam") is None:
+        pytest.fail("interFoam not on the PATH: scripts/setup.sh installs Debian's openfoam")
+    env = dict(FOAM_ENV, PDDO_PYTHON=sys.executable)
+    return subprocess.run([str(PDDO_BIN), "crosscheck", *args], capture_output=True, text=True, timeout=timeout, env=env)
+
+
+def test_crosscheck_openfoam_refuses_bad_input(tmp_path):
+    heat = crosscheck("openfoam", str(REPO / "cases/marangoni_layer.toml"), f"--out={tmp_path}")
+    assert heat.returncode == 2 and "effects.heat: interFoam cannot run it" in heat.stderr
+    bad = crosscheck("openfoam", str(REPO / "cases/static_drop.toml"), "--radius-tolerance=-1")
+    assert bad.returncode == 2 and "--radius-tolerance" in bad.stderr
