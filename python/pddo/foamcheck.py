@@ -126,14 +126,15 @@ def read_case(directory: Path, problem: FoamProblem, seconds: float, execution: 
     case = FoamCase(directory)
     steps = list(case)
     first = steps[0]
-    centres = np.asarray(first["C"].internal_field)[:, :2]
-    area = np.asarray(first["V"].internal_field) / problem.spacing
+    centres = np.asarray(first["C"].internal_field, dtype=float)[:, :2]
+    n = len(centres)
+    area = _cells(first["V"].internal_field, n) / problem.spacing
     name = f"alpha.{problem.drop}"
     alpha, velocity, pressure = [], [], []
     for step in steps:
-        alpha.append(np.asarray(step[name].internal_field, dtype=float))
-        velocity.append(_vector(step["U"].internal_field, len(centres))[:, :2])
-        pressure.append(np.asarray(step["p"].internal_field, dtype=float) if "p" in step else np.full(len(centres), np.nan))
+        alpha.append(_cells(step[name].internal_field, n))
+        velocity.append(_cells(step["U"].internal_field, n)[:, :2])
+        pressure.append(_cells(step["p"].internal_field, n) if "p" in step else np.full(n, np.nan))
     return FoamResult(
         times=np.array([s.time for s in steps]),
         centres=centres,
@@ -146,10 +147,14 @@ def read_case(directory: Path, problem: FoamProblem, seconds: float, execution: 
     )
 
 
-def _vector(field, n: int) -> np.ndarray:
-    """A uniform (3,) or nonuniform (n, 3) vector field as (n, 3)."""
+def _cells(field, n: int) -> np.ndarray:
+    """An internal field per cell: (n,) scalars or (n, 3) vectors, a uniform value repeated."""
     a = np.asarray(field, dtype=float)
-    return np.broadcast_to(a, (n, 3)) if a.ndim == 1 else a
+    if a.ndim == 0:
+        return np.full(n, float(a))
+    if a.ndim == 1 and len(a) == 3 and n != 3:
+        return np.tile(a, (n, 1))
+    return a
 
 
 def bulk(centres: np.ndarray, drop: np.ndarray, problem: FoamProblem) -> tuple[np.ndarray, np.ndarray]:
@@ -315,6 +320,7 @@ def resolution(scene, cells: int, out: Path, progress: bool) -> dict:
             "pressure_jump": series[-1]["pressure_jump"],
             "late_pressure_jump": late_mean(times, [s["pressure_jump"] for s in series], problem.end_time),
             "initial_area": series[0]["area"],
+            "radius_change": series[-1]["radius"] / series[0]["radius"] - 1,
         }
     f, p = summary["openfoam"], summary["pddo"]
     return {

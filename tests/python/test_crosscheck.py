@@ -54,6 +54,6 @@ def test_crosscheck_refuses_bad_input(tmp_path):
     assert "domain.spacing: must be > 0" in bad.stderr
     flow = crosscheck("fipy", str(REPO / "cases/hydrostatic.toml"), f"--out={tmp_path}")
     assert flow.returncode == 2
-    assert "heat-only" in flow.stderr
+    assert "the heat cross-check needs heat on fixed points" in flow.stderr
     key = crosscheck("heat", str(SCENE), "--set", "domain.spacing=-1")
     assert key.returncode == 2 and "domain.spacing" in key.stderr

@@ -149,3 +149,45 @@ def test_crosscheck_openfoam_refuses_bad_input(tmp_path):
     assert heat.returncode == 2 and "effects.heat: interFoam cannot run it" in heat.stderr
     bad = crosscheck("openfoam", str(REPO / "cases/static_drop.toml"), "--radius-tolerance=-1")
     assert bad.returncode == 2 and "--radius-tolerance" in bad.stderr
+
+
+def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
+    """The static drop at R/dx = 8 (32 x 32 cells, 1 s): interFoam and pddo through the binary.
+
+    Figures reached (report of this run): OpenFOAM keeps the exact circle area (R = 0.24999 m),
+    pddo starts from its lattice circle (208 points: R0 = 0.25357 m) and ends at 0.25329 m, so the
+    radius difference (-1.3 %) is pddo's staircase start, not the flow. The jump: pddo 4.01 Pa
+    (+0.3 % from sigma / R = 4 Pa), interFoam 3.24 Pa (-19 %: its CSF curvature from the sharp
+    MULES alpha underestimates 1 / R, -16 % at R/dx 16 and -15 % on the 80-cell square droplet),
+    so the late jumps differ by -19 %. The tolerances of the passing run (2 % radius, 25 % jump)
+    sit above those figures; the strict run at 10 % must fail (exit 1)."""
+    out = tmp_path / "report"
+    common = ["openfoam", str(REPO / "cases/static_drop.toml"), "--cells=32", "--radius-tolerance=0.02"]
+    run = crosscheck(*common, "--jump-tolerance=0.25", f"--out={out}")
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "crosscheck: openfoam t = 1 / 1 s" in run.stderr and "step" in run.stderr  # both solvers' progress
+    for name in ("report.md", "report.json", "interface.png", "fields.png", "series.png"):
+        assert (out / name).stat().st_size > 0, name
+    assert (out / "interface.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (out / "openfoam-32/log.interFoam").exists() and (out / "openfoam-32/1/alpha.drop").exists()
+    report = json.loads((out / "report.json").read_text())
+    assert report["passed"] and report["drop"] == "drop"
+    (res,) = report["resolutions"]
+    assert res["cells"] == [32, 32] and len(res["series"]["time"]) == 11
+    foam, particles = res["summary"]["openfoam"], res["summary"]["pddo"]
+    assert abs(foam["radius"] / 0.25 - 1) < 1e-4  # MULES conserves the sub-sampled area
+    assert abs(particles["initial_area"] - 208 / 32**2) < 1e-12 and abs(particles["radius_change"]) < 5e-3
+    assert abs(foam["radius_change"]) < 1e-6
+    assert abs(particles["late_pressure_jump"] / 4.0 - 1) < 0.02
+    assert -0.25 < foam["late_pressure_jump"] / 4.0 - 1 < -0.10
+    assert -0.25 < res["jump_difference"] < -0.10 and abs(res["radius_difference"]) < 0.02
+    assert np.allclose(foam["centroid"], [0.5, 0.5], atol=1e-6) and np.allclose(particles["centroid"], [0.5, 0.5], atol=1e-6)
+    # the interfaces lie within half a cell of each other; the flows are both spurious currents
+    assert res["interface_distance"]["mean"] < 0.3 and res["interface_distance"]["max"] < 1.0
+    assert res["fields"]["speed"]["linf"] < 0.02 and res["fields"]["alpha"]["l1"] < 0.03
+    assert res["seconds"]["openfoam"] > 0 and res["seconds"]["pddo"] > 0
+    assert "| 32x32 | 3.1250e-02 |" in (out / "report.md").read_text()
+
+    strict = crosscheck(*common, "--jump-tolerance=0.1", f"--out={tmp_path / 'strict'}", "--quiet")
+    assert strict.returncode == 1, strict.stdout + strict.stderr
+    assert not json.loads((tmp_path / "strict/report.json").read_text())["passed"]
