@@ -45,6 +45,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -290,6 +291,8 @@ def resolution(scene, cells: int, out: Path, progress: bool) -> dict:
     """Generate, run both solvers and compare at one resolution."""
     problem = FoamProblem.from_scene(scene, cells)
     case = out / f"openfoam-{cells}"
+    if case.exists():
+        shutil.rmtree(case)  # the time directories of an earlier run would be read back
     write_case(problem, case)
     if progress:
         print(f"crosscheck: openfoam {problem.cells[0]}x{problem.cells[1]} cells in {case}", file=sys.stderr, flush=True)

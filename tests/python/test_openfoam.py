@@ -160,7 +160,7 @@ def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
     (+0.3 % from sigma / R = 4 Pa), interFoam 3.24 Pa (-19 %: its CSF curvature from the sharp
     MULES alpha underestimates 1 / R, -16 % at R/dx 16 and -15 % on the 80-cell square droplet),
     so the late jumps differ by -19 %. The tolerances of the passing run (2 % radius, 25 % jump)
-    sit above those figures; the strict run at 10 % must fail (exit 1)."""
+    sit above those figures; a strict run at 10 % must fail (exit 1)."""
     out = tmp_path / "report"
     common = ["openfoam", str(REPO / "cases/static_drop.toml"), "--cells=32", "--radius-tolerance=0.02"]
     run = crosscheck(*common, "--jump-tolerance=0.25", f"--out={out}")
@@ -188,6 +188,8 @@ def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
     assert res["seconds"]["openfoam"] > 0 and res["seconds"]["pddo"] > 0
     assert "| 32x32 | 3.1250e-02 |" in (out / "report.md").read_text()
 
-    strict = crosscheck(*common, "--jump-tolerance=0.1", f"--out={tmp_path / 'strict'}", "--quiet")
+    # into the same folder, shorter: the earlier time directories are not read back
+    strict = crosscheck(*common, "--jump-tolerance=0.1", "--set=run.end_time=0.5", f"--out={out}", "--quiet")
     assert strict.returncode == 1, strict.stdout + strict.stderr
-    assert not json.loads((tmp_path / "strict/report.json").read_text())["passed"]
+    report = json.loads((out / "report.json").read_text())
+    assert not report["passed"] and report["resolutions"][0]["series"]["time"][-1] == 0.5
