@@ -89,6 +89,7 @@ def test_case_follows_the_square_droplet_scene():
     control = files["system/controlDict"]
     assert "endTime         2.56;" in control and "writeInterval   0.04;" in control
     assert "pRefCell            0;" in files["system/fvSolution"]
+    assert "nHat            Gauss pointLinear;" in files["system/fvSchemes"]
     assert files["0/U"].count("noSlip") == 4 and "(80 80 1)" in files["system/blockMeshDict"]
 
 
@@ -157,13 +158,13 @@ def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
     Figures reached (report of this run): OpenFOAM keeps the exact circle area (R = 0.24999 m),
     pddo starts from its lattice circle (208 points: R0 = 0.25357 m) and ends at 0.25329 m, so the
     radius difference (-1.3 %) is pddo's staircase start, not the flow. The jump: pddo 4.01 Pa
-    (+0.3 % from sigma / R = 4 Pa), interFoam 3.24 Pa (-19 %: its CSF curvature from the sharp
-    MULES alpha underestimates 1 / R, -16 % at R/dx 16 and -15 % on the 80-cell square droplet),
-    so the late jumps differ by -19 %. The tolerances of the passing run (2 % radius, 25 % jump)
-    sit above those figures; a strict run at 10 % must fail (exit 1)."""
+    (+0.3 % from sigma / R = 4 Pa), interFoam 3.51 Pa (-12 %: its CSF curvature from the sharp
+    MULES alpha underestimates 1 / R, also -12 % at R/dx 16), so the late jumps differ by -12.4 %.
+    The tolerances of the passing run (2 % radius, 20 % jump) sit above those figures; a strict
+    run at 10 % must fail (exit 1)."""
     out = tmp_path / "report"
     common = ["openfoam", str(REPO / "cases/static_drop.toml"), "--cells=32", "--radius-tolerance=0.02"]
-    run = crosscheck(*common, "--jump-tolerance=0.25", f"--out={out}")
+    run = crosscheck(*common, "--jump-tolerance=0.2", f"--out={out}")
     assert run.returncode == 0, run.stdout + run.stderr
     assert "crosscheck: openfoam t = 1 / 1 s" in run.stderr and "step" in run.stderr  # both solvers' progress
     for name in ("report.md", "report.json", "interface.png", "fields.png", "series.png"):
@@ -179,8 +180,8 @@ def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
     assert abs(particles["initial_area"] - 208 / 32**2) < 1e-12 and abs(particles["radius_change"]) < 5e-3
     assert abs(foam["radius_change"]) < 1e-6
     assert abs(particles["late_pressure_jump"] / 4.0 - 1) < 0.02
-    assert -0.25 < foam["late_pressure_jump"] / 4.0 - 1 < -0.10
-    assert -0.25 < res["jump_difference"] < -0.10 and abs(res["radius_difference"]) < 0.02
+    assert -0.16 < foam["late_pressure_jump"] / 4.0 - 1 < -0.08
+    assert -0.16 < res["jump_difference"] < -0.10 and abs(res["radius_difference"]) < 0.02
     assert np.allclose(foam["centroid"], [0.5, 0.5], atol=1e-6) and np.allclose(particles["centroid"], [0.5, 0.5], atol=1e-6)
     # the interfaces lie within half a cell of each other; the flows are both spurious currents
     assert res["interface_distance"]["mean"] < 0.3 and res["interface_distance"]["max"] < 1.0
