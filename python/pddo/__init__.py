@@ -5,7 +5,8 @@ Scenes (``Scene.load``, ``scene.set``, ``scene.to_toml``), runs (``run`` -> ``Re
 back from its HDF5 file), the comparison interpolator and norms (``pddo.compare``), and the
 heat-conduction cross-checks: ``pddo.fipy.setup(scene)`` (finite volumes) and
 ``pddo.skfem.setup(scene)`` (finite elements), ``python -m pddo.crosscheck`` (what
-``pddo crosscheck`` runs).
+``pddo crosscheck`` runs); the OpenFOAM cross-check of two-fluid flow scenes: ``pddo.openfoam``
+(interFoam cases from scenes) and ``pddo.foamcheck`` (``python -m pddo.crosscheck openfoam``).
 
 Errors in scenes raise ``SceneError`` with the message of the command line,
 ``FILE: KEY: MESSAGE``; a NaN or blow-up during a run raises ``NumericalFailure``.
