@@ -328,6 +328,11 @@ pub fn inward_normal(side: WallSide) -> Vec2 {
 
 /// Velocity and pressure boundary conditions of every fictitious point (Eqs. 113–116).
 ///
+/// The pressure values below are those of the outputs and of the wall tests: the momentum
+/// equation takes one ghost pressure per fluid-wall bond from the fluid point's own pressure
+/// (`effects::flow`), because the values fitted at the fixed mirror images lie below a
+/// compressed point that came closer to the wall than its lattice layer and pulled it in.
+///
 /// Velocity: no-slip v_i = 2 v_wall - v^_i; free-slip mirrors the normal component,
 /// v_i = v^_i - 2 (v^_i . n) n. Pressure (Eq. 116 with Adami's body-force term, walls at rest):
 /// p_i = p^_i + b . sum_j a_ij rho_j (x_i - x_j), which for the `linear` stencil is the
@@ -475,6 +480,11 @@ impl FlowWalls {
                 }
                 *p = phases[stencil.mirror_phase[r] as usize];
             });
+    }
+
+    /// The wall each fictitious row is mirrored across.
+    pub fn sides(&self) -> &[WallSide] {
+        &self.sides
     }
 
     /// The pressure of every fictitious row r as fluid k reads it, at `r * fluids + k`.

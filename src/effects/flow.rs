@@ -9,15 +9,39 @@
 //! with mu_ij = 2 mu_i mu_j / (mu_i + mu_j) (mu_i for fictitious j) and the pressure-sum weight
 //! w_ij = 1 (own), 2 rho_i / (rho_i + rho_j) (arithmetic) or rho_i / rho_ij (harmonic rho_ij,
 //! the literal reading that cannot balance a Laplace jump, §5.5.1).
-//! For a fictitious j, p_j is the pressure of i's own fluid continued behind the wall
-//! (`wall_bc::FlowWalls`, one value per fluid) and rho_j = rho_i: the surface force balances the
-//! Laplace jump only over the cross-phase fluid pairs of the colour gradient (§5.5.1), and
-//! fictitious points carry no colour, so a wall pair must carry no jump. Measured on spec §6.3
-//! (`cases/wetting_90.toml`, dx = 2e-3): with one fictitious pressure per point, the gas point
-//! next to the liquid foot read the liquid's pressure behind the wall (up to 13 Pa above its own)
-//! at weight 1, and the net of its wall and gas terms drove it into the foot at 250-400 m/s^2
-//! from t = 0.01 s; the run stopped at t = 0.033 s with a gas point through the wall (0.050 s
-//! with one pressure per fluid; issue 4 is still open).
+//! Wall bonds (j fictitious, lying behind the wall with inward normal n; d the distance to the
+//! wall surface, d_j < 0 behind it):
+//! * pressure, one ghost value per bond from the point's own field and the wall's Neumann
+//!   condition dp/dn = rho b . n (walls at rest; Adami, Hu & Adams 2012 for the body-force
+//!   term, the per-bond form of Morris, Fox & Zhu 1997):
+//!     p_ij - p_i = [(I - n n) G_i + rho_i (b . n) n] . xi_ij,  rho_j = rho_i,
+//!   G_i the weighted least-squares gradient of p over i's fluid members of its own phase. It is
+//!   exact for every pressure linear within the phase with that normal gradient (hydrostatic
+//!   columns, tangential gradients along walls); a wall bond carries no jump across an
+//!   interface (the surface force balances the Laplace jump only over the cross-phase fluid
+//!   pairs of the colour gradient, §5.5.1, and fictitious points carry no colour); and since the
+//!   ghost takes p_i itself, a compressed point next to a wall (p_i above its neighbours) is
+//!   pushed away from it by its fluid neighbours. The fictitious values of `wall_bc::FlowWalls`
+//!   (a fit at the fixed mirror images, spec Eq. 116) lie below a compressed point that has come
+//!   closer to the wall than its lattice layer, so they pulled it further in: measured on spec
+//!   §6.3 (`cases/wetting_90.toml`, dx = 2e-3), a gas point at 0.44 mm from the wall with 14.8 Pa
+//!   read -236 to 47 Pa behind it and was accelerated into the wall at 3300 m/s^2.
+//! Density diffusion within each phase (`numerics.density_diffusion` = delta, default 0;
+//! delta-SPH, Antuono et al. 2010 with the gradient correction that keeps a linear density, and
+//! per phase as Hammani et al. 2020 for multiphase flows):
+//!   drho_i/dt += delta c0_i (delta_h / 2) sum_{j same phase}
+//!                 2 [rho_j - rho_i - (G_i + G_j) . xi_ij / 2] (xi_ij . g1_ij) V_j / |xi_ij|^2,
+//! G the same-phase least-squares density gradients, delta_h the horizon (2 (xi . g1) / |xi|^2 is
+//! the PDDO form of the Brookshaw Laplacian). It damps the point-to-point pressure noise (spec
+//! §6.3: +-10 Pa between neighbours near the contact line) and leaves every density linear within
+//! a phase, hydrostatic profiles included, unchanged; it never mixes the phases, so the Laplace
+//! jump is kept.
+//! Measured on spec §6.3 at dx = 2e-3 (issue 4, `cases/wetting_90.toml` with delta = 0.1): the
+//! fitted fictitious pressures let a gas point through the bottom wall at t = 0.049 s; the ghost
+//! pressure alone fails at 0.055 s, the diffusion alone at 0.067 s (the liquid foot is compressed
+//! by 13 % and lifts off the wall, and the gas runs in under it); both together run the whole
+//! second, with gas points dipping up to 0.74 mm behind the wall surface near the feet and
+//! returning (not yet the "every point inside the box" target).
 //! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense (10 |v|max)^2), eta = 0.01, where
 //! Delta p is the largest of gamma / R (2D Young–Laplace of the largest drop, R its area-equivalent
 //! radius) and rho_dense |g| Ly; each fluid without `sound_speed` gets c0 = sqrt(B / rho0). When
@@ -30,6 +54,7 @@ use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::{painted_counts, MaterialPoints};
 use crate::scene::{PressureSum, Scene, SceneError, WallSide, WallVelocity};
+use crate::wall_bc::inward_normal;
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -73,6 +98,8 @@ pub struct FlowModel {
     pub viscosity: Vec<f64>,
     pub background_pressure: f64,
     pub pressure_sum: PressureSum,
+    /// delta of the density diffusion (0: off).
+    pub density_diffusion: f64,
     /// How the sound speeds were obtained, for `pddo check`.
     pub sound_speed_origin: String,
 }
@@ -131,6 +158,7 @@ impl FlowModel {
                 .collect(),
             background_pressure: ETA * scale,
             pressure_sum: scene.numerics.pressure_sum,
+            density_diffusion: scene.numerics.density_diffusion,
             sound_speed_origin: origin,
         })
     }
@@ -149,29 +177,51 @@ impl FlowModel {
             .for_each(|(p, (&rho, &phase))| *p = self.pressure_of(phase, rho));
     }
 
-    /// drho/dt of every fluid point (Eq. 95).
+    /// drho/dt of every fluid point (Eq. 95) plus the density diffusion within each phase;
+    /// `gradient` is scratch for the same-phase density gradients.
+    #[allow(clippy::too_many_arguments)]
     pub fn continuity(
         &self,
+        points: &MaterialPoints,
         neighbours: &NeighbourList,
         operators: &Operators,
         velocity: &[Vec2],
         density: &[f64],
+        gradient: &mut Vec<Vec2>,
         rate: &mut [f64],
     ) {
         let g = &operators.gradient;
+        let n_fluid = points.n_fluid;
+        let coefficient = self.density_diffusion;
+        if coefficient > 0.0 {
+            gradient.resize(n_fluid, Vec2::zeros());
+            gradient.par_iter_mut().enumerate().for_each(|(i, out)| {
+                *out = same_phase_gradient(points, neighbours.of(i), density, i);
+            });
+        }
+        let gradient: &[Vec2] = gradient;
+        let (x, phase) = (&points.position, &points.phase);
         rate.par_iter_mut().enumerate().for_each(|(i, out)| {
             let vi = velocity[i];
-            let divergence: f64 = neighbours
-                .range(i)
-                .zip(neighbours.of(i))
-                .map(|(b, &j)| (velocity[j as usize] - vi).dot(&g[b]))
-                .sum();
-            *out = -density[i] * divergence;
+            let mut divergence = 0.0;
+            let mut diffusion = 0.0;
+            for (b, &j) in neighbours.range(i).zip(neighbours.of(i)) {
+                let j = j as usize;
+                divergence += (velocity[j] - vi).dot(&g[b]);
+                if coefficient > 0.0 && j < n_fluid && phase[j] == phase[i] {
+                    let xi = points.periodicity.bond(x[i], x[j]);
+                    let residual = density[j] - density[i] - 0.5 * (gradient[i] + gradient[j]).dot(&xi);
+                    diffusion += 2.0 * residual * xi.dot(&g[b]) / xi.norm_squared();
+                }
+            }
+            let c0 = self.sound_speed[phase[i] as usize];
+            *out = -density[i] * divergence + coefficient * c0 * 0.5 * points.horizon * diffusion;
         });
     }
 
     /// Pressure gradient, viscosity and body force into `acceleration` (overwritten);
-    /// `wall_pressure[r * fluids + k]` is the pressure of fictitious row r as fluid k reads it.
+    /// `wall_sides[r]` is the wall fictitious row r lies behind (its pressure per bond, see the
+    /// module notes).
     #[allow(clippy::too_many_arguments)]
     pub fn acceleration(
         &self,
@@ -180,7 +230,7 @@ impl FlowModel {
         operators: &Operators,
         velocity: &[Vec2],
         pressure: &[f64],
-        wall_pressure: &[f64],
+        wall_sides: &[WallSide],
         density: &[f64],
         body: Vec2,
         acceleration: &mut [Vec2],
@@ -188,32 +238,39 @@ impl FlowModel {
         let n_fluid = points.n_fluid;
         let (g, lap) = (&operators.gradient, &operators.laplacian);
         let phase = &points.phase;
-        let fluids = self.rest_density.len();
         acceleration.par_iter_mut().enumerate().for_each(|(i, out)| {
             let (rho_i, p_i, v_i) = (density[i], pressure[i], velocity[i]);
             let mu_i = self.viscosity[phase[i] as usize];
             let mut pressure_sum = Vec2::zeros();
             let mut viscous_sum = Vec2::zeros();
-            for (b, &j) in neighbours.range(i).zip(neighbours.of(i)) {
+            let members = neighbours.of(i);
+            let tangential = if members.iter().any(|&j| j as usize >= n_fluid) {
+                same_phase_gradient(points, members, pressure, i)
+            } else {
+                Vec2::zeros()
+            };
+            for (b, &j) in neighbours.range(i).zip(members) {
                 let j = j as usize;
-                let (mu_ij, rho_j, p_j) = if j < n_fluid {
+                let (mu_ij, rho_j, dp) = if j < n_fluid {
                     let mu_j = self.viscosity[phase[j] as usize];
                     let mu = if mu_i + mu_j > 0.0 {
                         2.0 * mu_i * mu_j / (mu_i + mu_j)
                     } else {
                         0.0
                     };
-                    (mu, density[j], pressure[j])
+                    (mu, density[j], pressure[j] - p_i)
                 } else {
-                    let k = (j - n_fluid) * fluids + phase[i] as usize;
-                    (mu_i, rho_i, wall_pressure[k])
+                    let n = inward_normal(wall_sides[j - n_fluid]);
+                    let xi = points.periodicity.bond(points.position[i], points.position[j]);
+                    let slope = tangential - tangential.dot(&n) * n + rho_i * body.dot(&n) * n;
+                    (mu_i, rho_i, slope.dot(&xi))
                 };
                 let w = match self.pressure_sum {
                     PressureSum::Own => 1.0,
                     PressureSum::Arithmetic => 2.0 * rho_i / (rho_i + rho_j),
                     PressureSum::Harmonic => (rho_i + rho_j) / (2.0 * rho_j),
                 };
-                pressure_sum += w * (p_j - p_i) * g[b];
+                pressure_sum += w * dp * g[b];
                 viscous_sum += mu_ij * lap[b] * (velocity[j] - v_i);
             }
             *out = (viscous_sum - pressure_sum) / rho_i + body;
@@ -288,4 +345,30 @@ pub fn max_prescribed_speed(scene: &Scene) -> f64 {
             _ => 0.0,
         })
         .fold(initial, f64::max)
+}
+
+/// Weighted least-squares gradient of `field` at fluid point i from its fluid members of its
+/// own phase, anchored at f_i: G minimises sum_j w_j (f_j - f_i - G . xi_ij)^2 with
+/// w_j = exp(-(|xi_ij| / h)^2), h = delta / 3; zero if those members span no plane.
+fn same_phase_gradient(points: &MaterialPoints, members: &[u32], field: &[f64], i: usize) -> Vec2 {
+    let h = points.horizon / 3.0;
+    let (x, phase) = (&points.position, &points.phase);
+    let mut moment = nalgebra::Matrix2::zeros();
+    let mut rhs = Vec2::zeros();
+    for &j in members {
+        let j = j as usize;
+        if j >= points.n_fluid || phase[j] != phase[i] {
+            continue;
+        }
+        let xi = points.periodicity.bond(x[i], x[j]) / h;
+        let w = (-xi.norm_squared()).exp();
+        moment += w * xi * xi.transpose();
+        rhs += w * (field[j] - field[i]) * xi;
+    }
+    if moment.determinant() <= 1e-6 * moment.trace().powi(2) {
+        return Vec2::zeros();
+    }
+    moment
+        .try_inverse()
+        .map_or(Vec2::zeros(), |inverse| inverse * rhs / h)
 }

@@ -266,6 +266,12 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         |c| (0.0..=1.0).contains(&c),
         "[0, 1]",
     )?;
+    let density_diffusion = ctx.within(
+        "numerics.density_diffusion",
+        raw.density_diffusion.unwrap_or(0.0),
+        |c| (0.0..=1.0).contains(&c),
+        "[0, 1]",
+    )?;
     let wall_extrapolation = ctx.choice(
         "numerics.wall_extrapolation",
         "wall extrapolation",
@@ -313,6 +319,7 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         time_step,
         cfl,
         shifting,
+        density_diffusion,
         mls_every: raw.mls_every.unwrap_or(20),
         wall_extrapolation,
         second_order_gradient: raw.second_order_gradient.unwrap_or(false),

@@ -339,6 +339,8 @@ pub struct Numerics {
     pub cfl: f64,
     /// C of Eq. 129, 0 = off (default 0.01).
     pub shifting: f64,
+    /// delta of the same-phase density diffusion (`effects::flow`), 0 = off (default).
+    pub density_diffusion: f64,
     /// Steps between MLS smoothing, 0 = off (default 20).
     pub mls_every: usize,
     /// Wall extrapolation rule (default linear).

@@ -105,6 +105,7 @@ pub fn to_toml(scene: &Scene) -> String {
     }
     out.kv("cfl", float(numerics.cfl));
     out.kv("shifting", float(numerics.shifting));
+    out.kv("density_diffusion", float(numerics.density_diffusion));
     out.kv("mls_every", numerics.mls_every.to_string());
     out.kv(
         "wall_extrapolation",

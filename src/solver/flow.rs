@@ -25,6 +25,8 @@ pub(super) struct FlowState {
     pub(super) walls: FlowWalls,
     body: Vec2,
     density_rate: Vec<f64>,
+    /// Scratch: same-phase density gradients of the density diffusion.
+    density_gradient: Vec<Vec2>,
     pub(super) acceleration: Vec<Vec2>,
     mls: MlsSmoother,
     pub(super) shift_scratch: Vec<Vec2>,
@@ -83,6 +85,7 @@ impl FlowState {
             model,
             body,
             density_rate: vec![0.0; n],
+            density_gradient: Vec::new(),
             acceleration: vec![Vec2::zeros(); n],
             mls: MlsSmoother::default(),
             shift_scratch: Vec::new(),
@@ -108,11 +111,24 @@ impl FlowState {
     }
 
     /// drho/dt at step n (Eq. 95).
-    pub(super) fn continuity(&mut self, neighbours: &NeighbourList, operators: &Operators, fields: &Fields) {
+    pub(super) fn continuity(
+        &mut self,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        operators: &Operators,
+        fields: &Fields,
+    ) {
         let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
         let density = fields.density.as_ref().expect("flow allocates density");
-        self.model
-            .continuity(neighbours, operators, velocity, density, &mut self.density_rate);
+        self.model.continuity(
+            points,
+            neighbours,
+            operators,
+            velocity,
+            density,
+            &mut self.density_gradient,
+            &mut self.density_rate,
+        );
     }
 
     /// v* = v + dt/2 a; x += dt v*.
@@ -185,7 +201,7 @@ impl FlowState {
             operators,
             velocity,
             pressure,
-            self.walls.phase_pressure(),
+            self.walls.sides(),
             density,
             self.body,
             &mut self.acceleration,

@@ -393,7 +393,7 @@ impl Simulation {
     fn flow_step(&mut self, dt: f64) {
         let flow = self.flow.as_mut().expect("flow step without flow");
         let start = Instant::now();
-        flow.continuity(&self.neighbours, &self.operators, &self.fields);
+        flow.continuity(&self.points, &self.neighbours, &self.operators, &self.fields);
         self.timings.flow += start.elapsed();
         if let Some(heat) = self.heat.as_mut() {
             heat.rate(

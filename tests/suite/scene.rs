@@ -130,6 +130,7 @@ fn defaults_are_filled_in() {
             time_step: None,
             cfl: 0.25,
             shifting: 0.01,
+            density_diffusion: 0.0,
             mls_every: 20,
             wall_extrapolation: WallExtrapolation::Linear,
             second_order_gradient: false,

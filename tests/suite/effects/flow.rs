@@ -223,3 +223,146 @@ fn couette_flow_reaches_the_linear_profile() {
     assert!(du < 0.01, "{du}");
     assert!(dv < 0.01, "{dv}");
 }
+
+/// The hydrostatic column at rest (cases/hydrostatic.toml, 40 x 40 points) with the pressure
+/// `pressure(x)` on the fluid points: the accelerations of the flow terms (effects/flow.rs).
+fn column_accelerations(
+    positions: impl Fn(&mut pddo::points::MaterialPoints),
+    pressure: impl Fn(pddo::Vec2) -> f64,
+    gravity: bool,
+) -> (Simulation, Vec<pddo::Vec2>) {
+    let sets: &[&str] = if gravity {
+        &["run.outputs=[]"]
+    } else {
+        &[
+            "run.outputs=[]",
+            "effects.gravity.acceleration=[0.0, 0.0]",
+            "fluids.0.sound_speed=10.0",
+        ]
+    };
+    let mut sim = Simulation::new(case("hydrostatic.toml", sets)).unwrap();
+    positions(&mut sim.points);
+    sim.rebuild_geometry();
+    let n = sim.points.n_fluid;
+    let model = sim.plan.flow.clone().unwrap();
+    let walls = pddo::wall_bc::FlowWalls::new(
+        &sim.points,
+        &sim.scene.walls,
+        &sim.wall_neighbours,
+        sim.scene.numerics.wall_extrapolation,
+        1,
+    );
+    let p: Vec<f64> = sim.points.position.iter().map(|&x| pressure(x)).collect();
+    let density = vec![1000.0; n];
+    let velocity = vec![pddo::Vec2::zeros(); sim.points.len()];
+    let mut acceleration = vec![pddo::Vec2::zeros(); n];
+    model.acceleration(
+        &sim.points,
+        &sim.neighbours,
+        &sim.operators,
+        &velocity,
+        &p,
+        walls.sides(),
+        &density,
+        sim.plan.body,
+        &mut acceleration,
+    );
+    (sim, acceleration)
+}
+
+#[test]
+fn wall_ghost_pressure_is_exact_for_the_hydrostatic_and_tangential_gradients() {
+    // p = p0 + rho g (H - y) + G x: hydrostatic everywhere (side walls and corners included);
+    // with a tangential gradient G the points near the bottom wall away from the side walls
+    let (rho, g, h, grad) = (1000.0, 9.81, 0.1, 50.0);
+    for tangential in [0.0, grad] {
+        let (sim, a) = column_accelerations(|_| {}, |x| 10.0 + rho * g * (h - x.y) + tangential * x.x, true);
+        let p = &sim.points;
+        let mut worst = 0.0f64;
+        for i in 0..p.n_fluid {
+            let x = p.position[i];
+            if tangential != 0.0 && !(x.x > 0.02 && x.x < 0.08 && x.y < 0.02) {
+                continue;
+            }
+            let exact = pddo::Vec2::new(-tangential / rho, 0.0);
+            worst = worst.max((a[i] - exact).norm());
+        }
+        println!("linear pressure, G = {tangential}: max |a - a_exact| = {worst:.3e} m/s^2");
+        assert!(worst < 1e-9 * g, "G = {tangential}: {worst}");
+    }
+}
+
+#[test]
+fn a_compressed_point_closer_to_the_wall_than_its_layer_is_pushed_away() {
+    // the first-layer point in the middle of the bottom wall moved to dx/4 from the wall, its
+    // pressure 1 Pa above the uniform rest: the wall must push it back into the fluid
+    let dx = 2.5e-3;
+    let target = pddo::Vec2::new(0.05 + 0.5 * dx, 0.5 * dx);
+    let moved = pddo::Vec2::new(target.x, 0.25 * dx);
+    let (sim, a) = column_accelerations(
+        |p| {
+            let i = (0..p.n_fluid)
+                .find(|&i| (p.position[i] - target).norm() < 1e-9)
+                .unwrap();
+            p.position[i] = moved;
+        },
+        |x| if (x - moved).norm() < 1e-12 { 11.0 } else { 10.0 },
+        false,
+    );
+    let i = (0..sim.points.n_fluid)
+        .find(|&i| (sim.points.position[i] - moved).norm() < 1e-12)
+        .unwrap();
+    println!("compressed point at dx/4 from the wall: a = {}", a[i]);
+    assert!(a[i].y > 0.0 && a[i].x.abs() < 1e-3 * a[i].y, "{}", a[i]);
+}
+
+#[test]
+fn density_diffusion_keeps_a_linear_density_and_spreads_a_spike() {
+    let sim = Simulation::new(case(
+        "hydrostatic.toml",
+        &["run.outputs=[]", "numerics.density_diffusion=0.1"],
+    ))
+    .unwrap();
+    let n = sim.points.n_fluid;
+    let model = sim.plan.flow.clone().unwrap();
+    let velocity = vec![pddo::Vec2::zeros(); sim.points.len()];
+    let linear: Vec<f64> = sim
+        .points
+        .position
+        .iter()
+        .map(|x| 1000.0 + 20.0 * x.y + 5.0 * x.x)
+        .collect();
+    let (mut scratch, mut rate) = (Vec::new(), vec![0.0; n]);
+    let rates = |density: &[f64], scratch: &mut Vec<pddo::Vec2>, rate: &mut [f64]| {
+        model.continuity(
+            &sim.points,
+            &sim.neighbours,
+            &sim.operators,
+            &velocity,
+            density,
+            scratch,
+            rate,
+        );
+    };
+    rates(&linear, &mut scratch, &mut rate);
+    let worst = rate.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+    println!("density diffusion of a linear density: max |drho/dt| = {worst:.3e}");
+    assert!(worst < 1e-8, "{worst}");
+    let centre = (0..n)
+        .min_by(|&a, &b| {
+            let d = |i: usize| (sim.points.position[i] - pddo::Vec2::new(0.05, 0.05)).norm();
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    let mut spike = vec![1000.0; sim.points.len()];
+    spike[centre] = 1001.0;
+    rates(&spike, &mut scratch, &mut rate);
+    let c0 = model.sound_speed[0];
+    let mass_rate: f64 = (0..n).map(|i| rate[i] * sim.points.volume[i]).sum();
+    println!(
+        "spike of 1 kg/m^3: drho/dt = {:.3e} at it, sum V drho/dt = {mass_rate:.3e}",
+        rate[centre]
+    );
+    assert!(rate[centre] < -0.1 * c0 / sim.points.spacing, "{}", rate[centre]);
+    assert!(mass_rate.abs() < 1e-3 * rate[centre].abs() * sim.points.volume[centre]);
+}

@@ -84,7 +84,7 @@ fn wetting_outputs_the_three_normals() {
 /// Spec §6.3 at dx = 2e-3 (cases/wetting_90.toml, 1 s, about 49 000 steps): every step succeeds
 /// and every fluid point stays inside the box.
 #[test]
-#[ignore = "issue 4 target not met: at dx = 2e-3 gas points are drawn under the liquid foot along the wall and one leaves the box at t = 0.05 s"]
+#[ignore = "issue 4 target not met: at dx = 2e-3 the run completes the second, but gas points near the liquid feet dip up to 0.74 mm behind the bottom wall surface (t = 0.06 s) before they return"]
 fn wetting_90_coarse_keeps_every_fluid_point_in_the_box() {
     let mut sim = Simulation::new(case(
         "wetting_90.toml",
