@@ -4,7 +4,10 @@
 //! [0, Lx] x [0, Ly]; each carries a constant mass m_i = rho0_i dx^2 and a volume V_i = m_i / rho_i
 //! (Eq. 86). Regions repaint the phase of the points inside them, in order. `wall_layers` layers
 //! of fixed fictitious points, on the same lattice, wrap the box; they keep V = dx^2 and get their
-//! values from the boundary conditions (Eqs. 113–118, see `wall_bc`).
+//! values from the boundary conditions (Eqs. 113–118, see `wall_bc`). With
+//! `[initial] perturbation` every fluid point is then displaced by uniform draws in
+//! [-a, a] dx per coordinate (a < 0.5: it stays in its own cell, so inside the box); its phase,
+//! mass and volume are those of its lattice cell.
 //!
 //! Periodic directions (`domain.periodic`) have no wall layers: with periodic x there are only
 //! bottom and top layers, spanning exactly the period 0 < x < Lx (no corners); with periodic x
@@ -16,6 +19,8 @@
 use crate::periodic::Periodicity;
 use crate::scene::{Scene, WallSide};
 use crate::Vec2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// Point kind as written to the outputs.
 pub const KIND_FLUID: u8 = 0;
@@ -118,6 +123,13 @@ impl MaterialPoints {
                 points.phase.push(phase as u8);
                 points.mass.push(rho0 * dx * dx);
                 points.volume.push(dx * dx);
+            }
+        }
+        if let Some(p) = scene.initial.perturbation {
+            let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
+            let a = p.amplitude * dx;
+            for x in &mut points.position {
+                *x += Vec2::new(rng.random_range(-a..=a), rng.random_range(-a..=a));
             }
         }
         for j in -ly..ny + ly {

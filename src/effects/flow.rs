@@ -11,10 +11,12 @@
 //! the literal reading that cannot balance a Laplace jump, §5.5.1).
 //! Wall bonds (j fictitious, lying behind the wall with inward normal n; d the distance to the
 //! wall surface, d_j < 0 behind it):
-//! * pressure, one ghost value per bond from the point's own field and the wall's Neumann
-//!   condition dp/dn = rho b . n (walls at rest; Adami, Hu & Adams 2012 for the body-force
-//!   term, the per-bond form of Morris, Fox & Zhu 1997):
-//!     p_ij - p_i = [(I - n n) G_i + rho_i (b . n) n] . xi_ij,  rho_j = rho_i,
+//! * pressure, one ghost value per bond from the point's own field, the wall's Neumann
+//!   condition dp/dn = (rho b + f) . n (walls at rest: the normal momentum balance at the wall,
+//!   with f the interface force per unit volume of the point; Adami, Hu & Adams 2012 for the
+//!   body-force term, the per-bond form of Morris, Fox & Zhu 1997) and a wall-gap pressure:
+//!     p_ij - p_i = [(I - n n) G_i + ((rho_i b + f_i) . n) n] . xi_ij
+//!                  + rho_i c0_i^2 max(0, d0 / max(d_i, d0 / 10) - 1),  rho_j = rho_i,
 //!   G_i the weighted least-squares gradient of p over i's fluid members of its own phase. It is
 //!   exact for every pressure linear within the phase with that normal gradient (hydrostatic
 //!   columns, tangential gradients along walls); a wall bond carries no jump across an
@@ -26,6 +28,16 @@
 //!   closer to the wall than its lattice layer, so they pulled it further in: measured on spec
 //!   §6.3 (`cases/wetting_90.toml`, dx = 2e-3), a gas point at 0.44 mm from the wall with 14.8 Pa
 //!   read -236 to 47 Pa behind it and was accelerated into the wall at 3300 m/s^2.
+//!   The wall-gap term is the equation of state applied to the half cell between the point and
+//!   the wall: d_i its distance to the wall surface, d0 = dx / 2 that of the first lattice layer,
+//!   so a point at or beyond its layer feels nothing (every lattice state, hydrostatic columns
+//!   included, is unchanged) and a point squeezed towards the wall reads the pressure of a
+//!   cell compressed by d0 / d_i. The difference form (p_j - p_i) alone has no such term: a
+//!   constant pressure gives zero force however close the wall is, and the compression the
+//!   continuity equation builds from the ghost velocities is lost when the point slides along
+//!   the wall. Measured (`tests/stability/scenes/sessile_marangoni.toml`): without it the drop
+//!   point at the contact line sinks through the bottom wall at t = 0.018 s (the Marangoni and
+//!   normal forces at the foot, 0.02 m/s into the wall); with it no point leaves the box.
 //! Density diffusion within each phase (`numerics.density_diffusion` = delta, default 0;
 //! delta-SPH, Antuono et al. 2010 with the gradient correction that keeps a linear density, and
 //! per phase as Hammani et al. 2020 for multiphase flows):
@@ -89,6 +101,27 @@ pub const TERMS: &[Term] = &[
 
 /// Target maximum density variation eta of Eq. 34.
 const ETA: f64 = 0.01;
+
+/// What the flow accelerations read.
+#[derive(Clone, Copy)]
+pub struct AccelerationInput<'a> {
+    pub points: &'a MaterialPoints,
+    pub neighbours: &'a NeighbourList,
+    pub operators: &'a Operators,
+    /// Velocity of every point (fictitious ones from the wall conditions).
+    pub velocity: &'a [Vec2],
+    /// Pressure of every point.
+    pub pressure: &'a [f64],
+    /// `wall_sides[r]`: the wall fictitious row r lies behind (its pressure per bond, see the
+    /// module notes).
+    pub wall_sides: &'a [WallSide],
+    /// Density of the fluid points.
+    pub density: &'a [f64],
+    /// Body acceleration b (gravity).
+    pub body: Vec2,
+    /// The interface forces per unit volume of the fluid points, for the wall condition.
+    pub interface_force: Option<&'a [Vec2]>,
+}
 
 /// Per-fluid constants of the flow.
 #[derive(Debug, Clone, PartialEq)]
@@ -219,28 +252,27 @@ impl FlowModel {
         });
     }
 
-    /// Pressure gradient, viscosity and body force into `acceleration` (overwritten);
-    /// `wall_sides[r]` is the wall fictitious row r lies behind (its pressure per bond, see the
-    /// module notes).
-    #[allow(clippy::too_many_arguments)]
-    pub fn acceleration(
-        &self,
-        points: &MaterialPoints,
-        neighbours: &NeighbourList,
-        operators: &Operators,
-        velocity: &[Vec2],
-        pressure: &[f64],
-        wall_sides: &[WallSide],
-        density: &[f64],
-        body: Vec2,
-        acceleration: &mut [Vec2],
-    ) {
+    /// Pressure gradient, viscosity and body force into `acceleration` (overwritten).
+    pub fn acceleration(&self, input: &AccelerationInput, acceleration: &mut [Vec2]) {
+        let AccelerationInput {
+            points,
+            neighbours,
+            operators,
+            velocity,
+            pressure,
+            wall_sides,
+            density,
+            body,
+            interface_force,
+        } = *input;
         let n_fluid = points.n_fluid;
         let (g, lap) = (&operators.gradient, &operators.laplacian);
         let phase = &points.phase;
+        let rest_gap = 0.5 * points.spacing;
         acceleration.par_iter_mut().enumerate().for_each(|(i, out)| {
             let (rho_i, p_i, v_i) = (density[i], pressure[i], velocity[i]);
             let mu_i = self.viscosity[phase[i] as usize];
+            let c_i = self.sound_speed[phase[i] as usize];
             let mut pressure_sum = Vec2::zeros();
             let mut viscous_sum = Vec2::zeros();
             let members = neighbours.of(i);
@@ -260,10 +292,14 @@ impl FlowModel {
                     };
                     (mu, density[j], pressure[j] - p_i)
                 } else {
-                    let n = inward_normal(wall_sides[j - n_fluid]);
+                    let side = wall_sides[j - n_fluid];
+                    let n = inward_normal(side);
                     let xi = points.periodicity.bond(points.position[i], points.position[j]);
-                    let slope = tangential - tangential.dot(&n) * n + rho_i * body.dot(&n) * n;
-                    (mu_i, rho_i, slope.dot(&xi))
+                    let normal_force = rho_i * body + interface_force.map_or(Vec2::zeros(), |f| f[i]);
+                    let slope = tangential - tangential.dot(&n) * n + normal_force.dot(&n) * n;
+                    let gap = points.distance_inside(side, points.position[i]);
+                    let squeeze = rho_i * c_i * c_i * (rest_gap / gap.max(0.1 * rest_gap) - 1.0).max(0.0);
+                    (mu_i, rho_i, slope.dot(&xi) + squeeze)
                 };
                 let w = match self.pressure_sum {
                     PressureSum::Own => 1.0,

@@ -30,6 +30,8 @@
 //! [initial]
 //! velocity = [0.0, 0.0]        # default [0, 0]
 //! temperature = 290.0          # or { value = 290.0, at = [x, y], gradient = [gx, gy] }
+//! perturbation = { amplitude = 0.2, seed = 1 }  # optional: random displacement of every
+//!                              # fluid point, uniform in [-a, a] dx per coordinate, 0 < a < 0.5
 //! [effects.heat]               # present = on; no keys
 //! [effects.flow]               # no keys
 //! [effects.gravity]            # acceleration = [0.0, -9.81] (required)
@@ -159,6 +161,14 @@ pub struct RawCircle {
 pub struct RawInitial {
     pub velocity: Option<[f64; 2]>,
     pub temperature: Option<RawInitialTemperature>,
+    pub perturbation: Option<RawPerturbation>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPerturbation {
+    pub amplitude: f64,
+    pub seed: u64,
 }
 
 /// A uniform temperature or a linear profile.

@@ -43,9 +43,27 @@ pub fn initial(
             Some(profile)
         }
     };
+    let perturbation = match &raw.perturbation {
+        None => None,
+        Some(p) if p.amplitude.is_finite() && p.amplitude > 0.0 && p.amplitude < 0.5 => Some(Perturbation {
+            amplitude: p.amplitude,
+            seed: p.seed,
+        }),
+        Some(p) => {
+            return Err(ctx.err(
+                "initial.perturbation.amplitude",
+                format!(
+                    "must lie in (0, 0.5) (a fraction of dx), got {}: a larger displacement can put \
+                     a point across a wall or onto its neighbour",
+                    num(p.amplitude)
+                ),
+            ))
+        }
+    };
     Ok(Initial {
         velocity,
         temperature,
+        perturbation,
     })
 }
 

@@ -185,6 +185,17 @@ pub struct Initial {
     pub velocity: [f64; 2],
     /// Required when heat is on.
     pub temperature: Option<InitialTemperature>,
+    /// Random displacement of the fluid points off the lattice (none by default).
+    pub perturbation: Option<Perturbation>,
+}
+
+/// Every fluid point is displaced by independent uniform draws in [-amplitude, amplitude] dx
+/// per coordinate, from a ChaCha8 stream seeded by `seed` (the same lattice on every machine).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation {
+    /// Fraction of dx, 0 < amplitude < 0.5.
+    pub amplitude: f64,
+    pub seed: u64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -95,6 +95,12 @@ pub fn to_toml(scene: &Scene) -> String {
             ),
         ),
     }
+    if let Some(p) = scene.initial.perturbation {
+        out.kv(
+            "perturbation",
+            format!("{{ amplitude = {}, seed = {} }}", float(p.amplitude), p.seed),
+        );
+    }
 
     effects(&mut out, scene);
 

@@ -9,7 +9,7 @@
 //! density deviation of 1.3 % (1.8 % without any smoothing).
 
 use super::{Fields, Timings};
-use crate::effects::flow::FlowModel;
+use crate::effects::flow::{AccelerationInput, FlowModel};
 use crate::mls::MlsSmoother;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
@@ -189,23 +189,25 @@ impl FlowState {
         neighbours: &NeighbourList,
         operators: &Operators,
         fields: &Fields,
+        interface_force: Option<&[Vec2]>,
         timings: &mut Timings,
     ) {
         let start = Instant::now();
         let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
         let pressure = fields.pressure.as_ref().expect("flow allocates pressure");
         let density = &fields.density.as_ref().expect("flow allocates density")[..points.n_fluid];
-        self.model.acceleration(
+        let input = AccelerationInput {
             points,
             neighbours,
             operators,
             velocity,
             pressure,
-            self.walls.sides(),
+            wall_sides: self.walls.sides(),
             density,
-            self.body,
-            &mut self.acceleration,
-        );
+            body: self.body,
+            interface_force,
+        };
+        self.model.acceleration(&input, &mut self.acceleration);
         timings.flow += start.elapsed();
     }
 

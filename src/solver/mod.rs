@@ -251,39 +251,46 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Every force of the flow into its one acceleration array: pressure, viscosity and body
-    /// (`effects/flow.rs`), then the interface forces F_s / rho (`surface.rs`).
+    /// Every force of the flow into its one acceleration array: the interface forces F_s
+    /// (`surface.rs`) first, since the wall pressure condition reads them, then pressure,
+    /// viscosity and body (`effects/flow.rs`), then F_s / rho.
     fn forces(&mut self) {
         let flow = self.flow.as_mut().expect("forces need flow");
+        let density = &self.fields.density.as_ref().expect("flow allocates density")[..self.points.n_fluid];
+        let interface_force = match self.surface.as_mut() {
+            None => None,
+            Some(surface) => {
+                let input = SurfaceInput {
+                    points: &self.points,
+                    neighbours: &self.neighbours,
+                    operators: &self.operators,
+                    density,
+                    temperature: self.fields.temperature.as_deref(),
+                };
+                let start = Instant::now();
+                surface.detect(&input);
+                self.timings.surface_tension += start.elapsed();
+                if surface.has_marangoni() {
+                    let start = Instant::now();
+                    surface.marangoni(&input);
+                    self.timings.marangoni += start.elapsed();
+                }
+                Some(surface.sum_forces())
+            }
+        };
         flow.forces(
             &self.points,
             &self.neighbours,
             &self.operators,
             &self.fields,
+            interface_force,
             &mut self.timings,
         );
-        let Some(surface) = self.surface.as_mut() else {
-            return;
-        };
-        let density = &self.fields.density.as_ref().expect("flow allocates density")[..self.points.n_fluid];
-        let input = SurfaceInput {
-            points: &self.points,
-            neighbours: &self.neighbours,
-            operators: &self.operators,
-            density,
-            temperature: self.fields.temperature.as_deref(),
-        };
-        let start = Instant::now();
-        surface.detect(&input);
-        self.timings.surface_tension += start.elapsed();
-        if surface.has_marangoni() {
+        if let Some(surface) = self.surface.as_ref() {
             let start = Instant::now();
-            surface.marangoni(&input);
-            self.timings.marangoni += start.elapsed();
+            surface.add_acceleration(density, &mut flow.acceleration);
+            self.timings.surface_tension += start.elapsed();
         }
-        let start = Instant::now();
-        surface.add_acceleration(density, &mut flow.acceleration);
-        self.timings.surface_tension += start.elapsed();
     }
 
     /// Neighbour search, PDDO functions and wall stencils for the current positions.

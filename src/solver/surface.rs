@@ -58,6 +58,8 @@ pub(super) struct SurfaceState {
     normals: Vec<Vec2>,
     /// Normal surface force per unit volume of every fluid point (with flow).
     force: Vec<Vec2>,
+    /// F_s,n + F_s,t per unit volume of every fluid point (with flow), see [`Self::sum_forces`].
+    total: Vec<Vec2>,
     triple_line: Option<TripleLine>,
     marangoni: Option<MarangoniState>,
 }
@@ -99,6 +101,11 @@ impl SurfaceState {
             gamma: vec![st.coefficient; n_fluid],
             normals: vec![Vec2::zeros(); n_fluid],
             force: if normal_force {
+                vec![Vec2::zeros(); n_fluid]
+            } else {
+                Vec::new()
+            },
+            total: if normal_force {
                 vec![Vec2::zeros(); n_fluid]
             } else {
                 Vec::new()
@@ -174,19 +181,26 @@ impl SurfaceState {
     }
 
     /// a += (F_n + F_t) / rho.
-    pub(super) fn add_acceleration(&self, density: &[f64], acceleration: &mut [Vec2]) {
-        if self.normal_force {
-            acceleration
-                .par_iter_mut()
-                .zip(self.force.par_iter().zip(density.par_iter()))
-                .for_each(|(a, (f, rho))| *a += f / *rho);
-        }
+    /// Sums the normal and the Marangoni force of the last evaluation into the total interface
+    /// force (with flow), which the wall pressure condition reads (`effects/flow.rs`), and
+    /// returns it.
+    pub(super) fn sum_forces(&mut self) -> &[Vec2] {
+        self.total.copy_from_slice(&self.force);
         if let Some(state) = &self.marangoni {
-            acceleration
+            self.total
                 .par_iter_mut()
-                .zip(state.force.par_iter().zip(density.par_iter()))
-                .for_each(|(a, (f, rho))| *a += f / *rho);
+                .zip(state.force.par_iter())
+                .for_each(|(t, f)| *t += f);
         }
+        &self.total
+    }
+
+    /// Adds the total interface force of [`Self::sum_forces`] over rho to the acceleration.
+    pub(super) fn add_acceleration(&self, density: &[f64], acceleration: &mut [Vec2]) {
+        acceleration
+            .par_iter_mut()
+            .zip(self.total.par_iter().zip(density.par_iter()))
+            .for_each(|(a, (f, rho))| *a += f / *rho);
     }
 
     /// Copy the interface quantities into the output fields.

@@ -4,6 +4,8 @@ mod cli;
 mod common;
 mod compare;
 mod contact_angle;
+#[path = "../shared/diagnostics.rs"]
+mod diagnostics;
 mod effects;
 mod mls;
 mod neighbours;

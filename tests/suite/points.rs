@@ -57,3 +57,29 @@ fn regions_paint_phase_and_mass() {
         approx::assert_relative_eq!(p.volume[i], 0.05 * 0.05, max_relative = 1e-14);
     }
 }
+
+#[test]
+fn perturbation_displaces_each_point_within_its_cell_reproducibly() {
+    let lattice = MaterialPoints::from_scene(&scene(TWO_FLUIDS));
+    let with = |seed: u64| {
+        let text = format!("{TWO_FLUIDS}[initial]\nperturbation = {{ amplitude = 0.3, seed = {seed} }}\n");
+        MaterialPoints::from_scene(&scene(&text))
+    };
+    let (a, again, other) = (with(1), with(1), with(2));
+    let dx = lattice.spacing;
+    let mut largest: f64 = 0.0;
+    for i in 0..lattice.n_fluid {
+        let d = a.position[i] - lattice.position[i];
+        assert!(d.x.abs() <= 0.3 * dx && d.y.abs() <= 0.3 * dx, "point {i}: {d}");
+        largest = largest.max(d.x.abs()).max(d.y.abs());
+        assert_eq!(a.position[i], again.position[i], "same seed, same lattice");
+        assert_eq!((a.phase[i], a.mass[i]), (lattice.phase[i], lattice.mass[i]));
+    }
+    assert!(largest > 0.25 * dx, "draws fill the range: {largest}");
+    assert!((0..lattice.n_fluid).any(|i| a.position[i] != other.position[i]));
+    assert_eq!(
+        a.position[a.n_fluid..],
+        lattice.position[lattice.n_fluid..],
+        "fictitious points stay on the lattice"
+    );
+}

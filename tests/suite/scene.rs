@@ -120,7 +120,8 @@ fn defaults_are_filled_in() {
         s.initial,
         Initial {
             velocity: [0.0, 0.0],
-            temperature: None
+            temperature: None,
+            perturbation: None
         }
     );
     assert_eq!(s.effects, Effects::default());

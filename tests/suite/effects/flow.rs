@@ -2,20 +2,8 @@
 //! currents, resolution study), the square droplet of spec §6.1 and the hard cases.
 
 use crate::common::case;
+use crate::diagnostics::{diagnostics, number};
 use pddo::solver::Simulation;
-use serde_json::Value;
-use std::collections::HashMap;
-
-/// Diagnostics as a map of dotted names.
-fn diagnostics(sim: &Simulation) -> HashMap<String, Value> {
-    sim.diagnostics().into_iter().collect()
-}
-
-fn number(d: &HashMap<String, Value>, key: &str) -> f64 {
-    d.get(key)
-        .and_then(Value::as_f64)
-        .unwrap_or_else(|| panic!("diagnostic {key} missing: {d:?}"))
-}
 
 /// Advance to `end`, calling `each` after every step.
 fn advance(sim: &mut Simulation, end: f64, mut each: impl FnMut(&Simulation)) {
@@ -256,17 +244,18 @@ fn column_accelerations(
     let density = vec![1000.0; n];
     let velocity = vec![pddo::Vec2::zeros(); sim.points.len()];
     let mut acceleration = vec![pddo::Vec2::zeros(); n];
-    model.acceleration(
-        &sim.points,
-        &sim.neighbours,
-        &sim.operators,
-        &velocity,
-        &p,
-        walls.sides(),
-        &density,
-        sim.plan.body,
-        &mut acceleration,
-    );
+    let input = pddo::effects::flow::AccelerationInput {
+        points: &sim.points,
+        neighbours: &sim.neighbours,
+        operators: &sim.operators,
+        velocity: &velocity,
+        pressure: &p,
+        wall_sides: walls.sides(),
+        density: &density,
+        body: sim.plan.body,
+        interface_force: None,
+    };
+    model.acceleration(&input, &mut acceleration);
     (sim, acceleration)
 }
 
@@ -293,27 +282,45 @@ fn wall_ghost_pressure_is_exact_for_the_hydrostatic_and_tangential_gradients() {
 }
 
 #[test]
-fn a_compressed_point_closer_to_the_wall_than_its_layer_is_pushed_away() {
+fn a_point_closer_to_the_wall_than_its_layer_is_pushed_away() {
     // the first-layer point in the middle of the bottom wall moved to dx/4 from the wall, its
-    // pressure 1 Pa above the uniform rest: the wall must push it back into the fluid
+    // pressure 1 Pa above the uniform rest, or at the rest pressure (then the wall-gap term
+    // alone acts): the wall must push it back into the fluid; at its layer, dx/2, a uniform
+    // pressure gives no force
     let dx = 2.5e-3;
     let target = pddo::Vec2::new(0.05 + 0.5 * dx, 0.5 * dx);
-    let moved = pddo::Vec2::new(target.x, 0.25 * dx);
-    let (sim, a) = column_accelerations(
-        |p| {
-            let i = (0..p.n_fluid)
-                .find(|&i| (p.position[i] - target).norm() < 1e-9)
-                .unwrap();
-            p.position[i] = moved;
-        },
-        |x| if (x - moved).norm() < 1e-12 { 11.0 } else { 10.0 },
-        false,
-    );
-    let i = (0..sim.points.n_fluid)
-        .find(|&i| (sim.points.position[i] - moved).norm() < 1e-12)
-        .unwrap();
-    println!("compressed point at dx/4 from the wall: a = {}", a[i]);
-    assert!(a[i].y > 0.0 && a[i].x.abs() < 1e-3 * a[i].y, "{}", a[i]);
+    for (gap, excess) in [(0.25 * dx, 1.0), (0.25 * dx, 0.0), (0.5 * dx, 0.0)] {
+        let moved = pddo::Vec2::new(target.x, gap);
+        let (sim, a) = column_accelerations(
+            |p| {
+                let i = (0..p.n_fluid)
+                    .find(|&i| (p.position[i] - target).norm() < 1e-9)
+                    .unwrap();
+                p.position[i] = moved;
+            },
+            |x| {
+                if (x - moved).norm() < 1e-12 {
+                    10.0 + excess
+                } else {
+                    10.0
+                }
+            },
+            false,
+        );
+        let i = (0..sim.points.n_fluid)
+            .find(|&i| (sim.points.position[i] - moved).norm() < 1e-12)
+            .unwrap();
+        println!(
+            "point at {:.2} dx from the wall, {excess} Pa above the rest: a = {}",
+            gap / dx,
+            a[i]
+        );
+        if gap < 0.5 * dx {
+            assert!(a[i].y > 0.0 && a[i].x.abs() < 1e-3 * a[i].y, "{}", a[i]);
+        } else {
+            assert!(a[i].norm() < 1e-9, "{}", a[i]);
+        }
+    }
 }
 
 #[test]

@@ -1,0 +1,174 @@
+//! Stability suite (issue 8): hard scenes run at the time step their limits give, each checked
+//! by `harness::run_checked` (no NaN, every fluid point inside the box after every step,
+//! kinetic energy under a physical bound, mass conserved, max |rho/rho0 - 1| < 3 %), and a
+//! deliberately unstable time step that must stop the binary with exit code 3.
+//!
+//! The static drops are `cases/static_drop.toml` at R/dx = 8 (R = 0.25 m, 1024 points); their
+//! kinetic energy can never exceed the surface energy of the painted interface, gamma times
+//! the staircase perimeter 8 R, which is the bound used. The capillary time is
+//! t_c = sqrt(rho_outer R^3 / gamma).
+
+#[path = "../shared/diagnostics.rs"]
+mod diagnostics;
+mod harness;
+
+use harness::{pddo_bin, run_checked, scene, Record};
+use std::process::Command;
+
+const RADIUS: f64 = 0.25;
+
+/// A static drop with `sets` on top of R/dx = 8, run for `capillary_times` t_c.
+fn static_drop(label: &str, sets: &[&str], gamma: f64, rho_outer: f64, capillary_times: f64) -> Record {
+    let mut all = vec!["domain.spacing=3.125e-2"];
+    all.extend_from_slice(sets);
+    let t_c = (rho_outer * RADIUS.powi(3) / gamma).sqrt();
+    let record = run_checked(
+        label,
+        scene("cases/static_drop.toml", &all),
+        capillary_times * t_c,
+        u64::MAX,
+        t_c / 10.0,
+        gamma * 8.0 * RADIUS,
+    );
+    let late = record.mean_energy_after(0.75 * capillary_times * t_c);
+    println!("{label}: mean kinetic energy over the last quarter {late:.3e} J/m");
+    assert!(
+        late < record.peak_energy(),
+        "{label}: the kinetic energy must fall from its peak: {:?}",
+        record.energy
+    );
+    record
+}
+
+#[test]
+fn density_ratio_1000_with_surface_tension() {
+    static_drop(
+        "density ratio 1000 (outer 1000, drop 1.2), density-weighted colour",
+        &[
+            "fluids.outer.density=1000.0",
+            "fluids.drop.density=1.2",
+            "effects.surface_tension.colour=\"density-weighted\"",
+        ],
+        1.0,
+        1000.0,
+        20.0,
+    );
+}
+
+#[test]
+fn ten_times_the_surface_tension() {
+    static_drop(
+        "surface tension 10x",
+        &["effects.surface_tension.coefficient=10.0"],
+        10.0,
+        10.0,
+        20.0,
+    );
+}
+
+#[test]
+fn hundred_times_the_surface_tension() {
+    static_drop(
+        "surface tension 100x",
+        &["effects.surface_tension.coefficient=100.0"],
+        100.0,
+        10.0,
+        20.0,
+    );
+}
+
+#[test]
+fn low_viscosity() {
+    // mu / 100: Ohnesorge number mu_outer / sqrt(rho_outer gamma R) = 0.0063
+    static_drop(
+        "viscosity / 100",
+        &["fluids.outer.viscosity=0.01", "fluids.drop.viscosity=0.002"],
+        1.0,
+        10.0,
+        20.0,
+    );
+}
+
+#[test]
+fn randomly_perturbed_lattices() {
+    for seed in 1..=5 {
+        let perturbation = format!("initial.perturbation={{ amplitude = 0.2, seed = {seed} }}");
+        static_drop(
+            &format!("lattice perturbed by 0.2 dx, seed {seed}"),
+            &[&perturbation],
+            1.0,
+            10.0,
+            5.0,
+        );
+    }
+}
+
+#[test]
+fn hundred_thousand_steps_of_a_static_drop() {
+    // a smaller drop (R/dx = 6 in a 24 x 24 box) so that 1e5 steps take minutes
+    let record = run_checked(
+        "static drop, 1e5 steps",
+        scene(
+            "cases/static_drop.toml",
+            &[
+                "domain.spacing=3.125e-2",
+                "domain.size=[0.75, 0.75]",
+                "regions.0.circle={ center = [0.375, 0.375], radius = 0.1875 }",
+            ],
+        ),
+        f64::INFINITY,
+        100_000,
+        1.0,
+        8.0 * 0.1875,
+    );
+    assert_eq!(record.steps, 100_000);
+    let end = record.energy.last().unwrap().0;
+    let late = record.mean_energy_after(0.75 * end);
+    assert!(late < record.peak_energy(), "{:?}", record.energy);
+}
+
+#[test]
+fn sessile_drop_with_wetting_and_marangoni() {
+    // U_r = |dgamma/dT| G R / mu_outer = 0.024 m/s (see the scene); the bound lets every point
+    // of the box move at 5 U_r
+    let scene = scene("tests/stability/scenes/sessile_marangoni.toml", &[]);
+    let mass = 500.0 * 5.76e-3 * 2.88e-3;
+    let bound = 0.5 * mass * (5.0 * 0.024_f64).powi(2);
+    let record = run_checked(
+        "sessile drop, wetting 90 deg + Marangoni",
+        scene,
+        0.12,
+        u64::MAX,
+        0.004,
+        bound,
+    );
+    assert!(record.peak_energy() > 0.0, "the Marangoni flow must start");
+}
+
+#[test]
+fn unstable_time_step_stops_with_exit_code_3() {
+    // 20 times the acoustic limit of the R/dx = 8 drop (3.9e-4 s)
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(pddo_bin())
+        .args(["run", "cases/static_drop.toml", "--quiet", "--out"])
+        .arg(dir.path().join("run"))
+        .args([
+            "--set",
+            "domain.spacing=3.125e-2",
+            "--set",
+            "numerics.time_step=8e-3",
+            "--set",
+            "run.outputs=[]",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    assert!(stderr.contains("numerical failure at step"), "{stderr}");
+    assert!(
+        stderr.contains("exceeds the smallest time-step limit"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
