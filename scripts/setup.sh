@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Install what pddo needs on a fresh Debian machine (idempotent): the HDF5 C library for the
-# hdf5 crate, OpenFOAM v1912 (Debian's openfoam: interFoam for `pddo crosscheck openfoam`), and a
+# hdf5 crate, OpenFOAM v1912 (Debian's openfoam: interFoam for `pddo crosscheck openfoam`) with
+# interThermocapillaryFoam built against it (scripts/build_openfoam_solver.sh), and a
 # Python virtual environment (.venv) with numpy, h5py, meshio, matplotlib, FiPy, scikit-fem,
 # foamlib, pytest and maturin, into which the pddo Python package (python/) is built.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need_apt=()
-for pkg in libhdf5-dev pkg-config openfoam; do
+for pkg in libhdf5-dev pkg-config openfoam build-essential; do
     dpkg -s "$pkg" >/dev/null 2>&1 || need_apt+=("$pkg")
 done
 if [ ${#need_apt[@]} -gt 0 ]; then
@@ -15,6 +16,9 @@ if [ ${#need_apt[@]} -gt 0 ]; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_apt[@]}" >/dev/null
 fi
+
+# the Marangoni solver for OpenFOAM (source package, wmake, solver; cached in .openfoam-src/)
+scripts/build_openfoam_solver.sh
 
 if [ ! -x .venv/bin/python ]; then
     echo "setup: creating .venv"

@@ -60,8 +60,8 @@ def foam(case: Path, *command):
 
 def test_committed_cases_are_what_the_generator_writes(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)
-    committed = sorted(p.name for p in (REPO / "foam-cases").iterdir() if p.is_dir())
-    assert committed == ["square_droplet", "static_drop"]
+    committed = sorted(p.name for p in (REPO / "foam-cases").iterdir() if (p / "system/controlDict").is_file())
+    assert committed == ["marangoni_layer", "square_droplet", "static_drop", "thermocapillary_migration"]
     assert openfoam.main([f"cases/{name}.toml" for name in committed] + ["--out", str(tmp_path)]) == 0
     for name in committed:
         want = sorted(p.relative_to(REPO / "foam-cases" / name) for p in (REPO / "foam-cases" / name).rglob("*") if p.is_file())
@@ -106,7 +106,7 @@ def test_circle_area_fractions_match_the_circle():
 
 def test_unsupported_scenes_are_refused_with_file_and_key():
     with pytest.raises(ValueError, match=r"marangoni_layer.toml: effects.heat: interFoam cannot run it"):
-        FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"))
+        FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"), thermal=False)
     with pytest.raises(ValueError, match=r"hydrostatic.toml: fluids: interFoam is a two-phase solver, the scene has 1"):
         FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/hydrostatic.toml"))
     with pytest.raises(ValueError, match=r"static_drop.toml: --cells: at least 4"):

@@ -1,0 +1,175 @@
+"""The Marangoni solver for OpenFOAM (issue 6): scripts/build_openfoam_solver.sh builds
+interThermocapillaryFoam (foam-cases/solvers/, interFoam + the energy equation of spec Eq. 48 +
+the Marangoni force of Eq. 83 with sigma(T) of Eq. 25), `pddo.openfoam` writes heat + Marangoni
+scenes for it, and the flat interface of spec §6.4 (cases/marangoni_layer.toml) run by it gives
+the traction |dsigma/dT| |grad T|. The migration of spec §6.5 runs at R/dx 8."""
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pddo
+from pddo import foamcheck, openfoam
+from pddo.openfoam import FoamProblem
+
+REPO = Path(__file__).resolve().parents[2]
+SOLVER = "interThermocapillaryFoam"
+CACHE_BIN = REPO / ".openfoam-src/bin"
+FOAM_ENV = dict(
+    os.environ,
+    WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"),
+    PATH=f"{os.environ.get('PATH', '')}:{CACHE_BIN}",
+)
+
+HOT_BAND = """
+name = "hot_band"
+[domain]
+size = [1.0e-3, 1.0e-3]
+spacing = 2.5e-4
+[walls.left]
+temperature = 280.0
+[[fluids]]
+name = "a"
+density = 1.0
+viscosity = 0.1
+conductivity = 1.0e-4
+heat_capacity = 1.0
+[[fluids]]
+name = "b"
+density = 2.0
+viscosity = 0.2
+conductivity = 3.0e-4
+heat_capacity = 4.0
+[[regions]]
+fluid = "b"
+rectangle = { min = [0.0, 0.0], max = [1.0e-3, 0.5e-3] }
+[initial]
+temperature = 300.0
+[effects.heat]
+[effects.flow]
+[effects.surface_tension]
+coefficient = 0.05
+%s
+[run]
+end_time = 0.01
+output_interval = 0.01
+"""
+
+
+def solver_available():
+    if shutil.which(SOLVER, path=FOAM_ENV["PATH"]) is None:
+        pytest.fail(f"{SOLVER} is not built: scripts/build_openfoam_solver.sh (called by scripts/setup.sh)")
+
+
+def run(problem: FoamProblem, case: Path) -> foamcheck.ThermoResult:
+    solver_available()
+    openfoam.write_case(problem, case)
+    done = subprocess.run(["sh", str(case / "Allrun")], capture_output=True, text=True, env=FOAM_ENV, timeout=900)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "\nEnd\n" in (case / f"log.{SOLVER}").read_text()
+    return foamcheck.read_thermocapillary(case, problem)
+
+
+def test_build_script_is_idempotent_and_the_solver_runs():
+    """A second call of the build script (setup.sh made the first) only checks the build: it
+    exits 0 in seconds and names the binary, which runs."""
+    script = REPO / "scripts/build_openfoam_solver.sh"
+    assert os.access(script, os.X_OK) and "build_openfoam_solver.sh" in (REPO / "scripts/setup.sh").read_text()
+    done = subprocess.run([str(script)], capture_output=True, text=True, timeout=1800)
+    assert done.returncode == 0, done.stdout + done.stderr
+    binary = Path(done.stdout.strip().splitlines()[-1].split("done: ")[1])
+    assert binary.name == SOLVER and os.access(binary, os.X_OK)
+    assert (CACHE_BIN / SOLVER).is_file()
+    usage = subprocess.run([str(binary), "-help"], capture_output=True, text=True, env=FOAM_ENV, timeout=60)
+    assert usage.returncode == 0 and f"Usage: {SOLVER}" in usage.stdout
+
+
+def test_thermal_scenes_are_written_for_the_new_solver():
+    layer = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"))
+    assert layer.solver == SOLVER and not layer.flow and layer.cells == (64, 64)
+    files = openfoam.case_files(layer)
+    assert f"application     {SOLVER};" in files["system/controlDict"]
+    assert f"step {SOLVER} {SOLVER}" in files["Allrun"] and "frozenFlow          yes;" in files["system/fvSolution"]
+    t = files["0/T"]
+    assert "internalField   uniform 289.424;" in t
+    assert "bottom\n    {\n        type            fixedValue;\n        value           uniform 289.424;" in t
+    assert "top\n    {\n        type            fixedValue;\n        value           uniform 290.576;" in t
+    assert t.count("zeroGradient") == 2
+    transport = files["constant/transportProperties"]
+    assert "sigma           0.01;\ndSigmadT        -0.002;\nTSigma0         290;" in transport
+    assert transport.count("    cp              5e-05;\n    kappa           1.2e-06;") == 2
+    assert "div(rhoCpPhi,T) Gauss vanLeer;" in files["system/fvSchemes"]
+
+    migration = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/thermocapillary_migration.toml"))
+    files = openfoam.case_files(migration)
+    assert migration.flow and "frozenFlow" not in files["system/fvSolution"]
+    # per phase: alpha1 = the drop (second fluid) first
+    transport = files["constant/transportProperties"]
+    assert transport.index("drop\n{") < transport.index("cp              5e-05;") < transport.index("matrix\n{")
+    assert "cp              0.0001;\n    kappa           2.4e-06;" in transport
+    # the linear initial field at the cell centres: 290 K at the centre, 200 K/m upwards
+    values = np.array(files["0/T"].split("(\n")[1].split("\n)")[0].split(), dtype=float).reshape(64, 64)
+    dx = 5.76e-3 / 64
+    assert np.allclose(values[:, 0], 290.0 + 200.0 * ((np.arange(64) + 0.5) * dx - 2.88e-3), atol=1e-9)
+    assert np.ptp(values, axis=1).max() < 1e-9
+    assert files["0/U"].count("slip;") == 2
+    # the capillary limit with the largest sigma(T) over the box (cold wall: 0.01 + 0.002 * 0.576)
+    assert abs(migration.largest_sigma() - 0.011152) < 1e-12
+
+
+def test_unsupported_thermal_scenes_are_refused_with_file_and_key():
+    no_marangoni = pddo.Scene.from_toml(
+        HOT_BAND % "temperature_coefficient = -0.001\nreference_temperature = 290.0", "band.toml"
+    )
+    with pytest.raises(ValueError, match=r"band.toml: effects.marangoni: interThermocapillaryFoam always applies"):
+        FoamProblem.from_scene(no_marangoni)
+    heat_only = (HOT_BAND % "").replace("[effects.flow]\n[effects.surface_tension]\ncoefficient = 0.05\n", "")
+    no_tension = pddo.Scene.from_toml(heat_only, "band.toml")
+    with pytest.raises(ValueError, match=r"band.toml: effects.surface_tension: interThermocapillaryFoam needs"):
+        FoamProblem.from_scene(no_tension)
+    with pytest.raises(ValueError, match=r"marangoni_layer.toml: effects.heat: interFoam cannot run it"):
+        FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"), thermal=False)
+
+
+def test_heat_with_constant_sigma_conducts_across_the_phases(tmp_path):
+    """Two fluids (rho cp 1 and 8, k 1e-4 and 3e-4: diffusivities 1e-4 and 3.75e-5 m^2/s, L^2 /
+    alpha about the end time), a cold left wall: the energy equation runs with the per-phase
+    properties and stays within the initial and wall temperatures."""
+    problem = FoamProblem.from_scene(pddo.Scene.from_toml(HOT_BAND % "", "band.toml"))
+    assert problem.thermal["dsigma_dT"] == 0 and problem.thermal["walls"]["left"] == 280.0
+    result = run(problem, tmp_path / "band")
+    t = result.temperature[-1].reshape(4, 4)
+    assert 280.0 < t.min() and t.max() < 300.0 and (np.diff(t, axis=1) > 0).all()  # warmer away from the wall
+    assert np.abs(result.force[-1]).max() == 0.0  # constant sigma: no Marangoni force
+
+
+def layer_temperature(y, t, bottom=289.424, top=290.576, length=5.76e-3, diffusivity=9.6e-5, modes=200):
+    """Spec §6.4: the conduction series from a uniform T_bottom."""
+    n = np.arange(1, modes + 1)[:, None]
+    dt = top - bottom
+    series = (2 * dt * (-1.0) ** n / (n * np.pi) * np.sin(n * np.pi * y / length) * np.exp(-(n * np.pi) ** 2 * diffusivity * t / length**2)).sum(0)
+    return bottom + dt * y / length + series
+
+
+def test_marangoni_layer_traction_matches_the_surface_gradient(tmp_path):
+    """Spec §6.4 at dx = 1.8e-4 m (32 x 32 cells), t = 0.1 s: the interface-averaged traction
+    sum F_t A / sum |grad alpha| A is dsigma/dT (grad T)_t = -0.4 N/m^2 (towards the cold bottom)
+    within 2 %, horizontal part zero; the temperature follows the conduction series."""
+    problem = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"), 32)
+    result = run(problem, tmp_path / "layer")
+    traction = foamcheck.marangoni_traction(result, problem)
+    assert traction["time"] == pytest.approx(0.1) and traction["reference"] == pytest.approx(0.4)
+    assert abs(traction["error"]) < 0.02, traction
+    assert traction["traction"][1] < 0 and abs(traction["traction"][0]) < 1e-6 * 0.4
+    assert traction["interface_length"] == pytest.approx(5.76e-3, rel=1e-9)  # |grad alpha| integrates to 1 per row
+    # the force sits in the two columns next to the interface, tangential (vertical)
+    force = result.force[-1].reshape(32, 32, 2)
+    column = np.abs(force[..., 1]).max(axis=0)
+    assert np.flatnonzero(column > 1e-6 * column.max()).tolist() == [15, 16]
+    y = result.centres[:, 1].reshape(32, 32)[:, 0]
+    analytic = layer_temperature(y, 0.1)
+    assert np.abs(result.temperature[-1].reshape(32, 32) - analytic[:, None]).max() < 2e-3
