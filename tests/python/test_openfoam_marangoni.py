@@ -173,3 +173,23 @@ def test_marangoni_layer_traction_matches_the_surface_gradient(tmp_path):
     y = result.centres[:, 1].reshape(32, 32)[:, 0]
     analytic = layer_temperature(y, 0.1)
     assert np.abs(result.temperature[-1].reshape(32, 32) - analytic[:, None]).max() < 2e-3
+
+
+def test_thermocapillary_migration_plateau_at_r_over_dx_8(tmp_path):
+    """Spec §6.5 (L = 4R) at 32 x 32 cells (R/dx 8), 0.12 s = 2 t_r: the drop migrates towards the
+    hot top; U* = u / U_r levels off over t* in [1, 2]. Figures of this run: plateau 0.134 (App. C
+    of the spec, quasi-steady Stokes in the confined box: 0.153; pddo at R/dx 16: 0.147); the
+    tolerance 0.12..0.16 brackets the coarse-mesh figure and the Stokes estimate; MULES keeps the
+    drop area within 1e-4."""
+    problem = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/thermocapillary_migration.toml"), 32)
+    result = run(problem, tmp_path / "migration")
+    m = foamcheck.migration(result, problem)
+    assert m["velocity_scale"] == pytest.approx(0.024, rel=1e-3) and m["time_scale"] == pytest.approx(0.06, rel=1e-3)
+    assert 0.12 < m["plateau"] < 0.16, m["plateau"]
+    u = np.array(m["u_star"])
+    t = np.array(m["t_star"])
+    late = u[(t >= 1) & (t <= 2)]
+    assert np.ptp(late) < 0.02  # a plateau, not a rise
+    centroid = np.array(m["centroid"])
+    assert centroid[-1, 1] > centroid[0, 1] + 1e-4 and abs(centroid[-1, 0] - 2.88e-3) < 1e-6
+    assert abs(m["area_change"]) < 1e-4
