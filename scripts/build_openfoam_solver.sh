@@ -32,6 +32,30 @@ stage() { echo "build_openfoam_solver: [$((SECONDS - START)) s] $*"; }
 
 as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
+# --- the unprivileged build user ------------------------------------------------------------
+# It owns the cache; when a parent folder of the repository is closed to other users the cache
+# moves to /var/cache/pddo-openfoam (unless PDDO_OPENFOAM_CACHE names one).
+mkdir -p "$CACHE"
+RUN=()
+if [ "$(id -u)" -eq 0 ]; then
+    if ! id "$BUILD_USER" >/dev/null 2>&1; then
+        stage "creating the build user $BUILD_USER"
+        useradd --system --no-create-home --shell /usr/sbin/nologin "$BUILD_USER"
+    fi
+    RUN=(runuser -u "$BUILD_USER" --)
+    chown -R "$BUILD_USER" "$CACHE"
+    if ! "${RUN[@]}" test -w "$CACHE"; then
+        if [ -n "${PDDO_OPENFOAM_CACHE:-}" ]; then
+            echo "build_openfoam_solver: the build user $BUILD_USER cannot write $CACHE (PDDO_OPENFOAM_CACHE)" >&2
+            exit 1
+        fi
+        CACHE=/var/cache/pddo-openfoam
+        stage "$BUILD_USER cannot reach the repository's folder: cache in $CACHE"
+        mkdir -p "$CACHE"
+        chown -R "$BUILD_USER" "$CACHE"
+    fi
+fi
+
 VERSION="$(dpkg-query -W -f '${Version}' openfoam 2>/dev/null || true)"
 if [ -z "$VERSION" ]; then
     echo "build_openfoam_solver: Debian's openfoam is not installed (scripts/setup.sh installs it)" >&2
@@ -40,7 +64,6 @@ fi
 SOURCE_VERSION="$(dpkg-query -W -f '${source:Version}' openfoam)"   # 1912.200626-1 (no +b1)
 UPSTREAM="${SOURCE_VERSION%-*}"                                       # 1912.200626
 TREE="$CACHE/openfoam-OpenFOAM-v$UPSTREAM"
-mkdir -p "$CACHE"
 
 # --- 1. the source package of the installed version -------------------------------------------
 TARBALL="$CACHE/openfoam_$UPSTREAM.orig.tar.bz2"
@@ -79,17 +102,7 @@ if [ ! -f "$TREE/.pddo-unpacked" ]; then
         "$TOP/applications/solvers/multiphase/VoF"
     touch "$TREE/.pddo-unpacked"
 fi
-
-# --- the unprivileged build user ------------------------------------------------------------
-RUN=()
-if [ "$(id -u)" -eq 0 ]; then
-    if ! id "$BUILD_USER" >/dev/null 2>&1; then
-        stage "creating the build user $BUILD_USER"
-        useradd --system --no-create-home --shell /usr/sbin/nologin "$BUILD_USER"
-    fi
-    chown -R "$BUILD_USER" "$CACHE"
-    RUN=(runuser -u "$BUILD_USER" --)
-fi
+[ "$(id -u)" -eq 0 ] && chown -R "$BUILD_USER" "$CACHE"
 
 # Debian's build settings (debian/rules of the source package): linux64Gcc, DP, Int32.
 ENV=(env -i PATH="$TREE/wmake:/usr/bin:/bin" HOME="$CACHE" LANG=C

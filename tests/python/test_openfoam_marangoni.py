@@ -83,7 +83,6 @@ def test_build_script_is_idempotent_and_the_solver_runs():
     assert done.returncode == 0, done.stdout + done.stderr
     binary = Path(done.stdout.strip().splitlines()[-1].split("done: ")[1])
     assert binary.name == SOLVER and os.access(binary, os.X_OK)
-    assert (CACHE_BIN / SOLVER).is_file()
     usage = subprocess.run([str(binary), "-help"], capture_output=True, text=True, env=FOAM_ENV, timeout=60)
     assert usage.returncode == 0 and f"Usage: {SOLVER}" in usage.stdout
 
