@@ -9,6 +9,6 @@ cargo test --release --locked
 # are targets not met yet (see their reasons)
 cargo test --release --locked --test suite -- --ignored \
     static_drop_at_r_over_dx_32 square_droplet_relaxes_to_the_laplace_circle \
-    ten_times_the_surface_tension_stays_stable thermocapillary_migration_reaches_the_confined_plateau \
+    thermocapillary_migration_reaches_the_confined_plateau \
     density_ratio_1000_migration_stays_stable
 PDDO_BIN="$PWD/target/release/pddo" .venv/bin/python -m pytest -q tests/python

@@ -1,5 +1,6 @@
 //! Flow and surface tension: hydrostatics, the static drop (Laplace pressure, spurious
-//! currents, resolution study), the square droplet of spec §6.1 and the hard cases.
+//! currents, resolution study) and the square droplet of spec §6.1 (the hard cases are in
+//! `tests/stability`).
 
 use crate::common::case;
 use crate::diagnostics::{diagnostics, number};
@@ -84,47 +85,6 @@ fn static_drop_at_r_over_dx_32() {
     let finest = static_drop(32.0, &[]);
     assert!(finest.0.abs() < 0.03, "{finest:?}");
     assert!(finest.1 < fine.1, "{fine:?} -> {finest:?}");
-}
-
-/// Kinetic energy over 20 capillary times of a hard static drop: no NaN, bounded, falling.
-fn stays_stable(sets: &[&str], gamma: f64, rho_outer: f64) {
-    let mut all = vec!["domain.spacing=3.125e-2", "run.outputs=[]"];
-    all.extend_from_slice(sets);
-    let mut sim = Simulation::new(case("static_drop.toml", &all)).unwrap();
-    let capillary_time = (rho_outer * 0.25f64.powi(3) / gamma).sqrt();
-    let mut energy = Vec::new();
-    let mut next = 0.0;
-    advance(&mut sim, 20.0 * capillary_time, |sim| {
-        if sim.time >= next {
-            next += capillary_time;
-            energy.push(number(&diagnostics(sim), "kinetic_energy"));
-        }
-    });
-    let peak = energy.iter().copied().fold(0.0, f64::max);
-    let late = energy[energy.len() - 5..].iter().sum::<f64>() / 5.0;
-    println!("hard case {sets:?}: kinetic energy peak {peak:.3e}, mean of the last 5 t_c {late:.3e}");
-    assert!(energy.iter().all(|e| e.is_finite()));
-    assert!(late < peak, "kinetic energy must fall: {energy:?}");
-}
-
-#[test]
-#[ignore = "issue 3 target not met: fails at t = 41 s (10.4 capillary times), density deviation 50 % in the light drop"]
-fn density_ratio_1000_with_weighted_colour_stays_stable() {
-    stays_stable(
-        &[
-            "fluids.outer.density=1000.0",
-            "fluids.drop.density=1.2",
-            "effects.surface_tension.colour=\"density-weighted\"",
-        ],
-        1.0,
-        1000.0,
-    );
-}
-
-#[test]
-#[ignore = "long (20 capillary times, about 1 min); CI runs it (scripts/test.sh)"]
-fn ten_times_the_surface_tension_stays_stable() {
-    stays_stable(&["effects.surface_tension.coefficient=10.0"], 10.0, 10.0);
 }
 
 /// The spec §6.1 run to 2.56 s: (final radius, roundness, mean jump over the last 0.5 s, max

@@ -84,7 +84,7 @@ fn wetting_outputs_the_three_normals() {
 /// Spec §6.3 at dx = 2e-3 (cases/wetting_90.toml, 1 s, about 49 000 steps): every step succeeds
 /// and every fluid point stays inside the box.
 #[test]
-#[ignore = "issue 4 target not met: at dx = 2e-3 the run completes the second, but gas points near the liquid feet dip up to 0.74 mm behind the bottom wall surface (t = 0.06 s) before they return"]
+#[ignore = "issue 4 target not met: at dx = 2e-3 every point stays in the box (wall-gap pressure), but the liquid foot runs out along the wall as a film and the run stops at t = 0.33 s with a 50 % density deviation there"]
 fn wetting_90_coarse_keeps_every_fluid_point_in_the_box() {
     let mut sim = Simulation::new(case(
         "wetting_90.toml",
