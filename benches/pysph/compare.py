@@ -5,7 +5,8 @@ Run by `benches/pysph/run.sh` with the venv's python (PySPH installed there). St
 1. PySPH: one short run to compile the generated OpenMP extension (not timed), then the timed
    runs (`--max-steps`, OMP_NUM_THREADS = each of --threads). The wall time is PySPH's own
    "Run took" (Application.solve: the stepping and the first and last dumps, no setup and no
-   compilation), read from its `square_droplet.info` (`cpu_time`).
+   compilation), read from its `square_droplet.info` (`cpu_time`). Each throughput run is
+   repeated --repeats times and the fastest counts (the machine may be shared).
 2. pddo: `pddo run` of the same setup with `--threads N` and `run.outputs=[]`; the wall time is
    `wall_seconds` of its summary.json (the time loop; no set-up).
 3. The error runs (one per code, on the largest thread count) to --error-time; pressure jump:
@@ -64,7 +65,27 @@ def run(cmd, env=None, logfile=None):
 
 
 # ---------------------------------------------------------------- PySPH
-def pysph_run(out, threads, dt, steps=None, tf=None):
+def pysph_run(out, threads, dt, steps=None, tf=None, reuse=False):
+    if not (reuse and same_args(out / "square_droplet.info", dt, tf)):
+        pysph_start(out, threads, dt, steps, tf)
+    info = json.loads((out / "square_droplet.info").read_text())
+    files = sorted(out.glob("square_droplet_*.npz"), key=lambda p: int(p.stem.split("_")[-1]))
+    last = files[-1]
+    count = int(last.stem.split("_")[-1])
+    return {"wall": float(info["cpu_time"]), "steps": count, "last": last}
+
+
+def same_args(info, dt, tf):
+    """A completed PySPH run in this directory with this dt and tf (for --reuse)."""
+    try:
+        i = json.loads(info.read_text())
+    except (OSError, ValueError):
+        return False
+    a = i.get("args", [])
+    return (i.get("completed") and f"{dt:e}" in a and tf is not None and f"{tf:e}" in a)
+
+
+def pysph_start(out, threads, dt, steps, tf):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     cmd = [sys.executable, APP, "--openmp", "--timestep", f"{dt:e}", "-d", out,
            "--pfreq", "100000000", "-q"]
@@ -75,11 +96,6 @@ def pysph_run(out, threads, dt, steps=None, tf=None):
         cmd += ["--tf", f"{tf:e}"]
     out.mkdir(parents=True, exist_ok=True)
     run(cmd, env=env, logfile=out / "stdout.log")
-    info = json.loads((out / "square_droplet.info").read_text())
-    files = sorted(out.glob("square_droplet_*.npz"), key=lambda p: int(p.stem.split("_")[-1]))
-    last = files[-1]
-    count = int(last.stem.split("_")[-1])
-    return {"wall": float(info["cpu_time"]), "steps": count, "last": last}
 
 
 def pysph_jump(npz):
@@ -114,7 +130,12 @@ def pysph_jump(npz):
 
 
 # ---------------------------------------------------------------- pddo
-def pddo_run(pddo, out, threads, dt, end_time, sets):
+def pddo_run(pddo, out, threads, dt, end_time, sets, reuse=False):
+    summary = out / "summary.json"
+    if reuse and summary.exists():
+        s = json.loads(summary.read_text())
+        if s["status"] == "ok" and s["end_time"] == end_time and s["time_step"] == dt:
+            return pddo_result(s)
     cmd = [pddo, "run", SCENE, "--out", out, "--threads", threads, "--quiet",
            "--set", "run.outputs=[]", "--set", f"run.end_time={end_time!r}",
            "--set", f"run.output_interval={end_time!r}",
@@ -123,9 +144,13 @@ def pddo_run(pddo, out, threads, dt, end_time, sets):
         cmd += ["--set", s]
     out.mkdir(parents=True, exist_ok=True)
     run(cmd, logfile=out / "stdout.log")
-    s = json.loads((out / "summary.json").read_text())
+    s = json.loads(summary.read_text())
     if s["status"] != "ok":
-        sys.exit(f"pddo run failed: {out / 'summary.json'}")
+        sys.exit(f"pddo run failed: {summary}")
+    return pddo_result(s)
+
+
+def pddo_result(s):
     final = s["final"]
     radius = final["fluids.drop.radius"] if "fluids.drop.radius" in final else None
     jump = final.get("pressure_jump.drop")
@@ -150,10 +175,17 @@ def main():
     ap.add_argument("--out", default=str(ROOT / "runs" / "pysph-bench"))
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--steps", type=int, default=500, help="steps of the throughput runs")
+    ap.add_argument("--repeats", type=int, default=3,
+                    help="throughput runs per code and thread count; the fastest counts")
     ap.add_argument("--dt", type=float, default=8.0e-5,
                     help="common time step (pddo's scene value; PySPH's example would take 1.485e-4)")
-    ap.add_argument("--error-time", type=float, default=0.5,
+    ap.add_argument("--error-time", type=float, default=0.4,
                     help="end time of the error runs (0: skip them)")
+    ap.add_argument("--pysph-error-dt", type=float, default=1.485e-4,
+                    help="PySPH's time step in its error run (default: the example's own, "
+                         "0.9 min(0.25 h/(1.1 c0), 0.125 h^2/nu); pddo's would blow up there)")
+    ap.add_argument("--reuse", action="store_true",
+                    help="keep the error runs already in OUT with the same parameters")
     ap.add_argument("--json", default=None, help="write the rows here (default OUT/results.json)")
     args = ap.parse_args()
     out = Path(args.out)
@@ -163,15 +195,20 @@ def main():
     log("PySPH: compile run (not timed)")
     pysph_run(out / "pysph-compile", threads[0], args.dt, steps=2)
 
+    def best(runs):
+        # the fastest of the repeats: the least disturbed by other jobs on a shared machine
+        return min(runs, key=lambda r: r["wall"])
+
     for t in threads:
-        log(f"PySPH: {args.steps} steps, OMP_NUM_THREADS={t}")
-        r = pysph_run(out / f"pysph-t{t}", t, args.dt, steps=args.steps)
+        log(f"PySPH: {args.steps} steps, OMP_NUM_THREADS={t}, {args.repeats} repeats")
+        r = best([pysph_run(out / f"pysph-t{t}-{k}", t, args.dt, steps=args.steps)
+                  for k in range(args.repeats)])
         rows.append(dict(code="PySPH", setup="pysph-physics", threads=t, particles=N_POINTS,
                          steps=r["steps"], wall=r["wall"], error=None))
-        log(f"pddo: {args.steps} steps, --threads {t}")
+        log(f"pddo: {args.steps} steps, --threads {t}, {args.repeats} repeats")
         for setup, sets in (("pysph-physics", PYSPH_PHYSICS), ("pddo-spec", [])):
-            r = pddo_run(args.pddo, out / f"pddo-{setup}-t{t}", t, args.dt,
-                         args.dt * args.steps, sets)
+            r = best([pddo_run(args.pddo, out / f"pddo-{setup}-t{t}-{k}", t, args.dt,
+                               args.dt * args.steps, sets) for k in range(args.repeats)])
             rows.append(dict(code="pddo", setup=setup, threads=t, particles=r["points"],
                              steps=r["steps"], wall=r["wall"], error=None))
 
@@ -179,11 +216,13 @@ def main():
     if args.error_time > 0:
         t = threads[-1]
         log(f"error runs to t = {args.error_time} s on {t} threads")
-        r = pysph_run(out / "pysph-error", t, args.dt, tf=args.error_time)
+        r = pysph_run(out / "pysph-error", t, args.pysph_error_dt, tf=args.error_time,
+                      reuse=args.reuse)
         j = pysph_jump(r["last"])
         errors[("PySPH", "pysph-physics")] = dict(j, steps=r["steps"], wall=r["wall"])
         for setup, sets in (("pysph-physics", PYSPH_PHYSICS), ("pddo-spec", [])):
-            p = pddo_run(args.pddo, out / f"pddo-{setup}-error", t, args.dt, args.error_time, sets)
+            p = pddo_run(args.pddo, out / f"pddo-{setup}-error", t, args.dt, args.error_time, sets,
+                         reuse=args.reuse)
             errors[("pddo", setup)] = dict(time=p["time"], jump=p["jump"], radius=p["radius"],
                                            steps=p["steps"], wall=p["wall"])
         for key, e in errors.items():
@@ -208,8 +247,8 @@ def main():
                      f"{ratio if r['code'] == 'pddo' else 1.0:>10.2f} {err:>9}")
     if errors:
         lines.append("")
-        lines.append(f"pressure jump at t = {args.error_time} s (dt = {args.dt:g}, "
-                     f"{threads[-1]} threads): dp, gamma/R, R, error")
+        lines.append(f"pressure jump at t = {args.error_time} s ({threads[-1]} threads; dt: pddo "
+                     f"{args.dt:g}, PySPH {args.pysph_error_dt:g}): dp, gamma/R, R, error")
         for (code, setup), e in errors.items():
             lines.append(f"  {code:<6} {setup:<14} dp = {e['jump']:.4f} Pa  gamma/R = "
                          f"{e['laplace']:.4f} Pa  R = {e['radius']:.5f} m  error = "
@@ -222,7 +261,7 @@ def main():
     print(table)
     (out / "table.txt").write_text(table + "\n")
     res = {"rows": rows, "errors": [dict(code=c, setup=s, **e) for (c, s), e in errors.items()],
-           "dt": args.dt, "steps": args.steps, "error_time": args.error_time,
+           "dt": args.dt, "pysph_error_dt": args.pysph_error_dt, "steps": args.steps, "repeats": args.repeats, "error_time": args.error_time,
            "loadavg": load, "date": time.strftime("%Y-%m-%d %H:%M:%S")}
     Path(args.json or out / "results.json").write_text(json.dumps(res, indent=1, default=str))
 

@@ -6,8 +6,7 @@ a 1 m x 1 m periodic box, dx = 0.0125 (80 x 80 = 6400 particles, as pddo's scene
 changes only what the comparison needs:
 
 * the drop is the 0.6 m square [0.2, 0.8]^2 of pddo's scene (48 x 48 = 2304 particles);
-* `--openmp` switches compyle's OpenMP code generation on (PySPH 1.0b2 has only `--no-openmp`
-  and defaults to serial); the thread count is OMP_NUM_THREADS.
+* nothing else: PySPH's own `--openmp` switches OpenMP on (threads: OMP_NUM_THREADS).
 
 Everything else is the example's (its fluid parameters, scheme, kernel, integrator); use
 `--timestep` and `--tf` / `--max-steps` of PySPH's Application for the time stepping.
@@ -17,23 +16,12 @@ Everything else is the example's (its fluid parameters, scheme, kernel, integrat
 
 import sys
 
-from compyle.config import get_config
 from pysph.examples.surface_tension import square_droplet as example
 
 DROP_MIN, DROP_MAX = 0.2, 0.8
 
 
 class PddoSquareDroplet(example.SquareDroplet):
-    def add_user_options(self, group):
-        super().add_user_options(group)
-        group.add_argument(
-            "--openmp", action="store_true", dest="openmp_on", default=False,
-            help="generate OpenMP code (threads: OMP_NUM_THREADS)")
-
-    def consume_user_options(self):
-        if self.options.openmp_on:
-            get_config().use_openmp = True
-
     def create_particles(self):
         [fluid] = super().create_particles()
         x, y = fluid.x, fluid.y
