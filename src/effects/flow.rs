@@ -51,9 +51,10 @@
 //! Measured on spec §6.3 at dx = 2e-3 (issue 4, `cases/wetting_90.toml` with delta = 0.1): the
 //! fitted fictitious pressures let a gas point through the bottom wall at t = 0.049 s; the ghost
 //! pressure alone fails at 0.055 s, the diffusion alone at 0.067 s (the liquid foot is compressed
-//! by 13 % and lifts off the wall, and the gas runs in under it); both together run the whole
-//! second, with gas points dipping up to 0.74 mm behind the wall surface near the feet and
-//! returning (not yet the "every point inside the box" target).
+//! by 13 % and lifts off the wall, and the gas runs in under it); both together ran the whole
+//! second, with gas points dipping up to 0.74 mm behind the wall surface near the feet; with the
+//! wall-gap term as well every point stays in the box, but the liquid foot runs out along the
+//! wall as a film and the run stops at t = 0.33 s (a 50 % density deviation at its tip).
 //! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense (10 |v|max)^2), eta = 0.01, where
 //! Delta p is the largest of gamma / R (2D Young–Laplace of the largest drop, R its area-equivalent
 //! radius) and rho_dense |g| Ly; each fluid without `sound_speed` gets c0 = sqrt(B / rho0). When
@@ -281,6 +282,8 @@ impl FlowModel {
             } else {
                 Vec2::zeros()
             };
+            // the force per unit volume the wall's normal pressure gradient balances
+            let normal_force = rho_i * body + interface_force.map_or(Vec2::zeros(), |f| f[i]);
             for (b, &j) in neighbours.range(i).zip(members) {
                 let j = j as usize;
                 let (mu_ij, rho_j, dp) = if j < n_fluid {
@@ -295,7 +298,6 @@ impl FlowModel {
                     let side = wall_sides[j - n_fluid];
                     let n = inward_normal(side);
                     let xi = points.periodicity.bond(points.position[i], points.position[j]);
-                    let normal_force = rho_i * body + interface_force.map_or(Vec2::zeros(), |f| f[i]);
                     let slope = tangential - tangential.dot(&n) * n + normal_force.dot(&n) * n;
                     let gap = points.distance_inside(side, points.position[i]);
                     let squeeze = rho_i * c_i * c_i * (rest_gap / gap.max(0.1 * rest_gap) - 1.0).max(0.0);
