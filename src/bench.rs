@@ -5,7 +5,8 @@
 //!
 //! The scene is the §6.4 conduction square (Dirichlet top and bottom, insulated sides) resized
 //! to the requested number of fluid points. Every figure is the median of `repeats` runs; the
-//! heat step is timed over 20 steps per repeat.
+//! heat step is timed over 20 steps per repeat. A scene row is the run of median total time
+//! of `repeats`, the thread counts alternating within each repeat.
 
 use crate::scene::{Scene, SceneError};
 use crate::solver::Simulation;
@@ -207,30 +208,40 @@ pub fn scene(
     steps: usize,
     threads: &[usize],
     ablate: bool,
+    repeats: usize,
 ) -> Result<String, Box<dyn std::error::Error>> {
     let mut rows = Vec::new();
     for &spacing in spacings {
-        for &t in threads {
-            let sets = [
-                format!("domain.spacing={spacing:e}"),
-                "run.outputs=[]".to_string(),
-            ];
-            let mut base = crate::load_scene(path, &sets)?;
-            // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
-            base.numerics.time_step = None;
-            let variants = if ablate {
-                ablations(&base)
-            } else {
-                vec![("all", (|_| {}) as fn(&mut Scene))]
-            };
-            for (variant, switch_off) in variants {
-                let mut scene = base.clone();
-                switch_off(&mut scene);
-                rows.push(measure_scene(variant, scene, steps, t)?);
+        let sets = [
+            format!("domain.spacing={spacing:e}"),
+            "run.outputs=[]".to_string(),
+        ];
+        let mut base = crate::load_scene(path, &sets)?;
+        // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
+        base.numerics.time_step = None;
+        let variants = if ablate {
+            ablations(&base)
+        } else {
+            vec![("all", (|_| {}) as fn(&mut Scene))]
+        };
+        for (variant, switch_off) in variants {
+            let mut scene = base.clone();
+            switch_off(&mut scene);
+            // the thread counts alternate within each repeat, so that a change of the
+            // machine's load shows in all of them alike
+            let mut runs: Vec<Vec<SceneRow>> = vec![Vec::new(); threads.len()];
+            for _ in 0..repeats.max(1) {
+                for (k, &t) in threads.iter().enumerate() {
+                    runs[k].push(measure_scene(variant, scene.clone(), steps, t)?);
+                }
+            }
+            for mut group in runs {
+                group.sort_by(|a, b| a.total.total_cmp(&b.total));
+                rows.push(group.swap_remove(group.len() / 2));
             }
         }
     }
-    Ok(scene_table(path, steps, threads, &rows))
+    Ok(scene_table(path, steps, threads, repeats, &rows))
 }
 
 /// Time `steps` steps of `scene` (the `variant` of the scene benchmark) on `threads` threads
@@ -269,11 +280,11 @@ fn measure_scene(
     row.map_err(|e| e.to_string().into())
 }
 
-fn scene_table(path: &Path, steps: usize, threads: &[usize], rows: &[SceneRow]) -> String {
+fn scene_table(path: &Path, steps: usize, threads: &[usize], repeats: usize, rows: &[SceneRow]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{} ({steps} steps after 5 warm-up steps; ms per step)\n{:<18} {:>10} {:>7} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>11} {:>7} {:>7}",
+        "{} ({steps} steps after 5 warm-up steps; ms per step; the run of median total of {repeats})\n{:<18} {:>10} {:>7} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>11} {:>7} {:>7}",
         path.display(),
         "variant",
         "spacing",

@@ -194,7 +194,7 @@ fn main() -> ExitCode {
             repeats,
             threads,
         } => match match scene {
-            Some(path) => pddo::bench::scene(&path, &spacings, steps, &threads, ablate),
+            Some(path) => pddo::bench::scene(&path, &spacings, steps, &threads, ablate, repeats),
             None => pddo::bench::heat(&points, repeats, &threads),
         } {
             Ok(table) => {
