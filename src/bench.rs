@@ -159,6 +159,9 @@ struct SceneRow {
     heat: f64,
     tension: f64,
     marangoni: f64,
+    /// Heap bytes the simulation holds after the warm-up, per fluid point (None without the
+    /// counting allocator).
+    bytes_per_point: Option<f64>,
 }
 
 /// A variant of the scene with some effects switched off (the cost of an effect is the time
@@ -254,10 +257,14 @@ fn measure_scene(
 ) -> Result<SceneRow, Box<dyn std::error::Error>> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
     let row = pool.install(|| -> Result<SceneRow, Box<dyn std::error::Error + Send + Sync>> {
+        let before = crate::heap::live_bytes();
         let mut sim = Simulation::new(scene)?;
         for _ in 0..5 {
             sim.step(sim.time_step())?;
         }
+        let held = crate::heap::live_bytes()
+            .zip(before)
+            .map(|(after, before)| after.saturating_sub(before) as f64 / sim.points.n_fluid as f64);
         sim.timings = Default::default();
         let start = Instant::now();
         for _ in 0..steps.max(1) {
@@ -275,6 +282,7 @@ fn measure_scene(
             heat: per(sim.timings.heat),
             tension: per(sim.timings.surface_tension),
             marangoni: per(sim.timings.marangoni),
+            bytes_per_point: held,
         })
     });
     row.map_err(|e| e.to_string().into())
@@ -284,7 +292,7 @@ fn scene_table(path: &Path, steps: usize, threads: &[usize], repeats: usize, row
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{} ({steps} steps after 5 warm-up steps; ms per step; the run of median total of {repeats})\n{:<18} {:>10} {:>7} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>11} {:>7} {:>7}",
+        "{} ({steps} steps after 5 warm-up steps; ms per step; the run of median total of {repeats})\n{:<18} {:>10} {:>7} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>11} {:>7} {:>7} {:>8}",
         path.display(),
         "variant",
         "spacing",
@@ -299,7 +307,8 @@ fn scene_table(path: &Path, steps: usize, threads: &[usize], repeats: usize, row
         "rest",
         "pt-steps/s",
         "speedup",
-        "vs all"
+        "vs all",
+        "B/point"
     );
     for r in rows {
         let same = |b: &&SceneRow| b.spacing == r.spacing && b.variant == r.variant;
@@ -309,7 +318,7 @@ fn scene_table(path: &Path, steps: usize, threads: &[usize], repeats: usize, row
             .find(|b| b.spacing == r.spacing && b.threads == r.threads && b.variant == "all");
         let _ = writeln!(
             s,
-            "{:<18} {:>10.3e} {:>7} {:>7} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>11.3e} {:>7.2} {:>7.3}",
+            "{:<18} {:>10.3e} {:>7} {:>7} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>11.3e} {:>7.2} {:>7.3} {:>8}",
             r.variant,
             r.spacing,
             r.points,
@@ -323,7 +332,8 @@ fn scene_table(path: &Path, steps: usize, threads: &[usize], repeats: usize, row
             r.total - r.search - r.build - r.heat - r.tension - r.marangoni,
             r.points as f64 / (r.total * 1e-3),
             base.map_or(1.0, |b| b.total / r.total),
-            all.map_or(1.0, |a| r.total / a.total)
+            all.map_or(1.0, |a| r.total / a.total),
+            r.bytes_per_point.map_or("n/a".to_string(), |b| format!("{b:.0}"))
         );
     }
     s

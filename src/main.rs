@@ -12,6 +12,10 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// Counts the live heap bytes for the memory column of `pddo bench --scene`.
+#[global_allocator]
+static HEAP: pddo::heap::CountingAllocator = pddo::heap::CountingAllocator;
+
 #[derive(Parser)]
 #[command(name = "pddo", version, about = "PDDO multiphase flow solver")]
 struct Cli {
