@@ -16,6 +16,7 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -49,6 +50,11 @@ def plot(path: Path) -> list[Path]:
     order = study.get("order")
     ax.set_title(f"{metric}: error vs spacing" + (f" (order {order:.2f})" if order is not None else ""))
     ax.set_xlabel("spacing dx (m)")
+    # ticks at the runs' spacings: a log axis over less than a decade labels its minor ticks
+    # on top of each other
+    spacings = sorted({r["spacing"] for r in runs})
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.set_xticks(spacings, [f"{s:.3g}" for s in spacings])
     ax.set_ylabel(f"{metric} error ({study['reference']} reference)")
     fig.tight_layout()
     written.append(out / "error_vs_spacing.png")
