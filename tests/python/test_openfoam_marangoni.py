@@ -4,6 +4,7 @@ the Marangoni force of Eq. 83 with sigma(T) of Eq. 25), `pddo.openfoam` writes h
 scenes for it, and the flat interface of spec §6.4 (cases/marangoni_layer.toml) run by it gives
 the traction |dsigma/dT| |grad T|. The migration of spec §6.5 runs at R/dx 8."""
 
+import json
 import os
 import shutil
 import subprocess
@@ -13,7 +14,7 @@ import numpy as np
 import pytest
 
 import pddo
-from pddo import foamcheck, openfoam
+from pddo import foamcheck, migrationcheck, openfoam
 from pddo.openfoam import FoamProblem
 
 REPO = Path(__file__).resolve().parents[2]
@@ -174,21 +175,28 @@ def test_marangoni_layer_traction_matches_the_surface_gradient(tmp_path):
     assert np.abs(result.temperature[-1].reshape(32, 32) - analytic[:, None]).max() < 2e-3
 
 
-def test_thermocapillary_migration_plateau_at_r_over_dx_8(tmp_path):
-    """Spec §6.5 (L = 4R) at 32 x 32 cells (R/dx 8), 0.12 s = 2 t_r: the drop migrates towards the
-    hot top; U* = u / U_r levels off over t* in [1, 2]. Figures of this run: plateau 0.134 (App. C
-    of the spec, quasi-steady Stokes in the confined box: 0.153; pddo at R/dx 16: 0.147); the
-    tolerance 0.12..0.16 brackets the coarse-mesh figure and the Stokes estimate; MULES keeps the
-    drop area within 1e-4."""
-    problem = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/thermocapillary_migration.toml"), 32)
-    result = run(problem, tmp_path / "migration")
-    m = foamcheck.migration(result, problem)
-    assert m["velocity_scale"] == pytest.approx(0.024, rel=1e-3) and m["time_scale"] == pytest.approx(0.06, rel=1e-3)
-    assert 0.12 < m["plateau"] < 0.16, m["plateau"]
-    u = np.array(m["u_star"])
-    t = np.array(m["t_star"])
-    late = u[(t >= 1) & (t <= 2)]
-    assert np.ptp(late) < 0.02  # a plateau, not a rise
-    centroid = np.array(m["centroid"])
-    assert centroid[-1, 1] > centroid[0, 1] + 1e-4 and abs(centroid[-1, 0] - 2.88e-3) < 1e-6
-    assert abs(m["area_change"]) < 1e-4
+def test_migration_of_both_solvers_at_r_over_dx_8(tmp_path):
+    """Spec §6.5 (L = 4R) at 32 x 32 cells and R/dx 8, 0.12 s = 2 t_r, through
+    ``python -m pddo.migrationcheck``: the drop migrates towards the hot top and U* = u / U_r
+    levels off over t* in [1, 2]. Figures of this run: plateau interFoam 0.134, pddo 0.126
+    (+6.0 %; App. C of the spec, quasi-steady Stokes in the confined box: 0.153); the bracket
+    0.12..0.16 holds the coarse figures and the Stokes estimate; the issue's 10 % between the
+    solvers is the command's own tolerance; MULES keeps the drop area within 1e-4."""
+    out = tmp_path / "report"
+    status = migrationcheck.main(
+        [str(REPO / "cases/thermocapillary_migration.toml"), "--cells", "32", "--out", str(out), "--quiet"]
+    )
+    report = json.loads((out / "report.json").read_text())
+    assert status == 0 and report["passed"], report["pairs"]
+    foam, ours = report["runs"]
+    assert (foam["solver"], ours["solver"]) == ("openfoam", "pddo")
+    assert ours["points"] == 1024 and foam["radius"] == pytest.approx(1.44e-3, rel=1e-3)
+    for run in (foam, ours):
+        assert 0.12 < run["plateau"] < 0.16, run
+    assert abs(report["pairs"][0]["difference"]) < 0.10
+    u, t = np.array(foam["u_star"]), np.array(foam["t_star"])
+    assert np.ptp(u[(t >= 1) & (t <= 2)]) < 0.02  # a plateau, not a rise
+    assert foam["displacement"][1] > 1e-4 and abs(foam["displacement"][0]) < 1e-6
+    assert abs(foam["area_change"]) < 1e-4
+    assert (out / "migration.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "plateau difference" in (out / "report.md").read_text()
