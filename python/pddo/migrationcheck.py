@@ -33,6 +33,14 @@ from .foamcheck import SolverFailure, migration, read_thermocapillary, run_case
 from .openfoam import FoamProblem, write_case
 
 
+def number(kind, option: str, text: str):
+    """``kind(text)``, or a ValueError that names the option."""
+    try:
+        return kind(text)
+    except ValueError:
+        raise ValueError(f"{option}: {text.strip()!r} is not a {'whole number' if kind is int else 'number'}") from None
+
+
 def plateau(t_star, u_star) -> float:
     """Mean U* over 1 <= t* <= 2 (NaN when the run does not reach t* = 1)."""
     t, u = np.asarray(t_star, dtype=float), np.asarray(u_star, dtype=float)
@@ -86,8 +94,8 @@ def run_pddo(path: Path, overrides: list[str], spacing: float, out: Path, progre
 def label(run: dict, radius: float) -> str:
     r_dx = radius / run["spacing"]
     if run["solver"] == "openfoam":
-        return f"interFoam + Marangoni, {run['cells']} cells (R/dx {r_dx:.0f})"
-    return f"pddo, R/dx {r_dx:.0f}"
+        return f"interFoam + Marangoni, {run['cells']} cells (R/dx {r_dx:.3g})"
+    return f"pddo, R/dx {r_dx:.3g}"
 
 
 def plot(runs: list[dict], radius: float, out: Path) -> str:
@@ -121,10 +129,10 @@ def markdown(report: dict) -> str:
     ]
     for run in report["runs"]:
         size = f"{run['points']} points, {run['steps']} steps" if run["solver"] == "pddo" else f"{run['cells']}^2 cells"
-        lines.append(f"| {run['solver']} | R/dx {radius / run['spacing']:.0f} | {run['plateau']:.4f} | {run['seconds']:.1f} | {size} |")
+        lines.append(f"| {run['solver']} | R/dx {radius / run['spacing']:.3g} | {run['plateau']:.4f} | {run['seconds']:.1f} | {size} |")
     lines += ["", "| R/dx | plateau difference (OpenFOAM vs pddo) | tolerance |", "|---|---|---|"]
     for pair in report["pairs"]:
-        lines.append(f"| {radius / pair['spacing']:.0f} | {100 * pair['difference']:+.1f} % | {100 * report['tolerance']:.0f} % |")
+        lines.append(f"| {radius / pair['spacing']:.3g} | {100 * pair['difference']:+.1f} % | {100 * report['tolerance']:.0f} % |")
     lines += ["", f"passed: {report['passed']}", "", "![migration](migration.png)", ""]
     return "\n".join(lines)
 
@@ -140,8 +148,8 @@ def main(argv=None) -> int:
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
-        cells = [int(c) for c in args.cells.split(",") if c.strip()]
-        extra = [float(s) for s in args.spacings.split(",") if s.strip()]
+        cells = [number(int, "--cells", c) for c in args.cells.split(",") if c.strip()]
+        extra = [number(float, "--spacings", s) for s in args.spacings.split(",") if s.strip()]
         if not cells:
             raise ValueError("--cells: give at least one resolution for both solvers")
         scene = pddo.Scene.load(args.scene, args.overrides)
