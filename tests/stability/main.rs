@@ -40,15 +40,23 @@ fn static_drop(label: &str, sets: &[&str], gamma: f64, rho_outer: f64, capillary
     record
 }
 
+/// The light drop in the heavy fluid needs the same-phase density diffusion of
+/// `effects/flow.rs` (delta-SPH, at its usual delta = 0.1): without it the run fails at
+/// t = 41 s (10.4 t_c) with a 50 % density deviation, heavy points entering the drop along the
+/// lattice axes from t = 24 s after the largest speed has grown exponentially from t = 12 s.
+/// With it (measured by this test, 20 t_c = 79 s, 183 194 steps, sampled every t_c / 10):
+/// kinetic energy peak 1.39e-3 J/m, 3.18e-7 J/m over the last quarter, max |rho/rho0 - 1|
+/// 1.23 %, no point outside, mass error 0; `pddo run` of the same scene (outputs every 1 s):
+/// largest speed 1.1e-4 to 1.8e-4 m/s after t = 8 s.
 #[test]
-#[ignore = "issue 3 target not met: the light drop fails at t = 41 s (10.4 capillary times) with a 50 % density deviation (heavy points enter it along the lattice axes from t = 24 s); 1.9e8 point-steps"]
 fn density_ratio_1000_with_surface_tension() {
     static_drop(
-        "density ratio 1000 (outer 1000, drop 1.2), density-weighted colour",
+        "density ratio 1000 (outer 1000, drop 1.2), density-weighted colour, density diffusion 0.1",
         &[
             "fluids.outer.density=1000.0",
             "fluids.drop.density=1.2",
             "effects.surface_tension.colour=\"density-weighted\"",
+            "numerics.density_diffusion=0.1",
         ],
         1.0,
         1000.0,
@@ -79,7 +87,7 @@ fn hundred_times_the_surface_tension() {
 }
 
 #[test]
-#[ignore = "issue 8 target not met: stable, but max |rho/rho0 - 1| reaches 3.11 % at t = 6.7 s (17 t_c) with the Eq. 34 sound speeds"]
+#[ignore = "issue 8 target not met: stable, but max |rho/rho0 - 1| reaches 3.11 % at t = 6.7 s (17 t_c) with the Eq. 34 sound speeds (3.04 % at 2.0 s with density diffusion 0.5)"]
 fn low_viscosity() {
     // mu / 100: Ohnesorge number mu_outer / sqrt(rho_outer gamma R) = 0.0063
     static_drop(
@@ -91,14 +99,16 @@ fn low_viscosity() {
     );
 }
 
+/// With the density diffusion at delta = 0.1 (measured: max |rho/rho0 - 1| 1.81, 1.43, 2.64,
+/// 1.91, 1.28 % for seeds 1-5; kinetic energy peaks 1.4-1.9e-3 J/m, 1.7-2.4e-6 J/m over the
+/// last quarter). Without it seed 1 reaches 3.09 % at t = 0.99 s (2.5 t_c).
 #[test]
-#[ignore = "issue 8 target not met: seed 1 reaches max |rho/rho0 - 1| = 3.09 % at t = 0.99 s (2.5 t_c) with the Eq. 34 sound speeds"]
 fn randomly_perturbed_lattices() {
     for seed in 1..=5 {
         let perturbation = format!("initial.perturbation={{ amplitude = 0.2, seed = {seed} }}");
         static_drop(
             &format!("lattice perturbed by 0.2 dx, seed {seed}"),
-            &[&perturbation],
+            &[&perturbation, "numerics.density_diffusion=0.1"],
             1.0,
             10.0,
             5.0,
@@ -107,7 +117,7 @@ fn randomly_perturbed_lattices() {
 }
 
 #[test]
-#[ignore = "issue 8 target not met: the R/dx 4 drop reaches max |rho/rho0 - 1| = 3.77 % at t = 17 s (about 44 000 steps)"]
+#[ignore = "issue 8 target not met: the R/dx 4 drop reaches max |rho/rho0 - 1| = 3.77 % at t = 17 s (about 44 000 steps); with density diffusion 0.1 3.16 % at 2.0 s, with 0.5 it blows up at 1.1 s"]
 fn hundred_thousand_steps_of_a_static_drop() {
     // a small drop (R/dx = 4 in a 16 x 16 box: 256 points) so that 1e5 steps take a minute
     let record = run_checked(
@@ -132,7 +142,7 @@ fn hundred_thousand_steps_of_a_static_drop() {
 }
 
 #[test]
-#[ignore = "issue 8 target not met: every point stays in the box, but max |rho/rho0 - 1| reaches 4.0 % at t = 0.048 s (0.8 t_r) at the contact line"]
+#[ignore = "issue 8 target not met: every point stays in the box, but max |rho/rho0 - 1| reaches 4.0 % at t = 0.048 s (0.8 t_r) at the contact line (3.01 % at 0.072 s with density diffusion 0.5)"]
 fn sessile_drop_with_wetting_and_marangoni() {
     // U_r = |dgamma/dT| G R / mu_outer = 0.024 m/s (see the scene); the bound lets every point
     // of the box move at 5 U_r
