@@ -53,8 +53,9 @@
 //! pressure alone fails at 0.055 s, the diffusion alone at 0.067 s (the liquid foot is compressed
 //! by 13 % and lifts off the wall, and the gas runs in under it); both together ran the whole
 //! second, with gas points dipping up to 0.74 mm behind the wall surface near the feet; with the
-//! wall-gap term as well every point stays in the box, but the liquid foot runs out along the
-//! wall as a film and the run stops at t = 0.33 s (a 50 % density deviation at its tip).
+//! wall-gap term as well every point stays in the box, but the run stops with a 50 % density
+//! deviation (at t = 0.33 s with a liquid film at the foot; on the current code at 0.20 s, the
+//! gas point next to each foot drawn in under the liquid along the wall).
 //! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense (10 |v|max)^2), eta = 0.01, where
 //! Delta p is the largest of gamma / R (2D Young–Laplace of the largest drop, R its area-equivalent
 //! radius) and rho_dense |g| Ly; each fluid without `sound_speed` gets c0 = sqrt(B / rho0). When
