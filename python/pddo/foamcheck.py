@@ -602,6 +602,13 @@ def marangoni_traction(result: ThermoResult, problem: FoamProblem, i: int = -1) 
     }
 
 
+def plateau(t_star, u_star) -> float:
+    """Mean U* over 1 <= t* <= 2 (NaN when the run does not reach t* = 1)."""
+    t, u = np.asarray(t_star, dtype=float), np.asarray(u_star, dtype=float)
+    window = (t >= 1 - 1e-9) & (t <= 2 + 1e-9)
+    return float(u[window].mean()) if window.any() else float("nan")
+
+
 def migration(result: ThermoResult, problem: FoamProblem) -> dict:
     """U* = (u_drop . e_G) / U_r against t* = t / t_r (spec §6.5; src/effects/marangoni.rs):
     u_drop the alpha-weighted mean velocity, U_r = |dsigma/dT| |G| R / mu_outer with R the
@@ -617,7 +624,6 @@ def migration(result: ThermoResult, problem: FoamProblem) -> dict:
     centroid = weight @ result.centres / mass[:, None]
     u_star = velocity @ direction / scale
     t_star = result.times * scale / radius
-    window = (t_star >= 1 - 1e-9) & (t_star <= 2 + 1e-9)
     return {
         "radius": radius,
         "velocity_scale": scale,
@@ -625,7 +631,7 @@ def migration(result: ThermoResult, problem: FoamProblem) -> dict:
         "t_star": t_star.tolist(),
         "u_star": u_star.tolist(),
         "centroid": centroid.tolist(),
-        "plateau": float(u_star[window].mean()) if window.any() else float("nan"),
+        "plateau": plateau(t_star, u_star),
         "area_change": float(mass[-1] / mass[0] - 1),
     }
 

@@ -29,7 +29,7 @@ import numpy as np
 import pddo
 
 from .crosscheck import write_report
-from .foamcheck import SolverFailure, migration, read_thermocapillary, run_case
+from .foamcheck import SolverFailure, migration, plateau, read_thermocapillary, run_case
 from .openfoam import FoamProblem, write_case
 
 
@@ -39,13 +39,6 @@ def number(kind, option: str, text: str):
         return kind(text)
     except ValueError:
         raise ValueError(f"{option}: {text.strip()!r} is not a {'whole number' if kind is int else 'number'}") from None
-
-
-def plateau(t_star, u_star) -> float:
-    """Mean U* over 1 <= t* <= 2 (NaN when the run does not reach t* = 1)."""
-    t, u = np.asarray(t_star, dtype=float), np.asarray(u_star, dtype=float)
-    window = (t >= 1 - 1e-9) & (t <= 2 + 1e-9)
-    return float(u[window].mean()) if window.any() else float("nan")
 
 
 def run_openfoam(scene, cells: int, out: Path, progress: bool) -> dict:
