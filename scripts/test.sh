@@ -5,10 +5,23 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 cargo build --release --locked
 cargo test --release --locked
-# the long validation runs (ignored in a plain `cargo test`); the ignored tests not named here
-# are targets not met yet (see their reasons)
+# The long validation runs (ignored in a plain `cargo test`) run beside the Python checks, whose
+# OpenFOAM runs are serial and leave a core free; the ignored tests not named here are targets
+# not met yet (see their reasons).
+long_log=$(mktemp)
 cargo test --release --locked --test suite -- --ignored \
     static_drop_at_r_over_dx_32 square_droplet_relaxes_to_the_laplace_circle \
     thermocapillary_migration_reaches_the_confined_plateau \
-    density_ratio_1000_migration_stays_stable
-PDDO_BIN="$PWD/target/release/pddo" .venv/bin/python -m pytest -q tests/python
+    density_ratio_1000_migration_stays_stable >"$long_log" 2>&1 &
+long=$!
+python_status=0
+PDDO_BIN="$PWD/target/release/pddo" .venv/bin/python -m pytest -q tests/python || python_status=$?
+long_status=0
+wait "$long" || long_status=$?
+echo "== the long validation runs (cargo test --test suite -- --ignored ...) =="
+cat "$long_log"
+rm -f "$long_log"
+if [ "$python_status" -ne 0 ] || [ "$long_status" -ne 0 ]; then
+    echo "failed: Python checks exit $python_status, long validation runs exit $long_status" >&2
+    exit 1
+fi

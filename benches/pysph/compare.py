@@ -39,8 +39,10 @@ GAMMA = 1.0
 BOX = 1.0
 
 # pddo on PySPH's example physics (pysph.examples.surface_tension.square_droplet):
-# rho0 = 1 everywhere, nu = 0.2 (mu = 0.2), c0 = 20, sigma = 1, periodic in x and y.
+# rho0 = 1 everywhere, nu = 0.2 (mu = 0.2), c0 = 20, sigma = 1, periodic in x and y, and no
+# density diffusion (the example has none).
 PYSPH_PHYSICS = [
+    "numerics.density_diffusion=0.0",
     'domain.periodic=["x","y"]',
     "fluids.outer.density=1.0",
     "fluids.outer.viscosity=0.2",

@@ -38,16 +38,31 @@
 //!   the wall. Measured (`tests/stability/scenes/sessile_marangoni.toml`): without it the drop
 //!   point at the contact line sinks through the bottom wall at t = 0.018 s (the Marangoni and
 //!   normal forces at the foot, 0.02 m/s into the wall); with it no point leaves the box.
+//!
 //! Density diffusion within each phase (`numerics.density_diffusion` = delta, default 0;
 //! delta-SPH, Antuono et al. 2010 with the gradient correction that keeps a linear density, and
 //! per phase as Hammani et al. 2020 for multiphase flows):
 //!   drho_i/dt += delta c0_i (delta_h / 2) sum_{j same phase}
 //!                 2 [rho_j - rho_i - (G_i + G_j) . xi_ij / 2] (xi_ij . g1_ij) V_j / |xi_ij|^2,
-//! G the same-phase least-squares density gradients, delta_h the horizon (2 (xi . g1) / |xi|^2 is
-//! the PDDO form of the Brookshaw Laplacian). It damps the point-to-point pressure noise (spec
+//! G the same-phase density gradients (the PDDO gradient on a family of one phase, exact for a
+//! linear density; a weighted least-squares fit over the same-phase fluid members elsewhere),
+//! delta_h the horizon (2 (xi . g1) / |xi|^2 is the PDDO form of the Brookshaw Laplacian); with
+//! the trapezoidal correction it vanishes on quadratic densities too, so in the bulk it acts as
+//! a fourth-order filter. It costs 6-7 ms of a 36 ms step of the square droplet at dx = 0.00625
+//! on 2 threads (10 ms with the least-squares fit everywhere). It damps the point-to-point pressure noise (spec
 //! §6.3: +-10 Pa between neighbours near the contact line) and leaves every density linear within
 //! a phase, hydrostatic profiles included, unchanged; it never mixes the phases, so the Laplace
 //! jump is kept.
+//! Why it is off by default: inside the interface band the density carries the pressure profile
+//! that balances the surface force, which is not linear, and diffusing it drives a steady flow
+//! whose speed ~ delta Delta p / (rho c0) does not fall with resolution. Measured on
+//! `cases/static_drop.toml` (R/dx 16): max speed at t = 1 s 0.92e-3 m/s without the diffusion,
+//! 2.0e-3 with delta = 0.1 (flat from 0.6 s on), and Ca at one capillary time 4.96e-3 at R/dx 8
+//! and 5.18e-3 at 16 (rising). Correcting the residual by the balance gradient (rho b + f) / c0^2
+//! did not change it (2.3e-3 at 1 s); leaving the band out of the diffusion does (0.97e-3), but
+//! then the density ratio 1000 drop of `tests/stability` fails at t = 23.7 s, as without the
+//! diffusion. So the scenes that need it say so: the §6.1 square droplet (its density deviation
+//! 1.17 % -> 0.62 %), the density ratio 1000 drop, the §6.3 wetting scenes.
 //! Measured on spec §6.3 at dx = 2e-3 (issue 4, `cases/wetting_90.toml` with delta = 0.1): the
 //! fitted fictitious pressures let a gas point through the bottom wall at t = 0.049 s; the ghost
 //! pressure alone fails at 0.055 s, the diffusion alone at 0.067 s (the liquid foot is compressed
@@ -56,6 +71,7 @@
 //! wall-gap term as well every point stays in the box, but the run stops with a 50 % density
 //! deviation (at t = 0.33 s with a liquid film at the foot; on the current code at 0.20 s, the
 //! gas point next to each foot drawn in under the liquid along the wall).
+//!
 //! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense (10 |v|max)^2), eta = 0.01, where
 //! Delta p is the largest of gamma / R (2D Young–Laplace of the largest drop, R its area-equivalent
 //! radius) and rho_dense |g| Ly; each fluid without `sound_speed` gets c0 = sqrt(B / rho0). When
@@ -230,8 +246,22 @@ impl FlowModel {
         let coefficient = self.density_diffusion;
         if coefficient > 0.0 {
             gradient.resize(n_fluid, Vec2::zeros());
+            let phase = &points.phase;
             gradient.par_iter_mut().enumerate().for_each(|(i, out)| {
-                *out = same_phase_gradient(points, neighbours.of(i), density, i);
+                let members = neighbours.of(i);
+                let own_phase_only = members
+                    .iter()
+                    .all(|&j| (j as usize) < n_fluid && phase[j as usize] == phase[i]);
+                *out = if own_phase_only {
+                    // the PDDO gradient, exact for linear fields on a family of one phase
+                    neighbours
+                        .range(i)
+                        .zip(members)
+                        .map(|(b, &j)| (density[j as usize] - density[i]) * g[b])
+                        .sum()
+                } else {
+                    same_phase_gradient(points, members, density, i)
+                };
             });
         }
         let gradient: &[Vec2] = gradient;

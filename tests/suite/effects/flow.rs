@@ -121,19 +121,12 @@ fn square_droplet() -> (f64, f64, f64, f64, f64) {
 #[test]
 #[ignore = "long (32 000 steps, about 6 min); CI runs it (scripts/test.sh)"]
 fn square_droplet_relaxes_to_the_laplace_circle() {
-    let (radius, roundness, jump, _, mass) = square_droplet();
+    let (radius, roundness, jump, deviation, mass) = square_droplet();
     assert!((radius / 0.33851 - 1.0).abs() < 0.005, "{radius}");
     assert!(roundness < 0.02, "{roundness}");
     assert!((jump / 2.954 - 1.0).abs() < 0.03, "{jump}");
-    assert!(mass < 1e-12, "{mass}");
-}
-
-#[test]
-#[ignore = "issue 3 target not met: 1.20 % for t >= 1.5 s, in the interface band (bulk 0.62 %); \
-            4.8 % at t = 0.04 s at the corners, where gamma kappa is several times the Laplace jump"]
-fn square_droplet_density_deviation_stays_under_one_percent() {
-    let (_, _, _, deviation, _) = square_droplet();
     assert!(deviation < 0.01, "{deviation}");
+    assert!(mass < 1e-12, "{mass}");
 }
 
 /// Max |u - u_exact(y)| / max |u_exact| over the fluid points, and |v| max / max |u_exact|.
