@@ -4,24 +4,26 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 cargo build --release --locked
-cargo test --release --locked
-# The long validation runs (ignored in a plain `cargo test`) run beside the Python checks, whose
-# OpenFOAM runs are serial and leave a core free; the ignored tests not named here are targets
-# not met yet (see their reasons).
+cargo test --release --locked --no-run
+# The long validation runs (ignored in a plain `cargo test`) run beside the rest, so that the
+# tail of each test binary (one long test on one core) leaves no core idle (one thread each, so
+# that the two do not oversubscribe the cores); the ignored tests
+# not named here are targets not met yet (see their reasons).
 long_log=$(mktemp)
-cargo test --release --locked --test suite -- --ignored \
+RAYON_NUM_THREADS=1 cargo test --release --locked --test suite -- --ignored \
     static_drop_at_r_over_dx_32 square_droplet_relaxes_to_the_laplace_circle \
     thermocapillary_migration_reaches_the_confined_plateau \
     density_ratio_1000_migration_stays_stable >"$long_log" 2>&1 &
 long=$!
-python_status=0
-PDDO_BIN="$PWD/target/release/pddo" .venv/bin/python -m pytest -q tests/python || python_status=$?
+status=0
+cargo test --release --locked || status=$?
+PDDO_BIN="$PWD/target/release/pddo" .venv/bin/python -m pytest -q tests/python || status=$?
 long_status=0
 wait "$long" || long_status=$?
 echo "== the long validation runs (cargo test --test suite -- --ignored ...) =="
 cat "$long_log"
 rm -f "$long_log"
-if [ "$python_status" -ne 0 ] || [ "$long_status" -ne 0 ]; then
-    echo "failed: Python checks exit $python_status, long validation runs exit $long_status" >&2
+if [ "$status" -ne 0 ] || [ "$long_status" -ne 0 ]; then
+    echo "failed: cargo test / pytest exit $status, long validation runs exit $long_status" >&2
     exit 1
 fi
