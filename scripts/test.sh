@@ -5,10 +5,10 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 cargo build --release --locked
 cargo test --release --locked --no-run
-# The long validation runs (ignored in a plain `cargo test`) run beside the rest, so that the
-# tail of each test binary (one long test on one core) leaves no core idle (one thread each, so
-# that the two do not oversubscribe the cores); the ignored tests
-# not named here are targets not met yet (see their reasons).
+# The long validation runs (ignored in a plain `cargo test`) run beside the rest, one thread
+# each so that the cores are not oversubscribed: the tail of each test binary (one long test on
+# one core) then leaves no core idle. The ignored tests not named here are targets not met yet
+# (see their reasons).
 long_log=$(mktemp)
 RAYON_NUM_THREADS=1 cargo test --release --locked --test suite -- --ignored \
     static_drop_at_r_over_dx_32 square_droplet_relaxes_to_the_laplace_circle \

@@ -49,10 +49,11 @@
 //! delta_h the horizon (2 (xi . g1) / |xi|^2 is the PDDO form of the Brookshaw Laplacian); with
 //! the trapezoidal correction it vanishes on quadratic densities too, so in the bulk it acts as
 //! a fourth-order filter. It costs 6-7 ms of a 36 ms step of the square droplet at dx = 0.00625
-//! on 2 threads (10 ms with the least-squares fit everywhere). It damps the point-to-point pressure noise (spec
-//! §6.3: +-10 Pa between neighbours near the contact line) and leaves every density linear within
-//! a phase, hydrostatic profiles included, unchanged; it never mixes the phases, so the Laplace
-//! jump is kept.
+//! on 2 threads (10 ms with the least-squares fit everywhere). It damps the point-to-point
+//! pressure noise (spec §6.3: +-10 Pa between neighbours near the contact line) and leaves every
+//! density linear within a phase, hydrostatic profiles included, unchanged; it never mixes the
+//! phases, so the Laplace jump is kept.
+//!
 //! Why it is off by default: inside the interface band the density carries the pressure profile
 //! that balances the surface force, which is not linear, and diffusing it drives a steady flow
 //! whose speed ~ delta Delta p / (rho c0) does not fall with resolution. Measured on
@@ -254,11 +255,7 @@ impl FlowModel {
                     .all(|&j| (j as usize) < n_fluid && phase[j as usize] == phase[i]);
                 *out = if own_phase_only {
                     // the PDDO gradient, exact for linear fields on a family of one phase
-                    neighbours
-                        .range(i)
-                        .zip(members)
-                        .map(|(b, &j)| (density[j as usize] - density[i]) * g[b])
-                        .sum()
+                    operators.gradient_at(neighbours, 0, density, i)
                 } else {
                     same_phase_gradient(points, members, density, i)
                 };
