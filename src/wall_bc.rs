@@ -133,7 +133,7 @@ impl WallStencil {
         let outcome: Vec<(bool, u8)> = rows
             .into_par_iter()
             .enumerate()
-            .map(|(r, row)| {
+            .map_init(Vec::new, |basis, (r, row)| {
                 let xi = x[n_fluid + r];
                 let members = neighbours.of(r);
                 let mut sum = 0.0;
@@ -161,8 +161,9 @@ impl WallStencil {
                     return (true, phase);
                 }
                 // a row whose members span no plane keeps the weighted average
-                let _ = fit_at(xm, h, members, &bond, |j| points.phase[j as usize] == phase, row)
-                    || (restrict.is_none() && fit_at(xm, h, members, &bond, |_| true, row));
+                let same_phase = |j: u32| points.phase[j as usize] == phase;
+                let _ = fit_at(xm, h, members, &bond, same_phase, row, basis)
+                    || (restrict.is_none() && fit_at(xm, h, members, &bond, |_| true, row, basis));
                 (true, phase)
             })
             .collect();
@@ -193,8 +194,8 @@ impl WallStencil {
 
 /// Replace the weights `row` by the coefficients of a linear least-squares fit of the members,
 /// weighted by a Gaussian of width `h` around `xm` and evaluated at `xm`; `bond(xm, j)` is the
-/// bond from `xm` to member j. Returns false (and leaves the weights) if the members span no
-/// plane.
+/// bond from `xm` to member j; `basis` is scratch. Returns false (and leaves the weights) if the
+/// members span no plane.
 fn fit_at(
     xm: Vec2,
     h: f64,
@@ -202,17 +203,16 @@ fn fit_at(
     bond: &impl Fn(Vec2, u32) -> Vec2,
     include: impl Fn(u32) -> bool,
     row: &mut [f64],
+    basis: &mut Vec<(Vector3<f64>, f64)>,
 ) -> bool {
-    let d = |j: u32| bond(xm, j) / h;
-    let p = |j: u32| Vector3::new(1.0, d(j).x, d(j).y);
-    let w = |j: u32| {
-        if include(j) {
-            (-d(j).norm_squared()).exp()
-        } else {
-            0.0
-        }
-    };
-    let moment: Matrix3<f64> = members.iter().map(|&j| p(j) * p(j).transpose() * w(j)).sum();
+    // the basis [1, d] and the weight of each member, computed once
+    basis.clear();
+    basis.extend(members.iter().map(|&j| {
+        let d = bond(xm, j) / h;
+        let w = if include(j) { (-d.norm_squared()).exp() } else { 0.0 };
+        (Vector3::new(1.0, d.x, d.y), w)
+    }));
+    let moment: Matrix3<f64> = basis.iter().map(|(p, w)| p * p.transpose() * *w).sum();
     let Some(inverse) = moment.try_inverse() else {
         return false;
     };
@@ -221,8 +221,8 @@ fn fit_at(
         return false;
     }
     let e0 = inverse.row(0).transpose();
-    for (a, &j) in row.iter_mut().zip(members) {
-        *a = w(j) * e0.dot(&p(j));
+    for (a, (p, w)) in row.iter_mut().zip(basis.iter()) {
+        *a = w * e0.dot(p);
     }
     true
 }
