@@ -54,6 +54,8 @@ pub struct Request {
     pub radius_tolerance: f64,
     /// openfoam: largest relative difference of the late pressure jumps.
     pub jump_tolerance: f64,
+    /// openfoam: passes of the smoothed CSF curvature (0: interFoam's own).
+    pub curvature_smoothing: u32,
     pub quiet: bool,
 }
 
@@ -93,6 +95,7 @@ pub fn arguments(request: &Request) -> Vec<String> {
     if request.solvers == Solvers::Openfoam {
         args.push(format!("--radius-tolerance={:e}", request.radius_tolerance));
         args.push(format!("--jump-tolerance={:e}", request.jump_tolerance));
+        args.push(format!("--curvature-smoothing={}", request.curvature_smoothing));
     } else {
         args.push(format!("--tolerance={:e}", request.tolerance));
         args.push(format!("--metric={}", request.metric));

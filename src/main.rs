@@ -77,6 +77,10 @@ enum Command {
         /// openfoam: largest relative difference of the late pressure jumps.
         #[arg(long, default_value_t = 0.05)]
         jump_tolerance: f64,
+        /// openfoam: N > 0 runs interThermocapillaryFoam (isothermal) with the CSF curvature of
+        /// alpha smoothed N times, instead of interFoam (no wetting walls).
+        #[arg(long, default_value_t = 0)]
+        curvature_smoothing: u32,
         /// Python interpreter with the pddo package (default: PDDO_PYTHON, else .venv/bin/python).
         #[arg(long)]
         python: Option<PathBuf>,
@@ -161,6 +165,7 @@ fn main() -> ExitCode {
             steps_per_output,
             radius_tolerance,
             jump_tolerance,
+            curvature_smoothing,
             python,
             quiet,
         } => crosscheck(
@@ -175,6 +180,7 @@ fn main() -> ExitCode {
                 steps_per_output,
                 radius_tolerance,
                 jump_tolerance,
+                curvature_smoothing,
                 quiet,
             },
             python,

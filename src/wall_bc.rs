@@ -209,7 +209,11 @@ fn fit_at(
     basis.clear();
     basis.extend(members.iter().map(|&j| {
         let d = bond(xm, j) / h;
-        let w = if include(j) { (-d.norm_squared()).exp() } else { 0.0 };
+        let w = if include(j) {
+            (-d.norm_squared()).exp()
+        } else {
+            0.0
+        };
         (Vector3::new(1.0, d.x, d.y), w)
     }));
     let moment: Matrix3<f64> = basis.iter().map(|(p, w)| p * p.transpose() * *w).sum();

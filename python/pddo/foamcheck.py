@@ -5,6 +5,10 @@ For each resolution (``--cells N``: N cells across Lx for interFoam and pddo dx 
 the scene's spacing) the scene is written as an interFoam case (``pddo.openfoam``) into
 ``OUT/openfoam-N/``, run there serially (its ``Allrun``), read back with foamlib (cell centres C,
 volumes V, alpha, U, p at every written time), and run by pddo (``pddo.run``, into ``OUT/pddo-N/``).
+With ``--curvature-smoothing N`` (N > 0, no wetting walls) the case runs interThermocapillaryFoam
+instead, isothermal, whose CSF curvature is that of alpha smoothed N times by the cell-face-cell
+average (Lafaurie et al. 1994; ``foam-cases/README.md``): interFoam's curvature of the sharp MULES
+alpha underestimates 1 / R by about 12 % at every resolution (Francois et al. 2006).
 
 Interface figures, at every output time, of the drop phase (the scene's second fluid, alpha1):
 
@@ -287,16 +291,16 @@ def late_mean(times, values, end_time: float) -> float:
     return float(values[late].mean()) if late.any() else float("nan")
 
 
-def resolution(scene, cells: int, out: Path, progress: bool) -> dict:
+def resolution(scene, cells: int, out: Path, progress: bool, curvature_smoothing: int = 0) -> dict:
     """Generate, run both solvers and compare at one resolution."""
-    problem = FoamProblem.from_scene(scene, cells, thermal=False)
+    problem = FoamProblem.from_scene(scene, cells, thermal=False, curvature_smoothing=curvature_smoothing)
     case = out / f"openfoam-{cells}"
     if case.exists():
         shutil.rmtree(case)  # the time directories of an earlier run would be read back
     write_case(problem, case)
     if progress:
         print(f"crosscheck: openfoam {problem.cells[0]}x{problem.cells[1]} cells in {case}", file=sys.stderr, flush=True)
-    seconds, execution = run_case(case, problem.end_time, progress)
+    seconds, execution = run_case(case, problem.end_time, progress, problem.solver)
     foam = read_case(case, problem, seconds, execution)
     if progress:
         print(f"crosscheck: openfoam done in {seconds:.1f} s; pddo dx = {problem.spacing:.4e} m", file=sys.stderr, flush=True)
@@ -415,11 +419,14 @@ def plots(run: dict, sigma: float, out: Path) -> list[str]:
 
 
 def markdown(report: dict) -> str:
+    solver = report["openfoam_solver"]
+    if report["curvature_smoothing"]:
+        solver += f" (CSF curvature of alpha smoothed {report['curvature_smoothing']} times)"
     lines = [
         f"# OpenFOAM cross-check: {report['scene']}",
         "",
         f"Scene `{report['source']}`{' with ' + ', '.join(report['overrides']) if report['overrides'] else ''}: "
-        f"interFoam (OpenFOAM v1912, serial) and pddo to {report['end_time']:g} s. Drop = `{report['drop']}` "
+        f"{solver} (OpenFOAM v1912, serial) and pddo to {report['end_time']:g} s. Drop = `{report['drop']}` "
         f"(alpha1); late jump = mean over t >= {LATE:g} end_time.",
         "",
         "| cells | dx (m) | R OpenFOAM (m) | R pddo (m) | R diff | jump OpenFOAM (Pa) | jump pddo (Pa) | late jump OpenFOAM | late jump pddo | jump diff | interface distance mean / max (cells) | OpenFOAM s | pddo s |",
@@ -473,6 +480,12 @@ def main(argv=None) -> int:
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--radius-tolerance", type=float, default=0.005, help="relative (default 0.005)")
     parser.add_argument("--jump-tolerance", type=float, default=0.05, help="relative (default 0.05)")
+    parser.add_argument(
+        "--curvature-smoothing",
+        type=int,
+        default=0,
+        help="N > 0: interThermocapillaryFoam with the CSF curvature of alpha smoothed N times (default 0: interFoam)",
+    )
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
@@ -480,13 +493,13 @@ def main(argv=None) -> int:
             if not (getattr(args, key) > 0):
                 raise ValueError(f"--{key.replace('_', '-')}: must be positive, got {getattr(args, key)}")
         base = pddo.Scene.load(args.scene, args.overrides)
-        FoamProblem.from_scene(base, thermal=False)
+        FoamProblem.from_scene(base, thermal=False, curvature_smoothing=args.curvature_smoothing)
         cells = [int(c) for c in args.cells.split(",") if c.strip()] or [int(round(base.domain["size"][0] / base.domain["spacing"]))]
         scenes = []
         for n in cells:
             scene = pddo.Scene.load(args.scene, args.overrides)
             scene.set("domain.spacing", base.domain["size"][0] / n)
-            FoamProblem.from_scene(scene, n, thermal=False)
+            FoamProblem.from_scene(scene, n, thermal=False, curvature_smoothing=args.curvature_smoothing)
             scenes.append((n, scene))
     except (pddo.SceneError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
@@ -496,7 +509,7 @@ def main(argv=None) -> int:
     runs = []
     try:
         for n, scene in scenes:
-            runs.append(resolution(scene, n, out, progress=not args.quiet))
+            runs.append(resolution(scene, n, out, not args.quiet, args.curvature_smoothing))
     except (SolverFailure, pddo.NumericalFailure) as e:
         print(f"error: {e}", file=sys.stderr)
         return 3
@@ -515,6 +528,8 @@ def main(argv=None) -> int:
         "sigma": problem.sigma,
         "radius_tolerance": args.radius_tolerance,
         "jump_tolerance": args.jump_tolerance,
+        "openfoam_solver": problem.solver,
+        "curvature_smoothing": args.curvature_smoothing,
         "passed": passed,
         "resolutions": [{k: v for k, v in r.items() if k != "_plot"} for r in runs],
     }

@@ -108,10 +108,18 @@ class FoamProblem:
     wetting: dict | None  # {"theta0": degrees through alpha1, "walls": [...]}
     thermal: dict | None = None  # heat + Marangoni for interThermocapillaryFoam, see thermal_of
     flow: bool = True  # False: PIMPLE frozenFlow (heat and the force on the fixed interface)
+    curvature_smoothing: int = 0  # passes of the smoothed CSF curvature (interThermocapillaryFoam)
 
     @staticmethod
-    def from_scene(scene, cells: int | None = None, thermal: bool = True) -> "FoamProblem":
+    def from_scene(
+        scene, cells: int | None = None, thermal: bool = True, curvature_smoothing: int = 0
+    ) -> "FoamProblem":
         """Read a ``pddo.Scene``; ``cells`` across Lx (default Lx / the scene's spacing).
+
+        ``curvature_smoothing`` N > 0 writes the case for interThermocapillaryFoam with the CSF
+        curvature of alpha1 smoothed N times (``curvatureSmoothing N``); a scene without heat is
+        then isothermal (``isothermal``). Refused with wetting walls, whose contact-angle
+        correction the smoothed normal skips.
 
         With ``thermal`` (the default) a scene with ``[effects.heat]`` (and ``[effects.marangoni]``)
         is written for interThermocapillaryFoam; without it such a scene is refused (the drop
@@ -162,6 +170,13 @@ class FoamProblem:
                 "theta0": angle if w["fluid"] == fluids[1]["name"] else 180.0 - angle,
                 "walls": list(w["walls"]),
             }
+        if curvature_smoothing < 0 or int(curvature_smoothing) != curvature_smoothing:
+            raise ValueError(f"{source}: --curvature-smoothing: a whole number >= 0, got {curvature_smoothing}")
+        if curvature_smoothing and wetting is not None:
+            raise ValueError(
+                f"{source}: --curvature-smoothing: the smoothed curvature skips the contact-angle walls "
+                "of effects.wetting; use 0 with wetting"
+            )
         walls = {side: scene.walls[side]["velocity"] for side in SIDES if side in scene.walls}
         run = scene.run
         flow = "flow" in effects
@@ -184,8 +199,9 @@ class FoamProblem:
             output_interval=float(run["output_interval"]),
             horizon=float(domain["horizon"]),
             wetting=wetting,
-            thermal=thermal_of(scene) if heat else None,
+            thermal=thermal_of(scene) if heat else (isothermal() if curvature_smoothing else None),
             flow=flow,
+            curvature_smoothing=curvature_smoothing,
         )
 
     @property
@@ -255,6 +271,19 @@ class FoamProblem:
             rho = sum(f["density"] for f in self.fluids)
             limit = min(limit, 0.5 * math.sqrt(rho * self.spacing**3 / (4 * math.pi * sigma)))
         return limit
+
+
+def isothermal() -> dict:
+    """The thermal data of a scene without heat run by interThermocapillaryFoam (for its smoothed
+    curvature): a uniform T = 0 with insulated walls stays uniform whatever cp and k (1 here:
+    k = 0 would make the harmonic face conductivity 0/0), and dsigma/dT = 0."""
+    return {
+        "walls": {side: None for side in SIDES},
+        "initial": 0.0,
+        "phases": [{"cp": 1.0, "kappa": 1.0}, {"cp": 1.0, "kappa": 1.0}],
+        "dsigma_dT": 0.0,
+        "T0": 0.0,
+    }
 
 
 def thermal_of(scene) -> dict:
@@ -523,7 +552,7 @@ def transport_properties(problem: FoamProblem) -> str:
         text += (
             f"dSigmadT        {_number(thermal['dsigma_dT'])};\n"
             f"TSigma0         {_number(thermal['T0'])};\n"
-            "curvatureSmoothing 0;\n"
+            f"curvatureSmoothing {problem.curvature_smoothing};\n"
         )
     return text
 

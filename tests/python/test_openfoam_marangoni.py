@@ -2,12 +2,14 @@
 interThermocapillaryFoam (foam-cases/solvers/, interFoam + the energy equation of spec Eq. 48 +
 the Marangoni force of Eq. 83 with sigma(T) of Eq. 25), `pddo.openfoam` writes heat + Marangoni
 scenes for it, and the flat interface of spec §6.4 (cases/marangoni_layer.toml) run by it gives
-the traction |dsigma/dT| |grad T|. The migration of spec §6.5 runs at R/dx 8."""
+the traction |dsigma/dT| |grad T|. The migration of spec §6.5 runs at R/dx 8. Its smoothed CSF
+curvature (`curvatureSmoothing`) serves the drop cross-check of scenes without heat too."""
 
 import json
 import os
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +22,7 @@ from pddo.openfoam import FoamProblem
 REPO = Path(__file__).resolve().parents[2]
 SOLVER = "interThermocapillaryFoam"
 CACHE_BIN = REPO / ".openfoam-src/bin"
+PDDO_BIN = Path(os.environ.get("PDDO_BIN", REPO / "target/release/pddo"))
 FOAM_ENV = dict(
     os.environ,
     WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"),
@@ -200,3 +203,40 @@ def test_migration_of_both_solvers_at_r_over_dx_8(tmp_path):
     assert abs(foam["area_change"]) < 1e-4
     assert (out / "migration.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "plateau difference" in (out / "report.md").read_text()
+
+
+def test_curvature_smoothing_writes_an_isothermal_case_and_refuses_wetting():
+    drop = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/static_drop.toml"), 32, thermal=False, curvature_smoothing=8)
+    assert drop.solver == SOLVER and drop.curvature_smoothing == 8
+    files = openfoam.case_files(drop)
+    transport = files["constant/transportProperties"]
+    assert "curvatureSmoothing 8;" in transport and "dSigmadT        0;" in transport and "sigma           1;" in transport
+    assert "internalField   uniform 0;" in files["0/T"] and files["0/T"].count("zeroGradient") == 4
+    assert f"step {SOLVER} {SOLVER}" in files["Allrun"]
+    # without smoothing the same scene stays an interFoam case
+    assert FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/static_drop.toml"), 32, thermal=False).solver == "interFoam"
+    with pytest.raises(ValueError, match=r"wetting_90.toml: --curvature-smoothing: the smoothed curvature skips"):
+        FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/wetting_90.toml"), thermal=False, curvature_smoothing=4)
+    with pytest.raises(ValueError, match=r"static_drop.toml: --curvature-smoothing: a whole number >= 0, got -1"):
+        FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/static_drop.toml"), thermal=False, curvature_smoothing=-1)
+
+
+def test_crosscheck_with_smoothed_curvature_brings_the_static_drop_jumps_within_5_percent(tmp_path):
+    """The static drop at R/dx = 8 (32 x 32 cells, 1 s) through `pddo crosscheck openfoam
+    --curvature-smoothing 8`. Measured: interThermocapillaryFoam's late jump 3.920 Pa (-2.0 % from
+    sigma / R = 4 Pa; interFoam's own curvature gives 3.514 Pa, -12.1 %, and the same solver with
+    smoothing 0 reproduces it), pddo 4.013 Pa: difference -2.3 % (interFoam: -12.4 %)."""
+    solver_available()
+    out = tmp_path / "report"
+    env = dict(FOAM_ENV, PDDO_PYTHON=sys.executable)
+    command = [str(PDDO_BIN), "crosscheck", "openfoam", str(REPO / "cases/static_drop.toml"), "--cells=32"]
+    command += ["--curvature-smoothing=8", "--radius-tolerance=0.02", f"--out={out}", "--quiet"]
+    run = subprocess.run(command, capture_output=True, text=True, timeout=1200, env=env)
+    assert run.returncode == 0, run.stdout + run.stderr
+    report = json.loads((out / "report.json").read_text())
+    assert report["passed"] and report["openfoam_solver"] == SOLVER and report["curvature_smoothing"] == 8
+    (res,) = report["resolutions"]
+    foam = res["summary"]["openfoam"]
+    assert abs(foam["late_pressure_jump"] / 4.0 - 1) < 0.03 and abs(res["jump_difference"]) < 0.05
+    assert (out / f"openfoam-32/log.{SOLVER}").exists()
+    assert "smoothed 8 times" in (out / "report.md").read_text()
