@@ -315,6 +315,9 @@ enum VelocityRule {
     NoSlip(Vec2),
     /// Zero normal velocity, free tangential velocity; the inward wall normal.
     FreeSlip(Vec2),
+    /// Navier slip: the inward wall normal and the tangential factor (L - d) / (L + d) of a
+    /// fictitious point d behind the wall, for the slip length L.
+    Navier(Vec2, f64),
 }
 
 /// Inward unit normal of wall `side`.
@@ -335,7 +338,11 @@ pub fn inward_normal(side: WallSide) -> Vec2 {
 /// compressed point that came closer to the wall than its lattice layer and pulled it in.
 ///
 /// Velocity: no-slip v_i = 2 v_wall - v^_i; free-slip mirrors the normal component,
-/// v_i = v^_i - 2 (v^_i . n) n. Pressure (Eq. 116 with Adami's body-force term, walls at rest):
+/// v_i = v^_i - 2 (v^_i . n) n; Navier slip u_t = L du_t/dn at the wall (Navier 1823; the
+/// regularisation of a moving contact line, Huh & Scriven 1971) takes the tangential velocity
+/// linear through v^_t at the mirror image, a distance d inside, and u_t(0) = L u_t'(0), which
+/// at the fictitious point, d behind the wall, gives v_t (L - d) / (L + d) with the normal
+/// component mirrored as for free slip (L = 0: no-slip; L -> infinity: free slip). Pressure (Eq. 116 with Adami's body-force term, walls at rest):
 /// p_i = p^_i + b . sum_j a_ij rho_j (x_i - x_j), which for the `linear` stencil is the
 /// hydrostatic extrapolation p(x_m) + rho b . (x_i - x_m) from the mirror image.
 ///
@@ -371,16 +378,26 @@ impl FlowWalls {
         extrapolation: WallExtrapolation,
         fluids: usize,
     ) -> FlowWalls {
-        let no_slip = |side: WallSide| !matches!(walls.get(side).velocity, WallVelocity::FreeSlip);
+        let no_slip = |side: WallSide| {
+            matches!(
+                walls.get(side).velocity,
+                WallVelocity::NoSlip | WallVelocity::Moving(_)
+            )
+        };
         let sides: Vec<WallSide> = (0..points.n_wall())
             .map(|r| choose_side(points, r, no_slip))
             .collect();
         let rules = sides
             .iter()
-            .map(|&side| match walls.get(side).velocity {
+            .enumerate()
+            .map(|(r, &side)| match walls.get(side).velocity {
                 WallVelocity::NoSlip => VelocityRule::NoSlip(Vec2::zeros()),
                 WallVelocity::Moving(v) => VelocityRule::NoSlip(Vec2::new(v[0], v[1])),
                 WallVelocity::FreeSlip => VelocityRule::FreeSlip(inward_normal(side)),
+                WallVelocity::NavierSlip(length) => {
+                    let behind = -points.distance_inside(side, points.position[points.n_fluid + r]);
+                    VelocityRule::Navier(inward_normal(side), (length - behind) / (length + behind))
+                }
             })
             .collect();
         let mut walls = FlowWalls {
@@ -415,8 +432,12 @@ impl FlowWalls {
             *v = match (inside, self.rules[r]) {
                 (Some(inside), VelocityRule::NoSlip(wall)) => 2.0 * wall - inside,
                 (Some(inside), VelocityRule::FreeSlip(n)) => inside - 2.0 * inside.dot(&n) * n,
+                (Some(inside), VelocityRule::Navier(n, factor)) => {
+                    let normal = inside.dot(&n) * n;
+                    (inside - normal) * factor - normal
+                }
                 (None, VelocityRule::NoSlip(wall)) => wall,
-                (None, VelocityRule::FreeSlip(_)) => Vec2::zeros(),
+                (None, VelocityRule::FreeSlip(_) | VelocityRule::Navier(..)) => Vec2::zeros(),
             };
         });
     }

@@ -16,7 +16,9 @@ Disc. 5 (2012) 014016 for the method and its validation):
 - ``constant/g``: ``[effects.gravity]`` acceleration (zero without it);
   ``constant/turbulenceProperties``: laminar.
 - ``0/U``: the initial velocity; walls ``noSlip`` (no-slip), ``slip`` (free-slip),
-  ``movingWallVelocity`` (a moving wall [u, v]). ``0/p_rgh``: zero, ``fixedFluxPressure`` on
+  ``movingWallVelocity`` (a moving wall [u, v]), ``partialSlip`` with ``valueFraction`` =
+  (dx/2) / (L + dx/2) (a Navier slip length L: the face velocity L / (L + dx/2) of the cell's,
+  the linear profile through the cell centre with u = L du/dn at the wall). ``0/p_rgh``: zero, ``fixedFluxPressure`` on
   walls. ``0/alpha.DROP``: the cell area fractions of the second fluid, by sub-sampling each cell
   on ``SAMPLES`` x ``SAMPLES`` points painted like the pddo lattice (``pddo.heat.paint``: the
   first fluid everywhere, each region repaints what it covers, in order), which is exact for
@@ -97,7 +99,7 @@ class FoamProblem:
     cells: tuple[int, int]
     fluids: list[dict]  # [outer (fills the box), drop (alpha1)]: name, density, viscosity
     regions: list[dict]
-    walls: dict[str, object]  # side -> "no-slip" | "free-slip" | [u, v]
+    walls: dict[str, object]  # side -> "no-slip" | "free-slip" | [u, v] | {"slip_length": L}
     periodic: list[str]
     gravity: tuple[float, float]
     sigma: float
@@ -564,6 +566,10 @@ def velocity_field(problem: FoamProblem) -> str:
             return "type            noSlip;"
         if velocity == "free-slip":
             return "type            slip;"
+        if isinstance(velocity, dict):
+            half = 0.5 * problem.spacing
+            fraction = half / (velocity["slip_length"] + half)
+            return f"type            partialSlip;\nvalueFraction   uniform {_number(fraction)};\nvalue           uniform (0 0 0);"
         return f"type            movingWallVelocity;\nvalue           uniform {_vector(velocity)};"
 
     return (

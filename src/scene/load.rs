@@ -103,7 +103,7 @@ fn describe(message: &str) -> String {
     }
     if let Some(name) = message.strip_prefix("data did not match any variant of untagged enum ") {
         let expected = match name.trim() {
-            "RawWallVelocity" => "\"no-slip\", \"free-slip\" or a velocity [u, v]",
+            "RawWallVelocity" => "\"no-slip\", \"free-slip\", a velocity [u, v] or { slip_length = L }",
             "RawWallTemperature" => "a temperature in K or \"insulated\"",
             "RawInitialTemperature" => "a temperature in K or a table { value, at, gradient }",
             _ => return message.to_string(),

@@ -15,6 +15,7 @@
 //! [walls.bottom]               # also top, left, right; every table and key optional
 //!                              # (left/right must be absent when periodic in x, bottom/top in y)
 //! velocity = "no-slip"         # "no-slip" (default) | "free-slip" | [u, v] (moving no-slip wall)
+//!                              # | { slip_length = 1e-3 } (Navier slip, m)
 //! temperature = 289.424        # number = Dirichlet (K) | "insulated" (default)
 //! [[fluids]]                   # at least one; the first fills the box
 //! name = "left"
@@ -107,12 +108,21 @@ pub struct RawWall {
     pub temperature: Option<RawWallTemperature>,
 }
 
-/// `"no-slip"` / `"free-slip"` or a moving-wall velocity `[u, v]`.
+/// `"no-slip"` / `"free-slip"`, a moving-wall velocity `[u, v]` or a Navier slip
+/// `{ slip_length = L }`.
 #[derive(Debug, Deserialize)]
 #[serde(untagged)]
 pub enum RawWallVelocity {
     Named(String),
     Moving([f64; 2]),
+    Slip(RawSlip),
+}
+
+/// `{ slip_length = L }` (m).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSlip {
+    pub slip_length: f64,
 }
 
 /// A Dirichlet temperature in K or `"insulated"`.

@@ -125,6 +125,8 @@ pub enum WallVelocity {
     FreeSlip,
     /// [u, v]: no-slip wall moving with this velocity (m/s).
     Moving([f64; 2]),
+    /// { slip_length = L }: Navier slip u_t = L du_t/dn at the wall (m), zero normal velocity.
+    NavierSlip(f64),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -216,12 +216,15 @@ fn wall(ctx: &Ctx, side: &str, raw: &RawWall) -> Result<Wall, SceneError> {
             return Err(ctx.err(
                 key,
                 format!(
-                    "unknown wall velocity {}; expected \"no-slip\", \"free-slip\" or [u, v]",
+                    "unknown wall velocity {}; expected \"no-slip\", \"free-slip\", [u, v] or {{ slip_length = L }}",
                     quoted(s)
                 ),
             ))
         }
         Some(RawWallVelocity::Moving(v)) => WallVelocity::Moving(ctx.finite2(&key, *v)?),
+        Some(RawWallVelocity::Slip(s)) => {
+            WallVelocity::NavierSlip(ctx.positive(&format!("{key}.slip_length"), s.slip_length)?)
+        }
     };
     let key = format!("walls.{side}.temperature");
     let temperature = match &raw.temperature {

@@ -33,6 +33,7 @@ pub fn to_toml(scene: &Scene) -> String {
                 WallVelocity::NoSlip => string("no-slip"),
                 WallVelocity::FreeSlip => string("free-slip"),
                 WallVelocity::Moving(v) => pair(v),
+                WallVelocity::NavierSlip(l) => format!("{{ slip_length = {} }}", float(l)),
             },
         );
         out.kv(

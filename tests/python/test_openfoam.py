@@ -104,6 +104,20 @@ def test_circle_area_fractions_match_the_circle():
     assert alpha[16, 16] == 1.0 and alpha[0, 0] == 0.0 and 0 < alpha[21, 21] < 1
 
 
+def slip_band() -> FoamProblem:
+    text = TWO_FLUIDS.replace('velocity = "free-slip"', "velocity = { slip_length = 0.046875 }")
+    return FoamProblem.from_scene(pddo.Scene.from_toml(text.replace('"periodic_band"', '"slip_band"'), "band.toml"))
+
+
+def test_navier_slip_walls_become_partial_slip():
+    """A slip length L is OpenFOAM's partialSlip with valueFraction (dx/2) / (L + dx/2): a face
+    velocity L / (L + dx/2) of the cell's, the Navier condition on the linear profile."""
+    problem = slip_band()
+    assert problem.walls["bottom"] == {"slip_length": 0.046875}
+    bottom = openfoam.case_files(problem)["0/U"].split("bottom")[1].split("}")[0]
+    assert "type            partialSlip;" in bottom and "valueFraction   uniform 0.25;" in bottom  # dx/2 = L / 3
+
+
 def test_unsupported_scenes_are_refused_with_file_and_key():
     with pytest.raises(ValueError, match=r"marangoni_layer.toml: effects.heat: interFoam cannot run it"):
         FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"), thermal=False)
@@ -116,13 +130,14 @@ def test_unsupported_scenes_are_refused_with_file_and_key():
 
 
 def test_generated_cases_run_in_openfoam(tmp_path):
-    """A periodic box with gravity, a free-slip and a moving wall, and a contact-angle wall: both
-    mesh (checkMesh) and step in interFoam with the values the scene asked for."""
+    """A periodic box with gravity, a free-slip and a moving wall, the same with a Navier-slip
+    wall, and a contact-angle wall: all mesh (checkMesh) and step in interFoam with the values
+    the scene asked for."""
     band = FoamProblem.from_scene(pddo.Scene.from_toml(TWO_FLUIDS, "band.toml"))
     assert band.cells == (16, 8) and band.periodic == ["x"]
     wetting = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/wetting_60.toml", ["run.end_time=0.002", "run.output_interval=0.001"]), 20)
     assert wetting.wetting == {"theta0": 60.0, "walls": ["bottom"]}
-    for problem in (band, wetting):
+    for problem in (band, wetting, slip_band()):
         case = tmp_path / problem.name
         openfoam.write_case(problem, case)
         foam(case, "sh", "Allrun")

@@ -154,6 +154,25 @@ fn poiseuille_flow_reaches_the_parabolic_profile() {
     assert!(dv < 0.01, "{dv}");
 }
 
+/// The same channel with a Navier slip length L = H / 4 on both walls (`{ slip_length = L }`):
+/// u(y) = F / (2 nu) (y (H - y) + L H), the slip velocity half the no-slip centre-line speed.
+/// The slowest mode decays as exp(-4.64 nu t / H^2) (cot(k H / 2) = k L), so the run is 2 s.
+#[test]
+fn poiseuille_flow_with_navier_slip_reaches_the_slip_profile() {
+    let sets = [
+        "run.outputs=[]",
+        "walls.bottom.velocity={ slip_length = 2.5e-4 }",
+        "walls.top.velocity={ slip_length = 2.5e-4 }",
+    ];
+    let mut sim = Simulation::new(case("poiseuille.toml", &sets)).unwrap();
+    advance(&mut sim, 2.0, |_| {});
+    let (force, nu, h, slip) = (1.0e-4, 1.0e-6, 1.0e-3, 2.5e-4);
+    let (du, dv) = profile_error(&sim, |y| force / (2.0 * nu) * (y * (h - y) + slip * h));
+    println!("Poiseuille with slip: max |u - u_exact| / u_max = {du:.3e}, max |v| / u_max = {dv:.3e}");
+    assert!(du < 0.01, "{du}");
+    assert!(dv < 0.01, "{dv}");
+}
+
 #[test]
 fn couette_flow_reaches_the_linear_profile() {
     let mut sim = Simulation::new(case("couette.toml", &["run.outputs=[]"])).unwrap();
