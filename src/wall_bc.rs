@@ -342,7 +342,8 @@ pub fn inward_normal(side: WallSide) -> Vec2 {
 /// regularisation of a moving contact line, Huh & Scriven 1971) takes the tangential velocity
 /// linear through v^_t at the mirror image, a distance d inside, and u_t(0) = L u_t'(0), which
 /// at the fictitious point, d behind the wall, gives v_t (L - d) / (L + d) with the normal
-/// component mirrored as for free slip (L = 0: no-slip; L -> infinity: free slip). Pressure (Eq. 116 with Adami's body-force term, walls at rest):
+/// component mirrored as for free slip (L = 0: no-slip; L -> infinity: free slip).
+/// Pressure (Eq. 116 with Adami's body-force term, walls at rest):
 /// p_i = p^_i + b . sum_j a_ij rho_j (x_i - x_j), which for the `linear` stencil is the
 /// hydrostatic extrapolation p(x_m) + rho b . (x_i - x_m) from the mirror image.
 ///
