@@ -18,8 +18,8 @@ Disc. 5 (2012) 014016 for the method and its validation):
 - ``0/U``: the initial velocity; walls ``noSlip`` (no-slip), ``slip`` (free-slip),
   ``movingWallVelocity`` (a moving wall [u, v]), ``partialSlip`` with ``valueFraction`` =
   (dx/2) / (L + dx/2) (a Navier slip length L: the face velocity L / (L + dx/2) of the cell's,
-  the linear profile through the cell centre with u = L du/dn at the wall). ``0/p_rgh``: zero, ``fixedFluxPressure`` on
-  walls. ``0/alpha.DROP``: the cell area fractions of the second fluid, by sub-sampling each cell
+  the linear profile through the cell centre with u = L du/dn at the wall). ``0/p_rgh``: zero,
+  ``fixedFluxPressure`` on walls. ``0/alpha.DROP``: the cell area fractions of the second fluid, by sub-sampling each cell
   on ``SAMPLES`` x ``SAMPLES`` points painted like the pddo lattice (``pddo.heat.paint``: the
   first fluid everywhere, each region repaints what it covers, in order), which is exact for
   rectangles on cell faces and within 1 / SAMPLES of a cell for a curved boundary crossing it;
@@ -569,7 +569,10 @@ def velocity_field(problem: FoamProblem) -> str:
         if isinstance(velocity, dict):
             half = 0.5 * problem.spacing
             fraction = half / (velocity["slip_length"] + half)
-            return f"type            partialSlip;\nvalueFraction   uniform {_number(fraction)};\nvalue           uniform (0 0 0);"
+            return (
+                "type            partialSlip;\n"
+                f"valueFraction   uniform {_number(fraction)};\nvalue           uniform (0 0 0);"
+            )
         return f"type            movingWallVelocity;\nvalue           uniform {_vector(velocity)};"
 
     return (
