@@ -40,7 +40,8 @@
 //! Pressure with several fluids (`FlowWalls`): one value per fluid k,
 //! p_i^(k) = sum_{j in fluid k} a^(k)_ij p_j, the stencil built from the members of fluid k alone,
 //! limited to [min p_j, max p_j] over them where the family also holds other fluids; a fluid point
-//! of fluid k reads p_i^(k).
+//! of fluid k reads p_i^(k). The plain stencil's row fitted from the members of its mirror phase
+//! k is then the row of fluid k's stencil, and is copied from it instead of fitted twice.
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
@@ -83,6 +84,8 @@ pub struct WallStencil {
     /// Phase found at the mirror image of each row (the phase of the member nearest to it; 0 for
     /// rows without members): the material a fictitious point stands for.
     pub mirror_phase: Vec<u8>,
+    /// Whether a row holds the least-squares fit (not the weighted-average fallback).
+    fitted: Vec<bool>,
 }
 
 impl WallStencil {
@@ -93,7 +96,20 @@ impl WallStencil {
         sides: &[WallSide],
         extrapolation: WallExtrapolation,
     ) -> WallStencil {
-        Self::build_restricted(points, neighbours, sides, extrapolation, None)
+        Self::build_restricted(points, neighbours, sides, extrapolation, None, None)
+    }
+
+    /// [`WallStencil::build`] given the stencils of every phase (`phases[k]` from
+    /// [`WallStencil::for_phase`] with phase k): a row fitted from the members of its mirror
+    /// phase is that phase's row, so it is copied instead of fitted again.
+    pub fn build_from_phases(
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        sides: &[WallSide],
+        extrapolation: WallExtrapolation,
+        phases: &[WallStencil],
+    ) -> WallStencil {
+        Self::build_restricted(points, neighbours, sides, extrapolation, None, Some(phases))
     }
 
     /// Build from the members of phase `phase` only: phi^ is then the continuation of that
@@ -106,7 +122,7 @@ impl WallStencil {
         extrapolation: WallExtrapolation,
         phase: u8,
     ) -> WallStencil {
-        Self::build_restricted(points, neighbours, sides, extrapolation, Some(phase))
+        Self::build_restricted(points, neighbours, sides, extrapolation, Some(phase), None)
     }
 
     fn build_restricted(
@@ -115,6 +131,7 @@ impl WallStencil {
         sides: &[WallSide],
         extrapolation: WallExtrapolation,
         restrict: Option<u8>,
+        phases: Option<&[WallStencil]>,
     ) -> WallStencil {
         let h = points.horizon / 3.0;
         let cut = wall_family_radius(points) * (1.0 + 1e-6);
@@ -130,12 +147,28 @@ impl WallStencil {
             rows.push(row);
             rest = tail;
         }
-        let outcome: Vec<(bool, u8)> = rows
+        let nearest_phase = |xm: Vec2, members: &[u32]| {
+            let nearest = members
+                .iter()
+                .min_by(|&&a, &&b| bond(xm, a).norm_squared().total_cmp(&bond(xm, b).norm_squared()))
+                .expect("a reached row has members");
+            points.phase[*nearest as usize]
+        };
+        let outcome: Vec<(bool, u8, bool)> = rows
             .into_par_iter()
             .enumerate()
             .map_init(Vec::new, |basis, (r, row)| {
                 let xi = x[n_fluid + r];
                 let members = neighbours.of(r);
+                let xm = mirror_image(points, sides[r], xi);
+                if let Some(phases) = phases.filter(|_| !members.is_empty()) {
+                    let phase = nearest_phase(xm, members);
+                    let shared = &phases[phase as usize];
+                    if shared.fitted[r] {
+                        row.copy_from_slice(&shared.coefficients[neighbours.range(r)]);
+                        return (true, phase, true);
+                    }
+                }
                 let mut sum = 0.0;
                 for (a, &j) in row.iter_mut().zip(members) {
                     *a = if member(j) {
@@ -146,31 +179,25 @@ impl WallStencil {
                     sum += *a;
                 }
                 if sum <= 0.0 {
-                    return (false, restrict.unwrap_or(0));
+                    return (false, restrict.unwrap_or(0), false);
                 }
                 row.iter_mut().for_each(|a| *a /= sum);
-                let xm = mirror_image(points, sides[r], xi);
-                let phase = restrict.unwrap_or_else(|| {
-                    let nearest = members
-                        .iter()
-                        .min_by(|&&a, &&b| bond(xm, a).norm_squared().total_cmp(&bond(xm, b).norm_squared()))
-                        .expect("a reached row has members");
-                    points.phase[*nearest as usize]
-                });
+                let phase = restrict.unwrap_or_else(|| nearest_phase(xm, members));
                 if extrapolation == WallExtrapolation::Mirror {
-                    return (true, phase);
+                    return (true, phase, false);
                 }
                 // a row whose members span no plane keeps the weighted average
                 let same_phase = |j: u32| points.phase[j as usize] == phase;
-                let _ = fit_at(xm, h, members, &bond, same_phase, row, basis)
-                    || (restrict.is_none() && fit_at(xm, h, members, &bond, |_| true, row, basis));
-                (true, phase)
+                let fitted = fit_at(xm, h, members, &bond, same_phase, row, basis);
+                let _ = fitted || (restrict.is_none() && fit_at(xm, h, members, &bond, |_| true, row, basis));
+                (true, phase, fitted)
             })
             .collect();
         WallStencil {
             coefficients,
             reached: outcome.iter().map(|o| o.0).collect(),
             mirror_phase: outcome.iter().map(|o| o.1).collect(),
+            fitted: outcome.iter().map(|o| o.2).collect(),
         }
     }
 
@@ -416,11 +443,19 @@ impl FlowWalls {
 
     /// Rebuild the stencils after the fluid points moved.
     pub fn rebuild(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
-        self.stencil = WallStencil::build(points, neighbours, &self.sides, self.extrapolation);
         if self.fluids > 1 {
             self.phase_stencils = (0..self.fluids as u8)
                 .map(|k| WallStencil::for_phase(points, neighbours, &self.sides, self.extrapolation, k))
                 .collect();
+            self.stencil = WallStencil::build_from_phases(
+                points,
+                neighbours,
+                &self.sides,
+                self.extrapolation,
+                &self.phase_stencils,
+            );
+        } else {
+            self.stencil = WallStencil::build(points, neighbours, &self.sides, self.extrapolation);
         }
     }
 

@@ -2,8 +2,9 @@
 //! insulated walls, and the truncated Gaussian.
 
 use crate::common::scene;
+use pddo::scene::WallExtrapolation;
 use pddo::solver::Simulation;
-use pddo::wall_bc::{truncated_gaussian, FlowWalls};
+use pddo::wall_bc::{truncated_gaussian, FlowWalls, WallStencil};
 use pddo::Vec2;
 
 fn linear_scene(rule: &str, top: &str) -> String {
@@ -233,5 +234,45 @@ fn each_fluid_reads_its_own_pressure_behind_the_wall() {
             }
         }
         assert!(mixed >= 20, "{rule}: {mixed} rows see both fluids");
+    }
+}
+
+#[test]
+fn stencil_built_from_the_phase_stencils_equals_the_direct_one() {
+    // FlowWalls copies the rows fitted from the mirror phase's members out of that phase's
+    // stencil; on moved points (no lattice symmetry) every row must read exactly the same value
+    for rule in [WallExtrapolation::Linear, WallExtrapolation::Mirror] {
+        let mut sim = Simulation::new(scene(&two_fluid_scene())).unwrap();
+        let n = sim.points.n_fluid;
+        let dx = sim.points.spacing;
+        for (i, x) in sim.points.position[..n].iter_mut().enumerate() {
+            let t = i as f64;
+            *x += Vec2::new((1.3 * t).sin(), (2.1 * t).cos()) * 0.2 * dx;
+        }
+        let p = &sim.points;
+        let sides = FlowWalls::new(p, &sim.scene.walls, &sim.wall_neighbours, rule, 2)
+            .sides()
+            .to_vec();
+        let phases: Vec<WallStencil> = (0..2u8)
+            .map(|k| WallStencil::for_phase(p, &sim.wall_neighbours, &sides, rule, k))
+            .collect();
+        let direct = WallStencil::build(p, &sim.wall_neighbours, &sides, rule);
+        let shared = WallStencil::build_from_phases(p, &sim.wall_neighbours, &sides, rule, &phases);
+        let field: Vec<f64> = (0..p.len()).map(|i| (0.37 * i as f64).sin() + 2.0).collect();
+        let mut reached = 0;
+        for r in 0..p.n_wall() {
+            let a = direct.value(&sim.wall_neighbours, &field, r);
+            assert_eq!(
+                a,
+                shared.value(&sim.wall_neighbours, &field, r),
+                "{rule:?}: row {r}"
+            );
+            assert_eq!(
+                direct.mirror_phase[r], shared.mirror_phase[r],
+                "{rule:?}: row {r}"
+            );
+            reached += a.is_some() as usize;
+        }
+        assert!(reached > 100, "{rule:?}: {reached} rows reached");
     }
 }
