@@ -6,18 +6,37 @@
 //! over the whole family, fictitious points included (so points are pushed away from walls),
 //! with the minus sign that moves points away from close neighbours (a public code's plus sign
 //! clusters them). The shift is capped at 0.2 dx (spec's optional safety cap).
+//!
+//! `numerics.shifting_speed = "family"` scales each point's shift by its own flow instead,
+//! alpha_i = dt max(|v_i|, max_{j fluid in H_i} |v_j|). With the global |v|max a point where
+//! the fluid is nearly at rest is still shifted as far as the fastest point of the box, so the
+//! shift holds it near its lattice-like place while its velocity says it moves: measured on
+//! spec §6.3 (`cases/wetting_90.toml`, dx = 2e-3, shifting 0.1, Navier-slip bottom), the
+//! contact line then does not move (base width 22.2–22.6 mm at 30°, 45° and 60° against
+//! 55.7, 37.1 mm of the caps; the measured angle 101° for all three), and at dx = 1e-3 the
+//! corner gas point kept 4–19 mm/s for 0.1 s without moving until it failed. With the
+//! family's speed the 60° drop spreads (base 32.4 mm, angle 72° at 0.5 s).
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
 use crate::Vec2;
 use rayon::prelude::*;
 
+/// The alpha of Eq. 130.
+#[derive(Clone, Copy)]
+pub enum ShiftScale<'a> {
+    /// |v|max dt, the same for every point.
+    Global(f64),
+    /// dt times the largest speed among each point and its fluid family members.
+    Family { velocity: &'a [Vec2], dt: f64 },
+}
+
 /// Shift the fluid points; `scratch` holds the shifts (reused between steps).
 pub fn shift(
     points: &mut MaterialPoints,
     neighbours: &NeighbourList,
     c: f64,
-    alpha: f64,
+    scale: ShiftScale,
     scratch: &mut Vec<Vec2>,
 ) {
     let n_fluid = points.n_fluid;
@@ -48,6 +67,17 @@ pub fn shift(
                     u -= b * (mean * mean * inv * inv * inv);
                 }
             }
+            let alpha = match scale {
+                ShiftScale::Global(alpha) => alpha,
+                ShiftScale::Family { velocity, dt } => {
+                    let fastest = neighbours
+                        .of(i)
+                        .iter()
+                        .filter(|&&j| (j as usize) < n_fluid)
+                        .fold(velocity[i].norm(), |m, &j| m.max(velocity[j as usize].norm()));
+                    dt * fastest
+                }
+            };
             let d = c * alpha * u;
             let norm = d.norm();
             *du = if norm > cap { d * (cap / norm) } else { d };

@@ -47,6 +47,7 @@
 //! time_step = 1.0e-5           # optional fixed dt
 //! cfl = 0.25                   # default 0.25
 //! shifting = 0.01              # default 0.01
+//! shifting_speed = "global"    # "global" (Eq. 130, default) | "family"
 //! density_diffusion = 0.1      # delta of the same-phase density diffusion, default 0 (off)
 //! mls_every = 20               # default 20
 //! wall_extrapolation = "linear"  # "linear" (default) | "mirror"
@@ -244,6 +245,7 @@ pub struct RawNumerics {
     pub time_step: Option<f64>,
     pub cfl: Option<f64>,
     pub shifting: Option<f64>,
+    pub shifting_speed: Option<String>,
     pub density_diffusion: Option<f64>,
     pub mls_every: Option<usize>,
     pub wall_extrapolation: Option<String>,

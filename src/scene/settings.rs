@@ -284,6 +284,16 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         |c| (0.0..=1.0).contains(&c),
         "[0, 1]",
     )?;
+    let shifting_speed = ctx.choice(
+        "numerics.shifting_speed",
+        "shifting speed",
+        raw.shifting_speed.as_deref(),
+        ShiftingSpeed::Global,
+        &[
+            ("global", ShiftingSpeed::Global),
+            ("family", ShiftingSpeed::Family),
+        ],
+    )?;
     let density_diffusion = ctx.within(
         "numerics.density_diffusion",
         raw.density_diffusion.unwrap_or(0.0),
@@ -337,6 +347,7 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         time_step,
         cfl,
         shifting,
+        shifting_speed,
         density_diffusion,
         mls_every: raw.mls_every.unwrap_or(20),
         wall_extrapolation,

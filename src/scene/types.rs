@@ -338,6 +338,15 @@ pub enum WallExtrapolation {
     Linear,
 }
 
+/// The speed that scales the shift of each point (spec Eq. 130, `shifting.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShiftingSpeed {
+    /// alpha = |v|max dt over all fluid points, Eq. 130 as printed.
+    Global,
+    /// alpha_i = dt times the largest speed among point i and its fluid family members.
+    Family,
+}
+
 /// The PDDO weight function (spec Eq. 9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PddoWeight {
@@ -367,6 +376,8 @@ pub struct Numerics {
     pub cfl: f64,
     /// C of Eq. 129, 0 = off (default 0.01).
     pub shifting: f64,
+    /// The speed in alpha of Eq. 130 (default global).
+    pub shifting_speed: ShiftingSpeed,
     /// delta of the same-phase density diffusion (`effects::flow`), 0 = off (default).
     pub density_diffusion: f64,
     /// Steps between MLS smoothing, 0 = off (default 20).

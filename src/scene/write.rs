@@ -112,6 +112,13 @@ pub fn to_toml(scene: &Scene) -> String {
     }
     out.kv("cfl", float(numerics.cfl));
     out.kv("shifting", float(numerics.shifting));
+    out.kv(
+        "shifting_speed",
+        string(match numerics.shifting_speed {
+            ShiftingSpeed::Global => "global",
+            ShiftingSpeed::Family => "family",
+        }),
+    );
     out.kv("density_diffusion", float(numerics.density_diffusion));
     out.kv("mls_every", numerics.mls_every.to_string());
     out.kv(

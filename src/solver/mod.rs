@@ -21,7 +21,8 @@ use crate::operators::Operators;
 use crate::output::{Field, FieldData};
 use crate::plan::Plan;
 use crate::points::MaterialPoints;
-use crate::scene::{Scene, SceneError};
+use crate::scene::{Scene, SceneError, ShiftingSpeed};
+use crate::shifting::ShiftScale;
 use crate::wall_bc::wall_family_radius;
 use crate::Vec2;
 use flow::FlowState;
@@ -417,17 +418,18 @@ impl Simulation {
         let shifting = self.scene.numerics.shifting;
         if shifting > 0.0 {
             let start = Instant::now();
-            let alpha = self
-                .fields
-                .velocity
-                .as_ref()
-                .map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid]))
-                * dt;
+            let velocity = self.fields.velocity.as_deref().expect("flow allocates velocity");
+            let scale = match self.scene.numerics.shifting_speed {
+                ShiftingSpeed::Global => {
+                    ShiftScale::Global(flow::max_speed(&velocity[..self.points.n_fluid]) * dt)
+                }
+                ShiftingSpeed::Family => ShiftScale::Family { velocity, dt },
+            };
             crate::shifting::shift(
                 &mut self.points,
                 &self.neighbours,
                 shifting,
-                alpha,
+                scale,
                 &mut flow.shift_scratch,
             );
             self.timings.shifting += start.elapsed();

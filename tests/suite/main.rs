@@ -14,6 +14,7 @@ mod output;
 mod periodic;
 mod points;
 mod scene;
+mod shifting;
 mod solver;
 mod study;
 mod wall_bc;
