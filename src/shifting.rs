@@ -74,8 +74,10 @@ pub fn shift(
                         .of(i)
                         .iter()
                         .filter(|&&j| (j as usize) < n_fluid)
-                        .fold(velocity[i].norm(), |m, &j| m.max(velocity[j as usize].norm()));
-                    dt * fastest
+                        .fold(velocity[i].norm_squared(), |m, &j| {
+                            m.max(velocity[j as usize].norm_squared())
+                        });
+                    dt * fastest.sqrt()
                 }
             };
             let d = c * alpha * u;

@@ -161,8 +161,9 @@ impl WallStencil {
                 let xi = x[n_fluid + r];
                 let members = neighbours.of(r);
                 let xm = mirror_image(points, sides[r], xi);
-                if let Some(phases) = phases.filter(|_| !members.is_empty()) {
-                    let phase = nearest_phase(xm, members);
+                let mirror_phase =
+                    (!members.is_empty()).then(|| restrict.unwrap_or_else(|| nearest_phase(xm, members)));
+                if let (Some(phases), Some(phase)) = (phases, mirror_phase) {
                     let shared = &phases[phase as usize];
                     if shared.fitted[r] {
                         row.copy_from_slice(&shared.coefficients[neighbours.range(r)]);
@@ -182,7 +183,7 @@ impl WallStencil {
                     return (false, restrict.unwrap_or(0), false);
                 }
                 row.iter_mut().for_each(|a| *a /= sum);
-                let phase = restrict.unwrap_or_else(|| nearest_phase(xm, members));
+                let phase = mirror_phase.expect("a reached row has members");
                 if extrapolation == WallExtrapolation::Mirror {
                     return (true, phase, false);
                 }
