@@ -298,6 +298,21 @@ impl FlowModel {
         let (g, lap) = (&operators.gradient, &operators.laplacian);
         let phase = &points.phase;
         let rest_gap = 0.5 * points.spacing;
+        // the harmonic mean 2 mu_i mu_j / (mu_i + mu_j) of every pair of fluids, once
+        let fluids = self.viscosity.len();
+        let pair_viscosity: Vec<f64> = self
+            .viscosity
+            .iter()
+            .flat_map(|&mu_i| {
+                self.viscosity.iter().map(move |&mu_j| {
+                    if mu_i + mu_j > 0.0 {
+                        2.0 * mu_i * mu_j / (mu_i + mu_j)
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
         acceleration.par_iter_mut().enumerate().for_each(|(i, out)| {
             let (rho_i, p_i, v_i) = (density[i], pressure[i], velocity[i]);
             let mu_i = self.viscosity[phase[i] as usize];
@@ -315,12 +330,7 @@ impl FlowModel {
             for (b, &j) in neighbours.range(i).zip(members) {
                 let j = j as usize;
                 let (mu_ij, rho_j, dp) = if j < n_fluid {
-                    let mu_j = self.viscosity[phase[j] as usize];
-                    let mu = if mu_i + mu_j > 0.0 {
-                        2.0 * mu_i * mu_j / (mu_i + mu_j)
-                    } else {
-                        0.0
-                    };
+                    let mu = pair_viscosity[phase[i] as usize * fluids + phase[j] as usize];
                     (mu, density[j], pressure[j] - p_i)
                 } else {
                     let side = wall_sides[j - n_fluid];
