@@ -33,9 +33,16 @@
 //! of the bottom and top layers of a box periodic in x reach across the seam; periodic sides
 //! have no fictitious points, and a mirror image keeps the periodic coordinate of its point.
 //!
-//! Corner points lie behind two walls. They follow a Dirichlet wall over an insulated one (spec:
-//! "no-slip and Dirichlet dominate"), otherwise the wall they lie farther behind (ties: the bottom
-//! or top wall).
+//! Corner points lie behind two walls. For the temperature they follow a Dirichlet wall over an
+//! insulated one (spec: "no-slip and Dirichlet dominate"), otherwise the wall they lie farther
+//! behind (ties: the bottom or top wall), and are mirrored across that wall alone. For the flow a
+//! corner point stands for its image across both walls, diagonally opposite inside the fluid, and
+//! takes both walls' velocity rules in turn, v_i = R_a(R_b(v^_i)) with a the wall chosen as
+//! above (no-slip dominates) and b the other one: the field continued across wall b, then
+//! across wall a, as for any point behind one wall. Mirrored across wall a alone, its image would
+//! lie behind wall b, where the fit of the fluid members extrapolates (and, for a slip wall b
+//! meeting a no-slip wall a, stands for no rule of wall b at all). All rules here are diagonal in
+//! the wall axes, so the order matters only for a moving wall, whose value then wins.
 //!
 //! Pressure with several fluids (`FlowWalls`): one value per fluid k,
 //! p_i^(k) = sum_{j in fluid k} a^(k)_ij p_j, the stencil built from the members of fluid k alone,
@@ -75,6 +82,24 @@ pub fn mirror_image(points: &MaterialPoints, side: WallSide, x: Vec2) -> Vec2 {
     }
 }
 
+/// The point a fictitious row stands for: its mirror image across one wall, or across both
+/// walls of a corner (the image diagonally opposite, inside the fluid).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mirror {
+    Wall(WallSide),
+    Corner(WallSide, WallSide),
+}
+
+impl Mirror {
+    /// The mirror image of `x`.
+    pub fn image(self, points: &MaterialPoints, x: Vec2) -> Vec2 {
+        match self {
+            Mirror::Wall(side) => mirror_image(points, side, x),
+            Mirror::Corner(a, b) => mirror_image(points, b, mirror_image(points, a, x)),
+        }
+    }
+}
+
 /// The stencil a_ij of every fictitious row, aligned with the bonds of the wall neighbour list.
 #[derive(Debug, Clone, Default)]
 pub struct WallStencil {
@@ -89,14 +114,14 @@ pub struct WallStencil {
 }
 
 impl WallStencil {
-    /// Build for the current positions. `sides[r]` is the wall row r is mirrored across.
+    /// Build for the current positions. `mirrors[r]` is what row r is mirrored across.
     pub fn build(
         points: &MaterialPoints,
         neighbours: &NeighbourList,
-        sides: &[WallSide],
+        mirrors: &[Mirror],
         extrapolation: WallExtrapolation,
     ) -> WallStencil {
-        Self::build_restricted(points, neighbours, sides, extrapolation, None, None)
+        Self::build_restricted(points, neighbours, mirrors, extrapolation, None, None)
     }
 
     /// [`WallStencil::build`] given the stencils of every phase (`phases[k]` from
@@ -105,11 +130,11 @@ impl WallStencil {
     pub fn build_from_phases(
         points: &MaterialPoints,
         neighbours: &NeighbourList,
-        sides: &[WallSide],
+        mirrors: &[Mirror],
         extrapolation: WallExtrapolation,
         phases: &[WallStencil],
     ) -> WallStencil {
-        Self::build_restricted(points, neighbours, sides, extrapolation, None, Some(phases))
+        Self::build_restricted(points, neighbours, mirrors, extrapolation, None, Some(phases))
     }
 
     /// Build from the members of phase `phase` only: phi^ is then the continuation of that
@@ -118,17 +143,17 @@ impl WallStencil {
     pub fn for_phase(
         points: &MaterialPoints,
         neighbours: &NeighbourList,
-        sides: &[WallSide],
+        mirrors: &[Mirror],
         extrapolation: WallExtrapolation,
         phase: u8,
     ) -> WallStencil {
-        Self::build_restricted(points, neighbours, sides, extrapolation, Some(phase), None)
+        Self::build_restricted(points, neighbours, mirrors, extrapolation, Some(phase), None)
     }
 
     fn build_restricted(
         points: &MaterialPoints,
         neighbours: &NeighbourList,
-        sides: &[WallSide],
+        mirrors: &[Mirror],
         extrapolation: WallExtrapolation,
         restrict: Option<u8>,
         phases: Option<&[WallStencil]>,
@@ -160,7 +185,7 @@ impl WallStencil {
             .map_init(Vec::new, |basis, (r, row)| {
                 let xi = x[n_fluid + r];
                 let members = neighbours.of(r);
-                let xm = mirror_image(points, sides[r], xi);
+                let xm = mirrors[r].image(points, xi);
                 let mirror_phase =
                     (!members.is_empty()).then(|| restrict.unwrap_or_else(|| nearest_phase(xm, members)));
                 if let (Some(phases), Some(phase)) = (phases, mirror_phase) {
@@ -281,7 +306,7 @@ fn choose_side(points: &MaterialPoints, r: usize, is_dirichlet: impl Fn(WallSide
 pub struct TemperatureWalls {
     /// Dirichlet value of each fictitious row (None: insulated).
     rules: Vec<Option<f64>>,
-    sides: Vec<WallSide>,
+    mirrors: Vec<Mirror>,
     extrapolation: WallExtrapolation,
     stencil: WallStencil,
 }
@@ -297,17 +322,18 @@ impl TemperatureWalls {
         let sides: Vec<WallSide> = (0..points.n_wall())
             .map(|r| choose_side(points, r, |s| dirichlet(s).is_some()))
             .collect();
+        let mirrors: Vec<Mirror> = sides.iter().map(|&s| Mirror::Wall(s)).collect();
         TemperatureWalls {
             rules: sides.iter().map(|&s| dirichlet(s)).collect(),
-            stencil: WallStencil::build(points, neighbours, &sides, extrapolation),
-            sides,
+            stencil: WallStencil::build(points, neighbours, &mirrors, extrapolation),
+            mirrors,
             extrapolation,
         }
     }
 
     /// Rebuild the stencil after the fluid points moved.
     pub fn rebuild(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
-        self.stencil = WallStencil::build(points, neighbours, &self.sides, self.extrapolation);
+        self.stencil = WallStencil::build(points, neighbours, &self.mirrors, self.extrapolation);
     }
 
     /// Whether fictitious row `r` carries a Dirichlet temperature.
@@ -346,6 +372,28 @@ enum VelocityRule {
     /// Navier slip: the inward wall normal and the tangential factor (L - d) / (L + d) of a
     /// fictitious point d behind the wall, for the slip length L.
     Navier(Vec2, f64),
+}
+
+impl VelocityRule {
+    /// The velocity behind the wall from the velocity `inside` at the mirror image.
+    fn reflect(self, inside: Vec2) -> Vec2 {
+        match self {
+            VelocityRule::NoSlip(wall) => 2.0 * wall - inside,
+            VelocityRule::FreeSlip(n) => inside - 2.0 * inside.dot(&n) * n,
+            VelocityRule::Navier(n, factor) => {
+                let normal = inside.dot(&n) * n;
+                (inside - normal) * factor - normal
+            }
+        }
+    }
+
+    /// The velocity of a point no fluid member reaches.
+    fn unreached(self) -> Vec2 {
+        match self {
+            VelocityRule::NoSlip(wall) => wall,
+            VelocityRule::FreeSlip(_) | VelocityRule::Navier(..) => Vec2::zeros(),
+        }
+    }
 }
 
 /// Inward unit normal of wall `side`.
@@ -388,8 +436,10 @@ pub fn inward_normal(side: WallSide) -> Vec2 {
 /// pressures, as slope limiters do (no new extremum); the body-force term is added after.
 #[derive(Debug, Clone)]
 pub struct FlowWalls {
-    rules: Vec<VelocityRule>,
+    /// The rule of the wall each row is mirrored across last and, in a corner, of the other.
+    rules: Vec<(VelocityRule, Option<VelocityRule>)>,
     sides: Vec<WallSide>,
+    mirrors: Vec<Mirror>,
     extrapolation: WallExtrapolation,
     stencil: WallStencil,
     /// One stencil per fluid, with more than one fluid.
@@ -416,17 +466,39 @@ impl FlowWalls {
         let sides: Vec<WallSide> = (0..points.n_wall())
             .map(|r| choose_side(points, r, no_slip))
             .collect();
-        let rules = sides
+        let rule = |side: WallSide, r: usize| match walls.get(side).velocity {
+            WallVelocity::NoSlip => VelocityRule::NoSlip(Vec2::zeros()),
+            WallVelocity::Moving(v) => VelocityRule::NoSlip(Vec2::new(v[0], v[1])),
+            WallVelocity::FreeSlip => VelocityRule::FreeSlip(inward_normal(side)),
+            WallVelocity::NavierSlip(length) => {
+                let behind = -points.distance_inside(side, points.position[points.n_fluid + r]);
+                VelocityRule::Navier(inward_normal(side), (length - behind) / (length + behind))
+            }
+        };
+        // a corner point stands for the image across both walls: the other wall's rule inside
+        let inner: Vec<Option<WallSide>> = sides
             .iter()
             .enumerate()
-            .map(|(r, &side)| match walls.get(side).velocity {
-                WallVelocity::NoSlip => VelocityRule::NoSlip(Vec2::zeros()),
-                WallVelocity::Moving(v) => VelocityRule::NoSlip(Vec2::new(v[0], v[1])),
-                WallVelocity::FreeSlip => VelocityRule::FreeSlip(inward_normal(side)),
-                WallVelocity::NavierSlip(length) => {
-                    let behind = -points.distance_inside(side, points.position[points.n_fluid + r]);
-                    VelocityRule::Navier(inward_normal(side), (length - behind) / (length + behind))
-                }
+            .map(|(r, &side)| {
+                let placement = points.walls[r];
+                [placement.y_side, placement.x_side]
+                    .into_iter()
+                    .flatten()
+                    .find(|&other| other != side)
+            })
+            .collect();
+        let rules = sides
+            .iter()
+            .zip(&inner)
+            .enumerate()
+            .map(|(r, (&side, other))| (rule(side, r), other.map(|o| rule(o, r))))
+            .collect();
+        let mirrors = sides
+            .iter()
+            .zip(&inner)
+            .map(|(&side, other)| match *other {
+                Some(other) => Mirror::Corner(side, other),
+                None => Mirror::Wall(side),
             })
             .collect();
         let mut walls = FlowWalls {
@@ -434,6 +506,7 @@ impl FlowWalls {
             stencil: WallStencil::default(),
             phase_stencils: Vec::new(),
             sides,
+            mirrors,
             extrapolation,
             fluids,
             phase_pressure: vec![0.0; points.n_wall() * fluids],
@@ -446,17 +519,17 @@ impl FlowWalls {
     pub fn rebuild(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
         if self.fluids > 1 {
             self.phase_stencils = (0..self.fluids as u8)
-                .map(|k| WallStencil::for_phase(points, neighbours, &self.sides, self.extrapolation, k))
+                .map(|k| WallStencil::for_phase(points, neighbours, &self.mirrors, self.extrapolation, k))
                 .collect();
             self.stencil = WallStencil::build_from_phases(
                 points,
                 neighbours,
-                &self.sides,
+                &self.mirrors,
                 self.extrapolation,
                 &self.phase_stencils,
             );
         } else {
-            self.stencil = WallStencil::build(points, neighbours, &self.sides, self.extrapolation);
+            self.stencil = WallStencil::build(points, neighbours, &self.mirrors, self.extrapolation);
         }
     }
 
@@ -465,16 +538,10 @@ impl FlowWalls {
         let (fluid, wall) = velocity.split_at_mut(n_fluid);
         let fluid: &[Vec2] = fluid;
         wall.par_iter_mut().enumerate().for_each(|(r, v)| {
-            let inside = self.stencil.value(neighbours, fluid, r);
-            *v = match (inside, self.rules[r]) {
-                (Some(inside), VelocityRule::NoSlip(wall)) => 2.0 * wall - inside,
-                (Some(inside), VelocityRule::FreeSlip(n)) => inside - 2.0 * inside.dot(&n) * n,
-                (Some(inside), VelocityRule::Navier(n, factor)) => {
-                    let normal = inside.dot(&n) * n;
-                    (inside - normal) * factor - normal
-                }
-                (None, VelocityRule::NoSlip(wall)) => wall,
-                (None, VelocityRule::FreeSlip(_) | VelocityRule::Navier(..)) => Vec2::zeros(),
+            let (outer, inner) = self.rules[r];
+            *v = match self.stencil.value(neighbours, fluid, r) {
+                Some(inside) => outer.reflect(inner.map_or(inside, |rule| rule.reflect(inside))),
+                None => outer.unreached(),
             };
         });
     }
@@ -541,9 +608,14 @@ impl FlowWalls {
             });
     }
 
-    /// The wall each fictitious row is mirrored across.
+    /// The wall each fictitious row is mirrored across (the one whose rule wins in a corner).
     pub fn sides(&self) -> &[WallSide] {
         &self.sides
+    }
+
+    /// What each fictitious row is mirrored across.
+    pub fn mirrors(&self) -> &[Mirror] {
+        &self.mirrors
     }
 
     /// The pressure of every fictitious row r as fluid k reads it, at `r * fluids + k`.

@@ -251,7 +251,7 @@ fn stencil_built_from_the_phase_stencils_equals_the_direct_one() {
         }
         let p = &sim.points;
         let sides = FlowWalls::new(p, &sim.scene.walls, &sim.wall_neighbours, rule, 2)
-            .sides()
+            .mirrors()
             .to_vec();
         let phases: Vec<WallStencil> = (0..2u8)
             .map(|k| WallStencil::for_phase(p, &sim.wall_neighbours, &sides, rule, k))
@@ -275,4 +275,61 @@ fn stencil_built_from_the_phase_stencils_equals_the_direct_one() {
         }
         assert!(reached > 100, "{rule:?}: {reached} rows reached");
     }
+}
+
+#[test]
+fn a_corner_point_takes_both_walls_rules_at_its_diagonal_image() {
+    // a Navier-slip bottom (L = 2 dx) meets no-slip sides and a free-slip top; for a linear
+    // velocity field the fit at the image across both walls is exact, so every reached corner
+    // point must carry R_side(R_other(v(image))), and every point behind one wall R(v(image))
+    let text = two_fluid_scene()
+        .replace("[[fluids]]\nname = \"gas\"", "[walls.bottom]\nvelocity = { slip_length = 2.0e-4 }\n[walls.top]\nvelocity = \"free-slip\"\n[[fluids]]\nname = \"gas\"");
+    let sim = Simulation::new(scene(&text)).unwrap();
+    let (p, n) = (&sim.points, sim.points.n_fluid);
+    let [lx, ly] = p.size;
+    let field = |x: Vec2| Vec2::new(0.3 + 40.0 * x.x - 70.0 * x.y, -0.2 + 90.0 * x.x + 20.0 * x.y);
+    let mut velocity: Vec<Vec2> = p.position.iter().map(|&x| field(x)).collect();
+    let walls = FlowWalls::new(p, &sim.scene.walls, &sim.wall_neighbours, WallExtrapolation::Linear, 2);
+    walls.apply_velocity(&sim.wall_neighbours, &mut velocity, n);
+    let (mut corners, mut single) = (0, 0);
+    for r in 0..p.n_wall() {
+        // rows whose members span no plane keep the weighted average (not exact)
+        let members: Vec<Vec2> = sim.wall_neighbours.of(r).iter().map(|&j| p.position[j as usize]).collect();
+        let spread = |a: fn(&Vec2) -> f64| members.iter().any(|m| (a(m) - a(&members[0])).abs() > 1e-12);
+        let collinear = members.len() < 3 || {
+            let d = |m: &Vec2| m - members[0];
+            members.iter().all(|m| members.iter().all(|k| d(m).perp(&d(k)).abs() < 1e-15))
+        };
+        if collinear || !spread(|m| m.x) || !spread(|m| m.y) {
+            continue;
+        }
+        let x = p.position[n + r];
+        let (below, above) = (x.y < 0.0, x.y > ly);
+        let (left, right) = (x.x < 0.0, x.x > lx);
+        let image = Vec2::new(
+            if left { -x.x } else if right { 2.0 * lx - x.x } else { x.x },
+            if below { -x.y } else if above { 2.0 * ly - x.y } else { x.y },
+        );
+        let u = field(image);
+        // bottom: tangential times (L - d) / (L + d), normal mirrored; top: normal mirrored
+        let bottom = |v: Vec2| Vec2::new(v.x * (2.0e-4 + x.y) / (2.0e-4 - x.y), -v.y);
+        let top = |v: Vec2| Vec2::new(v.x, -v.y);
+        let across_y = |v: Vec2| if below { bottom(v) } else if above { top(v) } else { v };
+        let expected = if left || right {
+            -across_y(u)
+        } else {
+            across_y(u)
+        };
+        let got = velocity[n + r];
+        assert!(
+            (got - expected).norm() < 1e-9 * (1.0 + expected.norm()),
+            "row {r} at {x:?}: {got:?} vs {expected:?}"
+        );
+        if (left || right) && (below || above) {
+            corners += 1;
+        } else {
+            single += 1;
+        }
+    }
+    assert!(corners >= 12 && single > 100, "{corners} corner rows, {single} others");
 }
