@@ -222,6 +222,14 @@ pub fn scene(
         let mut base = crate::load_scene(path, &sets)?;
         // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
         base.numerics.time_step = None;
+        if ablate && base.effects.flow.is_some() {
+            // every variant keeps the full scene's sound speeds: the same acoustic dt limit, and
+            // the one without surface tension runs although they were estimated from it
+            let model = crate::effects::flow::FlowModel::new(&base)?;
+            for (fluid, &c) in base.fluids.iter_mut().zip(&model.sound_speed) {
+                fluid.sound_speed = Some(c);
+            }
+        }
         let variants = if ablate {
             ablations(&base)
         } else {

@@ -1,5 +1,6 @@
 //! One integration-test binary; its modules mirror `src/`.
 
+mod bench;
 mod cli;
 mod common;
 mod compare;

@@ -289,16 +289,29 @@ fn a_corner_point_takes_both_walls_rules_at_its_diagonal_image() {
     let [lx, ly] = p.size;
     let field = |x: Vec2| Vec2::new(0.3 + 40.0 * x.x - 70.0 * x.y, -0.2 + 90.0 * x.x + 20.0 * x.y);
     let mut velocity: Vec<Vec2> = p.position.iter().map(|&x| field(x)).collect();
-    let walls = FlowWalls::new(p, &sim.scene.walls, &sim.wall_neighbours, WallExtrapolation::Linear, 2);
+    let walls = FlowWalls::new(
+        p,
+        &sim.scene.walls,
+        &sim.wall_neighbours,
+        WallExtrapolation::Linear,
+        2,
+    );
     walls.apply_velocity(&sim.wall_neighbours, &mut velocity, n);
     let (mut corners, mut single) = (0, 0);
     for r in 0..p.n_wall() {
         // rows whose members span no plane keep the weighted average (not exact)
-        let members: Vec<Vec2> = sim.wall_neighbours.of(r).iter().map(|&j| p.position[j as usize]).collect();
+        let members: Vec<Vec2> = sim
+            .wall_neighbours
+            .of(r)
+            .iter()
+            .map(|&j| p.position[j as usize])
+            .collect();
         let spread = |a: fn(&Vec2) -> f64| members.iter().any(|m| (a(m) - a(&members[0])).abs() > 1e-12);
         let collinear = members.len() < 3 || {
             let d = |m: &Vec2| m - members[0];
-            members.iter().all(|m| members.iter().all(|k| d(m).perp(&d(k)).abs() < 1e-15))
+            members
+                .iter()
+                .all(|m| members.iter().all(|k| d(m).perp(&d(k)).abs() < 1e-15))
         };
         if collinear || !spread(|m| m.x) || !spread(|m| m.y) {
             continue;
@@ -306,20 +319,28 @@ fn a_corner_point_takes_both_walls_rules_at_its_diagonal_image() {
         let x = p.position[n + r];
         let (below, above) = (x.y < 0.0, x.y > ly);
         let (left, right) = (x.x < 0.0, x.x > lx);
-        let image = Vec2::new(
-            if left { -x.x } else if right { 2.0 * lx - x.x } else { x.x },
-            if below { -x.y } else if above { 2.0 * ly - x.y } else { x.y },
-        );
+        // a coordinate reflected across [0, l] where it lies outside
+        let reflect = |c: f64, l: f64| {
+            (c < 0.0)
+                .then_some(-c)
+                .or((c > l).then_some(2.0 * l - c))
+                .unwrap_or(c)
+        };
+        let image = Vec2::new(reflect(x.x, lx), reflect(x.y, ly));
         let u = field(image);
         // bottom: tangential times (L - d) / (L + d), normal mirrored; top: normal mirrored
         let bottom = |v: Vec2| Vec2::new(v.x * (2.0e-4 + x.y) / (2.0e-4 - x.y), -v.y);
         let top = |v: Vec2| Vec2::new(v.x, -v.y);
-        let across_y = |v: Vec2| if below { bottom(v) } else if above { top(v) } else { v };
-        let expected = if left || right {
-            -across_y(u)
-        } else {
-            across_y(u)
+        let across_y = |v: Vec2| {
+            if below {
+                bottom(v)
+            } else if above {
+                top(v)
+            } else {
+                v
+            }
         };
+        let expected = if left || right { -across_y(u) } else { across_y(u) };
         let got = velocity[n + r];
         assert!(
             (got - expected).norm() < 1e-9 * (1.0 + expected.norm()),
@@ -331,5 +352,8 @@ fn a_corner_point_takes_both_walls_rules_at_its_diagonal_image() {
             single += 1;
         }
     }
-    assert!(corners >= 12 && single > 100, "{corners} corner rows, {single} others");
+    assert!(
+        corners >= 12 && single > 100,
+        "{corners} corner rows, {single} others"
+    );
 }
