@@ -1,12 +1,18 @@
 //! Wetting: the contact angle prescribed at the triple line (spec §4.5, Eqs. 65–71; Breinlinger
 //! et al. 2013; Meier, Fuchs, Hart & Wall 2021 and their 4C code for the two-phase handling).
 //!
-//! Solid–fluid colour gradient and wall normal (Eqs. 66–68): c_sf(x_j) - c_sf(x_i) = 1 when both
-//! points are fluid (any fluid) and 0 otherwise, so that
+//! Solid–fluid colour gradient and wall normal (Eqs. 66–67), with c_sf = 1 in the fluid (any
+//! fluid) and 0 in the solid (the fictitious points), in the difference form of Eq. 67:
 //!
-//!   grad c_sf,i = sum_{j fluid} g1(xi_ij) V_j,   n_sf,i = grad c_sf,i / |grad c_sf,i|,
+//!   grad c_sf,i = -sum_{j fictitious} g1(xi_ij) V_j,   n_sf,i = grad c_sf,i / |grad c_sf,i|,
 //!
-//! which points from the solid into the fluid and vanishes in the bulk. Only fluid points whose
+//! which points from the solid into the fluid and vanishes in the bulk. Eq. 68 as printed sets
+//! c_sf(x_j) - c_sf(x_i) = 1 for two fluid points, giving sum_{j fluid} g1 V_j: the same on a
+//! lattice, where the complete family has sum_j g1 V_j = 0, but on moved points that sum is
+//! not zero, and for the third fluid layer, whose fictitious members sit near the horizon, it
+//! outweighs the wall's part: measured on spec §6.3 at dx = 1e-3 (t = 0.2 s), wall normals
+//! 60–160° off the bottom wall's at y = 2.1–2.4 mm, corrected normals turned by 80°, surface
+//! forces of 1.8e4 N/m^3 and the 90° drop lifted off the wall. Only fluid points whose
 //! family holds fictitious points of a wall the scene lists, and whose |grad c_sf| exceeds
 //! Morris's 0.01 / dx (Eq. 73's threshold), get a wall normal: with the tapered weight the
 //! fictitious members of the third layer sit at the horizon with zero weight, so their
@@ -120,10 +126,12 @@ impl TripleLine {
                 if !members.iter().any(|&j| listed(j as usize)) {
                     return;
                 }
+                // Eq. 67 in the difference form: c_sf(x_j) - c_sf(x_i) = -1 for a fictitious
+                // (solid) member, 0 for a fluid one (see the module notes)
                 let mut gradient = Vec2::zeros();
                 for (b, &j) in neighbours.range(i).zip(members) {
-                    if (j as usize) < n {
-                        gradient += operators.gradient[b];
+                    if (j as usize) >= n {
+                        gradient -= operators.gradient[b];
                     }
                 }
                 let size = gradient.norm();

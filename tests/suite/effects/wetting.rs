@@ -107,3 +107,39 @@ fn wetting_90_coarse_keeps_every_fluid_point_in_the_box() {
         }
     }
 }
+
+/// The wall normals of points moved off the lattice (+-0.3 dx): every fluid point that gets one
+/// near the flat bottom wall of §6.3 (away from the side walls) must see the bottom wall's +y.
+#[test]
+fn wall_normals_of_moved_points_point_away_from_the_wall() {
+    let mut sim = Simulation::new(case(
+        "wetting_90.toml",
+        &["domain.spacing=2e-3", "run.outputs=[]"],
+    ))
+    .unwrap();
+    let n = sim.points.n_fluid;
+    let dx = sim.points.spacing;
+    for (i, x) in sim.points.position[..n].iter_mut().enumerate() {
+        let t = i as f64;
+        *x += Vec2::new((1.7 * t).sin(), (2.3 * t).cos()) * 0.3 * dx;
+    }
+    // a step of 1e-12 s from rest moves nothing further and detects the walls afresh
+    sim.step(1e-12).unwrap();
+    sim.refresh_outputs();
+    let p = &sim.points;
+    let wall = sim.fields.wall_normal.as_ref().unwrap();
+    let (mut worst, mut count) = (0.0f64, 0);
+    for i in 0..n {
+        let x = p.position[i];
+        if wall[i] == Vec2::zeros() || x.x < 4.0 * dx || x.x > p.size[0] - 4.0 * dx {
+            continue;
+        }
+        worst = worst.max(angle(wall[i], Vec2::new(0.0, 1.0)));
+        count += 1;
+    }
+    assert!(count >= 60, "{count} points with a wall normal");
+    assert!(
+        worst < 10.0,
+        "a wall normal {worst:.1} deg off +y ({count} points)"
+    );
+}
