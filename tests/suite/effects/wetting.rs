@@ -84,7 +84,7 @@ fn wetting_outputs_the_three_normals() {
 /// Spec §6.3 at dx = 2e-3 (cases/wetting_90.toml, 1 s, about 49 000 steps): every step succeeds
 /// and every fluid point stays inside the box.
 #[test]
-#[ignore = "issue 4 target not met: at dx = 2e-3 every point stays in the box (wall-gap pressure), but the run stops at t = 0.20-0.25 s with a 50 % density deviation where a bottom-layer gas point is drawn in under a liquid foot (0.38 s with shifting 0.1; the whole 1 s with shifting 0.1 and a free-slip or Navier-slip bottom: the no-slip moving contact line is the trigger)"]
+#[ignore = "issue 4 target not met: at dx = 2e-3 with the no-slip bottom and shifting 0.01 of the spec, every point stays in the box (wall-gap pressure), but the run stops at t = 0.085 s with a 50 % density deviation where bottom-layer gas is drawn in under the liquid at 3 m/s (0.20-0.25 s with the wall normal of Eq. 68 as printed); the README has the runs with a Navier-slip bottom"]
 fn wetting_90_coarse_keeps_every_fluid_point_in_the_box() {
     let mut sim = Simulation::new(case(
         "wetting_90.toml",
