@@ -476,29 +476,27 @@ impl FlowWalls {
             }
         };
         // a corner point stands for the image across both walls: the other wall's rule inside
-        let inner: Vec<Option<WallSide>> = sides
+        let mirrors: Vec<Mirror> = sides
             .iter()
             .enumerate()
             .map(|(r, &side)| {
                 let placement = points.walls[r];
-                [placement.y_side, placement.x_side]
+                match [placement.y_side, placement.x_side]
                     .into_iter()
                     .flatten()
                     .find(|&other| other != side)
+                {
+                    Some(other) => Mirror::Corner(side, other),
+                    None => Mirror::Wall(side),
+                }
             })
             .collect();
-        let rules = sides
+        let rules = mirrors
             .iter()
-            .zip(&inner)
             .enumerate()
-            .map(|(r, (&side, other))| (rule(side, r), other.map(|o| rule(o, r))))
-            .collect();
-        let mirrors = sides
-            .iter()
-            .zip(&inner)
-            .map(|(&side, other)| match *other {
-                Some(other) => Mirror::Corner(side, other),
-                None => Mirror::Wall(side),
+            .map(|(r, mirror)| match *mirror {
+                Mirror::Wall(side) => (rule(side, r), None),
+                Mirror::Corner(side, other) => (rule(side, r), Some(rule(other, r))),
             })
             .collect();
         let mut walls = FlowWalls {

@@ -148,6 +148,8 @@ pub struct FlowModel {
     pub rest_density: Vec<f64>,
     pub sound_speed: Vec<f64>,
     pub viscosity: Vec<f64>,
+    /// mu_ij = 2 mu_i mu_j / (mu_i + mu_j) of fluids i and j at `i * fluids + j`.
+    pub pair_viscosity: Vec<f64>,
     pub background_pressure: f64,
     pub pressure_sum: PressureSum,
     /// delta of the density diffusion (0: off).
@@ -200,14 +202,28 @@ impl FlowModel {
             .iter()
             .map(|f| f.sound_speed.unwrap_or_else(|| (scale / f.density).sqrt()))
             .collect();
+        let viscosity: Vec<f64> = scene
+            .fluids
+            .iter()
+            .map(|f| f.viscosity.expect("validated: flow needs viscosity"))
+            .collect();
+        let pair_viscosity = viscosity
+            .iter()
+            .flat_map(|&mu_i| {
+                viscosity.iter().map(move |&mu_j| {
+                    if mu_i + mu_j > 0.0 {
+                        2.0 * mu_i * mu_j / (mu_i + mu_j)
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
         Ok(FlowModel {
             rest_density: rho0,
             sound_speed,
-            viscosity: scene
-                .fluids
-                .iter()
-                .map(|f| f.viscosity.expect("validated: flow needs viscosity"))
-                .collect(),
+            viscosity,
+            pair_viscosity,
             background_pressure: ETA * scale,
             pressure_sum: scene.numerics.pressure_sum,
             density_diffusion: scene.numerics.density_diffusion,
@@ -298,21 +314,7 @@ impl FlowModel {
         let (g, lap) = (&operators.gradient, &operators.laplacian);
         let phase = &points.phase;
         let rest_gap = 0.5 * points.spacing;
-        // the harmonic mean 2 mu_i mu_j / (mu_i + mu_j) of every pair of fluids, once
         let fluids = self.viscosity.len();
-        let pair_viscosity: Vec<f64> = self
-            .viscosity
-            .iter()
-            .flat_map(|&mu_i| {
-                self.viscosity.iter().map(move |&mu_j| {
-                    if mu_i + mu_j > 0.0 {
-                        2.0 * mu_i * mu_j / (mu_i + mu_j)
-                    } else {
-                        0.0
-                    }
-                })
-            })
-            .collect();
         acceleration.par_iter_mut().enumerate().for_each(|(i, out)| {
             let (rho_i, p_i, v_i) = (density[i], pressure[i], velocity[i]);
             let mu_i = self.viscosity[phase[i] as usize];
@@ -330,7 +332,7 @@ impl FlowModel {
             for (b, &j) in neighbours.range(i).zip(members) {
                 let j = j as usize;
                 let (mu_ij, rho_j, dp) = if j < n_fluid {
-                    let mu = pair_viscosity[phase[i] as usize * fluids + phase[j] as usize];
+                    let mu = self.pair_viscosity[phase[i] as usize * fluids + phase[j] as usize];
                     (mu, density[j], pressure[j] - p_i)
                 } else {
                     let side = wall_sides[j - n_fluid];

@@ -306,14 +306,13 @@ fn a_corner_point_takes_both_walls_rules_at_its_diagonal_image() {
             .iter()
             .map(|&j| p.position[j as usize])
             .collect();
-        let spread = |a: fn(&Vec2) -> f64| members.iter().any(|m| (a(m) - a(&members[0])).abs() > 1e-12);
         let collinear = members.len() < 3 || {
             let d = |m: &Vec2| m - members[0];
             members
                 .iter()
                 .all(|m| members.iter().all(|k| d(m).perp(&d(k)).abs() < 1e-15))
         };
-        if collinear || !spread(|m| m.x) || !spread(|m| m.y) {
+        if collinear {
             continue;
         }
         let x = p.position[n + r];
