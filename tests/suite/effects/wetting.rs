@@ -129,12 +129,11 @@ fn wall_normals_of_moved_points_point_away_from_the_wall() {
     let p = &sim.points;
     let wall = sim.fields.wall_normal.as_ref().unwrap();
     let (mut worst, mut count) = (0.0f64, 0);
-    for i in 0..n {
-        let x = p.position[i];
-        if wall[i] == Vec2::zeros() || x.x < 4.0 * dx || x.x > p.size[0] - 4.0 * dx {
+    for (&x, &normal) in p.position[..n].iter().zip(&wall[..n]) {
+        if normal == Vec2::zeros() || x.x < 4.0 * dx || x.x > p.size[0] - 4.0 * dx {
             continue;
         }
-        worst = worst.max(angle(wall[i], Vec2::new(0.0, 1.0)));
+        worst = worst.max(angle(normal, Vec2::new(0.0, 1.0)));
         count += 1;
     }
     assert!(count >= 60, "{count} points with a wall normal");
