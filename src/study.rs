@@ -22,6 +22,11 @@
 //! finest run (smallest `domain.spacing`) as the reference of every run instead; the migration
 //! plateau has only this one. The order is the least-squares slope of log(error) against
 //! log(spacing) over the runs with a positive error.
+//!
+//! Each run's `status` is `ok`, `failed` (the run stopped early; its metric is kept when it has
+//! one) or `no_metric` (the run finished but its summary has no value of the metric, e.g. a drop
+//! that left the wall has no contact angle; `note` says why). Only `ok` runs enter the reference,
+//! the order and the plots.
 
 use crate::scene::{Scene, SceneError};
 use serde_json::{json, Value};
@@ -256,13 +261,21 @@ pub fn grid(params: &[(String, Vec<String>)]) -> Vec<Vec<String>> {
     })
 }
 
-/// Parse `KEY=V1,V2,...`.
+/// Parse `KEY=V1,V2,...`; commas inside brackets or braces belong to a value (`KEY=[1, 2],[3, 4]`).
 pub fn parse_param(arg: &str) -> Result<(String, Vec<String>), String> {
     let (key, vals) = arg
         .split_once('=')
         .ok_or_else(|| format!("--param {arg}: expected KEY=V1,V2,..."))?;
+    let mut depth = 0i32;
     let vals: Vec<String> = vals
-        .split(',')
+        .split(|c: char| {
+            match c {
+                '[' | '{' => depth += 1,
+                ']' | '}' => depth -= 1,
+                _ => {}
+            }
+            c == ',' && depth == 0
+        })
         .map(|v| v.trim().to_string())
         .filter(|v| !v.is_empty())
         .collect();
@@ -342,12 +355,15 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
         let text = std::fs::read_to_string(&summary_path).map_err(io(&summary_path))?;
         let summary: Value = serde_json::from_str(&text)
             .map_err(|e| StudyError::Run(format!("{}: {e}", summary_path.display())))?;
-        let failed = !status.success();
-        let (value, analytic) = match metric.evaluate(scene, &summary) {
-            Ok(v) => v,
-            Err(_) if failed => (f64::NAN, None),
-            Err(e) => return Err(StudyError::Run(format!("{}: {e}", summary_path.display()))),
+        let (value, analytic, state, note) = match (status.success(), metric.evaluate(scene, &summary)) {
+            (true, Ok((v, a))) => (v, a, "ok", None),
+            (false, Ok((v, a))) => (v, a, "failed", None),
+            (true, Err(e)) => (f64::NAN, None, "no_metric", Some(e)),
+            (false, Err(e)) => (f64::NAN, None, "failed", Some(e)),
         };
+        if let (Some(note), false) = (&note, request.quiet) {
+            eprintln!("study: run {}: {state}: {note}", k + 1);
+        }
         rows.push(json!({
             "run": dir.file_name().and_then(|n| n.to_str()),
             "set": sets,
@@ -357,7 +373,8 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
             "steps": summary["steps"],
             "wall_seconds": summary["wall_seconds"],
             "peak_memory_bytes": summary["peak_memory_bytes"],
-            "status": if failed { "failed" } else { "ok" },
+            "status": state,
+            "note": note,
             "value": value,
             "analytic": analytic,
         }));

@@ -15,6 +15,8 @@ fn grid_is_the_cartesian_product_in_order() {
     assert_eq!(runs.len(), 6);
     assert_eq!(runs[0], ["domain.spacing=0.02", "domain.horizon=2"]);
     assert_eq!(runs[5], ["domain.spacing=0.01", "domain.horizon=4"]);
+    let (_, centres) = parse_param("regions.0.circle.center=[0.05, 0.0], [0.05, 0.025]").unwrap();
+    assert_eq!(centres, ["[0.05, 0.0]", "[0.05, 0.025]"]);
     for bad in ["domain.spacing", "=1,2", "domain.spacing=", "domain.spacing=,"] {
         let e = parse_param(bad).expect_err(bad);
         assert!(e.contains("expected KEY=V1,V2"), "{e}");
@@ -118,5 +120,47 @@ fn study_of_the_layer_traction_writes_csv_json_and_the_order() {
     assert!(
         csv.contains("run_001,\"domain.spacing=9e-5\",0.00009,3.0,4096,0,"),
         "{csv}"
+    );
+}
+
+#[test]
+fn a_run_without_the_metric_is_recorded_and_the_study_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    // the second centre lifts the cap off the wall: its run has no contact angle to measure
+    let o = std::process::Command::new(pddo_bin())
+        .current_dir(repo())
+        .args([
+            "study",
+            "cases/triple_line_90.toml",
+            "--param",
+            "regions.0.circle.center=[0.05, 0.0],[0.05, 0.025]",
+            "--set",
+            "domain.spacing=2.5e-3",
+            "--python",
+            "/bin/false",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("study: run 2: no_metric: series `contact_angle_deg.liquid` has no finite value"),
+        "{stderr}"
+    );
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    let runs = study["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["status"], "ok");
+    // the lattice half-disc of 10 points across measures 95.3°
+    assert!(runs[0]["error"].as_f64().unwrap() < 10.0, "{}", runs[0]);
+    assert_eq!(runs[1]["status"], "no_metric");
+    assert!(
+        runs[1]["value"].is_null() && runs[1]["error"].is_null(),
+        "{}",
+        runs[1]
     );
 }
