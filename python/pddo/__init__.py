@@ -6,7 +6,8 @@ back from its HDF5 file), the comparison interpolator and norms (``pddo.compare`
 heat-conduction cross-checks: ``pddo.fipy.setup(scene)`` (finite volumes) and
 ``pddo.skfem.setup(scene)`` (finite elements), ``python -m pddo.crosscheck`` (what
 ``pddo crosscheck`` runs); the OpenFOAM cross-check of two-fluid flow scenes: ``pddo.openfoam``
-(interFoam cases from scenes) and ``pddo.foamcheck`` (``python -m pddo.crosscheck openfoam``).
+(interFoam cases from scenes) and ``pddo.foamcheck`` (``python -m pddo.crosscheck openfoam``;
+``pddo.wettingcheck`` for the sessile drops).
 
 Errors in scenes raise ``SceneError`` with the message of the command line,
 ``FILE: KEY: MESSAGE``; a NaN or blow-up during a run raises ``NumericalFailure``.

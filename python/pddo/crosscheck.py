@@ -1,7 +1,8 @@
 """The heat-conduction cross-check: pddo against FiPy and scikit-fem (and the analytic series
 where one exists). ``pddo crosscheck heat|fipy|skfem SCENE`` runs this module as
 ``python -m pddo.crosscheck``; ``python -m pddo.crosscheck openfoam SCENE ...`` is the interFoam
-cross-check of two-fluid flow scenes (``pddo.foamcheck``).
+cross-check of two-fluid flow scenes (``pddo.foamcheck``; sessile drops, scenes with
+``[effects.wetting]``: ``pddo.wettingcheck``).
 
 For each resolution (``--cells N``: dx = Lx / N; default the scene's spacing) the scene is run by
 pddo (``pddo.run``), by the FiPy model and by the scikit-fem model (``pddo.fipy``,

@@ -27,6 +27,11 @@ phase indicator by the phase-blind MLS (a volume fraction, compared with alpha);
 relative to its own outer bulk mean (the two solvers fix the level differently: interFoam
 p = 0 in cell 0, pddo its equation of state). L1 / L2 / Linf of the differences, weighted by V.
 
+A scene with ``[effects.wetting]`` (sessile drops, spec §6.3) goes to ``pddo.wettingcheck``
+instead, with the same ``--out``, ``--cells``, ``--set`` and ``--quiet``: contact angle, cap
+height and base width of both solvers, and its own verdict (angle within 3 degrees, cap height
+within 5 %); the radius and jump tolerances below do not apply to it.
+
 Verdict (exit status 0, else 1): at the finest resolution the two equivalent radii at the end
 time within ``--radius-tolerance`` (relative, default 0.5 %) and the late pressure jumps (mean
 over the outputs at t >= 0.8 end_time, where the weakly compressible pddo jump still carries
@@ -505,6 +510,12 @@ def main(argv=None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     out = args.out or Path("runs") / f"crosscheck-openfoam-{base.name}"
+    if "wetting" in base.effects:
+        from . import wettingcheck
+
+        forwarded = [str(args.scene), f"--out={out}", *(f"--set={s}" for s in args.overrides)]
+        forwarded += [f"--cells={args.cells}"] if args.cells.strip() else []
+        return wettingcheck.main(forwarded + (["--quiet"] if args.quiet else []))
     out.mkdir(parents=True, exist_ok=True)
     runs = []
     try:
