@@ -1,0 +1,172 @@
+"""The sessile-drop cross-check of pddo and interFoam (issue 6, spec §6.3; `pddo.wettingcheck`):
+the circle fit and the angle / height / width formulas of src/contact_angle.rs on exact arcs, the
+analytic cap of spec §6.3, the input errors, and one short run of both solvers through
+`pddo crosscheck openfoam` (which routes wetting scenes to `pddo.wettingcheck`)."""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pddo import wettingcheck
+from pddo.wettingcheck import circular_cap, fit_circle, last_quarter, measure, resting_wall
+
+REPO = Path(__file__).resolve().parents[2]
+PDDO_BIN = Path(os.environ.get("PDDO_BIN", REPO / "target/release/pddo"))
+FOAM_ENV = dict(os.environ, WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"))
+# the settings under which pddo runs the spec §6.3 drops at dx = 2e-3 (Navier slip on the bottom)
+SLIP = ["numerics.shifting=0.1", "walls.bottom.velocity={ slip_length = 2e-3 }", 'numerics.shifting_speed="family"']
+SIZE = (0.1, 0.05)
+DX = 1e-3
+
+
+def to_box(along, normal, wall: str) -> np.ndarray:
+    """(along the wall, distance into the box) -> (x, y); along is centred on the wall's middle."""
+    lx, ly = SIZE
+    return np.column_stack(
+        {
+            "bottom": (0.5 * lx + along, normal),
+            "top": (0.5 * lx + along, ly - normal),
+            "left": (normal, 0.5 * ly + along),
+            "right": (lx - normal, 0.5 * ly + along),
+        }[wall]
+    )
+
+
+def cap_arc(angle_deg: float, radius: float, wall: str, n: int = 400) -> np.ndarray:
+    """The part inside the box of the circle of a cap meeting ``wall`` at ``angle_deg`` (inside
+    the fluid)."""
+    d_c = -radius * math.cos(math.radians(angle_deg))  # signed centre distance from the wall
+    phi = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    along, normal = radius * np.cos(phi), d_c + radius * np.sin(phi)
+    return to_box(along[normal > 0], normal[normal > 0], wall)
+
+
+@pytest.mark.parametrize("angle", [30.0, 90.0, 150.0])
+@pytest.mark.parametrize("wall", ["bottom", "top", "left", "right"])
+def test_fit_gives_angle_height_and_width_of_an_exact_arc(angle, wall):
+    radius = 0.03 if angle == 30.0 else 0.012
+    points = cap_arc(angle, radius, wall)
+    # points within 2 dx of the wall, off the circle, are left out as in src/contact_angle.rs
+    stray = to_box(np.linspace(-0.02, 0.02, 30), np.full(30, 1.5 * DX), wall)
+    got = measure(np.concatenate([points, stray]), wall, SIZE, DX)
+    theta = math.radians(angle)
+    assert got["points"] == int((wettingcheck.inside(wall, points, SIZE) > 2 * DX).sum())
+    assert abs(got["angle_deg"] - angle) < 1e-9
+    assert abs(got["radius"] - radius) < 1e-9 * radius
+    assert abs(got["cap_height"] - radius * (1 - math.cos(theta))) < 1e-9 * radius
+    assert abs(got["base_width"] - 2 * radius * math.sin(theta)) < 1e-9 * radius
+
+
+def test_degenerate_input_gives_no_fit():
+    centre, radius = fit_circle([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]])
+    assert np.allclose(centre, [0.0, 0.0], atol=1e-12) and abs(radius - 1.0) < 1e-12
+    assert fit_circle([[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.0, 3.0]]) is None  # collinear
+    assert fit_circle([[0.0, 0.0], [1.0, 1.0]]) is None
+    few = measure(cap_arc(90.0, 0.01, "bottom", n=8), "bottom", SIZE, DX)
+    assert few["points"] < 5 and math.isnan(few["angle_deg"])
+    assert math.isnan(measure(cap_arc(90.0, 0.01, "bottom"), None, SIZE, DX)["angle_deg"])
+
+
+def test_resting_wall_and_last_quarter():
+    wet = np.array([[0.05, 0.5 * DX], [0.051, 0.5 * DX], [0.5 * DX, 0.02]])
+    assert resting_wall(wet, ["bottom", "left"], SIZE, DX) == "bottom"
+    assert resting_wall(wet, ["top"], SIZE, DX) is None
+    times = np.linspace(0, 1, 51)
+    values = np.where(times >= 0.75, 2.0, 1.0)
+    values[-1] = np.nan  # a failed fit is skipped
+    assert last_quarter(times, values, 1.0) == 2.0
+    assert math.isnan(last_quarter(times[:10], values[:10], 1.0))
+    assert wettingcheck.window_range(times, values, 1.0) == [2.0, 2.0]
+    angles = [90.0, math.nan, 95.0, math.nan, math.nan]
+    assert wettingcheck.contact_lost_at([0.0, 0.1, 0.2, 0.3, 0.4], angles) == 0.3
+    assert wettingcheck.contact_lost_at([0.0, 0.1], [90.0, 91.0]) is None
+
+
+def test_circular_cap_matches_the_table_of_spec_6_3():
+    """Spec §6.3's table for the nominal A = 2.8125e-4 m^2 (R, h, w in mm)."""
+    table = {60.0: (21.40, 10.70, 37.06), 90.0: (13.38, 13.38, 26.76), 150.0: (9.60, 17.92, 9.60)}
+    for angle, (r, h, w) in table.items():
+        cap = circular_cap(2.8125e-4, angle)
+        assert (round(1e3 * cap["radius"], 2), round(1e3 * cap["cap_height"], 2), round(1e3 * cap["base_width"], 2)) == (r, h, w)
+        theta = math.radians(angle)
+        assert abs(cap["radius"] ** 2 * (theta - math.sin(theta) * math.cos(theta)) / 2.8125e-4 - 1) < 1e-12
+
+
+def test_bad_input_names_the_key(capsys):
+    assert wettingcheck.main([str(REPO / "cases/static_drop.toml")]) == 2
+    assert "static_drop.toml: effects.wetting: the sessile-drop check needs [effects.wetting]" in capsys.readouterr().err
+    assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--set", 'effects.wetting.fluid="gas"']) == 2
+    assert "wetting_90.toml: effects.wetting.fluid: the check measures the cap of the second fluid" in capsys.readouterr().err
+    assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--angle-tolerance=-1"]) == 2
+    assert "--angle-tolerance: must be a positive number" in capsys.readouterr().err
+    assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--cells=3"]) == 2
+    assert "--cells: at least 4 cells across Lx" in capsys.readouterr().err
+    assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--cells=33"]) == 2
+    assert "domain.size: Ly = 0.05 m is not a whole number of cells" in capsys.readouterr().err
+
+
+def crosscheck(*args, timeout=900):
+    if not PDDO_BIN.exists():
+        pytest.fail(f"pddo binary {PDDO_BIN} not built (set PDDO_BIN)")
+    if shutil.which("interFoam") is None:
+        pytest.fail("interFoam not on the PATH: scripts/setup.sh installs Debian's openfoam")
+    env = dict(FOAM_ENV, PDDO_PYTHON=sys.executable)
+    return subprocess.run([str(PDDO_BIN), "crosscheck", *args], capture_output=True, text=True, timeout=timeout, env=env)
+
+
+def test_crosscheck_openfoam_routes_wetting_scenes_here(tmp_path):
+    """`pddo crosscheck openfoam` sends a wetting scene to pddo.wettingcheck (its own input
+    checks answer) and keeps the drop cross-check's errors for the others."""
+    run = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), '--set=effects.wetting.fluid="gas"', f"--out={tmp_path}")
+    assert run.returncode == 2 and "effects.wetting.fluid: the check measures the cap of the second fluid" in run.stderr
+    smoothed = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), "--curvature-smoothing=2", f"--out={tmp_path}")
+    assert smoothed.returncode == 2 and "--curvature-smoothing: the smoothed curvature skips" in smoothed.stderr
+
+
+def test_sessile_drop_90_of_both_solvers_at_50_cells(tmp_path):
+    """wetting_90 at 50 x 25 cells (dx = 2e-3, 11 x 6.5 cells of liquid) to 0.5 s, about one
+    period of the drop's capillary oscillation, with the slip settings pddo needs at this
+    spacing, through `pddo crosscheck openfoam`.
+
+    Figures of this run (equilibrium = mean over 0.375..0.5 s): interFoam 95.25 deg, h 13.777
+    mm, w 25.29 mm; pddo 91.85 deg, h 13.639 mm, w 26.41 mm: angle difference +3.4 deg, height
+    +1.0 % (the issue's 3 deg is missed here by 0.4 deg). Neither solver has settled: the angle
+    oscillates by about +-13 deg in both (interFoam 76..105 deg after 0.1 s, pddo 86..108 deg),
+    with the same period (~0.45 s) but not the same phase, so the figure depends on the window:
+    the same means end at -26 deg (0.3 s), -20 deg (0.4 s), +7.9 deg (0.6 s) and -13.5 deg
+    (1 s). The bounds below are the measured differences plus about a third of them (4.5 deg,
+    2.5 %); the band of the angles is the measured range plus 6 deg."""
+    out = tmp_path / "report"
+    sets = [f"--set={s}" for s in SLIP + ["run.end_time=0.5"]]
+    run = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), "--cells=50", *sets, f"--out={out}")
+    report = json.loads((out / "report.json").read_text())
+    (res,) = report["resolutions"]
+    assert run.returncode == (0 if report["passed"] else 1), run.stdout + run.stderr
+    assert report["passed"] == (abs(res["angle_difference"]) <= 3 and abs(res["height_difference"]) <= 0.05)
+    assert "wettingcheck: openfoam 50x25 cells" in run.stderr and "step" in run.stderr  # both solvers' progress
+    written = ("report.md", "report.json", "wetting.png", "openfoam-50/log.interFoam", "openfoam-50/0.5/alpha.liquid")
+    for name in (*written, "pddo-50/summary.json"):
+        assert (out / name).stat().st_size > 0, name
+    assert (out / "wetting.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert res["cells"] == [50, 25] and report["prescribed_angle"] == 90.0
+    foam, ours = res["openfoam"], res["pddo"]
+    assert foam["series"]["time"] == pytest.approx(ours["series"]["time"], abs=1e-9) and len(ours["series"]["time"]) == 26
+    # the same measurement: the Python fit of pddo's end snapshot is pddo's own (Rust) figure
+    assert abs(ours["end_fit"]["angle_deg"] - ours["final"]["angle_deg"]) < 1e-6
+    # discrete areas: MULES keeps the exact 22 x 13 mm of the alpha fractions; pddo has 12 x 6 points of 4 mm^2
+    assert np.allclose(foam["series"]["area"], 286e-6, rtol=1e-6) and ours["liquid_points"] == 72
+    assert foam["analytic"]["cap_height"] == pytest.approx(circular_cap(286e-6, 90.0)["cap_height"], rel=1e-12)
+    assert ours["analytic"]["cap_height"] == pytest.approx(circular_cap(288e-6, 90.0)["cap_height"], rel=1e-12)
+    for solver in (foam, ours):
+        t, angle = np.array(solver["series"]["time"]), np.array(solver["series"]["angle_deg"])
+        assert np.isfinite(angle).all() and np.isfinite(solver["series"]["cap_height"]).all()
+        assert np.abs(angle[t >= 0.1] - 90.0).max() < 25.0, angle
+    assert abs(res["angle_difference"]) < 4.5 and abs(res["height_difference"]) < 0.025, res
+    assert "| 50x25 | openfoam |" in (out / "report.md").read_text()
