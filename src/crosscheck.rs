@@ -54,6 +54,10 @@ pub struct Request {
     pub radius_tolerance: f64,
     /// openfoam: largest relative difference of the late pressure jumps.
     pub jump_tolerance: f64,
+    /// openfoam, wetting scenes: largest difference of the contact angles (degrees).
+    pub angle_tolerance: f64,
+    /// openfoam, wetting scenes: largest relative difference of the cap heights.
+    pub height_tolerance: f64,
     /// openfoam: passes of the smoothed CSF curvature (0: interFoam's own).
     pub curvature_smoothing: u32,
     pub quiet: bool,
@@ -95,6 +99,8 @@ pub fn arguments(request: &Request) -> Vec<String> {
     if request.solvers == Solvers::Openfoam {
         args.push(format!("--radius-tolerance={:e}", request.radius_tolerance));
         args.push(format!("--jump-tolerance={:e}", request.jump_tolerance));
+        args.push(format!("--angle-tolerance={:e}", request.angle_tolerance));
+        args.push(format!("--height-tolerance={:e}", request.height_tolerance));
         args.push(format!("--curvature-smoothing={}", request.curvature_smoothing));
     } else {
         args.push(format!("--tolerance={:e}", request.tolerance));

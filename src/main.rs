@@ -77,6 +77,12 @@ enum Command {
         /// openfoam: largest relative difference of the late pressure jumps.
         #[arg(long, default_value_t = 0.05)]
         jump_tolerance: f64,
+        /// openfoam, wetting scenes: largest difference of the contact angles (degrees).
+        #[arg(long, default_value_t = 3.0)]
+        angle_tolerance: f64,
+        /// openfoam, wetting scenes: largest relative difference of the cap heights.
+        #[arg(long, default_value_t = 0.05)]
+        height_tolerance: f64,
         /// openfoam: N > 0 runs interThermocapillaryFoam (isothermal) with the CSF curvature of
         /// alpha smoothed N times, instead of interFoam (no wetting walls).
         #[arg(long, default_value_t = 0)]
@@ -165,6 +171,8 @@ fn main() -> ExitCode {
             steps_per_output,
             radius_tolerance,
             jump_tolerance,
+            angle_tolerance,
+            height_tolerance,
             curvature_smoothing,
             python,
             quiet,
@@ -180,6 +188,8 @@ fn main() -> ExitCode {
                 steps_per_output,
                 radius_tolerance,
                 jump_tolerance,
+                angle_tolerance,
+                height_tolerance,
                 curvature_smoothing,
                 quiet,
             },
@@ -299,6 +309,8 @@ fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> Ex
         ("--tolerance", request.tolerance),
         ("--radius-tolerance", request.radius_tolerance),
         ("--jump-tolerance", request.jump_tolerance),
+        ("--angle-tolerance", request.angle_tolerance),
+        ("--height-tolerance", request.height_tolerance),
     ] {
         if !(value > 0.0 && value.is_finite()) {
             eprintln!("error: {key}: must be a positive number, got {value}");

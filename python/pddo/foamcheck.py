@@ -29,8 +29,9 @@ p = 0 in cell 0, pddo its equation of state). L1 / L2 / Linf of the differences,
 
 A scene with ``[effects.wetting]`` (sessile drops, spec §6.3) goes to ``pddo.wettingcheck``
 instead, with the same ``--out``, ``--cells``, ``--set`` and ``--quiet``: contact angle, cap
-height and base width of both solvers, and its own verdict (angle within 3 degrees, cap height
-within 5 %); the radius and jump tolerances below do not apply to it.
+height and base width of both solvers, and its own verdict (angle within ``--angle-tolerance``
+degrees, default 3, cap height within ``--height-tolerance``, default 5 %); the radius and jump
+tolerances below do not apply to it.
 
 Verdict (exit status 0, else 1): at the finest resolution the two equivalent radii at the end
 time within ``--radius-tolerance`` (relative, default 0.5 %) and the late pressure jumps (mean
@@ -485,6 +486,8 @@ def main(argv=None) -> int:
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--radius-tolerance", type=float, default=0.005, help="relative (default 0.005)")
     parser.add_argument("--jump-tolerance", type=float, default=0.05, help="relative (default 0.05)")
+    parser.add_argument("--angle-tolerance", type=float, default=3.0, help="wetting scenes: degrees (default 3)")
+    parser.add_argument("--height-tolerance", type=float, default=0.05, help="wetting scenes: relative (default 0.05)")
     parser.add_argument(
         "--curvature-smoothing",
         type=int,
@@ -514,6 +517,7 @@ def main(argv=None) -> int:
         from . import wettingcheck
 
         forwarded = [str(args.scene), f"--out={out}", *(f"--set={s}" for s in args.overrides)]
+        forwarded += [f"--angle-tolerance={args.angle_tolerance}", f"--height-tolerance={args.height_tolerance}"]
         forwarded += [f"--cells={args.cells}"] if args.cells.strip() else []
         return wettingcheck.main(forwarded + (["--quiet"] if args.quiet else []))
     out.mkdir(parents=True, exist_ok=True)

@@ -5,9 +5,9 @@ width of both solvers, measured the same way.
                                 [--height-tolerance 0.05] [--set KEY=VALUE]... [--quiet]
 
 ``pddo crosscheck openfoam SCENE`` comes here for a scene with ``[effects.wetting]``
-(``pddo.foamcheck.main`` routes it, with ``--out``, ``--cells``, ``--set`` and ``--quiet``; the
-binary has no options for the two tolerances below, so their defaults apply there). The wetting
-fluid must be the scene's second fluid, the drop the regions paint (alpha1). At each ``--cells`` N (default Lx / the scene's spacing) the
+(``pddo.foamcheck.main`` routes it, with ``--out``, ``--cells``, ``--set``, the two tolerances
+and ``--quiet``). The wetting fluid must be the scene's second fluid, the drop the regions paint
+(alpha1). At each ``--cells`` N (default Lx / the scene's spacing) the
 scene, with the ``--set`` overrides, is written as an interFoam case (``pddo.openfoam``: the
 wetting walls get ``constantAlphaContactAngle``) into ``OUT/openfoam-N/`` and run serially, and
 pddo runs it at the matched spacing dx = Lx / N into ``OUT/pddo-N/``.

@@ -128,6 +128,8 @@ def test_crosscheck_openfoam_routes_wetting_scenes_here(tmp_path):
     assert run.returncode == 2 and "effects.wetting.fluid: the check measures the cap of the second fluid" in run.stderr
     smoothed = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), "--curvature-smoothing=2", f"--out={tmp_path}")
     assert smoothed.returncode == 2 and "--curvature-smoothing: the smoothed curvature skips" in smoothed.stderr
+    negative = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), "--angle-tolerance=-1", f"--out={tmp_path}")
+    assert negative.returncode == 2 and "--angle-tolerance: must be a positive number, got -1" in negative.stderr
 
 
 def test_sessile_drop_90_of_both_solvers_at_50_cells(tmp_path):
@@ -145,11 +147,13 @@ def test_sessile_drop_90_of_both_solvers_at_50_cells(tmp_path):
     2.5 %); the band of the angles is the measured range plus 6 deg."""
     out = tmp_path / "report"
     sets = [f"--set={s}" for s in SLIP + ["run.end_time=0.5"]]
-    run = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), "--cells=50", *sets, f"--out={out}")
+    tolerances = ["--angle-tolerance=4.5", "--height-tolerance=0.025"]
+    run = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), "--cells=50", *sets, *tolerances, f"--out={out}")
     report = json.loads((out / "report.json").read_text())
     (res,) = report["resolutions"]
+    assert (report["angle_tolerance"], report["height_tolerance"]) == (4.5, 0.025)  # passed through the binary
     assert run.returncode == (0 if report["passed"] else 1), run.stdout + run.stderr
-    assert report["passed"] == (abs(res["angle_difference"]) <= 3 and abs(res["height_difference"]) <= 0.05)
+    assert report["passed"] == (abs(res["angle_difference"]) <= 4.5 and abs(res["height_difference"]) <= 0.025)
     assert "wettingcheck: openfoam 50x25 cells" in run.stderr and "step" in run.stderr  # both solvers' progress
     written = ("report.md", "report.json", "wetting.png", "openfoam-50/log.interFoam", "openfoam-50/0.5/alpha.liquid")
     for name in (*written, "pddo-50/summary.json"):
