@@ -93,6 +93,17 @@ class FoamResult:
     execution: float  # interFoam's own ExecutionTime (CPU s)
 
 
+def write_and_run(problem: FoamProblem, directory: Path, progress: bool, label: str = "crosscheck") -> tuple[float, float]:
+    """Write ``problem`` into a fresh ``directory`` (the time directories of an earlier run would
+    be read back) and run it: (wall seconds, ExecutionTime), see ``run_case``."""
+    if directory.exists():
+        shutil.rmtree(directory)
+    write_case(problem, directory)
+    if progress:
+        print(f"{label}: openfoam {problem.cells[0]}x{problem.cells[1]} cells in {directory}", file=sys.stderr, flush=True)
+    return run_case(directory, problem.end_time, progress, problem.solver)
+
+
 def run_case(directory: Path, end_time: float, progress: bool, solver: str = "interFoam") -> tuple[float, float]:
     """Run ``directory/Allrun``; (wall seconds, the solver's ExecutionTime). Progress lines from
     log.SOLVER every 10 % of the end time."""
@@ -301,12 +312,7 @@ def resolution(scene, cells: int, out: Path, progress: bool, curvature_smoothing
     """Generate, run both solvers and compare at one resolution."""
     problem = FoamProblem.from_scene(scene, cells, thermal=False, curvature_smoothing=curvature_smoothing)
     case = out / f"openfoam-{cells}"
-    if case.exists():
-        shutil.rmtree(case)  # the time directories of an earlier run would be read back
-    write_case(problem, case)
-    if progress:
-        print(f"crosscheck: openfoam {problem.cells[0]}x{problem.cells[1]} cells in {case}", file=sys.stderr, flush=True)
-    seconds, execution = run_case(case, problem.end_time, progress, problem.solver)
+    seconds, execution = write_and_run(problem, case, progress)
     foam = read_case(case, problem, seconds, execution)
     if progress:
         print(f"crosscheck: openfoam done in {seconds:.1f} s; pddo dx = {problem.spacing:.4e} m", file=sys.stderr, flush=True)
@@ -687,11 +693,8 @@ def thermocapillary_main(argv=None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     out = args.out or Path("runs") / f"foam-{problem.name}-{problem.cells[0]}"
-    if out.exists():
-        shutil.rmtree(out)
-    write_case(problem, out)
     try:
-        seconds, _ = run_case(out, problem.end_time, not args.quiet, problem.solver)
+        seconds, _ = write_and_run(problem, out, not args.quiet)
     except SolverFailure as e:
         print(f"error: {e}", file=sys.stderr)
         return 3

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -29,8 +28,8 @@ import numpy as np
 import pddo
 
 from .crosscheck import write_report
-from .foamcheck import SolverFailure, migration, plateau, read_thermocapillary, run_case
-from .openfoam import FoamProblem, write_case
+from .foamcheck import SolverFailure, migration, plateau, read_thermocapillary, write_and_run
+from .openfoam import FoamProblem
 
 
 def number(kind, option: str, text: str):
@@ -44,10 +43,7 @@ def number(kind, option: str, text: str):
 def run_openfoam(scene, cells: int, out: Path, progress: bool) -> dict:
     problem = FoamProblem.from_scene(scene, cells)
     case = out / f"openfoam-{cells}"
-    if case.exists():
-        shutil.rmtree(case)
-    write_case(problem, case)
-    seconds, execution = run_case(case, problem.end_time, progress, problem.solver)
+    seconds, execution = write_and_run(problem, case, progress, "migrationcheck")
     m = migration(read_thermocapillary(case, problem, seconds), problem)
     return {
         "solver": "openfoam",

@@ -57,7 +57,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -67,8 +66,8 @@ import numpy as np
 import pddo
 
 from .crosscheck import write_report
-from .foamcheck import SolverFailure, contour, pddo_interface, read_case, run_case
-from .openfoam import FoamProblem, write_case
+from .foamcheck import SolverFailure, contour, pddo_interface, read_case, write_and_run
+from .openfoam import FoamProblem
 
 QUARTER = 0.75  # equilibrium: the mean over t >= QUARTER end_time
 CLEARANCE = 2.0  # interface points closer than CLEARANCE dx to a side are left out (Eq. 71's d_max)
@@ -158,11 +157,16 @@ def circular_cap(area: float, angle_deg: float) -> dict:
     }
 
 
+def _last_quarter_values(times, values, end_time: float) -> np.ndarray:
+    """The finite values written at t >= QUARTER end_time."""
+    t, v = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    return v[(t >= QUARTER * end_time - 1e-9 * end_time) & np.isfinite(v)]
+
+
 def last_quarter(times, values, end_time: float) -> float:
     """Mean of the finite values written at t >= QUARTER end_time (NaN when there are none)."""
-    t, v = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
-    window = (t >= QUARTER * end_time - 1e-9 * end_time) & np.isfinite(v)
-    return float(v[window].mean()) if window.any() else math.nan
+    v = _last_quarter_values(times, values, end_time)
+    return float(v.mean()) if len(v) else math.nan
 
 
 def contour_points(lines: list[np.ndarray]) -> np.ndarray:
@@ -174,8 +178,7 @@ def contour_points(lines: list[np.ndarray]) -> np.ndarray:
 def window_range(times, values, end_time: float) -> list[float]:
     """[min, max] of the finite values written at t >= QUARTER end_time: the oscillation about
     the equilibrium."""
-    t, v = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
-    v = v[(t >= QUARTER * end_time - 1e-9 * end_time) & np.isfinite(v)]
+    v = _last_quarter_values(times, values, end_time)
     return [float(v.min()), float(v.max())] if len(v) else [math.nan, math.nan]
 
 
@@ -207,12 +210,7 @@ def figures(series: dict, end_time: float, cap: dict, seconds: float) -> dict:
 def run_openfoam(scene, cells: int, out: Path, progress: bool, angle: float) -> dict:
     problem = FoamProblem.from_scene(scene, cells, thermal=False)
     case = out / f"openfoam-{cells}"
-    if case.exists():
-        shutil.rmtree(case)  # the time directories of an earlier run would be read back
-    write_case(problem, case)
-    if progress:
-        print(f"wettingcheck: openfoam {problem.cells[0]}x{problem.cells[1]} cells in {case}", file=sys.stderr, flush=True)
-    seconds, execution = run_case(case, problem.end_time, progress, problem.solver)
+    seconds, execution = write_and_run(problem, case, progress, "wettingcheck")
     foam = read_case(case, problem, seconds, execution)
     series = {"time": foam.times.tolist(), "angle_deg": [], "cap_height": [], "base_width": [], "area": []}
     fits = []

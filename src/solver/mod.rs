@@ -513,11 +513,14 @@ impl Simulation {
                 let x = self.points.position[point];
                 // an adaptive dt was the smallest limit when the step began: no hint then
                 let adaptive = !self.plan.fixed_time_step && self.flow.is_some();
-                let limit = self
-                    .plan
-                    .adaptive(&self.plan.limits(&self.scene, self.max_speed()));
+                let limit = (!adaptive)
+                    .then(|| {
+                        self.plan
+                            .adaptive(&self.plan.limits(&self.scene, self.max_speed()))
+                    })
+                    .flatten();
                 let hint = match limit {
-                    Some(l) if !adaptive && dt > l * (1.0 + 1e-9) => {
+                    Some(l) if dt > l * (1.0 + 1e-9) => {
                         format!("; dt = {dt:.3e} s exceeds the smallest time-step limit {l:.3e} s (pddo check lists them)")
                     }
                     _ => String::new(),

@@ -5,21 +5,14 @@ analytic cap of spec §6.3, the input errors, and one short run of both solvers 
 
 import json
 import math
-import os
-import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from test_openfoam import REPO, crosscheck
 
 from pddo import wettingcheck
 from pddo.wettingcheck import circular_cap, fit_circle, last_quarter, measure, resting_wall
 
-REPO = Path(__file__).resolve().parents[2]
-PDDO_BIN = Path(os.environ.get("PDDO_BIN", REPO / "target/release/pddo"))
-FOAM_ENV = dict(os.environ, WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"))
 # the settings under which pddo runs the spec §6.3 drops at dx = 2e-3 (Navier slip on the bottom)
 SLIP = ["numerics.shifting=0.1", "walls.bottom.velocity={ slip_length = 2e-3 }", 'numerics.shifting_speed="family"']
 SIZE = (0.1, 0.05)
@@ -110,15 +103,6 @@ def test_bad_input_names_the_key(capsys):
     assert "--cells: at least 4 cells across Lx" in capsys.readouterr().err
     assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--cells=33"]) == 2
     assert "domain.size: Ly = 0.05 m is not a whole number of cells" in capsys.readouterr().err
-
-
-def crosscheck(*args, timeout=900):
-    if not PDDO_BIN.exists():
-        pytest.fail(f"pddo binary {PDDO_BIN} not built (set PDDO_BIN)")
-    if shutil.which("interFoam") is None:
-        pytest.fail("interFoam not on the PATH: scripts/setup.sh installs Debian's openfoam")
-    env = dict(FOAM_ENV, PDDO_PYTHON=sys.executable)
-    return subprocess.run([str(PDDO_BIN), "crosscheck", *args], capture_output=True, text=True, timeout=timeout, env=env)
 
 
 def test_crosscheck_openfoam_routes_wetting_scenes_here(tmp_path):

@@ -72,14 +72,25 @@ fn each_scene_gets_its_natural_metric() {
     );
 }
 
+/// `pddo study ARGS --python /bin/false --out OUT` from the repository root (no plots: the
+/// Python side is tests/python/test_study.py).
+fn study(args: &[&str], out: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(pddo_bin())
+        .current_dir(repo())
+        .arg("study")
+        .args(args)
+        .args(["--python", "/bin/false", "--out"])
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn study_of_the_layer_traction_writes_csv_json_and_the_order() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("study");
-    let o = std::process::Command::new(pddo_bin())
-        .current_dir(repo())
-        .args([
-            "study",
+    let o = study(
+        &[
             "cases/marangoni_layer.toml",
             "--param",
             "domain.spacing=1.8e-4,9e-5",
@@ -87,14 +98,10 @@ fn study_of_the_layer_traction_writes_csv_json_and_the_order() {
             "run.end_time=0.0",
             "--set",
             "initial.temperature={ value = 290.0, at = [0.0, 2.88e-3], gradient = [0.0, 200.0] }",
-            "--python",
-            "/bin/false",
             "--quiet",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     // the plots need the Python package (tests/python/test_study.py); without it the exit code is 1
     assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
     let study: serde_json::Value =
@@ -128,22 +135,16 @@ fn a_run_without_the_metric_is_recorded_and_the_study_goes_on() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("study");
     // the second centre lifts the cap off the wall: its run has no contact angle to measure
-    let o = std::process::Command::new(pddo_bin())
-        .current_dir(repo())
-        .args([
-            "study",
+    let o = study(
+        &[
             "cases/triple_line_90.toml",
             "--param",
             "regions.0.circle.center=[0.05, 0.0],[0.05, 0.025]",
             "--set",
             "domain.spacing=2.5e-3",
-            "--python",
-            "/bin/false",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{stderr}");
     assert!(
