@@ -73,10 +73,13 @@
 //! deviation (at t = 0.33 s with a liquid film at the foot; on the current code at 0.20 s, the
 //! gas point next to each foot drawn in under the liquid along the wall).
 //!
-//! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense (10 |v|max)^2), eta = 0.01, where
+//! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense |v|max^2 / eta), eta =
+//! `numerics.density_variation` (default 0.01, the spec's; |v|max^2 / eta is Morris's c0 >= 10
+//! |v|max at 0.01), where
 //! Delta p is the largest of gamma / R (2D Young–Laplace of the largest drop, R its area-equivalent
 //! radius) and rho_dense |g| Ly; each fluid without `sound_speed` gets c0 = sqrt(B / rho0). When
-//! some fluids give `sound_speed`, B is the largest rho0 c0^2 among them.
+//! some fluids give `sound_speed`, B is the largest rho0 c0^2 among them. The background pressure
+//! is p0 = eta B (Eq. 97): with estimated speeds that is Delta p whatever eta.
 //! Time-step limits: acoustic cfl dx / (c_max + |v|max) (Eq. 123), viscous 0.125 dx^2 / nu_max
 //! (Eq. 124).
 
@@ -118,9 +121,6 @@ pub const TERMS: &[Term] = &[
     },
 ];
 
-/// Target maximum density variation eta of Eq. 34.
-const ETA: f64 = 0.01;
-
 /// What the flow accelerations read.
 #[derive(Clone, Copy)]
 pub struct AccelerationInput<'a> {
@@ -161,6 +161,7 @@ pub struct FlowModel {
 impl FlowModel {
     /// Sound speeds from the scene or Eqs. 34/38.
     pub fn new(scene: &Scene) -> Result<FlowModel, SceneError> {
+        let eta = scene.numerics.density_variation;
         let rho0: Vec<f64> = scene.fluids.iter().map(|f| f.density).collect();
         let dense = rho0.iter().copied().fold(0.0, f64::max);
         let given = scene
@@ -176,7 +177,7 @@ impl FlowModel {
         } else {
             let (dp, why) = driving_pressure(scene);
             let v = max_prescribed_speed(scene);
-            let kinematic = dense * (10.0 * v).powi(2);
+            let kinematic = dense * v * v / eta;
             if dp <= 0.0 && kinematic <= 0.0 {
                 return Err(SceneError::new(
                     &scene.source,
@@ -185,15 +186,15 @@ impl FlowModel {
                      flow, so it cannot be estimated (spec Eqs. 34/38)",
                 ));
             }
-            if dp / ETA >= kinematic {
+            if dp / eta >= kinematic {
                 (
-                    dp / ETA,
-                    format!("B = Delta p / 0.01 with Delta p = {dp:.4e} Pa ({why}) (Eqs. 34/38)"),
+                    dp / eta,
+                    format!("B = Delta p / {eta} with Delta p = {dp:.4e} Pa ({why}) (Eqs. 34/38)"),
                 )
             } else {
                 (
                     kinematic,
-                    format!("B = rho0 (10 |v|max)^2 with |v|max = {v:.4e} m/s (Eqs. 34/38)"),
+                    format!("B = rho0 |v|max^2 / {eta} with |v|max = {v:.4e} m/s (Eqs. 34/38)"),
                 )
             }
         };
@@ -224,7 +225,7 @@ impl FlowModel {
             sound_speed,
             viscosity,
             pair_viscosity,
-            background_pressure: ETA * scale,
+            background_pressure: eta * scale,
             pressure_sum: scene.numerics.pressure_sum,
             density_diffusion: scene.numerics.density_diffusion,
             sound_speed_origin: origin,

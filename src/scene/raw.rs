@@ -49,6 +49,7 @@
 //! shifting = 0.01              # default 0.01
 //! shifting_speed = "global"    # "global" (Eq. 130, default) | "family"
 //! density_diffusion = 0.1      # delta of the same-phase density diffusion, default 0 (off)
+//! density_variation = 0.01     # eta of Eq. 34 for estimated sound speeds, default 0.01
 //! mls_every = 20               # default 20
 //! wall_extrapolation = "linear"  # "linear" (default) | "mirror"
 //! second_order_gradient = false  # default false
@@ -247,6 +248,7 @@ pub struct RawNumerics {
     pub shifting: Option<f64>,
     pub shifting_speed: Option<String>,
     pub density_diffusion: Option<f64>,
+    pub density_variation: Option<f64>,
     pub mls_every: Option<usize>,
     pub wall_extrapolation: Option<String>,
     pub second_order_gradient: Option<bool>,

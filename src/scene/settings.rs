@@ -300,6 +300,12 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         |c| (0.0..=1.0).contains(&c),
         "[0, 1]",
     )?;
+    let density_variation = ctx.within(
+        "numerics.density_variation",
+        raw.density_variation.unwrap_or(0.01),
+        |eta| eta > 0.0 && eta <= 0.1,
+        "(0, 0.1]",
+    )?;
     let wall_extrapolation = ctx.choice(
         "numerics.wall_extrapolation",
         "wall extrapolation",
@@ -349,6 +355,7 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         shifting,
         shifting_speed,
         density_diffusion,
+        density_variation,
         mls_every: raw.mls_every.unwrap_or(20),
         wall_extrapolation,
         second_order_gradient: raw.second_order_gradient.unwrap_or(false),

@@ -380,6 +380,8 @@ pub struct Numerics {
     pub shifting_speed: ShiftingSpeed,
     /// delta of the same-phase density diffusion (`effects::flow`), 0 = off (default).
     pub density_diffusion: f64,
+    /// eta of Eq. 34: the density variation the estimated sound speeds allow (default 0.01).
+    pub density_variation: f64,
     /// Steps between MLS smoothing, 0 = off (default 20).
     pub mls_every: usize,
     /// Wall extrapolation rule (default linear).

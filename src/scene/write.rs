@@ -120,6 +120,7 @@ pub fn to_toml(scene: &Scene) -> String {
         }),
     );
     out.kv("density_diffusion", float(numerics.density_diffusion));
+    out.kv("density_variation", float(numerics.density_variation));
     out.kv("mls_every", numerics.mls_every.to_string());
     out.kv(
         "wall_extrapolation",

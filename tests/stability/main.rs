@@ -86,13 +86,21 @@ fn hundred_times_the_surface_tension() {
     );
 }
 
+/// With the Eq. 34 sound speeds (eta = 1 %) this drop reached max |rho/rho0 - 1| = 3.11 % at
+/// t = 6.7 s (17 t_c), 3.04 % with density diffusion 0.5: Eq. 34 sizes the speeds by the Laplace
+/// pressure gamma / R, while the painted staircase relaxes through corners of curvature ~1/dx.
+/// At eta = 0.25 % (`numerics.density_variation`, every speed 2x, twice the steps; measured by
+/// this test: 40 140 steps to 20 t_c) 0.32 %, kinetic energy peak 2.1e-4 J/m.
 #[test]
-#[ignore = "issue 8 target not met: stable, but max |rho/rho0 - 1| reaches 3.11 % at t = 6.7 s (17 t_c) with the Eq. 34 sound speeds (3.04 % at 2.0 s with density diffusion 0.5)"]
 fn low_viscosity() {
     // mu / 100: Ohnesorge number mu_outer / sqrt(rho_outer gamma R) = 0.0063
     static_drop(
-        "viscosity / 100",
-        &["fluids.outer.viscosity=0.01", "fluids.drop.viscosity=0.002"],
+        "viscosity / 100, eta = 0.25 %",
+        &[
+            "fluids.outer.viscosity=0.01",
+            "fluids.drop.viscosity=0.002",
+            "numerics.density_variation=0.0025",
+        ],
         1.0,
         10.0,
         20.0,
@@ -116,8 +124,11 @@ fn randomly_perturbed_lattices() {
     }
 }
 
+/// With the Eq. 34 sound speeds (eta = 1 %) this drop reached max |rho/rho0 - 1| = 3.77 % at
+/// t = 17 s (about 44 000 steps); density diffusion 0.1 gave 3.16 % at 2.0 s, 0.5 a blow-up at
+/// 1.1 s. At eta = 0.25 % (measured by this test: 1e5 steps to t = 13.9 s) 0.37 %, kinetic
+/// energy peak 3.4e-6 J/m.
 #[test]
-#[ignore = "issue 8 target not met: the R/dx 4 drop reaches max |rho/rho0 - 1| = 3.77 % at t = 17 s (about 44 000 steps); with density diffusion 0.1 3.16 % at 2.0 s, with 0.5 it blows up at 1.1 s"]
 fn hundred_thousand_steps_of_a_static_drop() {
     // a small drop (R/dx = 4 in a 16 x 16 box: 256 points) so that 1e5 steps take a minute
     let record = run_checked(
@@ -128,6 +139,7 @@ fn hundred_thousand_steps_of_a_static_drop() {
                 "domain.spacing=3.125e-2",
                 "domain.size=[0.5, 0.5]",
                 "regions.0.circle={ center = [0.25, 0.25], radius = 0.125 }",
+                "numerics.density_variation=0.0025",
             ],
         ),
         f64::INFINITY,
@@ -141,8 +153,11 @@ fn hundred_thousand_steps_of_a_static_drop() {
     assert!(late < record.peak_energy(), "{:?}", record.energy);
 }
 
+/// The scene's bottom wall is Navier-slip with L = dx: with a no-slip bottom the moving contact
+/// line reached max |rho/rho0 - 1| = 4.0 % at t = 0.048 s (0.8 t_r; 3.01 % at 0.072 s with
+/// density diffusion 0.5, 13 % at 0.032 s with both sound speeds 2x). Measured by this test:
+/// 4461 steps, max density deviation 1.74 %, kinetic energy peak 3.5e-8 J/m.
 #[test]
-#[ignore = "issue 8 target not met: every point stays in the box, but max |rho/rho0 - 1| reaches 4.0 % at t = 0.048 s (0.8 t_r) at the contact line (3.01 % at 0.072 s with density diffusion 0.5)"]
 fn sessile_drop_with_wetting_and_marangoni() {
     // U_r = |dgamma/dT| G R / mu_outer = 0.024 m/s (see the scene); the bound lets every point
     // of the box move at 5 U_r

@@ -133,6 +133,7 @@ fn defaults_are_filled_in() {
             shifting: 0.01,
             shifting_speed: ShiftingSpeed::Global,
             density_diffusion: 0.0,
+            density_variation: 0.01,
             mls_every: 20,
             wall_extrapolation: WallExtrapolation::Linear,
             second_order_gradient: false,

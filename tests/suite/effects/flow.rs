@@ -345,3 +345,36 @@ fn density_diffusion_keeps_a_linear_density_and_spreads_a_spike() {
     assert!(rate[centre] < -0.1 * c0 / sim.points.spacing, "{}", rate[centre]);
     assert!(mass_rate.abs() < 1e-3 * rate[centre].abs() * sim.points.volume[centre]);
 }
+
+/// Eq. 34: c0 = sqrt(Delta p / (eta rho0)), so a quarter of eta doubles every estimated sound
+/// speed (both fluids of the static drop: B stays common, Eq. 38), while the background
+/// pressure p0 = eta B (Eq. 97) stays Delta p = gamma / R (R of the painted area, 0.25 m
+/// nominal: 4 Pa).
+#[test]
+fn density_variation_sets_the_estimated_sound_speeds() {
+    let model = |eta: &str| {
+        let sim = Simulation::new(case(
+            "static_drop.toml",
+            &["run.outputs=[]", "domain.spacing=6.25e-2", eta],
+        ))
+        .unwrap();
+        sim.plan.flow.clone().unwrap()
+    };
+    let spec = model("numerics.density_variation=0.01");
+    let stiff = model("numerics.density_variation=0.0025");
+    for k in 0..2 {
+        approx::assert_relative_eq!(
+            stiff.sound_speed[k],
+            2.0 * spec.sound_speed[k],
+            max_relative = 1e-12
+        );
+    }
+    let b = 10.0 * spec.sound_speed[0].powi(2);
+    approx::assert_relative_eq!(spec.background_pressure, 0.01 * b, max_relative = 1e-12);
+    approx::assert_relative_eq!(
+        stiff.background_pressure,
+        spec.background_pressure,
+        max_relative = 1e-12
+    );
+    approx::assert_relative_eq!(spec.background_pressure, 4.0, max_relative = 0.03);
+}
