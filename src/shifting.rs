@@ -5,7 +5,15 @@
 //!
 //! over the whole family, fictitious points included (so points are pushed away from walls),
 //! with the minus sign that moves points away from close neighbours (a public code's plus sign
-//! clusters them). The shift is capped at 0.2 dx (spec's optional safety cap).
+//! clusters them). The shift is capped at 0.2 dx (spec's optional safety cap), and it never
+//! takes a point closer to a wall than the first lattice layer, d0 = dx / 2 (nor closer than it
+//! already is when it is inside that half cell): its wall-normal part is raised to
+//! min(0, d0 - d_i). There the wall-gap pressure of `effects::flow` (the equation of state of the
+//! half cell, rho0 c0^2 (d0 / d_i - 1)) pushes back, so a shift that holds a point inside the
+//! gap builds a velocity the point does not follow: measured on spec §6.3 at dx = 1e-3 (60°,
+//! sound speeds 2x), the liquid's bottom-row foot point carried v_y = +2 to +11 mm/s while the
+//! shift kept it at y = 0.49–0.50 mm, and the continuity equation turned that into an 80 Pa
+//! pressure split between the first two rows, 25x the cap's Laplace pressure.
 //!
 //! `numerics.shifting_speed = "family"` scales each point's shift by its own flow instead,
 //! alpha_i = dt max(|v_i|, max_{j fluid in H_i} |v_j|). With the global |v|max a point where
@@ -19,6 +27,8 @@
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
+use crate::scene::WallSide;
+use crate::wall_bc::inward_normal;
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -41,6 +51,11 @@ pub fn shift(
 ) {
     let n_fluid = points.n_fluid;
     let cap = 0.2 * points.spacing;
+    let rest_gap = 0.5 * points.spacing;
+    let walls: Vec<WallSide> = WallSide::ALL
+        .into_iter()
+        .filter(|side| points.periodicity.period[side.axis()].is_none())
+        .collect();
     let x = &points.position;
     scratch.resize(n_fluid, Vec2::zeros());
     scratch
@@ -83,6 +98,15 @@ pub fn shift(
             let d = c * alpha * u;
             let norm = d.norm();
             *du = if norm > cap { d * (cap / norm) } else { d };
+            for &side in &walls {
+                // never into the half cell between the first lattice layer and the wall
+                let n = inward_normal(side);
+                let floor = (rest_gap - points.distance_inside(side, xi)).min(0.0);
+                let normal = du.dot(&n);
+                if normal < floor {
+                    *du += (floor - normal) * n;
+                }
+            }
         });
     let periodicity = points.periodicity;
     points.position[..n_fluid]

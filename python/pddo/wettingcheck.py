@@ -29,10 +29,11 @@ with no wetting fluid within dx of a wetting wall has no figures (NaN); the repo
 when on a drop has left the wall.
 
 Equilibrium: spec §6.3 warns that with the scene's low viscosities the approach to equilibrium
-oscillates and 1 s may not settle, so "equilibrium" here is the mean of each figure over the
-written times in the last quarter of the run (t >= 0.75 end_time), with the range (min..max)
-over that window beside it, since a window shorter than the oscillation period carries its
-phase; the final values are given too. The analytic circular cap of spec §6.3 for the discrete liquid area A (pddo: N_liquid dx^2
+oscillates and 1 s may not settle, so "equilibrium" here is the mean of each figure over whole
+periods of the angle's oscillation after end_time / 4 (`equilibrium_window`, as `pddo study`
+takes it), else over the last quarter, with the range (min..max) over that window beside it; a
+last-quarter mean of a drop still sloshing carries its phase (for interFoam's 90° drop, windows
+ending 0.1 s apart differed by up to 30°). The final values are given too. The analytic circular cap of spec §6.3 for the discrete liquid area A (pddo: N_liquid dx^2
 of the initial lattice; OpenFOAM: the integral of alpha at t = 0, which MULES conserves) and the
 prescribed angle theta: A = R^2 (theta - sin theta cos theta), h = R (1 - cos theta),
 w = 2 R sin theta.
@@ -69,7 +70,7 @@ from .crosscheck import write_report
 from .foamcheck import SolverFailure, contour, pddo_interface, read_case, write_and_run
 from .openfoam import FoamProblem
 
-QUARTER = 0.75  # equilibrium: the mean over t >= QUARTER end_time
+QUARTER = 0.75  # equilibrium without whole periods: the mean over t >= QUARTER end_time
 CLEARANCE = 2.0  # interface points closer than CLEARANCE dx to a side are left out (Eq. 71's d_max)
 MIN_FIT_POINTS = 5
 SIDES = ("bottom", "top", "left", "right")
@@ -157,15 +158,36 @@ def circular_cap(area: float, angle_deg: float) -> dict:
     }
 
 
-def _last_quarter_values(times, values, end_time: float) -> np.ndarray:
-    """The finite values written at t >= QUARTER end_time."""
+def equilibrium_window(times, values, end_time: float) -> tuple[float, float]:
+    """[from, to) of the equilibrium mean, as `pddo study` takes it (src/study.rs,
+    equilibrium_mean): m is the mean of the finite values at t >= end_time / 2; the window runs
+    from the first to the last crossing of m in the direction of the last one, among the finite
+    values at t >= end_time / 4, so that it holds whole periods of the oscillation; with no such
+    pair of crossings it is the last quarter, [0.75 end_time, inf)."""
     t, v = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
-    return v[(t >= QUARTER * end_time - 1e-9 * end_time) & np.isfinite(v)]
+    keep = (t >= 0.25 * end_time - 1e-9 * end_time) & np.isfinite(v)
+    t, v = t[keep], v[keep]
+    half = v[t >= 0.5 * end_time - 1e-9 * end_time]
+    if len(half):
+        above = v > half.mean()
+        crossings = np.flatnonzero(above[1:] != above[:-1]) + 1
+        if len(crossings):
+            last = crossings[-1]
+            same = crossings[(above[crossings] == above[last]) & (crossings < last)]
+            if len(same):
+                return float(t[same[0]]), float(t[last])
+    return QUARTER * end_time, math.inf
 
 
-def last_quarter(times, values, end_time: float) -> float:
-    """Mean of the finite values written at t >= QUARTER end_time (NaN when there are none)."""
-    v = _last_quarter_values(times, values, end_time)
+def _window_values(times, values, window: tuple[float, float]) -> np.ndarray:
+    t, v = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    lo, hi = window
+    return v[(t >= lo - 1e-9 * abs(lo)) & (t < hi) & np.isfinite(v)]
+
+
+def window_mean(times, values, window: tuple[float, float]) -> float:
+    """Mean of the finite values written in the window (NaN when there are none)."""
+    v = _window_values(times, values, window)
     return float(v.mean()) if len(v) else math.nan
 
 
@@ -175,10 +197,10 @@ def contour_points(lines: list[np.ndarray]) -> np.ndarray:
     return np.concatenate(kept) if kept else np.zeros((0, 2))
 
 
-def window_range(times, values, end_time: float) -> list[float]:
-    """[min, max] of the finite values written at t >= QUARTER end_time: the oscillation about
-    the equilibrium."""
-    v = _last_quarter_values(times, values, end_time)
+def window_range(times, values, window: tuple[float, float]) -> list[float]:
+    """[min, max] of the finite values written in the window: the oscillation about the
+    equilibrium."""
+    v = _window_values(times, values, window)
     return [float(v.min()), float(v.max())] if len(v) else [math.nan, math.nan]
 
 
@@ -193,12 +215,14 @@ def contact_lost_at(times, angles) -> float | None:
 
 
 def figures(series: dict, end_time: float, cap: dict, seconds: float) -> dict:
-    """Equilibrium (last-quarter mean, and the range about it) and final figures of a solver's
-    series."""
+    """Equilibrium (the mean over the angle's whole-period window, and the range about it) and
+    final figures of a solver's series."""
     keys = ("angle_deg", "cap_height", "base_width")
+    window = equilibrium_window(series["time"], series["angle_deg"], end_time)
     return {
-        "equilibrium": {k: last_quarter(series["time"], series[k], end_time) for k in keys},
-        "range": {k: window_range(series["time"], series[k], end_time) for k in keys},
+        "equilibrium": {k: window_mean(series["time"], series[k], window) for k in keys},
+        "range": {k: window_range(series["time"], series[k], window) for k in keys},
+        "window": [window[0], min(window[1], end_time)],
         "final": {k: float(series[k][-1]) for k in keys},
         "contact_lost_at": contact_lost_at(series["time"], series["angle_deg"]),
         "analytic": cap,
@@ -313,13 +337,13 @@ def plot(runs: list[dict], prescribed: float, out: Path) -> str:
         for name, style in (("openfoam", "--"), ("pddo", "-")):
             s = run[name]["series"]
             label = f"{name}, {run['cells'][0]} cells: {run[name]['equilibrium']['angle_deg']:.1f}"
-            tax.plot(s["time"], s["angle_deg"], style, label=label)
-    end = runs[-1]["openfoam"]["series"]["time"][-1]
-    tax.axvspan(QUARTER * end, end, color="0.92", zorder=0)
+            line = tax.plot(s["time"], s["angle_deg"], style, label=label)[0]
+            if run is runs[-1]:
+                tax.axvspan(*run[name]["window"], color=line.get_color(), alpha=0.12, zorder=0)
     tax.axhline(prescribed, color="k", lw=0.8, ls=":", label=f"prescribed {prescribed:g}")
     tax.set_xlabel("t (s)")
     tax.set_ylabel("contact angle (deg, inside the liquid)")
-    tax.set_title("equilibrium: mean over the shaded last quarter", fontsize=9)
+    tax.set_title("equilibrium: mean over the shaded window (whole periods) of each solver", fontsize=9)
     tax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out / "wetting.png", dpi=110)
@@ -333,21 +357,22 @@ def markdown(report: dict) -> str:
         f"# Sessile drop: pddo and interFoam ({report['scene']}, prescribed {report['prescribed_angle']:g} deg)",
         "",
         f"Scene `{report['source']}`{' with ' + ', '.join(report['overrides']) if report['overrides'] else ''}, "
-        f"to {report['end_time']:g} s. Equilibrium = mean over the outputs at t >= {QUARTER:g} end_time; "
+        f"to {report['end_time']:g} s. Equilibrium = {report['equilibrium']} (window per solver below); "
         "angle range = min..max over that window; analytic = the circular cap of the solver's discrete liquid area "
         "at the prescribed angle.",
         "",
-        "| cells | solver | angle eq. (deg) | angle range | h eq. (mm) | w eq. (mm) | angle final | h final | w final "
-        "| A (mm^2) | analytic h / w (mm) | run time (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| cells | solver | angle eq. (deg) | angle range | window (s) | h eq. (mm) | w eq. (mm) | angle final | h final "
+        "| w final | A (mm^2) | analytic h / w (mm) | run time (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for run in report["resolutions"]:
         for name in ("openfoam", "pddo"):
             r = run[name]
             e, f, a = r["equilibrium"], r["final"], r["analytic"]
             low, high = r["range"]["angle_deg"]
+            t0, t1 = r["window"]
             lines.append(
-                f"| {run['cells'][0]}x{run['cells'][1]} | {name} | {e['angle_deg']:.2f} | {low:.1f}..{high:.1f} | "
+                f"| {run['cells'][0]}x{run['cells'][1]} | {name} | {e['angle_deg']:.2f} | {low:.1f}..{high:.1f} | {t0:g}..{t1:g} | "
                 f"{mm * e['cap_height']:.3f} | {mm * e['base_width']:.3f} | {f['angle_deg']:.2f} | {mm * f['cap_height']:.3f} | {mm * f['base_width']:.3f} | "
                 f"{mm**2 * a['area']:.1f} | {mm * a['cap_height']:.3f} / {mm * a['base_width']:.3f} | {r['seconds']:.1f} |"
             )
@@ -441,7 +466,8 @@ def main(argv=None) -> int:
         "overrides": args.overrides,
         "prescribed_angle": prescribed,
         "end_time": float(scene.run["end_time"]),
-        "equilibrium": f"mean over the written times t >= {QUARTER:g} end_time",
+        "equilibrium": "mean over whole periods of the angle after end_time / 4 (between its first and last "
+        f"crossings of the late mean in one direction), else over t >= {QUARTER:g} end_time",
         "angle_tolerance": args.angle_tolerance,
         "height_tolerance": args.height_tolerance,
         "passed": bool(
