@@ -140,7 +140,8 @@ def test_sessile_drop_90_of_both_solvers_at_50_cells(tmp_path):
     period of the drop's capillary oscillation, with the slip settings pddo needs at this
     spacing, through `pddo crosscheck openfoam`.
 
-    Figures of this run (equilibrium = mean over 0.375..0.5 s): interFoam 95.25 deg, h 13.777
+    Figures of this run (equilibrium = mean over 0.375..0.5 s: neither angle has two crossings of
+    its late mean in one direction after 0.125 s, so the window is the last quarter): interFoam 95.25 deg, h 13.777
     mm, w 25.29 mm; pddo 91.85 deg, h 13.639 mm, w 26.41 mm: angle difference +3.4 deg, height
     +1.0 % (the issue's 3 deg is missed here by 0.4 deg). Neither solver has settled: the angle
     oscillates by about +-13 deg in both (interFoam 76..105 deg after 0.1 s, pddo 86..108 deg),

@@ -156,7 +156,8 @@ fn hundred_thousand_steps_of_a_static_drop() {
 /// The scene's bottom wall is Navier-slip with L = dx: with a no-slip bottom the moving contact
 /// line reached max |rho/rho0 - 1| = 4.0 % at t = 0.048 s (0.8 t_r; 3.01 % at 0.072 s with
 /// density diffusion 0.5, 13 % at 0.032 s with both sound speeds 2x). Measured by this test:
-/// 4461 steps, max density deviation 1.74 %, kinetic energy peak 3.5e-8 J/m.
+/// 4461 steps, max density deviation 1.72 % (1.74 % before the shift was kept out of the wall
+/// gap, `shifting.rs`), kinetic energy peak 3.5e-8 J/m.
 #[test]
 fn sessile_drop_with_wetting_and_marangoni() {
     // U_r = |dgamma/dT| G R / mu_outer = 0.024 m/s (see the scene); the bound lets every point
