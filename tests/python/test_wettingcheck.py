@@ -137,27 +137,29 @@ def test_crosscheck_openfoam_routes_wetting_scenes_here(tmp_path):
 
 def test_sessile_drop_90_of_both_solvers_at_50_cells(tmp_path):
     """wetting_90 at 50 x 25 cells (dx = 2e-3, 11 x 6.5 cells of liquid) to 0.5 s, about one
-    period of the drop's capillary oscillation, with the slip settings pddo needs at this
-    spacing, through `pddo crosscheck openfoam`.
+    period of the drop's capillary oscillation, with the settings pddo needs at this spacing
+    (a Navier-slip bottom, L = dx, and the spec's eta = 1 % of Eq. 34: the scene's 0.25 %, which
+    the dx = 1e-3 runs need, gives 103.2 deg here, -8.0 deg against interFoam), through
+    `pddo crosscheck openfoam`.
 
     Figures of this run (equilibrium = mean over 0.375..0.5 s: neither angle has two crossings of
-    its late mean in one direction after 0.125 s, so the window is the last quarter): interFoam 95.25 deg, h 13.777
-    mm, w 25.29 mm; pddo 91.85 deg, h 13.639 mm, w 26.41 mm: angle difference +3.4 deg, height
-    +1.0 % (the issue's 3 deg is missed here by 0.4 deg). Neither solver has settled: the angle
-    oscillates by about +-13 deg in both (interFoam 76..105 deg after 0.1 s, pddo 86..108 deg),
-    with the same period (~0.45 s) but not the same phase, so the figure depends on the window:
-    the same means end at -26 deg (0.3 s), -20 deg (0.4 s), +7.9 deg (0.6 s) and -13.5 deg
-    (1 s). The bounds below are the measured differences plus about a third of them (4.5 deg,
-    2.5 %); the band of the angles is the measured range plus 6 deg."""
+    its late mean in one direction after 0.125 s, so the window is the last quarter): interFoam
+    95.25 deg, h 13.777 mm, w 25.29 mm; pddo 96.25 deg, h 13.99 mm, w 25.12 mm: angle difference
+    -1.0 deg, height -1.5 %, within the issue's 3 deg and 5 % (before the shift was kept out of
+    the wall gap: +3.4 deg, +1.0 %). Neither solver has settled: the angle oscillates in both
+    (interFoam 76..105 deg after 0.1 s, pddo 85..109 deg), with the same period (~0.45 s) but not
+    the same phase, so the figure depends on the window (stop 18: the same means ended at -26 deg
+    at 0.3 s and -13.5 deg at 1 s). The bounds are the issue's; the band of the angles is the
+    measured range plus 6 deg."""
     out = tmp_path / "report"
-    sets = [f"--set={s}" for s in SLIP + ["run.end_time=0.5"]]
-    tolerances = ["--angle-tolerance=4.5", "--height-tolerance=0.025"]
+    sets = [f"--set={s}" for s in SLIP + ["numerics.density_variation=0.01", "run.end_time=0.5"]]
+    tolerances = ["--angle-tolerance=3", "--height-tolerance=0.05"]
     run = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), "--cells=50", *sets, *tolerances, f"--out={out}")
     report = json.loads((out / "report.json").read_text())
     (res,) = report["resolutions"]
-    assert (report["angle_tolerance"], report["height_tolerance"]) == (4.5, 0.025)  # passed through the binary
+    assert (report["angle_tolerance"], report["height_tolerance"]) == (3.0, 0.05)  # passed through the binary
     assert run.returncode == (0 if report["passed"] else 1), run.stdout + run.stderr
-    assert report["passed"] == (abs(res["angle_difference"]) <= 4.5 and abs(res["height_difference"]) <= 0.025)
+    assert report["passed"] == (abs(res["angle_difference"]) <= 3.0 and abs(res["height_difference"]) <= 0.05)
     assert "wettingcheck: openfoam 50x25 cells" in run.stderr and "step" in run.stderr  # both solvers' progress
     written = ("report.md", "report.json", "wetting.png", "openfoam-50/log.interFoam", "openfoam-50/0.5/alpha.liquid")
     for name in (*written, "pddo-50/summary.json"):
@@ -176,5 +178,5 @@ def test_sessile_drop_90_of_both_solvers_at_50_cells(tmp_path):
         t, angle = np.array(solver["series"]["time"]), np.array(solver["series"]["angle_deg"])
         assert np.isfinite(angle).all() and np.isfinite(solver["series"]["cap_height"]).all()
         assert np.abs(angle[t >= 0.1] - 90.0).max() < 25.0, angle
-    assert abs(res["angle_difference"]) < 4.5 and abs(res["height_difference"]) < 0.025, res
+    assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res
     assert "| 50x25 | openfoam |" in (out / "report.md").read_text()
