@@ -183,6 +183,17 @@ impl MaterialPoints {
         counts
     }
 
+    /// Distance d0 = dx / 2 of the first lattice layer from a wall surface: the wall-gap pressure
+    /// of `effects::flow` acts below it, and the shift never takes a point there (`shifting`).
+    pub fn rest_gap(&self) -> f64 {
+        0.5 * self.spacing
+    }
+
+    /// Whether side `side` is a wall (its axis is not periodic).
+    pub fn has_wall(&self, side: WallSide) -> bool {
+        self.periodicity.period[side.axis()].is_none()
+    }
+
     /// Distance of `x` from the surface of wall `side`, positive on the fluid side.
     pub fn distance_inside(&self, side: WallSide, x: Vec2) -> f64 {
         match side {

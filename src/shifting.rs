@@ -51,11 +51,7 @@ pub fn shift(
 ) {
     let n_fluid = points.n_fluid;
     let cap = 0.2 * points.spacing;
-    let rest_gap = 0.5 * points.spacing;
-    let walls: Vec<WallSide> = WallSide::ALL
-        .into_iter()
-        .filter(|side| points.periodicity.period[side.axis()].is_none())
-        .collect();
+    let rest_gap = points.rest_gap();
     let x = &points.position;
     scratch.resize(n_fluid, Vec2::zeros());
     scratch
@@ -98,7 +94,7 @@ pub fn shift(
             let d = c * alpha * u;
             let norm = d.norm();
             *du = if norm > cap { d * (cap / norm) } else { d };
-            for &side in &walls {
+            for side in WallSide::ALL.into_iter().filter(|&side| points.has_wall(side)) {
                 // never into the half cell between the first lattice layer and the wall
                 let n = inward_normal(side);
                 let floor = (rest_gap - points.distance_inside(side, xi)).min(0.0);

@@ -314,7 +314,7 @@ impl FlowModel {
         let n_fluid = points.n_fluid;
         let (g, lap) = (&operators.gradient, &operators.laplacian);
         let phase = &points.phase;
-        let rest_gap = 0.5 * points.spacing;
+        let rest_gap = points.rest_gap();
         let fluids = self.viscosity.len();
         acceleration.par_iter_mut().enumerate().for_each(|(i, out)| {
             let (rho_i, p_i, v_i) = (density[i], pressure[i], velocity[i]);
