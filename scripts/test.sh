@@ -14,6 +14,7 @@ RAYON_NUM_THREADS=1 cargo test --release --locked --test suite -- --ignored \
     static_drop_at_r_over_dx_32 square_droplet_relaxes_to_the_laplace_circle \
     thermocapillary_migration_reaches_the_confined_plateau \
     density_ratio_1000_migration_stays_stable wetting_90_coarse_keeps_every_fluid_point_in_the_box \
+    heavy_drop_pressure_jump_with_the_density_weighted_colour \
     >"$long_log" 2>&1 &
 long=$!
 status=0

@@ -22,8 +22,12 @@
 //! which halves that error (test `smoothed_normals_halve_the_staircase_error`) and keeps a flat
 //! interface exact. `normals = "raw"` is Eq. 63 as printed.
 //!
-//! Reliable normals (Eq. 73, Morris 2000): N_i = 1 if delta_i > eps, eps = 0.01 / dx, on the
-//! delta actually used; fictitious points have N = 0. Curvature (Eqs. 74–78):
+//! Reliable normals (Eq. 73, Morris 2000): N_i = 1 if |G_i| > eps, eps = 0.01 / dx, on the plain
+//! gradient G_i the normal comes from; fictitious points have N = 0. On a lattice this drops the
+//! outermost band layer of each side (|G| dx = 0.362, 0.130, 0.0076), as Morris intended. With
+//! the weighted colour (62) at 1000 : 1.2 the weighted delta of every light layer is below eps,
+//! so deciding N on it would leave the heavy side's curvature a one-sided divergence (the Laplace
+//! jump of a water drop in air 5 % higher at R/dx = 16). Curvature (Eqs. 74–78):
 //!
 //!   kappa_i = -(1 / C_i) sum_j min(N_i, N_j) (phi_ij n*_j - n*_i) . g1(xi_ij) V_j,
 //!   C_i = sum_j min(N_i, N_j) w_ij V_j / sum_j w_ij V_j,   w_ij = exp(-4 |xi_ij|^2 / delta^2),
@@ -56,6 +60,23 @@
 //! centre of a drop on both sides of its interface; zero where delta_i = 0 or N_i = 0 (§5.6).
 //! The normals n* are the computed ones or, at a wall, the triple-line corrected ones (Eq. 70).
 //!
+//! Interface curvature (`force_curvature = "interface"`, the default): kappa** at a band point is
+//! the curvature of the level set through it, 1 / (R -+ d) for a circle of radius R at distance
+//! d inside or outside. The static jump is the delta-weighted mean of the band's curvature, so it
+//! is 1 / R only if the band is centred on the interface. The plain colour's band is, to second
+//! order; the weighted colour (62) puts the whole delta on the heavy side, whose delta-weighted
+//! centre is 0.79 dx inside (layers 0.724, 0.260, 0.015 at 0.5, 1.5, 2.5 dx), and the jump of a
+//! water drop in air is then R / (R - 0.79 dx) too high, 5 % at R/dx = 16. The force therefore
+//! carries the curvature of the parallel curve through the interface, the 2D relation
+//!
+//!   kappa_Gamma,i = kappa**_i / max(1 - kappa**_i d_i, 1/2),
+//!
+//! d_i the distance along n*_i from the point to the interface, placed halfway between the
+//! farthest member of i's phase and the nearest member of the other within 0.75 local spacings
+//! of the normal line (0.5 dx, 1.5 dx on a lattice; the floor 1/2 holds where the curvature
+//! radius is under 2 d, unresolved). `"point"` is Eq. 79 as printed. The `curvature` output field
+//! is kappa**.
+//!
 //! Capillary time-step limit (Eq. 125, Brackbill 1992): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi
 //! gamma_max)), rho_bar the mean of the fluids' reference densities.
 
@@ -63,7 +84,7 @@ use super::{DtLimit, Term};
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
-use crate::scene::{CurvatureCorrection, NormalEstimate};
+use crate::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use crate::Vec2;
 use nalgebra::Matrix2;
 use rayon::prelude::*;
@@ -77,6 +98,15 @@ pub const RELIABLE_FRACTION: f64 = 0.01;
 /// Smallest det B (B = I for a full family) for which the reliable-family divergence is used;
 /// below it the kept bonds are too close to one line and the kernel fraction C is used.
 pub const MIN_MOMENT_DETERMINANT: f64 = 1e-3;
+
+/// Half-width of the cylinder about a point's normal line, in its local spacing sqrt(V_i), in
+/// which the members that place the interface are sought (see `band_offset`): wide enough to
+/// hold a lattice neighbour of a 45° normal (0.71 spacings off the line).
+pub const BAND_CYLINDER: f64 = 0.75;
+
+/// Smallest 1 - kappa d of the interface curvature kappa / (1 - kappa d) (curvature radius
+/// under 2 d is not resolved).
+pub const MIN_OFFSET_FACTOR: f64 = 0.5;
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[
@@ -95,7 +125,7 @@ pub const TERMS: &[Term] = &[
     },
     Term {
         effect: EFFECT,
-        name: "normal CSF force gamma kappa n delta",
+        name: "normal CSF force gamma kappa n delta, kappa carried along n to the interface",
         equation: "Eq. 79",
     },
 ];
@@ -123,6 +153,7 @@ pub struct InterfaceInput<'a> {
     pub colour: Colour,
     pub normals: NormalEstimate,
     pub correction: CurvatureCorrection,
+    pub force_curvature: ForceCurvature,
 }
 
 impl InterfaceInput<'_> {
@@ -182,6 +213,38 @@ impl InterfaceInput<'_> {
             sum / size
         } else {
             plain[i].normalize()
+        }
+    }
+
+    /// Distance d_i from fluid point i along its normal to the interface, halfway between the
+    /// farthest member of its own phase (i itself included) and the nearest member of the other
+    /// phase, among the fluid members within `BAND_CYLINDER` of i's local spacing of the normal
+    /// line; 0 when no member of the other phase lies there.
+    fn band_offset(&self, i: usize, normal: Vec2) -> f64 {
+        let points = self.points;
+        let (xi, phase) = (points.position[i], points.phase[i]);
+        let reach = BAND_CYLINDER * points.volume[i].sqrt();
+        let (mut own, mut other) = (0.0_f64, f64::INFINITY);
+        for &j in self.neighbours.of(i) {
+            let j = j as usize;
+            if j >= points.n_fluid {
+                continue;
+            }
+            let bond = points.periodicity.bond(xi, points.position[j]);
+            let along = bond.dot(&normal);
+            if (bond - normal * along).norm() >= reach {
+                continue;
+            }
+            if points.phase[j] == phase {
+                own = own.max(along);
+            } else {
+                other = other.min(along);
+            }
+        }
+        if other.is_finite() {
+            0.5 * (own + other)
+        } else {
+            0.0
         }
     }
 
@@ -247,10 +310,13 @@ pub struct Interface {
     /// Unit normal from the plain colour gradient (Eq. 63, smoothed or raw), from the point's
     /// own phase towards the other; zero where the point's plain gradient vanishes.
     pub normal: Vec<Vec2>,
-    /// N (Eq. 73): delta > 0.01 / dx.
+    /// N (Eq. 73): |G| > 0.01 / dx on the plain gradient.
     pub reliable: Vec<bool>,
     /// kappa** (Eqs. 74–78); 0 where not reliable or C = 0.
     pub curvature: Vec<f64>,
+    /// The curvature the normal force carries: kappa** itself, or carried along the normal
+    /// to the interface, kappa** / (1 - kappa** d) (see the module comment).
+    pub force_curvature: Vec<f64>,
 }
 
 impl Interface {
@@ -279,7 +345,7 @@ impl Interface {
                 *delta = chosen.norm();
                 let size = plain.norm();
                 *normal = if size > 0.0 { plain / size } else { Vec2::zeros() };
-                *reliable = *delta > eps;
+                *reliable = size > eps;
             });
         if input.normals == NormalEstimate::Smoothed {
             let plain = &self.plain;
@@ -299,14 +365,24 @@ impl Interface {
         assert_eq!(self.reliable.len(), n, "detect the interface first");
         assert_eq!(normals.len(), n, "one normal per fluid point");
         self.curvature.resize(n, 0.0);
+        self.force_curvature.resize(n, 0.0);
         let reliable = &self.reliable;
-        self.curvature.par_iter_mut().enumerate().for_each(|(i, kappa)| {
-            *kappa = if reliable[i] {
-                input.curvature(i, reliable, normals)
-            } else {
-                0.0
-            };
-        });
+        (&mut self.curvature, &mut self.force_curvature)
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(i, (kappa, carried))| {
+                *kappa = if reliable[i] {
+                    input.curvature(i, reliable, normals)
+                } else {
+                    0.0
+                };
+                *carried = if *kappa != 0.0 && input.force_curvature == ForceCurvature::Interface {
+                    let d = input.band_offset(i, normals[i]);
+                    *kappa / (1.0 - *kappa * d).max(MIN_OFFSET_FACTOR)
+                } else {
+                    *kappa
+                };
+            });
     }
 
     /// Normal CSF force per unit volume F_i = gamma_i kappa_i n*_i delta_i (Eq. 79), added into
@@ -318,7 +394,7 @@ impl Interface {
         assert_eq!(gamma.len(), n, "one surface tension per fluid point");
         assert_eq!(normals.len(), n, "one normal per fluid point");
         assert_eq!(force.len(), n, "one force per fluid point");
-        (force, normals, gamma, &self.curvature, &self.delta)
+        (force, normals, gamma, &self.force_curvature, &self.delta)
             .into_par_iter()
             .for_each(|(f, normal, &gamma, &kappa, &delta)| {
                 if kappa != 0.0 && delta > 0.0 {

@@ -39,7 +39,8 @@
 //! [effects.surface_tension]    # coefficient (required); colour = "plain" (default) |
 //!                              # "density-weighted"; normals = "smoothed" (default) |
 //!                              # "raw"; curvature = "reliable-family" (default) |
-//!                              # "kernel-fraction"; temperature_coefficient and
+//!                              # "kernel-fraction"; force_curvature = "interface"
+//!                              # (default) | "point"; temperature_coefficient and
 //!                              # reference_temperature (both or neither)
 //! [effects.marangoni]          # no keys
 //! [effects.wetting]            # contact_angle, fluid (required); walls (default all four)
@@ -228,6 +229,7 @@ pub struct RawSurfaceTension {
     pub colour: Option<String>,
     pub normals: Option<String>,
     pub curvature: Option<String>,
+    pub force_curvature: Option<String>,
     pub temperature_coefficient: Option<f64>,
     pub reference_temperature: Option<f64>,
 }

@@ -191,11 +191,22 @@ fn surface_tension(
             ("kernel-fraction", CurvatureCorrection::KernelFraction),
         ],
     )?;
+    let force_curvature = ctx.choice(
+        &format!("{key}.force_curvature"),
+        "force curvature",
+        raw.force_curvature.as_deref(),
+        ForceCurvature::Interface,
+        &[
+            ("interface", ForceCurvature::Interface),
+            ("point", ForceCurvature::Point),
+        ],
+    )?;
     Ok(SurfaceTension {
         coefficient,
         colour,
         normals,
         curvature,
+        force_curvature,
         temperature_coefficient,
         reference_temperature,
     })

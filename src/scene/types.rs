@@ -300,6 +300,15 @@ pub enum CurvatureCorrection {
     KernelFraction,
 }
 
+/// Which curvature the normal force F = gamma kappa n delta carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceCurvature {
+    /// The curvature of the interface, carried along the normal from each band point (default).
+    Interface,
+    /// kappa** at the point itself, the curvature of the level set through it (Eq. 79 as printed).
+    Point,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct SurfaceTension {
     /// gamma0, N/m (required).
@@ -310,6 +319,8 @@ pub struct SurfaceTension {
     pub normals: NormalEstimate,
     /// Curvature correction (default reliable-family).
     pub curvature: CurvatureCorrection,
+    /// Curvature of the normal force (default interface).
+    pub force_curvature: ForceCurvature,
     /// dgamma/dT, N/(m K); None = temperature-independent.
     pub temperature_coefficient: Option<f64>,
     /// T at which gamma = gamma0 (required with temperature_coefficient).

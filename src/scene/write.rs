@@ -203,6 +203,13 @@ fn effects(out: &mut Out, scene: &Scene) {
                 CurvatureCorrection::KernelFraction => "kernel-fraction",
             }),
         );
+        out.kv(
+            "force_curvature",
+            string(match st.force_curvature {
+                ForceCurvature::Interface => "interface",
+                ForceCurvature::Point => "point",
+            }),
+        );
         if let Some(c) = st.temperature_coefficient {
             out.kv("temperature_coefficient", float(c));
         }

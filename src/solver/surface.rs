@@ -18,7 +18,7 @@ use crate::effects::wetting::TripleLine;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
-use crate::scene::{ColourDifference, CurvatureCorrection, NormalEstimate, Scene};
+use crate::scene::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalEstimate, Scene};
 use crate::Vec2;
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -49,6 +49,7 @@ pub(super) struct SurfaceState {
     colour: Colour,
     normal_estimate: NormalEstimate,
     correction: CurvatureCorrection,
+    force_curvature: ForceCurvature,
     law: SurfaceTensionLaw,
     /// Whether the normal force is evaluated (with flow).
     normal_force: bool,
@@ -96,6 +97,7 @@ impl SurfaceState {
             },
             normal_estimate: st.normals,
             correction: st.curvature,
+            force_curvature: st.force_curvature,
             law,
             normal_force,
             gamma: vec![st.coefficient; n_fluid],
@@ -125,6 +127,7 @@ impl SurfaceState {
             colour: self.colour,
             normals: self.normal_estimate,
             correction: self.correction,
+            force_curvature: self.force_curvature,
         };
         self.interface.detect(&interface_input);
         self.normals.copy_from_slice(&self.interface.normal);

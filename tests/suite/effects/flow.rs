@@ -78,6 +78,58 @@ fn static_drop_pressure_jump_and_spurious_currents_fall_with_resolution() {
     );
 }
 
+/// Delta p R / gamma of a drop of water in air (1000 : 1.2, the density-weighted colour of
+/// Eq. 62) at R/dx = 8 over 3 t_c = 3 sqrt(rho_drop R^3 / gamma): the whole-period mean of the
+/// jump (`study::equilibrium_mean`; the drop breathes acoustically for several t_c), times the
+/// final area-equivalent radius.
+fn heavy_drop_jump(force_curvature: &str) -> f64 {
+    let (r, gamma): (f64, f64) = (0.25, 1.0);
+    let curvature = format!("effects.surface_tension.force_curvature=\"{force_curvature}\"");
+    let sets = [
+        "domain.spacing=0.03125",
+        "run.outputs=[]",
+        "fluids.outer.density=1.2",
+        "fluids.drop.density=1000.0",
+        "effects.surface_tension.colour=\"density-weighted\"",
+        "numerics.density_diffusion=0.1",
+        curvature.as_str(),
+    ];
+    let mut sim = Simulation::new(case("static_drop.toml", &sets)).unwrap();
+    let capillary_time = (1000.0 * r.powi(3) / gamma).sqrt();
+    let (mut times, mut jumps) = (Vec::new(), Vec::new());
+    let mut next = 0.0;
+    advance(&mut sim, 3.0 * capillary_time, |sim| {
+        if sim.time >= next {
+            next += capillary_time / 50.0;
+            times.push(sim.time);
+            jumps.push(number(&diagnostics(sim), "pressure_jump.drop"));
+        }
+    });
+    let radius = number(&diagnostics(&sim), "fluids.drop.radius");
+    let jump = pddo::study::equilibrium_mean(&times, &jumps).expect("finite jumps");
+    println!(
+        "heavy drop R/dx = 8, {force_curvature} curvature: jump {jump:.4} Pa, gamma/R {:.4}, \
+         Delta p R / gamma {:.4}",
+        gamma / radius,
+        jump * radius / gamma
+    );
+    jump * radius / gamma
+}
+
+/// The density-weighted colour puts the whole delta on the heavy side, 0.79 dx inside the
+/// interface on average: the force carries the curvature of that level set unless it is
+/// carried to the interface (`effects/surface_tension.rs`). Measured at R/dx = 16 after 4 s:
+/// Delta p R / gamma 1.170 with N decided on the weighted delta and the point curvature, 1.050
+/// with N on the plain gradient, 1.006 with the interface curvature.
+#[test]
+#[ignore = "long (two runs of 3 capillary times, about 7 min); CI runs it (scripts/test.sh --include-ignored)"]
+fn heavy_drop_pressure_jump_with_the_density_weighted_colour() {
+    let interface = heavy_drop_jump("interface");
+    let point = heavy_drop_jump("point");
+    assert!((interface - 1.0).abs() < 0.03, "Delta p R / gamma {interface:.4}");
+    assert!(point - 1.0 > 0.05, "point curvature: {point:.4}");
+}
+
 #[test]
 #[ignore = "long (R/dx = 32, about 6 min); CI runs it (scripts/test.sh --include-ignored)"]
 fn static_drop_at_r_over_dx_32() {

@@ -6,7 +6,7 @@ use pddo::effects::surface_tension::{capillary_limit, Colour, Interface, Interfa
 use pddo::neighbours::{CellList, NeighbourList};
 use pddo::operators::{GradientOrder, OperatorRequest, Operators, Weight};
 use pddo::points::MaterialPoints;
-use pddo::scene::{CurvatureCorrection, NormalEstimate};
+use pddo::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use pddo::solver::HORIZON_TOLERANCE;
 use pddo::Vec2;
 use std::f64::consts::PI;
@@ -63,6 +63,7 @@ impl Setup {
         colour: Colour,
         normals: NormalEstimate,
         correction: CurvatureCorrection,
+        force_curvature: ForceCurvature,
     ) -> InterfaceInput<'_> {
         InterfaceInput {
             points: &self.points,
@@ -72,6 +73,7 @@ impl Setup {
             colour,
             normals,
             correction,
+            force_curvature,
         }
     }
 
@@ -90,14 +92,19 @@ impl Setup {
             Colour::Plain,
             NormalEstimate::Smoothed,
             CurvatureCorrection::ReliableFamily,
+            ForceCurvature::Interface,
         )
     }
 
-    /// [`Self::interface`] with Eqs. 63 and 77 as printed (the App. A reference numbers), and
-    /// the force for gamma = 1.
+    /// [`Self::interface`] with Eqs. 63, 77 and 79 as printed (the App. A reference numbers),
+    /// and the force for gamma = 1.
     fn evaluate(&self, colour: Colour) -> (Interface, Vec<Vec2>) {
-        let interface =
-            self.interface(&self.input(colour, NormalEstimate::Raw, CurvatureCorrection::KernelFraction));
+        let interface = self.interface(&self.input(
+            colour,
+            NormalEstimate::Raw,
+            CurvatureCorrection::KernelFraction,
+            ForceCurvature::Point,
+        ));
         let normals = interface.normal.clone();
         let n = self.points.n_fluid;
         let mut force = vec![Vec2::zeros(); n];
@@ -211,8 +218,11 @@ fn flat_interface_density_weighted() {
             (delta - expected).abs() <= 0.5 * digits,
             "phase {phase}, {d} dx: {delta}"
         );
-        // N is decided on the weighted delta: all three dense layers pass 0.01 / dx, no light one
-        assert_eq!(interface.reliable[i], phase == 0);
+        // N is decided on the plain gradient the normal comes from, as with the plain colour:
+        // two layers on each side pass 0.01 / dx (0.362, 0.130), the third (0.0076) does not.
+        // On the weighted delta no light layer would pass, and the curvature of the dense
+        // side would be a one-sided divergence.
+        assert_eq!(interface.reliable[i], layer < 2, "phase {phase}, {d} dx");
         // the direction still comes from the plain gradient
         let towards_other = if phase == 0 { 1.0 } else { -1.0 };
         assert!((interface.normal[i] - Vec2::new(towards_other, 0.0)).norm() < 1e-12);
@@ -388,11 +398,18 @@ fn circle_normals_curvature_and_laplace_jump() {
     }
 }
 
-/// delta-weighted mean of kappa R_eff over the reliable points of a R/dx = `cells` drop, the
-/// curvature taken from the exact radial normals (so that only the divergence is tested).
-fn curvature_of_exact_normals(cells: usize, correction: CurvatureCorrection) -> f64 {
-    let (s, centre) = drop(cells, 10.0);
-    let input = s.input(Colour::Plain, NormalEstimate::Raw, correction);
+/// The delta-weighted means of |kappa**| R_eff and of |kappa_Gamma| R_eff (the curvature the
+/// force carries) over the reliable points of a R/dx = `cells` drop of density 1 in fluid "a"
+/// of `rho_out`, the curvature taken from the exact radial normals (so that only the divergence
+/// and the carrying are tested): what sets the static jump Delta p R / gamma.
+fn exact_normal_band(
+    cells: usize,
+    rho_out: f64,
+    colour: Colour,
+    correction: CurvatureCorrection,
+) -> (f64, f64) {
+    let (s, centre) = drop(cells, rho_out);
+    let input = s.input(colour, NormalEstimate::Raw, correction, ForceCurvature::Interface);
     let mut interface = Interface::default();
     interface.detect(&input);
     let p = &s.points;
@@ -405,12 +422,18 @@ fn curvature_of_exact_normals(cells: usize, correction: CurvatureCorrection) -> 
     interface.curvature_from(&input, &normals);
     let inside = p.phase[..p.n_fluid].iter().filter(|&&q| q == 1).count();
     let r_eff = (inside as f64 * DX * DX / PI).sqrt();
-    let (mut sum, mut weight) = (0.0, 0.0);
+    let (mut point, mut carried, mut weight) = (0.0, 0.0, 0.0);
     for i in (0..p.n_fluid).filter(|&i| interface.reliable[i]) {
-        sum += interface.curvature[i].abs() * r_eff * interface.delta[i];
+        point += interface.curvature[i].abs() * r_eff * interface.delta[i];
+        carried += interface.force_curvature[i].abs() * r_eff * interface.delta[i];
         weight += interface.delta[i];
     }
-    sum / weight
+    (point / weight, carried / weight)
+}
+
+/// delta-weighted mean of kappa** R_eff of a plain-colour drop in a fluid 10x denser.
+fn curvature_of_exact_normals(cells: usize, correction: CurvatureCorrection) -> f64 {
+    exact_normal_band(cells, 10.0, Colour::Plain, correction).0
 }
 
 #[test]
@@ -431,11 +454,46 @@ fn reliable_family_divergence_removes_the_curvature_bias() {
     }
 }
 
+#[test]
+fn interface_curvature_removes_the_offset_of_the_weighted_band() {
+    for cells in [8, 16, 32] {
+        let (point, carried) = exact_normal_band(
+            cells,
+            0.0012,
+            Colour::DensityWeighted,
+            CurvatureCorrection::ReliableFamily,
+        );
+        let (plain_point, plain_carried) =
+            exact_normal_band(cells, 0.0012, Colour::Plain, CurvatureCorrection::ReliableFamily);
+        println!(
+            "R/dx = {cells}, 1000 : 1.2: delta-weighted kappa R, weighted colour {point:.4} at the \
+             points, {carried:.4} at the interface; plain colour {plain_point:.4}, {plain_carried:.4}"
+        );
+        // the weighted band sits 0.79 dx inside: kappa** R is near R / (R - 0.79 dx)
+        // (measured 1.096, 1.042, 1.020); carried to the interface within 1 % (0.993, 0.992,
+        // 0.995)
+        let offset = cells as f64 / (cells as f64 - 0.79) - 1.0;
+        assert!((point - 1.0 - offset).abs() < 0.3 * offset, "{point}");
+        assert!((carried - 1.0).abs() < 0.01, "{carried}");
+        assert!(point - 1.0 > 2.0 * (carried - 1.0).abs(), "{point} vs {carried}");
+        // the plain band is centred: carrying hardly changes it
+        assert!(
+            (plain_carried - plain_point).abs() < 0.003,
+            "{plain_point} -> {plain_carried}"
+        );
+    }
+}
+
 /// RMS angle (degrees) between the normals and the exact radial ones over the reliable points
 /// of a R/dx = `cells` lattice drop.
 fn normal_error(cells: usize, normals: NormalEstimate) -> f64 {
     let (s, centre) = drop(cells, 10.0);
-    let input = s.input(Colour::Plain, normals, CurvatureCorrection::ReliableFamily);
+    let input = s.input(
+        Colour::Plain,
+        normals,
+        CurvatureCorrection::ReliableFamily,
+        ForceCurvature::Point,
+    );
     let mut interface = Interface::default();
     interface.detect(&input);
     let p = &s.points;
