@@ -60,9 +60,9 @@
 //! centre of a drop on both sides of its interface; zero where delta_i = 0 or N_i = 0 (§5.6).
 //! The normals n* are the computed ones or, at a wall, the triple-line corrected ones (Eq. 70).
 //!
-//! Interface curvature (`force_curvature = "interface"`, the default): kappa** at a band point is
-//! the curvature of the level set through it, 1 / (R -+ d) for a circle of radius R at distance
-//! d inside or outside. The static jump is the delta-weighted mean of the band's curvature, so it
+//! Interface curvature (`force_curvature = "interface"`, the default with the weighted colour):
+//! kappa** at a band point is the curvature of the level set through it, 1 / (R -+ d) for a
+//! circle of radius R at distance d inside or outside. The static jump is the delta-weighted mean of the band's curvature, so it
 //! is 1 / R only if the band is centred on the interface. The plain colour's band is, to second
 //! order; the weighted colour (62) puts the whole delta on the heavy side, whose delta-weighted
 //! centre is 0.79 dx inside (layers 0.724, 0.260, 0.015 at 0.5, 1.5, 2.5 dx), and the jump of a
@@ -74,8 +74,12 @@
 //! d_i the distance along n*_i from the point to the interface, placed halfway between the
 //! farthest member of i's phase and the nearest member of the other within 0.75 local spacings
 //! of the normal line (0.5 dx, 1.5 dx on a lattice; the floor 1/2 holds where the curvature
-//! radius is under 2 d, unresolved). `"point"` is Eq. 79 as printed. The `curvature` output field
-//! is kappa**.
+//! radius is under 2 d, unresolved). `"point"` is Eq. 79 as printed, and the plain colour's
+//! default: its band is centred, the carrying changes the static kappa R by under 0.003 (test
+//! `interface_curvature_removes_the_offset_of_the_weighted_band`), but where a painted
+//! staircase relaxes through corners of curvature ~1/dx it raises their force (100x the
+//! surface tension at R/dx 8: a density deviation of 3.27 % instead of 2.60 %). The `curvature`
+//! output field is kappa**.
 //!
 //! Capillary time-step limit (Eq. 125, Brackbill 1992): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi
 //! gamma_max)), rho_bar the mean of the fluids' reference densities.

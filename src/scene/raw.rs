@@ -40,7 +40,8 @@
 //!                              # "density-weighted"; normals = "smoothed" (default) |
 //!                              # "raw"; curvature = "reliable-family" (default) |
 //!                              # "kernel-fraction"; force_curvature = "interface"
-//!                              # (default) | "point"; temperature_coefficient and
+//!                              # | "point" (default "interface" with the density-
+//!                              # weighted colour, else "point"); temperature_coefficient and
 //!                              # reference_temperature (both or neither)
 //! [effects.marangoni]          # no keys
 //! [effects.wetting]            # contact_angle, fluid (required); walls (default all four)

@@ -195,7 +195,10 @@ fn surface_tension(
         &format!("{key}.force_curvature"),
         "force curvature",
         raw.force_curvature.as_deref(),
-        ForceCurvature::Interface,
+        match colour {
+            ColourDifference::DensityWeighted => ForceCurvature::Interface,
+            ColourDifference::Plain => ForceCurvature::Point,
+        },
         &[
             ("interface", ForceCurvature::Interface),
             ("point", ForceCurvature::Point),

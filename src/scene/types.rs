@@ -303,9 +303,11 @@ pub enum CurvatureCorrection {
 /// Which curvature the normal force F = gamma kappa n delta carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ForceCurvature {
-    /// The curvature of the interface, carried along the normal from each band point (default).
+    /// The curvature of the interface, carried along the normal from each band point (the
+    /// default with the density-weighted colour, whose band lies on the heavy side).
     Interface,
-    /// kappa** at the point itself, the curvature of the level set through it (Eq. 79 as printed).
+    /// kappa** at the point itself, the curvature of the level set through it (Eq. 79 as
+    /// printed; the default with the plain colour, whose band is centred on the interface).
     Point,
 }
 
@@ -319,7 +321,8 @@ pub struct SurfaceTension {
     pub normals: NormalEstimate,
     /// Curvature correction (default reliable-family).
     pub curvature: CurvatureCorrection,
-    /// Curvature of the normal force (default interface).
+    /// Curvature of the normal force (default: interface with the density-weighted colour,
+    /// point with the plain one).
     pub force_curvature: ForceCurvature,
     /// dgamma/dT, N/(m K); None = temperature-independent.
     pub temperature_coefficient: Option<f64>,
