@@ -62,9 +62,9 @@
 //!
 //! Interface curvature (`force_curvature = "interface"`, the default with the weighted colour):
 //! kappa** at a band point is the curvature of the level set through it, 1 / (R -+ d) for a
-//! circle of radius R at distance d inside or outside. The static jump is the delta-weighted mean of the band's curvature, so it
-//! is 1 / R only if the band is centred on the interface. The plain colour's band is, to second
-//! order; the weighted colour (62) puts the whole delta on the heavy side, whose delta-weighted
+//! circle of radius R at distance d inside or outside. The static jump is the delta-weighted
+//! mean of the band's curvature, so it is 1 / R only if the band is centred on the interface.
+//! The plain colour's band is, to second order; the weighted colour (62) puts the whole delta on the heavy side, whose delta-weighted
 //! centre is 0.79 dx inside (layers 0.724, 0.260, 0.015 at 0.5, 1.5, 2.5 dx), and the jump of a
 //! water drop in air is then R / (R - 0.79 dx) too high, 5 % at R/dx = 16. The force therefore
 //! carries the curvature of the parallel curve through the interface, the 2D relation
@@ -129,7 +129,7 @@ pub const TERMS: &[Term] = &[
     },
     Term {
         effect: EFFECT,
-        name: "normal CSF force gamma kappa n delta, kappa carried along n to the interface",
+        name: "normal CSF force gamma kappa n delta, kappa at the point or carried along n to the interface",
         equation: "Eq. 79",
     },
 ];
@@ -319,7 +319,7 @@ pub struct Interface {
     /// kappa** (Eqs. 74–78); 0 where not reliable or C = 0.
     pub curvature: Vec<f64>,
     /// The curvature the normal force carries: kappa** itself, or carried along the normal
-    /// to the interface, kappa** / (1 - kappa** d) (see the module comment).
+    /// to the interface, kappa** / max(1 - kappa** d, 1/2) (see the module comment).
     pub force_curvature: Vec<f64>,
 }
 

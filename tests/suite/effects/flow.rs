@@ -122,7 +122,7 @@ fn heavy_drop_jump(force_curvature: &str) -> f64 {
 /// Delta p R / gamma 1.170 with N decided on the weighted delta and the point curvature, 1.050
 /// with N on the plain gradient, 1.006 with the interface curvature.
 #[test]
-#[ignore = "long (two runs of 3 capillary times, about 7 min); CI runs it (scripts/test.sh --include-ignored)"]
+#[ignore = "long (two runs of 3 capillary times, 328 s on 2 threads); CI runs it (scripts/test.sh --include-ignored)"]
 fn heavy_drop_pressure_jump_with_the_density_weighted_colour() {
     let interface = heavy_drop_jump("interface");
     let point = heavy_drop_jump("point");
