@@ -13,7 +13,8 @@
 //! wall surface, d_j < 0 behind it):
 //! * pressure, one ghost value per bond from the point's own field, the wall's Neumann
 //!   condition dp/dn = (rho b + f) . n (walls at rest: the normal momentum balance at the wall,
-//!   with f the interface force per unit volume of the point; Adami, Hu & Adams 2012 for the
+//!   with f the interface force per unit volume of the point, its normal part in the form of
+//!   Eq. 79 (`surface_tension.rs`: beside walls); Adami, Hu & Adams 2012 for the
 //!   body-force term, the per-bond form of Morris, Fox & Zhu 1997) and a wall-gap pressure:
 //!     p_ij - p_i = [(I - n n) G_i + ((rho_i b + f_i) . n) n] . xi_ij
 //!                  + rho_i c0_i^2 max(0, d0 / max(d_i, d0 / 10) - 1),  rho_j = rho_i,

@@ -60,6 +60,20 @@
 //! centre of a drop on both sides of its interface; zero where delta_i = 0 or N_i = 0 (§5.6).
 //! The normals n* are the computed ones or, at a wall, the triple-line corrected ones (Eq. 70).
 //!
+//! Beside a wall (a family holding fictitious points) the force takes the direction of the
+//! colour gradient instead, F_i = gamma_i kappa_i grad c_i (Brackbill's sigma kappa grad c).
+//! The fictitious members carry no colour, so there grad c is one-sided: where an interface
+//! meets a wall at 90° the first layer's gradient turns about 20° away from the wall (§6.3 at
+//! dx = 2e-3), while n* is the prescribed normal. The pressure sum of the flow
+//! (`effects/flow.rs`) runs over the same cross-phase members with w_ij = dc_ij, so its
+//! Laplace jump pushes along grad c, and only a force along grad c balances it: with n*
+//! delta_i the residual at the wall rows of a 90° interface is 30 % of the force (test
+//! `a_laplace_jump_meeting_a_wall_is_balanced_by_the_surface_force`), and it lifts the
+//! liquid's foot off the wall. The contact angle acts through kappa, the divergence of n*.
+//! Eq. 79 itself stays the force the wall's normal pressure condition balances (`reaction` of
+//! `add_normal_force`): the wall carries the normal part of the prescribed-angle force, not
+//! that of the one-sided gradient, which the jump already balances.
+//!
 //! Interface curvature (`force_curvature = "interface"`, the default with the weighted colour):
 //! kappa** at a band point is the curvature of the level set through it, 1 / (R -+ d) for a
 //! circle of radius R at distance d inside or outside. The static jump is the delta-weighted
@@ -129,7 +143,8 @@ pub const TERMS: &[Term] = &[
     },
     Term {
         effect: EFFECT,
-        name: "normal CSF force gamma kappa n delta, kappa at the point or carried along n to the interface",
+        name: "normal CSF force gamma kappa n delta (gamma kappa grad c beside walls), kappa at the \
+               point or carried along n to the interface",
         equation: "Eq. 79",
     },
 ];
@@ -173,16 +188,22 @@ impl InterfaceInput<'_> {
         );
     }
 
-    /// Plain (Eq. 61) and chosen-colour colour gradients of fluid point i, in one pass.
-    fn colour_gradients(&self, i: usize) -> (Vec2, Vec2) {
+    /// Plain (Eq. 61) and chosen-colour colour gradients of fluid point i, in one pass, and
+    /// whether its family holds fictitious points.
+    fn colour_gradients(&self, i: usize) -> (Vec2, Vec2, bool) {
         let points = self.points;
         let (phase, rho) = (points.phase[i], self.density[i]);
         let weighted = self.colour == Colour::DensityWeighted;
         let mut plain = Vec2::zeros();
         let mut chosen = Vec2::zeros();
+        let mut beside_wall = false;
         for (b, &j) in self.neighbours.range(i).zip(self.neighbours.of(i)) {
             let j = j as usize;
-            if j >= points.n_fluid || points.phase[j] == phase {
+            if j >= points.n_fluid {
+                beside_wall = true;
+                continue;
+            }
+            if points.phase[j] == phase {
                 continue;
             }
             let g = self.operators.gradient[b];
@@ -191,7 +212,7 @@ impl InterfaceInput<'_> {
                 chosen += g * (2.0 * rho / (rho + self.density[j]));
             }
         }
-        (plain, if weighted { chosen } else { plain })
+        (plain, if weighted { chosen } else { plain }, beside_wall)
     }
 
     /// Unit normal of fluid point i from the kernel average of the plain colour gradients of its
@@ -316,6 +337,9 @@ pub struct Interface {
     pub normal: Vec<Vec2>,
     /// N (Eq. 73): |G| > 0.01 / dx on the plain gradient.
     pub reliable: Vec<bool>,
+    /// Whether the point's family holds fictitious points: there the normal force takes the
+    /// direction of the colour gradient (see the module comment).
+    pub beside_wall: Vec<bool>,
     /// kappa** (Eqs. 74–78); 0 where not reliable or C = 0.
     pub curvature: Vec<f64>,
     /// The curvature the normal force carries: kappa** itself, or carried along the normal
@@ -333,24 +357,28 @@ impl Interface {
         self.delta.resize(n, 0.0);
         self.normal.resize(n, Vec2::zeros());
         self.reliable.resize(n, false);
+        self.beside_wall.resize(n, false);
         let eps = RELIABLE_FRACTION / input.points.spacing;
         (
             &mut self.gradient,
             &mut self.plain,
             &mut self.delta,
-            (&mut self.normal, &mut self.reliable),
+            (&mut self.normal, &mut self.reliable, &mut self.beside_wall),
         )
             .into_par_iter()
             .enumerate()
-            .for_each(|(i, (gradient, plain_gradient, delta, (normal, reliable)))| {
-                let (plain, chosen) = input.colour_gradients(i);
-                *gradient = chosen;
-                *plain_gradient = plain;
-                *delta = chosen.norm();
-                let size = plain.norm();
-                *normal = if size > 0.0 { plain / size } else { Vec2::zeros() };
-                *reliable = size > eps;
-            });
+            .for_each(
+                |(i, (gradient, plain_gradient, delta, (normal, reliable, beside_wall)))| {
+                    let (plain, chosen, wall) = input.colour_gradients(i);
+                    *beside_wall = wall;
+                    *gradient = chosen;
+                    *plain_gradient = plain;
+                    *delta = chosen.norm();
+                    let size = plain.norm();
+                    *normal = if size > 0.0 { plain / size } else { Vec2::zeros() };
+                    *reliable = size > eps;
+                },
+            );
         if input.normals == NormalEstimate::Smoothed {
             let plain = &self.plain;
             self.normal.par_iter_mut().enumerate().for_each(|(i, normal)| {
@@ -389,22 +417,46 @@ impl Interface {
             });
     }
 
-    /// Normal CSF force per unit volume F_i = gamma_i kappa_i n*_i delta_i (Eq. 79), added into
-    /// `force` (len `n_fluid`). `gamma`: one value per fluid point; `normals` as in
-    /// [`Self::curvature_from`].
-    pub fn add_normal_force(&self, gamma: &[f64], normals: &[Vec2], force: &mut [Vec2]) {
+    /// Normal CSF force per unit volume F_i = gamma_i kappa_i n*_i delta_i (Eq. 79), and
+    /// gamma_i kappa_i grad c_i beside a wall, added into `force` (len `n_fluid`). `reaction`,
+    /// when given, gets Eq. 79 at every point added: the force the wall's normal pressure
+    /// gradient balances (see the module comment). `gamma`: one value per fluid point;
+    /// `normals` as in [`Self::curvature_from`].
+    pub fn add_normal_force(
+        &self,
+        gamma: &[f64],
+        normals: &[Vec2],
+        force: &mut [Vec2],
+        reaction: Option<&mut [Vec2]>,
+    ) {
         let n = self.curvature.len();
         assert_eq!(self.delta.len(), n, "detect and curvature must be computed");
         assert_eq!(gamma.len(), n, "one surface tension per fluid point");
         assert_eq!(normals.len(), n, "one normal per fluid point");
         assert_eq!(force.len(), n, "one force per fluid point");
+        assert_eq!(self.beside_wall.len(), n, "detect must be computed");
         (force, normals, gamma, &self.force_curvature, &self.delta)
             .into_par_iter()
-            .for_each(|(f, normal, &gamma, &kappa, &delta)| {
-                if kappa != 0.0 && delta > 0.0 {
-                    *f += normal * (gamma * kappa * delta);
-                }
-            });
+            .zip(&self.gradient)
+            .zip(&self.beside_wall)
+            .for_each(
+                |(((f, normal, &gamma, &kappa, &delta), gradient), &beside_wall)| {
+                    if kappa != 0.0 && delta > 0.0 {
+                        let direction = if beside_wall { *gradient } else { normal * delta };
+                        *f += direction * (gamma * kappa);
+                    }
+                },
+            );
+        if let Some(reaction) = reaction {
+            assert_eq!(reaction.len(), n, "one reaction per fluid point");
+            (reaction, normals, gamma, &self.force_curvature, &self.delta)
+                .into_par_iter()
+                .for_each(|(f, normal, &gamma, &kappa, &delta)| {
+                    if kappa != 0.0 && delta > 0.0 {
+                        *f += normal * (gamma * kappa * delta);
+                    }
+                });
+        }
     }
 }
 

@@ -3,8 +3,9 @@
 //!
 //! With flow, every step: detect the interface (colour gradient, delta, normals), correct the
 //! normals at wetting walls, curvature and normal force gamma_i kappa_i n*_i delta_i with
-//! gamma_i = gamma(T_i) (Eq. 25), and with Marangoni the tangential force (Eq. 83); the sum
-//! F_s / rho goes into the one acceleration array of the flow.
+//! gamma_i = gamma(T_i) (Eq. 25; gamma_i kappa_i grad c_i beside walls), and with Marangoni the
+//! tangential force (Eq. 83); the sum F_s / rho goes into the one acceleration array of the
+//! flow, and the wall pressure condition reads the sum with the normal force of Eq. 79.
 //!
 //! Without flow (heat and Marangoni on fixed points, spec §6.4) the interface is detected once,
 //! with the fluids' rest densities in the colour difference, and only the Marangoni force is
@@ -57,10 +58,12 @@ pub(super) struct SurfaceState {
     gamma: Vec<f64>,
     /// The normals the curvature and the forces use.
     normals: Vec<Vec2>,
-    /// Normal surface force per unit volume of every fluid point (with flow).
+    /// Normal surface force per unit volume of every fluid point as applied (with flow): along
+    /// the colour gradient beside walls (`effects/surface_tension.rs`).
     force: Vec<Vec2>,
-    /// F_s,n + F_s,t per unit volume of every fluid point (with flow), see [`Self::sum_forces`].
-    total: Vec<Vec2>,
+    /// The interface force the wall pressure condition reads (with flow): F_s,n in the form of
+    /// Eq. 79 plus F_s,t, see [`Self::sum_forces`].
+    reaction: Vec<Vec2>,
     triple_line: Option<TripleLine>,
     marangoni: Option<MarangoniState>,
 }
@@ -107,7 +110,7 @@ impl SurfaceState {
             } else {
                 Vec::new()
             },
-            total: if normal_force {
+            reaction: if normal_force {
                 vec![Vec2::zeros(); n_fluid]
             } else {
                 Vec::new()
@@ -153,8 +156,13 @@ impl SurfaceState {
         }
         self.interface.curvature_from(&interface_input, &self.normals);
         self.force.iter_mut().for_each(|f| *f = Vec2::zeros());
-        self.interface
-            .add_normal_force(&self.gamma, &self.normals, &mut self.force);
+        self.reaction.iter_mut().for_each(|f| *f = Vec2::zeros());
+        self.interface.add_normal_force(
+            &self.gamma,
+            &self.normals,
+            &mut self.force,
+            Some(&mut self.reaction),
+        );
     }
 
     /// Whether the Marangoni force is on.
@@ -183,27 +191,29 @@ impl SurfaceState {
         );
     }
 
-    /// a += (F_n + F_t) / rho.
-    /// Sums the normal and the Marangoni force of the last evaluation into the total interface
-    /// force (with flow), which the wall pressure condition reads (`effects/flow.rs`), and
-    /// returns it.
+    /// Adds the Marangoni force of the last evaluation to the force the wall pressure condition
+    /// reads (with flow, `effects/flow.rs`) and returns that force: F_s,n of Eq. 79 plus F_s,t.
     pub(super) fn sum_forces(&mut self) -> &[Vec2] {
-        self.total.copy_from_slice(&self.force);
         if let Some(state) = &self.marangoni {
-            self.total
+            self.reaction
                 .par_iter_mut()
                 .zip(state.force.par_iter())
                 .for_each(|(t, f)| *t += f);
         }
-        &self.total
+        &self.reaction
     }
 
-    /// Adds the total interface force of [`Self::sum_forces`] over rho to the acceleration.
+    /// a += (F_s,n + F_s,t) / rho, F_s,n as applied (balanced beside walls).
     pub(super) fn add_acceleration(&self, density: &[f64], acceleration: &mut [Vec2]) {
+        let tangential = self.marangoni.as_ref().map(|state| &state.force[..]);
         acceleration
             .par_iter_mut()
-            .zip(self.total.par_iter().zip(density.par_iter()))
-            .for_each(|(a, (f, rho))| *a += f / *rho);
+            .enumerate()
+            .zip(self.force.par_iter().zip(density.par_iter()))
+            .for_each(|((i, a), (f, rho))| {
+                let t = tangential.map_or(Vec2::zeros(), |t| t[i]);
+                *a += (f + t) / *rho;
+            });
     }
 
     /// Copy the interface quantities into the output fields.

@@ -180,16 +180,12 @@ def test_sessile_drop_90_of_both_solvers_at_50_cells(sessile_90_at_50_cells):
     assert "| 50x25 | openfoam |" in (out / "report.md").read_text()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="target not met (issue 6): pddo 106.8 deg against interFoam's 95.25 deg over 0.375..0.5 s "
-    "(neither angle has two crossings of its late mean in one direction, so the window is the last "
-    "quarter, which holds pddo's peak); pddo's oscillation at dx = 2e-3 is centred near 97 deg",
-)
 def test_sessile_drop_90_at_50_cells_meets_the_issue_figures(sessile_90_at_50_cells):
     """The issue's 3 deg and 5 % between the equilibrium angles and cap heights of the two
-    solvers. Before the force carried the interface curvature (stop 19): interFoam 95.25 deg,
-    pddo 96.25 deg, -1.0 deg and -1.5 %, a coincidence of the phases (stop 18: the same means
-    ended at -26 deg at 0.3 s and -13.5 deg at 1 s)."""
+    solvers. Measured with the surface force along the colour gradient beside walls (stop 21):
+    interFoam 95.25 deg, pddo 97.84 deg over the last quarter (pddo 84-98 deg over the run, at
+    its peak there), -2.58 deg, height -2.4 %. A 0.5 s run holds no whole period of either
+    drop's oscillation, so the figure depends on the phases: stop 20 (the force along n* at
+    the wall) gave pddo 106.8 deg, -11.5 deg; stop 19 -1.0 deg."""
     (res,) = sessile_90_at_50_cells[1]["resolutions"]
     assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res

@@ -430,3 +430,117 @@ fn density_variation_sets_the_estimated_sound_speeds() {
     );
     approx::assert_relative_eq!(spec.background_pressure, 4.0, max_relative = 0.03);
 }
+
+/// A vertical interface between water and air (1000 : 1.2, density-weighted colour, 32 x 16
+/// points at dx = 0.01) meets the bottom and top walls at 90°. The band carries a uniform
+/// curvature K (negative in the water, which the normals leave) and the water the Laplace
+/// pressure gamma K above the air, and every normal is horizontal, as a 90° wetting correction
+/// makes it (Eq. 70). Pressure sum plus normal force must vanish at every point, the wall rows
+/// included: there the colour gradient is one-sided (the fictitious members carry no colour)
+/// and turned off the normal, while the pressure sum runs over the same cross-phase members.
+#[test]
+fn a_laplace_jump_meeting_a_wall_is_balanced_by_the_surface_force() {
+    use pddo::effects::surface_tension::{Colour, Interface, InterfaceInput};
+    use pddo::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
+    let sim = Simulation::new(crate::common::scene(
+        r#"
+name = "wall_jump"
+[domain]
+size = [0.32, 0.16]
+spacing = 0.01
+[[fluids]]
+name = "water"
+density = 1000.0
+viscosity = 1.0e-3
+[[fluids]]
+name = "air"
+density = 1.2
+viscosity = 1.8e-5
+[[regions]]
+fluid = "air"
+rectangle = { min = [0.16, 0.0], max = [0.32, 0.16] }
+[effects.flow]
+[effects.surface_tension]
+coefficient = 0.07
+colour = "density-weighted"
+[run]
+end_time = 0.0
+outputs = []
+"#,
+    ))
+    .unwrap();
+    let (points, n) = (&sim.points, sim.points.n_fluid);
+    let density: Vec<f64> = points.phase[..n]
+        .iter()
+        .map(|&p| sim.scene.fluids[p as usize].density)
+        .collect();
+    let input = InterfaceInput {
+        points,
+        density: &density,
+        neighbours: &sim.neighbours,
+        operators: &sim.operators,
+        colour: Colour::DensityWeighted,
+        normals: NormalEstimate::Smoothed,
+        correction: CurvatureCorrection::ReliableFamily,
+        force_curvature: ForceCurvature::Point,
+    };
+    let mut interface = Interface::default();
+    interface.detect(&input);
+    let (gamma, curvature) = (0.07, 50.0);
+    let own_sign = |i: usize| if points.phase[i] == 0 { 1.0 } else { -1.0 };
+    let normals: Vec<pddo::Vec2> = (0..n).map(|i| pddo::Vec2::new(own_sign(i), 0.0)).collect();
+    interface.curvature_from(&input, &normals);
+    interface.force_curvature = (0..n)
+        .map(|i| {
+            if interface.delta[i] > 0.0 {
+                -own_sign(i) * curvature
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut force = vec![pddo::Vec2::zeros(); n];
+    interface.add_normal_force(&vec![gamma; n], &normals, &mut force, None);
+    let walls = pddo::wall_bc::FlowWalls::new(
+        points,
+        &sim.scene.walls,
+        &sim.wall_neighbours,
+        sim.scene.numerics.wall_extrapolation,
+        2,
+    );
+    let pressure: Vec<f64> = (0..points.len())
+        .map(|i| {
+            if i < n && points.phase[i] == 0 {
+                10.0 + gamma * curvature
+            } else {
+                10.0
+            }
+        })
+        .collect();
+    let velocity = vec![pddo::Vec2::zeros(); points.len()];
+    let mut acceleration = vec![pddo::Vec2::zeros(); n];
+    let flow = sim.plan.flow.as_ref().unwrap();
+    flow.acceleration(
+        &pddo::effects::flow::AccelerationInput {
+            points,
+            neighbours: &sim.neighbours,
+            operators: &sim.operators,
+            velocity: &velocity,
+            pressure: &pressure,
+            wall_sides: walls.sides(),
+            density: &density,
+            body: sim.plan.body,
+            interface_force: None,
+        },
+        &mut acceleration,
+    );
+    let (mut worst, mut scale) = (0.0f64, 0.0f64);
+    for i in (0..n).filter(|&i| force[i] != pddo::Vec2::zeros()) {
+        let surface = force[i] / density[i];
+        scale = scale.max(surface.norm());
+        worst = worst.max((acceleration[i] + surface).norm());
+    }
+    println!("wall jump: max |a_pressure + F / rho| = {worst:.3e} against max |F / rho| = {scale:.3e} m/s^2");
+    assert!(scale > 0.0);
+    assert!(worst < 1e-9 * scale, "{worst:e} against {scale:e}");
+}
