@@ -418,45 +418,39 @@ impl Interface {
     }
 
     /// Normal CSF force per unit volume F_i = gamma_i kappa_i n*_i delta_i (Eq. 79), and
-    /// gamma_i kappa_i grad c_i beside a wall, added into `force` (len `n_fluid`). `reaction`,
-    /// when given, gets Eq. 79 at every point added: the force the wall's normal pressure
-    /// gradient balances (see the module comment). `gamma`: one value per fluid point;
-    /// `normals` as in [`Self::curvature_from`].
+    /// gamma_i kappa_i grad c_i beside a wall, added into `force` (len `n_fluid`); Eq. 79 at
+    /// every point added into `reaction`: the force the wall's normal pressure gradient
+    /// balances (see the module comment). `gamma`: one value per fluid point; `normals` as in
+    /// [`Self::curvature_from`].
     pub fn add_normal_force(
         &self,
         gamma: &[f64],
         normals: &[Vec2],
         force: &mut [Vec2],
-        reaction: Option<&mut [Vec2]>,
+        reaction: &mut [Vec2],
     ) {
         let n = self.curvature.len();
         assert_eq!(self.delta.len(), n, "detect and curvature must be computed");
         assert_eq!(gamma.len(), n, "one surface tension per fluid point");
         assert_eq!(normals.len(), n, "one normal per fluid point");
         assert_eq!(force.len(), n, "one force per fluid point");
-        assert_eq!(self.beside_wall.len(), n, "detect must be computed");
-        (force, normals, gamma, &self.force_curvature, &self.delta)
+        assert_eq!(reaction.len(), n, "one reaction per fluid point");
+        (force, reaction, normals, gamma, &self.force_curvature)
             .into_par_iter()
-            .zip(&self.gradient)
-            .zip(&self.beside_wall)
+            .zip((&self.delta, &self.gradient, &self.beside_wall))
             .for_each(
-                |(((f, normal, &gamma, &kappa, &delta), gradient), &beside_wall)| {
+                |((f, r, normal, &gamma, &kappa), (&delta, gradient, &beside_wall))| {
                     if kappa != 0.0 && delta > 0.0 {
-                        let direction = if beside_wall { *gradient } else { normal * delta };
-                        *f += direction * (gamma * kappa);
+                        let eq79 = normal * (gamma * kappa * delta);
+                        *f += if beside_wall {
+                            gradient * (gamma * kappa)
+                        } else {
+                            eq79
+                        };
+                        *r += eq79;
                     }
                 },
             );
-        if let Some(reaction) = reaction {
-            assert_eq!(reaction.len(), n, "one reaction per fluid point");
-            (reaction, normals, gamma, &self.force_curvature, &self.delta)
-                .into_par_iter()
-                .for_each(|(f, normal, &gamma, &kappa, &delta)| {
-                    if kappa != 0.0 && delta > 0.0 {
-                        *f += normal * (gamma * kappa * delta);
-                    }
-                });
-        }
     }
 }
 

@@ -157,12 +157,8 @@ impl SurfaceState {
         self.interface.curvature_from(&interface_input, &self.normals);
         self.force.iter_mut().for_each(|f| *f = Vec2::zeros());
         self.reaction.iter_mut().for_each(|f| *f = Vec2::zeros());
-        self.interface.add_normal_force(
-            &self.gamma,
-            &self.normals,
-            &mut self.force,
-            Some(&mut self.reaction),
-        );
+        self.interface
+            .add_normal_force(&self.gamma, &self.normals, &mut self.force, &mut self.reaction);
     }
 
     /// Whether the Marangoni force is on.

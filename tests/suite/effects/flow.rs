@@ -500,7 +500,12 @@ outputs = []
         })
         .collect();
     let mut force = vec![pddo::Vec2::zeros(); n];
-    interface.add_normal_force(&vec![gamma; n], &normals, &mut force, None);
+    interface.add_normal_force(
+        &vec![gamma; n],
+        &normals,
+        &mut force,
+        &mut vec![pddo::Vec2::zeros(); n],
+    );
     let walls = pddo::wall_bc::FlowWalls::new(
         points,
         &sim.scene.walls,

@@ -108,7 +108,7 @@ impl Setup {
         let normals = interface.normal.clone();
         let n = self.points.n_fluid;
         let mut force = vec![Vec2::zeros(); n];
-        interface.add_normal_force(&vec![1.0; n], &normals, &mut force, None);
+        interface.add_normal_force(&vec![1.0; n], &normals, &mut force, &mut vec![Vec2::zeros(); n]);
         (interface, force)
     }
 }
