@@ -31,6 +31,23 @@
 //!   n_cor,i = s (n_sf cos theta + n_t sin theta),
 //!   n*_i = (f_w n_cor,i + (1 - f_w) n_i) / |f_w n_cor,i + (1 - f_w) n_i|        (Eq. 70).
 //!
+//! Height correction (not in the paper): the points n_cor is given to sit above the wall, the
+//! first layer half a spacing, while theta is the angle at the wall plane. A circular cap of
+//! curvature kappa (positive when convex seen from the wetting fluid) meeting the wall at theta
+//! has, at height h, cos theta_h = cos theta + h kappa. Prescribing theta itself at the first
+//! layer puts the cap's base on that layer: the §6.3 drop at dx = 1e-3 settled at 92.5° (a
+//! damped-sinusoid fit of its angle, stop 21), its circle centred 0.6 mm above the wall, where a
+//! 90° cap meeting the first layer (R = 13.6 mm) is 92.1° at the wall. So theta_h replaces theta
+//! in n_cor, h being the point's height above the wall plane (half a spacing beyond the nearest
+//! fictitious point) and kappa the last evaluation's curvature averaged over the wetting fluid's
+//! band: the delta-weighted mean over its reliable points not beside a wall, per connected piece
+//! of the band (one per drop). The curvature of the points beside the wall is not used: on the
+//! §6.2 caps their family mean is about twice 1/R (the normals turn faster across the
+//! transition than along the cap). With it the corrected first-layer normal at the cap's
+//! crossing is the cap's own within 0.1° on §6.2's caps, against 2.9° (90°) and 1.4° (30°)
+//! without (test `the_prescribed_angle_holds_at_the_wall_plane`). The first evaluation, which
+//! has no curvature yet, prescribes theta.
+//!
 //! This is applied to interface points (non-zero colour gradient) with a wall normal; elsewhere
 //! n* = n. The curvature and the normal force then use n* (`surface_tension.rs`), which drives
 //! the contact line towards theta.
@@ -60,8 +77,9 @@ pub const TERMS: &[Term] = &[
     },
     Term {
         effect: EFFECT,
-        name: "prescribed normal n_sf cos theta + n_t sin theta (liquid orientation), blended \
-               with the computed one by f_w = 1 - d_w / 2dx",
+        name: "prescribed normal n_sf cos theta_h + n_t sin theta_h (liquid orientation; \
+               cos theta_h = cos theta + h kappa at height h above the wall), blended with the \
+               computed one by f_w = 1 - d_w / 2dx",
         equation: "Eqs. 65, 69-71",
     },
 ];
@@ -87,6 +105,27 @@ pub struct TripleLine {
     pub wall_normal: Vec<Vec2>,
     /// f_w of Eq. 71 (zero where there is no wall normal).
     pub blend: Vec<f64>,
+    /// Height h of the point above the wall plane, half a spacing beyond the nearest
+    /// fictitious point (zero where there is no wall normal).
+    pub height: Vec<f64>,
+    /// The cap curvature the height correction uses (empty without a last curvature).
+    pub cap_curvature: Vec<f64>,
+    /// Union-find parents of the band's pieces, and each piece's sums (buffers).
+    piece: Vec<usize>,
+    piece_sums: Vec<[(f64, f64); 2]>,
+}
+
+/// The curvature of the last evaluation, which the height correction of the prescribed angle
+/// reads (see the module notes). All slices have one value per fluid point.
+pub struct LastCurvature<'a> {
+    /// kappa of each point, from its own phase's side (`Interface::curvature`).
+    pub curvature: &'a [f64],
+    /// delta of each point, the weight of its curvature.
+    pub delta: &'a [f64],
+    /// Eq. 73's reliable flags.
+    pub reliable: &'a [bool],
+    /// Whether each point's family holds fictitious points.
+    pub beside_wall: &'a [bool],
 }
 
 impl TripleLine {
@@ -99,6 +138,10 @@ impl TripleLine {
             walls: wetting.walls.clone(),
             wall_normal: Vec::new(),
             blend: Vec::new(),
+            height: Vec::new(),
+            cap_curvature: Vec::new(),
+            piece: Vec::new(),
+            piece_sums: Vec::new(),
         }
     }
 
@@ -112,16 +155,18 @@ impl TripleLine {
         let n = points.n_fluid;
         self.wall_normal.resize(n, Vec2::zeros());
         self.blend.resize(n, 0.0);
+        self.height.resize(n, 0.0);
         let d_max = TRANSITION_SPACINGS * points.spacing;
         let threshold = RELIABLE_FRACTION / points.spacing;
         let walls = &self.walls;
         let listed = |j: usize| j >= n && listed(walls, &points.walls[j - n]);
-        (&mut self.wall_normal, &mut self.blend)
+        (&mut self.wall_normal, &mut self.blend, &mut self.height)
             .into_par_iter()
             .enumerate()
-            .for_each(|(i, (wall_normal, blend))| {
+            .for_each(|(i, (wall_normal, blend, height))| {
                 *wall_normal = Vec2::zeros();
                 *blend = 0.0;
+                *height = 0.0;
                 let members = neighbours.of(i);
                 if !members.iter().any(|&j| listed(j as usize)) {
                     return;
@@ -148,24 +193,114 @@ impl TripleLine {
                     .fold(f64::INFINITY, f64::min);
                 *wall_normal = normal;
                 *blend = (1.0 - (nearest - points.spacing) / d_max).clamp(0.0, 1.0);
+                *height = (nearest - 0.5 * points.spacing).max(0.0);
             });
     }
 
+    /// The curvature of the wetting fluid's interface (positive for a convex cap of it) for
+    /// every fluid point, into `cap_curvature`: the delta-weighted mean of the last curvature
+    /// over the reliable band points of the wetting fluid not beside a wall, per connected
+    /// piece of its band (points joined through their families), so that each drop gets its
+    /// own; over all its reliable band points if every one is beside a wall. A point of another
+    /// fluid takes the piece of its first wetting band member; zero if it has none.
+    fn cap_curvatures(
+        &mut self,
+        neighbours: &NeighbourList,
+        phase: &[u8],
+        band: &(impl Fn(usize) -> bool + Sync),
+        last: &LastCurvature,
+    ) {
+        let n = self.blend.len();
+        let wetting = |i: usize| phase[i] == self.liquid && band(i);
+        let root = |piece: &mut [usize], mut i: usize| {
+            while piece[i] != i {
+                piece[i] = piece[piece[i]];
+                i = piece[i];
+            }
+            i
+        };
+        self.piece.clear();
+        self.piece.extend(0..n);
+        for i in (0..n).filter(|&i| wetting(i)) {
+            for j in neighbours.of(i).iter().map(|&j| j as usize) {
+                if j < n && wetting(j) {
+                    let (a, b) = (root(&mut self.piece, i), root(&mut self.piece, j));
+                    self.piece[a.max(b)] = a.min(b);
+                }
+            }
+        }
+        // [away from walls, all]: (sum of -kappa delta, sum of delta)
+        self.piece_sums.clear();
+        self.piece_sums.resize(n, [(0.0, 0.0); 2]);
+        for i in (0..n).filter(|&i| wetting(i) && last.reliable[i]) {
+            let r = root(&mut self.piece, i);
+            let term = (-last.curvature[i] * last.delta[i], last.delta[i]);
+            for k in [0, 1] {
+                if k == 1 || !last.beside_wall[i] {
+                    self.piece_sums[r][k].0 += term.0;
+                    self.piece_sums[r][k].1 += term.1;
+                }
+            }
+        }
+        self.cap_curvature.clear();
+        self.cap_curvature.resize(n, 0.0);
+        for i in (0..n).filter(|&i| self.blend[i] > 0.0 && band(i)) {
+            let member = if wetting(i) {
+                Some(i)
+            } else {
+                neighbours
+                    .of(i)
+                    .iter()
+                    .map(|&j| j as usize)
+                    .find(|&j| j < n && wetting(j))
+            };
+            if let Some(member) = member {
+                let sums = self.piece_sums[root(&mut self.piece, member)];
+                let (sum, weight) = if sums[0].1 > 0.0 { sums[0] } else { sums[1] };
+                if weight > 0.0 {
+                    self.cap_curvature[i] = sum / weight;
+                }
+            }
+        }
+    }
+
     /// n* (Eq. 70) of the interface points near listed walls, in place; `phase` of the fluid
-    /// points, `band[i]` whether point i has a non-zero colour gradient.
-    pub fn correct(&self, phase: &[u8], band: impl Fn(usize) -> bool + Sync, normals: &mut [Vec2]) {
+    /// points, `band[i]` whether point i has a non-zero colour gradient. With `last` (the
+    /// curvature of the previous evaluation) the angle is prescribed at the wall plane: a
+    /// point at height h gets the angle of the interface continued to it with the cap's
+    /// curvature, cos theta_h = cos theta + h kappa (see the module notes).
+    pub fn correct(
+        &mut self,
+        neighbours: &NeighbourList,
+        phase: &[u8],
+        band: impl Fn(usize) -> bool + Sync,
+        last: Option<&LastCurvature>,
+        normals: &mut [Vec2],
+    ) {
+        match last {
+            Some(last) => self.cap_curvatures(neighbours, phase, &band, last),
+            None => self.cap_curvature.clear(),
+        }
+        let this = &*self;
         normals.par_iter_mut().enumerate().for_each(|(i, normal)| {
-            let blend = self.blend[i];
+            let blend = this.blend[i];
             if blend == 0.0 || !band(i) {
                 return;
             }
-            let wall = self.wall_normal[i];
-            let s = if phase[i] == self.liquid { 1.0 } else { -1.0 };
+            let (cos, sin) = match this.cap_curvature.get(i) {
+                Some(&kappa) => {
+                    let cos = (this.cos + this.height[i] * kappa).clamp(-1.0, 1.0);
+                    (cos, (1.0 - cos * cos).sqrt())
+                }
+                None => (this.cos, this.sin),
+            };
+            let wall = this.wall_normal[i];
+            let s = if phase[i] == this.liquid { 1.0 } else { -1.0 };
             let liquid = *normal * s;
             let along = liquid - wall * liquid.dot(&wall);
             let size = along.norm();
             let tangent = if size < 1e-12 { liquid } else { along / size };
-            let prescribed = (wall * self.cos + tangent * self.sin) * s;
+            let prescribed = (wall * cos + tangent * sin) * s;
             let blended = prescribed * blend + *normal * (1.0 - blend);
             let size = blended.norm();
             if size > 0.0 {

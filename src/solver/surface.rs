@@ -15,7 +15,7 @@
 use super::Fields;
 use crate::effects::marangoni::{self, MigrationScale, SurfaceTensionLaw};
 use crate::effects::surface_tension::{Colour, Interface, InterfaceInput};
-use crate::effects::wetting::TripleLine;
+use crate::effects::wetting::{LastCurvature, TripleLine};
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
@@ -136,10 +136,18 @@ impl SurfaceState {
         self.normals.copy_from_slice(&self.interface.normal);
         if let Some(triple_line) = self.triple_line.as_mut() {
             triple_line.detect_walls(input.points, input.neighbours, input.operators);
-            let plain = &self.interface.plain;
+            let interface = &self.interface;
+            let last = (interface.curvature.len() == input.points.n_fluid).then(|| LastCurvature {
+                curvature: &interface.curvature,
+                delta: &interface.delta,
+                reliable: &interface.reliable,
+                beside_wall: &interface.beside_wall,
+            });
             triple_line.correct(
+                input.neighbours,
                 &input.points.phase,
-                |i| plain[i] != Vec2::zeros(),
+                |i| interface.plain[i] != Vec2::zeros(),
+                last.as_ref(),
                 &mut self.normals,
             );
         }

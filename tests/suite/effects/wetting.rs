@@ -66,6 +66,69 @@ fn triple_line_normals_follow_the_prescribed_angle() {
     }
 }
 
+/// Signed angle from the exact cap normal to the corrected one at the first layer's crossing
+/// of the cap (interpolated between the two first-layer band points around it), positive when
+/// the corrected normal is turned towards the wall's normal, after `steps` steps of 1e-9 s
+/// (with none the correction has no curvature of a previous evaluation to read): the larger
+/// of the two contact points in magnitude.
+fn deviation_at_the_first_layer_crossing(name: &str, centre_y: f64, radius: f64, steps: usize) -> f64 {
+    let mut sim = Simulation::new(case(name, &[])).unwrap();
+    for _ in 0..steps {
+        sim.step(1e-9).unwrap();
+    }
+    sim.refresh_outputs();
+    let p = &sim.points;
+    let dx = p.spacing;
+    let corrected = sim.fields.normal.as_ref().unwrap();
+    let centre = Vec2::new(0.05, centre_y);
+    let y = 0.5 * dx;
+    let half_chord = (radius * radius - (y - centre_y).powi(2)).sqrt();
+    let mut worst = 0.0f64;
+    for side in [-1.0, 1.0] {
+        let crossing = centre.x + side * half_chord;
+        let signed = |i: usize| {
+            let x = p.position[i];
+            let radial = (x - centre).normalize();
+            let exact = if p.phase[i] == 1 { radial } else { -radial };
+            // a positive rotation on the right side turns the normal up, towards +y
+            side * exact.perp(&corrected[i]).asin().to_degrees()
+        };
+        let near = |below: bool| {
+            (0..p.n_fluid)
+                .filter(|&i| (p.position[i].y - y).abs() < 1e-9 * dx)
+                .filter(|&i| (p.position[i].x < crossing) == below)
+                .min_by(|&a, &b| {
+                    let d = |i: usize| (p.position[i].x - crossing).abs();
+                    d(a).total_cmp(&d(b))
+                })
+                .unwrap()
+        };
+        let (a, b) = (near(true), near(false));
+        let (xa, xb) = (p.position[a].x, p.position[b].x);
+        let at = signed(a) + (signed(b) - signed(a)) * (crossing - xa) / (xb - xa);
+        println!("{name}, {steps} steps, side {side}: {at:.2} deg at x = {crossing:.5} m");
+        worst = if at.abs() > worst.abs() { at } else { worst };
+    }
+    worst
+}
+
+/// The angle holds at the wall plane, half a spacing below the first layer: with the curvature
+/// of a previous evaluation the corrected normal at the first layer's crossing of the cap is
+/// the cap's own normal there, within 0.5°; without, it is the prescribed angle's, off by the
+/// height correction asin(h / R) (2.9° for the 90° cap at R / dx = 10, 1.5° for the 30° one).
+#[test]
+fn the_prescribed_angle_holds_at_the_wall_plane() {
+    for (name, centre_y, radius) in [
+        ("triple_line_90.toml", 0.0, 0.0125),
+        ("triple_line_30.toml", -0.0450785, 0.0520522),
+    ] {
+        let at_layer = deviation_at_the_first_layer_crossing(name, centre_y, radius, 0);
+        let at_wall = deviation_at_the_first_layer_crossing(name, centre_y, radius, 1);
+        assert!(at_layer < -1.0, "{name}: {at_layer} deg without the correction");
+        assert!(at_wall.abs() < 0.5, "{name}: {at_wall} deg with it");
+    }
+}
+
 #[test]
 fn wetting_outputs_the_three_normals() {
     let sim = Simulation::new(case("triple_line_90.toml", &[])).unwrap();
