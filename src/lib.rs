@@ -8,6 +8,7 @@ pub mod contact_angle;
 pub mod crosscheck;
 pub mod diagnostics;
 pub mod effects;
+pub mod equilibrium;
 pub mod heap;
 pub mod mls;
 pub mod neighbours;

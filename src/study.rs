@@ -12,10 +12,10 @@
 //!
 //! | metric | value | analytic reference | error |
 //! |---|---|---|---|
-//! | `contact_angle` (wetting) | `contact_angle_deg.NAME` averaged over whole periods after t_end / 4, or over the last quarter ([`equilibrium_mean`]) | the prescribed angle | \|value − ref\| (degrees) |
+//! | `contact_angle` (wetting) | `contact_angle_deg.NAME` at equilibrium: a damped-sinusoid fit after t_end / 4 (`equilibrium.rs`) | the prescribed angle | \|value − ref\| (degrees) |
 //! | `marangoni_traction` (Marangoni without flow) | final `marangoni_traction_magnitude` | \|dgamma/dT\| \|G\| (G the imposed gradient) | relative |
 //! | `migration_plateau` (one migrating drop) | mean `U_star` over 1 <= t* <= 2 (the last half when t* < 2) | none | relative |
-//! | `pressure_jump` (a drop under surface tension) | `pressure_jump.NAME` averaged the same way | gamma / R, R the final area-equivalent radius | relative |
+//! | `pressure_jump` (a drop under surface tension) | `pressure_jump.NAME` at equilibrium the same way | gamma / R, R the final area-equivalent radius | relative |
 //! | `radius` (a drop) | final `fluids.NAME.radius` | the initial radius (area conserved) | relative |
 //!
 //! NAME is the wetting fluid, or the second fluid. `--reference finest` takes the value of the
@@ -190,46 +190,9 @@ fn values(series: &Value, key: &str) -> Result<Vec<f64>, String> {
 fn late_mean(series: &Value, key: &str) -> Result<f64, String> {
     let time = values(series, "time")?;
     let v = values(series, key)?;
-    equilibrium_mean(&time, &v)
-        .ok_or_else(|| format!("series `{key}` has no finite value late in the run (no whole period after t_end / 4, none in the last quarter)"))
-}
-
-/// The mean of a series over whole periods of its oscillation: m is the mean of the finite
-/// samples with t >= t_end / 2; the window runs from the first to the last crossing of m in the
-/// same direction as the last one, among the samples with t >= t_end / 4, so that it holds
-/// whole periods and the mean does not depend on the phase at which the run ends (a
-/// last-quarter mean of a drop still sloshing does: stop 18 measured -26° to +8° between
-/// windows ending 0.1 s apart). A 1 s run of the §6.3 drops (period about 0.45 s) has 1.7
-/// periods after t_end / 4. With no such pair of crossings (settled, or a slow drift) it is the
-/// mean over the last quarter, t >= 3 t_end / 4. None when no sample there is finite.
-pub fn equilibrium_mean(time: &[f64], values: &[f64]) -> Option<f64> {
-    let end = time.last().copied()?;
-    let late: Vec<(f64, f64)> = time
-        .iter()
-        .zip(values)
-        .filter(|(t, v)| **t >= 0.25 * end && v.is_finite())
-        .map(|(t, v)| (*t, *v))
-        .collect();
-    let mean_of = |window: &[(f64, f64)]| window.iter().map(|s| s.1).sum::<f64>() / window.len() as f64;
-    let since =
-        |from: f64| -> Vec<(f64, f64)> { late.iter().copied().filter(|s| s.0 >= from * end).collect() };
-    let half = since(0.5);
-    if half.is_empty() {
-        return None;
-    }
-    let m = mean_of(&half);
-    // (index, upward) of every crossing of m
-    let crossings: Vec<(usize, bool)> = (1..late.len())
-        .filter(|&k| (late[k - 1].1 > m) != (late[k].1 > m))
-        .map(|k| (k, late[k].1 > m))
-        .collect();
-    if let Some(&(last, up)) = crossings.last() {
-        if let Some(&(first, _)) = crossings.iter().find(|c| c.1 == up && c.0 < last) {
-            return Some(mean_of(&late[first..last]));
-        }
-    }
-    let quarter = since(0.75);
-    (!quarter.is_empty()).then(|| mean_of(&quarter))
+    crate::equilibrium::equilibrium(&time, &v)
+        .map(|e| e.value)
+        .ok_or_else(|| format!("series `{key}` has no finite value late in the run (none after t_end / 4)"))
 }
 
 /// Mean U* over 1 <= t* <= 2, or over the last half of the run when it ends before t* = 2.

@@ -20,6 +20,7 @@ from ._pddo import (
     SceneError,
     Snapshot,
     __version__,
+    equilibrium,
     open,
     run,
 )
@@ -33,6 +34,7 @@ __all__ = [
     "Snapshot",
     "__version__",
     "compare",
+    "equilibrium",
     "open",
     "run",
 ]

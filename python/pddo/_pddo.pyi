@@ -104,6 +104,11 @@ def run(scene: Scene, out: Optional[Union[str, PathLike[str]]] = None, progress:
 def open(out_dir: Union[str, PathLike[str]]) -> Result:
     """Read a finished run's directory (NAME.h5, summary.json)."""
 
+def equilibrium(times: npt.NDArray[np.float64], values: npt.NDArray[np.float64]) -> Optional[dict[str, Any]]:
+    """The equilibrium of a decaying oscillation (a damped-sinusoid fit after t_end / 4, else the
+    mean over whole periods or the last quarter): {"value", "method", "window", and for the fit
+    "period", "decay", "amplitude", "rms"}; None when no late sample is finite."""
+
 class compare:
     class Stencil:
         fallbacks: int

@@ -29,11 +29,13 @@ with no wetting fluid within dx of a wetting wall has no figures (NaN); the repo
 when on a drop has left the wall.
 
 Equilibrium: spec §6.3 warns that with the scene's low viscosities the approach to equilibrium
-oscillates and 1 s may not settle, so "equilibrium" here is the mean of each figure over whole
-periods of the angle's oscillation after end_time / 4 (`equilibrium_window`, as `pddo study`
-takes it), else over the last quarter, with the range (min..max) over that window beside it; a
-last-quarter mean of a drop still sloshing carries its phase (for interFoam's 90° drop, windows
-ending 0.1 s apart differed by up to 30°). The final values are given too. The analytic circular cap of spec §6.3 for the discrete liquid area A (pddo: N_liquid dx^2
+oscillates and 1 s may not settle, so "equilibrium" here is, for each figure, the m of a
+damped-sinusoid fit m + exp(-lambda t) (a cos wt + b sin wt) to its series after end_time / 4
+(``pddo.equilibrium``, the same Rust code as ``pddo study``; it falls back to the mean over
+whole periods, else the last quarter, where the fit would extrapolate), with the range
+(min..max) over that window beside it. A mean over the last quarter of a drop still sloshing
+carries its phase (for interFoam's 90° drop, windows ending 0.1 s apart differed by up to 30°);
+the fit does not. The final values are given too. The analytic circular cap of spec §6.3 for the discrete liquid area A (pddo: N_liquid dx^2
 of the initial lattice; OpenFOAM: the integral of alpha at t = 0, which MULES conserves) and the
 prescribed angle theta: A = R^2 (theta - sin theta cos theta), h = R (1 - cos theta),
 w = 2 R sin theta.
@@ -70,7 +72,6 @@ from .crosscheck import write_report
 from .foamcheck import SolverFailure, contour, pddo_interface, read_case, write_and_run
 from .openfoam import FoamProblem
 
-QUARTER = 0.75  # equilibrium without whole periods: the mean over t >= QUARTER end_time
 CLEARANCE = 2.0  # interface points closer than CLEARANCE dx to a side are left out (Eq. 71's d_max)
 MIN_FIT_POINTS = 5
 SIDES = ("bottom", "top", "left", "right")
@@ -158,37 +159,10 @@ def circular_cap(area: float, angle_deg: float) -> dict:
     }
 
 
-def equilibrium_window(times, values, end_time: float) -> tuple[float, float]:
-    """[from, to) of the equilibrium mean, as `pddo study` takes it (src/study.rs,
-    equilibrium_mean): m is the mean of the finite values at t >= end_time / 2; the window runs
-    from the first to the last crossing of m in the direction of the last one, among the finite
-    values at t >= end_time / 4, so that it holds whole periods of the oscillation; with no such
-    pair of crossings it is the last quarter, [0.75 end_time, inf)."""
-    t, v = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
-    keep = (t >= 0.25 * end_time - 1e-9 * end_time) & np.isfinite(v)
-    t, v = t[keep], v[keep]
-    half = v[t >= 0.5 * end_time - 1e-9 * end_time]
-    if len(half):
-        above = v > half.mean()
-        crossings = np.flatnonzero(above[1:] != above[:-1]) + 1
-        if len(crossings):
-            last = crossings[-1]
-            same = crossings[(above[crossings] == above[last]) & (crossings < last)]
-            if len(same):
-                return float(t[same[0]]), float(t[last])
-    return QUARTER * end_time, math.inf
-
-
 def _window_values(times, values, window: tuple[float, float]) -> np.ndarray:
     t, v = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
     lo, hi = window
     return v[(t >= lo - 1e-9 * abs(lo)) & (t < hi) & np.isfinite(v)]
-
-
-def window_mean(times, values, window: tuple[float, float]) -> float:
-    """Mean of the finite values written in the window (NaN when there are none)."""
-    v = _window_values(times, values, window)
-    return float(v.mean()) if len(v) else math.nan
 
 
 def contour_points(lines: list[np.ndarray]) -> np.ndarray:
@@ -215,12 +189,15 @@ def contact_lost_at(times, angles) -> float | None:
 
 
 def figures(series: dict, end_time: float, cap: dict, seconds: float) -> dict:
-    """Equilibrium (the mean over the angle's whole-period window, and the range about it) and
-    final figures of a solver's series."""
+    """Equilibrium (each figure's ``pddo.equilibrium``, with the range over its window) and final
+    figures of a solver's series."""
     keys = ("angle_deg", "cap_height", "base_width")
-    window = equilibrium_window(series["time"], series["angle_deg"], end_time)
+    times = np.asarray(series["time"], dtype=float)
+    fits = {k: pddo.equilibrium(times, np.asarray(series[k], dtype=float)) for k in keys}
+    window = fits["angle_deg"]["window"] if fits["angle_deg"] else [0.25 * end_time, end_time]
     return {
-        "equilibrium": {k: window_mean(series["time"], series[k], window) for k in keys},
+        "equilibrium": {k: fits[k]["value"] if fits[k] else math.nan for k in keys},
+        "equilibrium_fit": {k: fits[k] for k in keys},
         "range": {k: window_range(series["time"], series[k], window) for k in keys},
         "window": [window[0], min(window[1], end_time)],
         "final": {k: float(series[k][-1]) for k in keys},
@@ -343,7 +320,7 @@ def plot(runs: list[dict], prescribed: float, out: Path) -> str:
     tax.axhline(prescribed, color="k", lw=0.8, ls=":", label=f"prescribed {prescribed:g}")
     tax.set_xlabel("t (s)")
     tax.set_ylabel("contact angle (deg, inside the liquid)")
-    tax.set_title("equilibrium: mean over the shaded window (whole periods) of each solver", fontsize=9)
+    tax.set_title("equilibrium: damped-sinusoid fit over the shaded window of each solver", fontsize=9)
     tax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out / "wetting.png", dpi=110)
@@ -466,8 +443,8 @@ def main(argv=None) -> int:
         "overrides": args.overrides,
         "prescribed_angle": prescribed,
         "end_time": float(scene.run["end_time"]),
-        "equilibrium": "mean over whole periods of the angle after end_time / 4 (between its first and last "
-        f"crossings of the late mean in one direction), else over t >= {QUARTER:g} end_time",
+        "equilibrium": "m of a damped-sinusoid fit m + exp(-lambda t) (a cos wt + b sin wt) to each figure "
+        "after end_time / 4 (pddo.equilibrium), else the mean over whole periods or the last quarter",
         "angle_tolerance": args.angle_tolerance,
         "height_tolerance": args.height_tolerance,
         "passed": bool(

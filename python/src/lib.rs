@@ -6,11 +6,13 @@
 //!   `FILE: KEY: MESSAGE`.
 //! - `run(scene, out=None, progress=True)`: `pddo::run::run` with the GIL released, then the run's
 //!   HDF5 file read back into a `Result` (`open(out_dir)` reads the same from disk).
+//! - `equilibrium(times, values)`: the equilibrium of an oscillating series (`pddo::equilibrium`).
 //! - `compare`: the phase-aware linear MLS interpolator and the L1 / L2 / Linf norms of
 //!   `pddo::compare`, on numpy arrays.
 
 mod compare;
 mod convert;
+mod equilibrium;
 mod results;
 mod scene;
 
@@ -42,6 +44,7 @@ fn _pddo(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::Result>()?;
     m.add_function(wrap_pyfunction!(results::run, m)?)?;
     m.add_function(wrap_pyfunction!(results::open, m)?)?;
+    m.add_function(wrap_pyfunction!(equilibrium::equilibrium, m)?)?;
     let sub = PyModule::new(py, "compare")?;
     compare::register(&sub)?;
     m.add_submodule(&sub)?;

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 from test_openfoam import REPO, crosscheck
 
+import pddo
 from pddo import wettingcheck
-from pddo.wettingcheck import circular_cap, equilibrium_window, fit_circle, measure, resting_wall, window_mean
+from pddo.wettingcheck import circular_cap, fit_circle, measure, resting_wall
 
 # the settings under which pddo runs the spec §6.3 drops at dx = 2e-3 (Navier slip on the bottom)
 SLIP = ["numerics.shifting=0.1", "walls.bottom.velocity={ slip_length = 2e-3 }", 'numerics.shifting_speed="family"']
@@ -67,38 +68,38 @@ def test_degenerate_input_gives_no_fit():
     assert math.isnan(measure(cap_arc(90.0, 0.01, "bottom"), None, SIZE, DX)["angle_deg"])
 
 
-def test_resting_wall_and_the_equilibrium_window():
+def test_resting_wall_range_and_lost_contact():
     wet = np.array([[0.05, 0.5 * DX], [0.051, 0.5 * DX], [0.5 * DX, 0.02]])
     assert resting_wall(wet, ["bottom", "left"], SIZE, DX) == "bottom"
     assert resting_wall(wet, ["top"], SIZE, DX) is None
     times = np.linspace(0, 1, 51)
     values = np.where(times >= 0.75, 2.0, 1.0)
     values[-1] = np.nan  # a failed fit is skipped
-    # a step has no whole period: the last quarter
-    window = equilibrium_window(times, values, 1.0)
-    assert window == (0.75, math.inf)
-    assert window_mean(times, values, window) == 2.0
-    assert math.isnan(window_mean(times[:10], values[:10], equilibrium_window(times[:10], values[:10], 1.0)))
-    assert wettingcheck.window_range(times, values, window) == [2.0, 2.0]
+    assert wettingcheck.window_range(times, values, (0.75, 1.0)) == [2.0, 2.0]
     angles = [90.0, math.nan, 95.0, math.nan, math.nan]
     assert wettingcheck.contact_lost_at([0.0, 0.1, 0.2, 0.3, 0.4], angles) == 0.3
     assert wettingcheck.contact_lost_at([0.0, 0.1], [90.0, 91.0]) is None
 
 
-def test_the_equilibrium_window_holds_whole_periods():
+def test_the_equilibrium_does_not_depend_on_the_end_phase():
     """A decaying oscillation about 90 deg with interFoam's period (0.45 s), sampled every 0.02 s
-    to 1 s: the whole-period mean stays within 0.6 deg of 90 at every end phase, the
-    last-quarter mean does not (the same case as src/study.rs's test)."""
+    to 1 s: the fitted equilibrium (the Rust code through the bindings, as src/equilibrium.rs's
+    tests) is within 0.01 deg of 90 at every end phase, the last-quarter mean is not; no finite
+    sample gives None and arrays of different lengths a ValueError."""
     times = np.linspace(0, 1, 51)
-    worst_window, worst_quarter = 0.0, 0.0
+    worst_fit, worst_quarter = 0.0, 0.0
     for phase in np.arange(0.0, 6.0, 0.7):
         values = 90 + 8 * np.exp(-times / 2) * np.sin(2 * np.pi * times / 0.45 + phase)
-        window = equilibrium_window(times, values, 1.0)
-        assert window[1] <= 1.0
-        worst_window = max(worst_window, abs(window_mean(times, values, window) - 90))
+        fit = pddo.equilibrium(times, values)
+        assert fit["method"] == "fit" and fit["window"] == [0.25, 1.0]
+        assert abs(fit["period"] - 0.45) < 0.01 and abs(fit["decay"] - 0.5) < 0.05
+        worst_fit = max(worst_fit, abs(fit["value"] - 90))
         worst_quarter = max(worst_quarter, abs(values[times >= 0.75].mean() - 90))
-    assert worst_window < 0.6
+    assert worst_fit < 0.01
     assert worst_quarter > 1.5
+    assert pddo.equilibrium(times, np.full_like(times, np.nan)) is None
+    with pytest.raises(ValueError, match="51 times but 50 values"):
+        pddo.equilibrium(times, times[:-1])
 
 
 def test_circular_cap_matches_the_table_of_spec_6_3():

@@ -8,6 +8,7 @@ mod contact_angle;
 #[path = "../shared/diagnostics.rs"]
 mod diagnostics;
 mod effects;
+mod equilibrium;
 mod mls;
 mod neighbours;
 mod operators;

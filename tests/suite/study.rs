@@ -3,7 +3,7 @@
 
 use crate::common::{case, pddo_bin, repo};
 use approx::assert_relative_eq;
-use pddo::study::{equilibrium_mean, fitted_order, grid, parse_param, Metric};
+use pddo::study::{fitted_order, grid, parse_param, Metric};
 
 #[test]
 fn grid_is_the_cartesian_product_in_order() {
@@ -164,57 +164,4 @@ fn a_run_without_the_metric_is_recorded_and_the_study_goes_on() {
         "{}",
         runs[1]
     );
-}
-
-/// A decaying oscillation about 90° (period 0.45 s, like the §6.3 drops and interFoam's) sampled
-/// every 0.02 s to 1 s: the whole-period mean is 90° whatever the phase at which the run ends,
-/// to within the decay, while the last-quarter mean swings by degrees; a series that settles
-/// without oscillating, or drifts, falls back to the last quarter; no finite sample gives None.
-#[test]
-fn equilibrium_mean_takes_whole_periods_of_an_oscillation() {
-    let time: Vec<f64> = (0..=50).map(|k| 0.02 * k as f64).collect();
-    let quarter = |v: &[f64]| {
-        let late: Vec<f64> = time
-            .iter()
-            .zip(v)
-            .filter(|(t, _)| **t >= 0.75)
-            .map(|(_, v)| *v)
-            .collect();
-        late.iter().sum::<f64>() / late.len() as f64
-    };
-    let (mut worst_whole, mut worst_quarter) = (0.0f64, 0.0f64);
-    for phase in [0.0, 0.7, 1.4, 2.1, 2.8, 3.5, 4.2, 4.9, 5.6] {
-        let v: Vec<f64> = time
-            .iter()
-            .map(|t| 90.0 + 8.0 * (-t / 2.0f64).exp() * (2.0 * std::f64::consts::PI * t / 0.45 + phase).sin())
-            .collect();
-        let whole = equilibrium_mean(&time, &v).unwrap();
-        worst_whole = worst_whole.max((whole - 90.0).abs());
-        worst_quarter = worst_quarter.max((quarter(&v) - 90.0).abs());
-    }
-    println!("largest offset from 90°: whole periods {worst_whole:.3}°, last quarter {worst_quarter:.3}°");
-    assert!(worst_whole < 0.6, "{worst_whole}");
-    assert!(worst_quarter > 1.5, "{worst_quarter}");
-    let settling: Vec<f64> = time.iter().map(|t| 60.0 + 30.0 * (-t / 0.1f64).exp()).collect();
-    assert_relative_eq!(
-        equilibrium_mean(&time, &settling).unwrap(),
-        quarter(&settling),
-        max_relative = 1e-12
-    );
-    let mut gaps = settling.clone();
-    for v in gaps.iter_mut().skip(45) {
-        *v = f64::NAN;
-    }
-    let kept: Vec<f64> = time
-        .iter()
-        .zip(&gaps)
-        .filter(|(t, v)| **t >= 0.75 && v.is_finite())
-        .map(|(_, v)| *v)
-        .collect();
-    assert_relative_eq!(
-        equilibrium_mean(&time, &gaps).unwrap(),
-        kept.iter().sum::<f64>() / kept.len() as f64,
-        max_relative = 1e-12
-    );
-    assert_eq!(equilibrium_mean(&time, &vec![f64::NAN; time.len()]), None);
 }

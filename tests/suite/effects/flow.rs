@@ -79,8 +79,8 @@ fn static_drop_pressure_jump_and_spurious_currents_fall_with_resolution() {
 }
 
 /// Delta p R / gamma of a drop of water in air (1000 : 1.2, the density-weighted colour of
-/// Eq. 62) at R/dx = 8 over 3 t_c = 3 sqrt(rho_drop R^3 / gamma): the whole-period mean of the
-/// jump (`study::equilibrium_mean`; the drop breathes acoustically for several t_c), times the
+/// Eq. 62) at R/dx = 8 over 3 t_c = 3 sqrt(rho_drop R^3 / gamma): the equilibrium of the
+/// jump (`equilibrium::equilibrium`, a damped-sinusoid fit; the drop breathes acoustically for several t_c), times the
 /// final area-equivalent radius.
 fn heavy_drop_jump(force_curvature: &str) -> f64 {
     let (r, gamma): (f64, f64) = (0.25, 1.0);
@@ -106,7 +106,9 @@ fn heavy_drop_jump(force_curvature: &str) -> f64 {
         }
     });
     let radius = number(&diagnostics(&sim), "fluids.drop.radius");
-    let jump = pddo::study::equilibrium_mean(&times, &jumps).expect("finite jumps");
+    let jump = pddo::equilibrium::equilibrium(&times, &jumps)
+        .expect("finite jumps")
+        .value;
     println!(
         "heavy drop R/dx = 8, {force_curvature} curvature: jump {jump:.4} Pa, gamma/R {:.4}, \
          Delta p R / gamma {:.4}",
