@@ -8,8 +8,8 @@
 //!   y(t) = m + exp(-lambda (t - t_0)) (a cos(omega (t - t_0)) + b sin(omega (t - t_0))),
 //!
 //! omega = 2 pi / T, t_0 the first sample; linear in (m, a, b) for fixed (T, lambda): least
-//! squares (nalgebra) over a grid of T in [4 sample intervals, L] (L the window's length; at
-//! least one whole period in the window) and lambda in [0, 4 / L], then over a finer grid
+//! squares (nalgebra) over a grid of T in [4 sample intervals, 3 L] (L the window's length: the
+//! sessile cross-check's 0.5 s runs hold 0.83 periods after t_end / 4) and lambda in [0, 4 / L], then over a finer grid
 //! around the best node. The aperiodic mode (an overdamped drop settling, T -> infinity),
 //! m + exp(-lambda (t - t_0)) (a + b (t - t_0)) with lambda up to one per sample interval, is
 //! taken instead where it fits better. The equilibrium is m: it
@@ -57,6 +57,8 @@ const DECAYS: usize = 41;
 const REFINE: usize = 21;
 /// lambda_max L: the largest decay over the window, e^-4.
 const MAX_DECAY_WINDOWS: f64 = 4.0;
+/// The longest period in window lengths.
+const MAX_PERIOD_WINDOWS: f64 = 3.0;
 /// The shortest period in sample intervals.
 const MIN_PERIOD_SAMPLES: f64 = 4.0;
 /// The fastest aperiodic decay, lambda times the sample interval.
@@ -133,7 +135,7 @@ fn damped_fit(samples: &[(f64, f64)]) -> Option<(f64, Method)> {
     if length <= 0.0 || length.is_nan() {
         return None;
     }
-    let (lo, hi) = (MIN_PERIOD_SAMPLES * interval, length);
+    let (lo, hi) = (MIN_PERIOD_SAMPLES * interval, MAX_PERIOD_WINDOWS * length);
     let d_hi = MAX_DECAY_WINDOWS / length;
     let (_, period, decay, ..) = best_of(
         samples,

@@ -4,17 +4,20 @@
 use pddo::equilibrium::{equilibrium, Method};
 use std::f64::consts::PI;
 
-/// Samples every 0.02 s to 1 s, as the §6.3 runs write them.
-fn times() -> Vec<f64> {
-    (0..=50).map(|k| 0.02 * k as f64).collect()
+/// Samples every 0.02 s to `end`, as the §6.3 runs write them.
+fn times(end: f64) -> Vec<f64> {
+    (0..=(end / 0.02).round() as usize)
+        .map(|k| 0.02 * k as f64)
+        .collect()
 }
 
-/// The mean over t >= 0.75 s.
+/// The mean over the last quarter.
 fn last_quarter(time: &[f64], v: &[f64]) -> f64 {
+    let from = 0.75 * time[time.len() - 1];
     let late: Vec<f64> = time
         .iter()
         .zip(v)
-        .filter(|(t, _)| **t >= 0.75)
+        .filter(|(t, _)| **t >= from)
         .map(|(_, v)| *v)
         .collect();
     late.iter().sum::<f64>() / late.len() as f64
@@ -26,18 +29,23 @@ fn noise(k: usize) -> f64 {
 }
 
 /// A decaying oscillation about 90° with the §6.3 drops' period (0.45 s) and a 60°-like one with
-/// a longer period (0.66 s, 1.1 periods after t_end / 4): the fitted equilibrium is within 0.01°
-/// of the true one at every phase at which the run ends, and within 0.3° with a noise of up to
-/// 0.3° on every sample (RMS 0.17°; the stop 21 fit of the 90° drop left 0.12°), while the
-/// last-quarter mean is off by degrees.
+/// a longer period (0.66 s, 1.1 periods after t_end / 4), to 1 s, and the 90° one to 0.5 s (the
+/// sessile cross-check's runs: 0.83 periods after t_end / 4): the fitted equilibrium is within
+/// 0.01° of the true one at every phase at which the run ends, and within `tolerance` with a
+/// noise of up to 0.3° on every sample (RMS 0.17°; the stop 21 fit of the 90° drop left 0.12°),
+/// while the last-quarter mean is off by degrees.
 #[test]
 fn the_fit_does_not_depend_on_the_phase_at_which_the_run_ends() {
-    let time = times();
-    let cases = [(90.0, 8.0, 0.45, 0.5), (60.0, 18.0, 0.66, 1.3)];
-    for ((centre, amplitude, period, decay), (size, tolerance)) in cases
+    let cases = [
+        (1.0, 90.0, 8.0, 0.45, 0.5, 0.3),
+        (1.0, 60.0, 18.0, 0.66, 1.3, 0.3),
+        (0.5, 90.0, 8.0, 0.45, 0.5, 0.6),
+    ];
+    for ((end, centre, amplitude, period, decay, _), (size, tolerance)) in cases
         .into_iter()
-        .flat_map(|c| [(c, (0.0, 0.01)), (c, (0.3, 0.3))])
+        .flat_map(|c| [(c, (0.0, 0.01)), (c, (0.3, c.5))])
     {
+        let time = times(end);
         let (mut worst_fit, mut worst_quarter) = (0.0f64, 0.0f64);
         for phase in [0.0, 0.7, 1.4, 2.1, 2.8, 3.5, 4.2, 4.9, 5.6] {
             let v: Vec<f64> = time
@@ -58,7 +66,7 @@ fn the_fit_does_not_depend_on_the_phase_at_which_the_run_ends() {
             worst_quarter = worst_quarter.max((last_quarter(&time, &v) - centre).abs());
         }
         println!(
-            "{centre}°, noise {size}°: largest offset, fit {worst_fit:.3}°, last quarter \
+            "{centre}° to {end} s, noise {size}°: largest offset, fit {worst_fit:.3}°, last quarter \
              {worst_quarter:.3}°"
         );
         assert!(worst_fit < tolerance, "{centre}, noise {size}: {worst_fit}");
@@ -71,7 +79,7 @@ fn the_fit_does_not_depend_on_the_phase_at_which_the_run_ends() {
 /// failed measurements (skipped) and no finite sample at all (None).
 #[test]
 fn series_that_do_not_oscillate_keep_their_late_values() {
-    let time = times();
+    let time = times(1.0);
     let settling: Vec<f64> = time.iter().map(|t| 60.0 + 30.0 * (-t / 0.1f64).exp()).collect();
     let settled = equilibrium(&time, &settling).unwrap();
     assert!((settled.value - 60.0).abs() < 0.01, "{settled:?}");
