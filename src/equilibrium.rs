@@ -17,8 +17,12 @@
 //! On the §6.3 drops of stop 21 (dx = 1e-3, 1 s, samples every 0.02 s) the fit leaves an RMS
 //! residual of 0.12° (90°, T 0.54 s) and 0.39° (60°, T 0.66 s).
 //!
-//! The fit is kept when m lies within the range of the fitted samples. Otherwise (a monotone
-//! drift, where the fit extrapolates) the value is the mean over whole periods: m' is the mean
+//! The fit is kept when m lies within the range of the fitted samples and the model describes
+//! the series: an RMS residual of at most a tenth of the amplitude at the window's start (0.007
+//! to 0.03 on the §6.3 drops of pddo).
+//! Otherwise (a monotone drift, or a series the model does not describe, where the fit
+//! extrapolates: interFoam's 90° drop at 50 cells over 0.125–0.5 s, 76–104°, fitted with
+//! m = 102.1°, an amplitude of 25° and an RMS residual of 3.4°) the value is the mean over whole periods: m' is the mean
 //! of the samples with t >= t_end / 2 and the window runs from the first to the last crossing
 //! of m' in the direction of the last one; with no such pair of crossings, the mean over the
 //! last quarter (t >= 3 t_end / 4). Non-finite samples (a failed measurement) are skipped.
@@ -57,6 +61,8 @@ const DECAYS: usize = 41;
 const REFINE: usize = 21;
 /// lambda_max L: the largest decay over the window, e^-4.
 const MAX_DECAY_WINDOWS: f64 = 4.0;
+/// The largest RMS residual of a fit that is kept, relative to its amplitude.
+const MAX_RELATIVE_RESIDUAL: f64 = 0.1;
 /// The longest period in window lengths.
 const MAX_PERIOD_WINDOWS: f64 = 3.0;
 /// The shortest period in sample intervals.
@@ -190,8 +196,8 @@ pub fn equilibrium(time: &[f64], values: &[f64]) -> Option<Equilibrium> {
         (a.min(s.1), b.max(s.1))
     });
     let margin = 1e-9 * (high - low).abs().max(high.abs());
-    if let Some((value, method)) = damped_fit(&late) {
-        if value >= low - margin && value <= high + margin {
+    if let Some((value, method @ Method::Fit { amplitude, rms, .. })) = damped_fit(&late) {
+        if value >= low - margin && value <= high + margin && rms <= MAX_RELATIVE_RESIDUAL * amplitude {
             return Some(Equilibrium { value, method, from });
         }
     }
