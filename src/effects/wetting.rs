@@ -107,24 +107,26 @@ pub struct TripleLine {
     pub blend: Vec<f64>,
     /// Height h of the point above the wall plane, half a spacing beyond the nearest
     /// fictitious point (zero where there is no wall normal).
-    pub height: Vec<f64>,
+    height: Vec<f64>,
     /// The cap curvature the height correction uses (empty without a last curvature).
-    pub cap_curvature: Vec<f64>,
+    cap_curvature: Vec<f64>,
     /// Union-find parents of the band's pieces, and each piece's sums (buffers).
     piece: Vec<usize>,
     piece_sums: Vec<[(f64, f64); 2]>,
 }
 
 /// The curvature of the last evaluation, which the height correction of the prescribed angle
-/// reads (see the module notes). All slices have one value per fluid point.
+/// reads (see the module notes), with the current interface's weights and flags. All slices
+/// have one value per fluid point.
 pub struct LastCurvature<'a> {
-    /// kappa of each point, from its own phase's side (`Interface::curvature`).
+    /// kappa of each point at the last evaluation, from its own phase's side
+    /// (`Interface::curvature`).
     pub curvature: &'a [f64],
-    /// delta of each point, the weight of its curvature.
+    /// The current delta of each point, the weight of its curvature.
     pub delta: &'a [f64],
-    /// Eq. 73's reliable flags.
+    /// The current reliable flags (Eq. 73).
     pub reliable: &'a [bool],
-    /// Whether each point's family holds fictitious points.
+    /// Whether each point's family holds fictitious points (current).
     pub beside_wall: &'a [bool],
 }
 
@@ -229,17 +231,17 @@ impl TripleLine {
                 }
             }
         }
-        // [away from walls, all]: (sum of -kappa delta, sum of delta)
+        // [away from walls, all]: (sum of -kappa delta, sum of delta); a point beside a wall
+        // adds to the second only
         self.piece_sums.clear();
         self.piece_sums.resize(n, [(0.0, 0.0); 2]);
         for i in (0..n).filter(|&i| wetting(i) && last.reliable[i]) {
             let r = root(&mut self.piece, i);
-            let term = (-last.curvature[i] * last.delta[i], last.delta[i]);
-            for k in [0, 1] {
-                if k == 1 || !last.beside_wall[i] {
-                    self.piece_sums[r][k].0 += term.0;
-                    self.piece_sums[r][k].1 += term.1;
-                }
+            let (sum, weight) = (-last.curvature[i] * last.delta[i], last.delta[i]);
+            let kept = if last.beside_wall[i] { 1 } else { 0 };
+            for pair in &mut self.piece_sums[r][kept..] {
+                pair.0 += sum;
+                pair.1 += weight;
             }
         }
         self.cap_curvature.clear();
