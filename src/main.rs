@@ -204,7 +204,19 @@ fn main() -> ExitCode {
             out,
             python,
             quiet,
-        } => study(scene, &param, metric, reference, set, out, python, quiet),
+        } => study(
+            StudyArgs {
+                scene,
+                metric,
+                reference,
+                set,
+                out,
+                python,
+                quiet,
+                threads: cli.threads,
+            },
+            &param,
+        ),
         Command::Bench {
             scene,
             spacings,
@@ -331,17 +343,19 @@ fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> Ex
     }
 }
 
-#[expect(clippy::too_many_arguments, reason = "the options of one subcommand")]
-fn study(
+/// The options of `pddo study`.
+struct StudyArgs {
     scene: PathBuf,
-    param: &[String],
     metric: Option<String>,
     reference: pddo::study::Reference,
     set: Vec<String>,
     out: Option<PathBuf>,
     python: Option<PathBuf>,
     quiet: bool,
-) -> ExitCode {
+    threads: Option<usize>,
+}
+
+fn study(args: StudyArgs, param: &[String]) -> ExitCode {
     let params: Result<Vec<_>, _> = param.iter().map(|p| pddo::study::parse_param(p)).collect();
     let params = match params {
         Ok(p) => p,
@@ -350,6 +364,16 @@ fn study(
             return ExitCode::from(2);
         }
     };
+    let StudyArgs {
+        scene,
+        metric,
+        reference,
+        set,
+        out,
+        python,
+        quiet,
+        threads,
+    } = args;
     let name = match pddo::load_scene(&scene, &set) {
         Ok(s) => s.name,
         Err(e) => {
@@ -365,6 +389,7 @@ fn study(
         reference,
         set,
         quiet,
+        threads,
     };
     let exe = match std::env::current_exe() {
         Ok(p) => p,

@@ -1,8 +1,8 @@
 //! `pddo study SCENE --param KEY=V1,V2,... [--metric NAME] [--reference analytic|finest]`: what
 //! accuracy costs in time. Runs the scene over the grid of parameter values (the cartesian
-//! product of every `--param`, one run after the other with all threads, each as its own
-//! `pddo run` process so that its peak memory is its own), and for each run records the metric,
-//! its reference, the error, the wall time, the point count and the peak memory (the run's
+//! product of every `--param`, one run after the other on the study's `--threads`, each as its
+//! own `pddo run` process so that its peak memory is its own), and for each run records the
+//! metric, its reference, the error, the wall time, the point count and the peak memory (the run's
 //! `peak_memory_bytes`, Linux VmHWM). Writes `study.csv` and `study.json`, then the plots
 //! (error vs spacing with the fitted order, error vs wall time with the Pareto front, memory vs
 //! points) by `python -m pddo.study` (matplotlib).
@@ -284,6 +284,8 @@ pub struct Request {
     pub set: Vec<String>,
     pub out: PathBuf,
     pub quiet: bool,
+    /// Worker threads of every run (`pddo --threads`); None: the run's own default.
+    pub threads: Option<usize>,
 }
 
 /// Why a study stopped.
@@ -333,6 +335,9 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
             .arg("--out")
             .arg(&dir)
             .arg("--quiet");
+        if let Some(n) = request.threads {
+            cmd.arg("--threads").arg(n.to_string());
+        }
         for s in request.set.iter().chain(sets) {
             cmd.arg("--set").arg(s);
         }

@@ -98,6 +98,8 @@ fn study_of_the_layer_traction_writes_csv_json_and_the_order() {
             "run.end_time=0.0",
             "--set",
             "initial.temperature={ value = 290.0, at = [0.0, 2.88e-3], gradient = [0.0, 200.0] }",
+            "--threads",
+            "1",
             "--quiet",
         ],
         &out,
@@ -114,6 +116,10 @@ fn study_of_the_layer_traction_writes_csv_json_and_the_order() {
         assert_relative_eq!(r["reference"].as_f64().unwrap(), 0.4, max_relative = 1e-12);
         assert!(r["error"].as_f64().unwrap() < 1e-3, "{r}");
         assert!(r["peak_memory_bytes"].as_u64().unwrap() > 0);
+        let summary = out.join(r["run"].as_str().unwrap()).join("summary.json");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(summary).unwrap()).unwrap();
+        assert_eq!(summary["threads"], 1, "the study's --threads reaches each run");
     }
     assert_eq!(runs[0]["points"], 1024);
     assert_eq!(runs[1]["points"], 4096);
