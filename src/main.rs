@@ -364,17 +364,7 @@ fn study(args: StudyArgs, param: &[String]) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let StudyArgs {
-        scene,
-        metric,
-        reference,
-        set,
-        out,
-        python,
-        quiet,
-        threads,
-    } = args;
-    let name = match pddo::load_scene(&scene, &set) {
+    let name = match pddo::load_scene(&args.scene, &args.set) {
         Ok(s) => s.name,
         Err(e) => {
             eprintln!("error: {e}");
@@ -382,14 +372,14 @@ fn study(args: StudyArgs, param: &[String]) -> ExitCode {
         }
     };
     let request = pddo::study::Request {
-        out: out.unwrap_or_else(|| PathBuf::from("studies").join(name)),
-        scene,
+        out: args.out.unwrap_or_else(|| PathBuf::from("studies").join(name)),
+        scene: args.scene,
         params,
-        metric,
-        reference,
-        set,
-        quiet,
-        threads,
+        metric: args.metric,
+        reference: args.reference,
+        set: args.set,
+        quiet: args.quiet,
+        threads: args.threads,
     };
     let exe = match std::env::current_exe() {
         Ok(p) => p,
@@ -409,10 +399,10 @@ fn study(args: StudyArgs, param: &[String]) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    if !quiet {
+    if !request.quiet {
         eprint!("{}", pddo::study::csv(&study));
     }
-    let python = pddo::crosscheck::python(python.as_deref());
+    let python = pddo::crosscheck::python(args.python.as_deref());
     let json = request.out.join("study.json");
     match std::process::Command::new(&python)
         .args(["-m", "pddo.study"])
