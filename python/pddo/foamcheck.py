@@ -150,13 +150,13 @@ def read_case(directory: Path, problem: FoamProblem, seconds: float, execution: 
     first = steps[0]
     centres = np.asarray(first["C"].internal_field, dtype=float)[:, :2]
     n = len(centres)
-    area = _cells(first["V"].internal_field, n) / problem.spacing
+    area = cells_of(first["V"].internal_field, n) / problem.spacing
     name = f"alpha.{problem.drop}"
     alpha, velocity, pressure = [], [], []
     for step in steps:
-        alpha.append(_cells(step[name].internal_field, n))
-        velocity.append(_cells(step["U"].internal_field, n)[:, :2])
-        pressure.append(_cells(step["p"].internal_field, n) if "p" in step else np.full(n, np.nan))
+        alpha.append(cells_of(step[name].internal_field, n))
+        velocity.append(cells_of(step["U"].internal_field, n)[:, :2])
+        pressure.append(cells_of(step["p"].internal_field, n) if "p" in step else np.full(n, np.nan))
     return FoamResult(
         times=np.array([s.time for s in steps]),
         centres=centres,
@@ -169,7 +169,7 @@ def read_case(directory: Path, problem: FoamProblem, seconds: float, execution: 
     )
 
 
-def _cells(field, n: int) -> np.ndarray:
+def cells_of(field, n: int) -> np.ndarray:
     """An internal field per cell: (n,) scalars or (n, 3) vectors, a uniform value repeated."""
     a = np.asarray(field, dtype=float)
     if a.ndim == 0:
@@ -558,160 +558,5 @@ def main(argv=None) -> int:
     return write_report(out, report, markdown(report), args.quiet)
 
 
-# --- interThermocapillaryFoam runs (heat + Marangoni): the traction and the migration velocity ---
-
-
-@dataclass
-class ThermoResult:
-    """interThermocapillaryFoam fields at every written time."""
-
-    times: np.ndarray  # (S,)
-    centres: np.ndarray  # (M, 2)
-    area: np.ndarray  # (M,) V / dz
-    alpha: np.ndarray  # (S, M) the drop phase (alpha1)
-    temperature: np.ndarray  # (S, M)
-    velocity: np.ndarray  # (S, M, 2)
-    force: np.ndarray  # (S, M, 2) F_t of Eq. 83 (Fmarangoni, N/m^3)
-    delta: np.ndarray  # (S, M) |grad alpha1| (interfaceDelta, 1/m)
-    seconds: float  # wall time of Allrun
-
-
-def read_thermocapillary(directory: Path, problem: FoamProblem, seconds: float = float("nan")) -> ThermoResult:
-    """C, V, alpha, T, U, Fmarangoni and interfaceDelta of every time directory (foamlib)."""
-    from foamlib import FoamCase
-
-    steps = list(FoamCase(directory))
-    centres = np.asarray(steps[0]["C"].internal_field, dtype=float)[:, :2]
-    n = len(centres)
-    area = _cells(steps[0]["V"].internal_field, n) / problem.spacing
-    fields = {"alpha": [], "T": [], "U": [], "F": [], "delta": []}
-    for step in steps:
-        fields["alpha"].append(_cells(step[f"alpha.{problem.drop}"].internal_field, n))
-        fields["T"].append(_cells(step["T"].internal_field, n))
-        fields["U"].append(_cells(step["U"].internal_field, n)[:, :2])
-        # t = 0 has no force yet: the solver writes it from the first step on
-        fields["F"].append(_cells(step["Fmarangoni"].internal_field, n)[:, :2] if "Fmarangoni" in step else np.zeros((n, 2)))
-        fields["delta"].append(_cells(step["interfaceDelta"].internal_field, n) if "interfaceDelta" in step else np.zeros(n))
-    return ThermoResult(
-        times=np.array([s.time for s in steps]),
-        centres=centres,
-        area=area,
-        alpha=np.array(fields["alpha"]),
-        temperature=np.array(fields["T"]),
-        velocity=np.array(fields["U"]),
-        force=np.array(fields["F"]),
-        delta=np.array(fields["delta"]),
-        seconds=seconds,
-    )
-
-
-def imposed_gradient(problem: FoamProblem) -> np.ndarray:
-    """Along each axis the Dirichlet wall pair's difference over the box length, else the linear
-    initial field's gradient (the definition of src/effects/marangoni.rs)."""
-    walls = problem.thermal["walls"]
-    initial = problem.thermal["initial"]
-    fallback = initial["gradient"] if isinstance(initial, dict) else [0.0, 0.0]
-    g = []
-    for (low, high), length, other in zip((("left", "right"), ("bottom", "top")), problem.size, fallback):
-        a, b = walls[low], walls[high]
-        g.append((b - a) / length if a is not None and b is not None else float(other))
-    return np.array(g)
-
-
-def marangoni_traction(result: ThermoResult, problem: FoamProblem, i: int = -1) -> dict:
-    """The interface-averaged tangential traction at written time i, the FV form of pddo's
-    t_M = sum F_t V / sum delta V (src/effects/marangoni.rs): sum F_t A / sum |grad alpha| A, the
-    integral of F_t across the interface per unit interface length (sum |grad alpha| A is that
-    length), against |dsigma/dT| |G| (spec §6.4: 0.4 N/m^2)."""
-    a = result.area
-    band = float(result.delta[i] @ a)
-    traction = result.force[i].T @ a / band if band > 0 else np.zeros(2)
-    reference = abs(problem.thermal["dsigma_dT"]) * float(np.linalg.norm(imposed_gradient(problem)))
-    magnitude = float(np.linalg.norm(traction))
-    return {
-        "time": float(result.times[i]),
-        "traction": traction.tolist(),
-        "magnitude": magnitude,
-        "interface_length": band,
-        "reference": reference,
-        "error": magnitude / reference - 1 if reference > 0 else float("nan"),
-    }
-
-
-def plateau(t_star, u_star) -> float:
-    """Mean U* over 1 <= t* <= 2 (NaN when the run does not reach t* = 1)."""
-    t, u = np.asarray(t_star, dtype=float), np.asarray(u_star, dtype=float)
-    window = (t >= 1 - 1e-9) & (t <= 2 + 1e-9)
-    return float(u[window].mean()) if window.any() else float("nan")
-
-
-def migration(result: ThermoResult, problem: FoamProblem) -> dict:
-    """U* = (u_drop . e_G) / U_r against t* = t / t_r (spec §6.5; src/effects/marangoni.rs):
-    u_drop the alpha-weighted mean velocity, U_r = |dsigma/dT| |G| R / mu_outer with R the
-    equivalent radius of the initial drop, t_r = R / U_r; the plateau is the mean U* over
-    1 <= t* <= 2."""
-    weight = result.alpha * result.area
-    mass = weight.sum(axis=1)
-    radius = float(np.sqrt(mass[0] / np.pi))
-    gradient = imposed_gradient(problem)
-    direction = gradient / np.linalg.norm(gradient)
-    scale = abs(problem.thermal["dsigma_dT"]) * float(np.linalg.norm(gradient)) * radius / problem.fluids[0]["viscosity"]
-    velocity = np.einsum("sm,smk->sk", weight, result.velocity) / mass[:, None]
-    centroid = weight @ result.centres / mass[:, None]
-    u_star = velocity @ direction / scale
-    t_star = result.times * scale / radius
-    return {
-        "radius": radius,
-        "velocity_scale": scale,
-        "time_scale": radius / scale,
-        "t_star": t_star.tolist(),
-        "u_star": u_star.tolist(),
-        "centroid": centroid.tolist(),
-        "plateau": plateau(t_star, u_star),
-        "area_change": float(mass[-1] / mass[0] - 1),
-    }
-
-
-def thermocapillary_main(argv=None) -> int:
-    """``python -m pddo.foamcheck thermocapillary SCENE [--cells N] [--out DIR] [--set K=V]``:
-    run a heat + Marangoni scene with interThermocapillaryFoam and write OUT/report.json with the
-    traction (fixed interface, no [effects.flow]) or the migration velocity (with flow)."""
-    import json
-
-    parser = argparse.ArgumentParser(prog="python -m pddo.foamcheck thermocapillary")
-    parser.add_argument("scene", type=Path)
-    parser.add_argument("--out", type=Path, help="case and report directory (default runs/foam-NAME-N)")
-    parser.add_argument("--cells", type=int, help="cells across Lx (default Lx / the scene's spacing)")
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
-    parser.add_argument("--quiet", action="store_true")
-    args = parser.parse_args(argv)
-    try:
-        problem = FoamProblem.from_scene(pddo.Scene.load(args.scene, args.overrides), args.cells)
-        if problem.thermal is None:
-            raise ValueError(f"{args.scene}: effects.heat: the thermo-capillary run needs [effects.heat]")
-    except (pddo.SceneError, ValueError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    out = args.out or Path("runs") / f"foam-{problem.name}-{problem.cells[0]}"
-    try:
-        seconds, _ = write_and_run(problem, out, not args.quiet)
-    except SolverFailure as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 3
-    result = read_thermocapillary(out, problem, seconds)
-    report = {"scene": problem.name, "cells": list(problem.cells), "solver": problem.solver, "seconds": seconds}
-    if problem.flow:
-        report["migration"] = migration(result, problem)
-        summary = f"plateau U* = {report['migration']['plateau']:.4f} over t* in [1, 2]"
-    else:
-        report["traction"] = marangoni_traction(result, problem)
-        summary = f"traction {report['traction']['magnitude']:.5g} N/m^2 ({100 * report['traction']['error']:+.3f} %)"
-    (out / "report.json").write_text(json.dumps(report, indent=1) + "\n")
-    print(f"{out}: {summary}, {seconds:.0f} s", file=sys.stderr)
-    return 0
-
-
 if __name__ == "__main__":
-    if sys.argv[1:2] == ["thermocapillary"]:
-        sys.exit(thermocapillary_main(sys.argv[2:]))
     sys.exit(main())

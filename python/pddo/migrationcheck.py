@@ -3,11 +3,11 @@
     python -m pddo.migrationcheck SCENE [--cells 32,64] [--spacings 1.2e-4] [--out DIR]
                                   [--tolerance 0.10] [--set KEY=VALUE]... [--quiet]
 
-runs, at each ``--cells`` N, interThermocapillaryFoam on N cells across Lx (``foamcheck``'s case
-writer, runner and reader) and pddo at the matched spacing Lx / N, and pddo alone at each extra
-``--spacings`` value (the resolution study). Every run gives U*(t*) = (u_drop . e_G) / U_r over
+runs, at each ``--cells`` N, interThermocapillaryFoam on N cells across Lx (``pddo.openfoam``'s
+case writer, ``foamcheck``'s runner, ``thermocheck``'s reader) and pddo at the matched spacing
+Lx / N, and pddo alone at each extra ``--spacings`` value (the resolution study). Every run gives U*(t*) = (u_drop . e_G) / U_r over
 t / t_r (spec §6.5; pddo's ``U_star`` / ``t_star`` series, OpenFOAM's alpha-weighted velocity by
-``foamcheck.migration``) and the plateau, the mean U* over 1 <= t* <= 2 (the definition of
+``thermocheck.migration``) and the plateau, the mean U* over 1 <= t* <= 2 (the definition of
 ``pddo study``'s ``migration_plateau``). Writes into DIR (default runs/migrationcheck-NAME)
 ``report.json``, ``report.md`` (plateau, run time and steps of every run; the relative
 difference of the two solvers at each matched resolution) and ``migration.png`` (all the U*
@@ -28,7 +28,8 @@ import numpy as np
 import pddo
 
 from .crosscheck import write_report
-from .foamcheck import SolverFailure, migration, plateau, read_thermocapillary, write_and_run
+from .foamcheck import SolverFailure, write_and_run
+from .thermocheck import migration, plateau, read_thermocapillary
 from .openfoam import FoamProblem
 
 

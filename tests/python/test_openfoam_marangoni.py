@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import pddo
-from pddo import foamcheck, migrationcheck, openfoam
+from pddo import migrationcheck, openfoam, thermocheck
 from pddo.openfoam import FoamProblem
 
 REPO = Path(__file__).resolve().parents[2]
@@ -69,13 +69,13 @@ def solver_available():
         pytest.fail(f"{SOLVER} is not built: scripts/build_openfoam_solver.sh (called by scripts/setup.sh)")
 
 
-def run(problem: FoamProblem, case: Path) -> foamcheck.ThermoResult:
+def run(problem: FoamProblem, case: Path) -> thermocheck.ThermoResult:
     solver_available()
     openfoam.write_case(problem, case)
     done = subprocess.run(["sh", str(case / "Allrun")], capture_output=True, text=True, env=FOAM_ENV, timeout=900)
     assert done.returncode == 0, done.stdout + done.stderr
     assert "\nEnd\n" in (case / f"log.{SOLVER}").read_text()
-    return foamcheck.read_thermocapillary(case, problem)
+    return thermocheck.read_thermocapillary(case, problem)
 
 
 def test_build_script_is_idempotent_and_the_solver_runs():
@@ -164,7 +164,7 @@ def test_marangoni_layer_traction_matches_the_surface_gradient(tmp_path):
     within 2 %, horizontal part zero; the temperature follows the conduction series."""
     problem = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"), 32)
     result = run(problem, tmp_path / "layer")
-    traction = foamcheck.marangoni_traction(result, problem)
+    traction = thermocheck.marangoni_traction(result, problem)
     assert traction["time"] == pytest.approx(0.1) and traction["reference"] == pytest.approx(0.4)
     assert abs(traction["error"]) < 0.02, traction
     assert traction["traction"][1] < 0 and abs(traction["traction"][0]) < 1e-6 * 0.4
