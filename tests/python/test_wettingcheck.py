@@ -138,13 +138,15 @@ def test_crosscheck_openfoam_routes_wetting_scenes_here(tmp_path):
 
 @pytest.fixture(scope="module")
 def sessile_90_at_50_cells(tmp_path_factory):
-    """wetting_90 at 50 x 25 cells (dx = 2e-3, 11 x 6.5 cells of liquid) to 0.5 s, about one
-    period of the drop's capillary oscillation, with the settings pddo needs at this spacing
-    (a Navier-slip bottom, L = dx, and the spec's eta = 1 % of Eq. 34: the scene's 0.25 %, which
-    the dx = 1e-3 runs need, gave 103.2 deg here, -8.0 deg against interFoam), through
-    `pddo crosscheck openfoam`: (the completed process, report.json, the output directory)."""
+    """wetting_90 at 50 x 25 cells (dx = 2e-3, 11 x 6.5 cells of liquid) to 1 s, about two
+    periods of the drop's capillary oscillation (0.55-0.65 s), with the settings pddo needs at
+    this spacing (a Navier-slip bottom, L = dx, and the spec's eta = 1 % of Eq. 34: the scene's
+    0.25 %, which the dx = 1e-3 runs need, gave 103.2 deg here, -8.0 deg against interFoam),
+    through `pddo crosscheck openfoam`: (the completed process, report.json, the output
+    directory). 0.5 s held less than one of interFoam's periods, whose equilibrium then fell
+    back to its last quarter (95.25 deg, +5.15 deg against pddo, stop 22)."""
     out = tmp_path_factory.mktemp("sessile") / "report"
-    sets = [f"--set={s}" for s in SLIP + ["numerics.density_variation=0.01", "run.end_time=0.5"]]
+    sets = [f"--set={s}" for s in SLIP + ["numerics.density_variation=0.01", "run.end_time=1.0"]]
     tolerances = ["--angle-tolerance=3", "--height-tolerance=0.05"]
     run = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), "--cells=50", *sets, *tolerances, f"--out={out}")
     return run, json.loads((out / "report.json").read_text()), out
@@ -152,23 +154,23 @@ def sessile_90_at_50_cells(tmp_path_factory):
 
 def test_sessile_drop_90_of_both_solvers_at_50_cells(sessile_90_at_50_cells):
     """The cross-check's run, report and measurement. The angle oscillates in both solvers
-    (interFoam 76..114 deg after 0.06 s; pddo 82..95 deg with the angle prescribed at the wall
-    plane, 84..98 before) with periods of 0.45-0.8 s and not the same phase; the band of the
-    angles is the measured range plus 6 deg. pddo's equilibrium (the damped-sinusoid fit, RMS
-    residual 0.06 deg) is 90.11 deg. The issue's figures are the next test."""
+    (interFoam 75.5..105.2 deg after 0.1 s; pddo 82.0..95.1 deg) with periods of 0.55-0.65 s
+    and not the same phase; the band of the angles is the measured range plus 6 deg. pddo's
+    equilibrium (the damped-sinusoid fit, RMS residual 0.07 deg) is 90.23 deg. The issue's
+    figures are the next test."""
     run, report, out = sessile_90_at_50_cells
     (res,) = report["resolutions"]
     assert (report["angle_tolerance"], report["height_tolerance"]) == (3.0, 0.05)  # passed through the binary
     assert run.returncode == (0 if report["passed"] else 1), run.stdout + run.stderr
     assert report["passed"] == (abs(res["angle_difference"]) <= 3.0 and abs(res["height_difference"]) <= 0.05)
     assert "wettingcheck: openfoam 50x25 cells" in run.stderr and "step" in run.stderr  # both solvers' progress
-    written = ("report.md", "report.json", "wetting.png", "openfoam-50/log.interFoam", "openfoam-50/0.5/alpha.liquid")
+    written = ("report.md", "report.json", "wetting.png", "openfoam-50/log.interFoam", "openfoam-50/1/alpha.liquid")
     for name in (*written, "pddo-50/summary.json"):
         assert (out / name).stat().st_size > 0, name
     assert (out / "wetting.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert res["cells"] == [50, 25] and report["prescribed_angle"] == 90.0
     foam, ours = res["openfoam"], res["pddo"]
-    assert foam["series"]["time"] == pytest.approx(ours["series"]["time"], abs=1e-9) and len(ours["series"]["time"]) == 26
+    assert foam["series"]["time"] == pytest.approx(ours["series"]["time"], abs=1e-9) and len(ours["series"]["time"]) == 51
     # the same measurement: the Python fit of pddo's end snapshot is pddo's own (Rust) figure
     assert abs(ours["end_fit"]["angle_deg"] - ours["final"]["angle_deg"]) < 1e-6
     # discrete areas: MULES keeps the exact 22 x 13 mm of the alpha fractions; pddo has 12 x 6 points of 4 mm^2
@@ -185,18 +187,11 @@ def test_sessile_drop_90_of_both_solvers_at_50_cells(sessile_90_at_50_cells):
     assert abs(ours["equilibrium"]["angle_deg"] - 90.0) < 3.0, ours["equilibrium"]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 6's 3 deg between the solvers at 50 cells: interFoam 95.25 deg (its 0.5 s series, "
-    "76-104 deg, is no damped oscillation the fit describes: the last quarter), pddo 90.11 deg (fit), +5.15 deg",
-)
 def test_sessile_drop_90_at_50_cells_meets_the_issue_figures(sessile_90_at_50_cells):
     """The issue's 3 deg and 5 % between the equilibrium angles and cap heights of the two
-    solvers. Measured with the angle prescribed at the wall plane (stop 22): interFoam 95.25 deg
-    over the last quarter (its series after 0.125 s, 76-104 deg, leaves an RMS residual of 3.4
-    deg against the damped-sinusoid fit, so src/equilibrium.rs falls back), pddo 90.11 deg (the
-    fit; 82-95 deg over the run), +5.15 deg; cap height +1.75 %. Before, with the angle
-    prescribed at the first layer and last-quarter means: pddo 97.84 deg, -2.58 deg (stop 21),
-    106.8 deg (stop 20): those depended on the phase at which 0.5 s falls."""
+    solvers. Measured over 1 s: interFoam 89.67 deg (the mean over whole periods, 0.42-0.96 s:
+    its series leaves an RMS residual above a tenth of its swing against the damped-sinusoid
+    fit, so src/equilibrium.rs falls back), pddo 90.23 deg (the fit), -0.57 deg; cap height
+    -1.19 %. Over 0.5 s (stop 22) interFoam's last quarter gave 95.25 deg, +5.15 deg."""
     (res,) = sessile_90_at_50_cells[1]["resolutions"]
     assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res
