@@ -18,11 +18,14 @@
 //!   body-force term, the per-bond form of Morris, Fox & Zhu 1997) and a wall-gap pressure:
 //!     p_ij - p_i = [(I - n n) G_i + ((rho_i b + f_i) . n) n] . xi_ij
 //!                  + rho_i c0_i^2 max(0, d0 / max(d_i, d0 / 10) - 1),  rho_j = rho_i,
-//!   G_i the weighted least-squares gradient of p over i's fluid members of its own phase. It is
+//!   G_i the weighted least-squares gradient of p over i's fluid members of its own phase; with
+//!   coloured fictitious points (`wetting.rs`, `wall_colour = "contact-angle"`) a bond to one of
+//!   another colour k adds w_ik gamma_i kappa_i, the jump of the surface force at i. It is
 //!   exact for every pressure linear within the phase with that normal gradient (hydrostatic
-//!   columns, tangential gradients along walls); a wall bond carries no jump across an
-//!   interface (the surface force balances the Laplace jump only over the cross-phase fluid
-//!   pairs of the colour gradient, §5.5.1, and fictitious points carry no colour); and since the
+//!   columns, tangential gradients along walls); without wall colours a wall bond carries no
+//!   jump across an interface (the surface force balances the Laplace jump only over the
+//!   cross-phase pairs of the colour gradient, §5.5.1, and fictitious points carry no colour,
+//!   so none of them is such a pair); and since the
 //!   ghost takes p_i itself, a compressed point next to a wall (p_i above its neighbours) is
 //!   pushed away from it by its fluid neighbours. The fictitious values of `wall_bc::FlowWalls`
 //!   (a fit at the fixed mirror images, spec Eq. 116) lie below a compressed point that has come
@@ -84,6 +87,7 @@
 //! Time-step limits: acoustic cfl dx / (c_max + |v|max) (Eq. 123), viscous 0.125 dx^2 / nu_max
 //! (Eq. 124).
 
+use super::wetting::NO_COLOUR;
 use super::{DtLimit, Term};
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
@@ -141,6 +145,29 @@ pub struct AccelerationInput<'a> {
     pub body: Vec2,
     /// The interface forces per unit volume of the fluid points, for the wall condition.
     pub interface_force: Option<&'a [Vec2]>,
+    /// The Laplace jump the wall bonds carry where the fictitious points have a colour.
+    pub wall_jump: Option<WallJump<'a>>,
+}
+
+/// With coloured fictitious points (`effects/wetting.rs`, `wall_colour = "contact-angle"`): a
+/// wall bond from fluid point i to a fictitious point of another colour k carries the jump
+/// p_k - p_i = gamma_i kappa_i of the surface force at i, with the pressure-sum weight of the
+/// pair (rho_j the rest density of k), as the cross-phase fluid pairs do.
+#[derive(Clone, Copy)]
+pub struct WallJump<'a> {
+    /// The colour of each fictitious point (`NO_COLOUR` for none).
+    pub colour: &'a [u8],
+    /// gamma_i kappa_i of each fluid point (0 where no surface force acts).
+    pub jump: &'a [f64],
+}
+
+/// w_ij of the pressure sum (module notes).
+fn pair_weight(sum: PressureSum, rho_i: f64, rho_j: f64) -> f64 {
+    match sum {
+        PressureSum::Own => 1.0,
+        PressureSum::Arithmetic => 2.0 * rho_i / (rho_i + rho_j),
+        PressureSum::Harmonic => (rho_i + rho_j) / (2.0 * rho_j),
+    }
 }
 
 /// Per-fluid constants of the flow.
@@ -311,6 +338,7 @@ impl FlowModel {
             density,
             body,
             interface_force,
+            wall_jump,
         } = *input;
         let n_fluid = points.n_fluid;
         let (g, lap) = (&operators.gradient, &operators.laplacian);
@@ -331,8 +359,16 @@ impl FlowModel {
             };
             // the force per unit volume the wall's normal pressure gradient balances
             let normal_force = rho_i * body + interface_force.map_or(Vec2::zeros(), |f| f[i]);
+            let jump = wall_jump.map_or(0.0, |walls| walls.jump[i]);
             for (b, &j) in neighbours.range(i).zip(members) {
                 let j = j as usize;
+                if j >= n_fluid && jump != 0.0 {
+                    let colour = wall_jump.expect("a jump needs colours").colour[j - n_fluid];
+                    if colour != NO_COLOUR && colour != phase[i] {
+                        let rho_k = self.rest_density[colour as usize];
+                        pressure_sum += pair_weight(self.pressure_sum, rho_i, rho_k) * jump * g[b];
+                    }
+                }
                 let (mu_ij, rho_j, dp) = if j < n_fluid {
                     let mu = self.pair_viscosity[phase[i] as usize * fluids + phase[j] as usize];
                     (mu, density[j], pressure[j] - p_i)
@@ -345,12 +381,7 @@ impl FlowModel {
                     let squeeze = rho_i * c_i * c_i * (rest_gap / gap.max(0.1 * rest_gap) - 1.0).max(0.0);
                     (mu_i, rho_i, slope.dot(&xi) + squeeze)
                 };
-                let w = match self.pressure_sum {
-                    PressureSum::Own => 1.0,
-                    PressureSum::Arithmetic => 2.0 * rho_i / (rho_i + rho_j),
-                    PressureSum::Harmonic => (rho_i + rho_j) / (2.0 * rho_j),
-                };
-                pressure_sum += w * dp * g[b];
+                pressure_sum += pair_weight(self.pressure_sum, rho_i, rho_j) * dp * g[b];
                 viscous_sum += mu_ij * lap[b] * (velocity[j] - v_i);
             }
             *out = (viscous_sum - pressure_sum) / rho_i + body;

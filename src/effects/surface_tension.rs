@@ -98,6 +98,7 @@
 //! Capillary time-step limit (Eq. 125, Brackbill 1992): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi
 //! gamma_max)), rho_bar the mean of the fluids' reference densities.
 
+use super::wetting::NO_COLOUR;
 use super::{DtLimit, Term};
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
@@ -173,6 +174,18 @@ pub struct InterfaceInput<'a> {
     pub normals: NormalEstimate,
     pub correction: CurvatureCorrection,
     pub force_curvature: ForceCurvature,
+    /// The phase each fictitious point stands for in the colour gradient, or none for all
+    /// (`effects/wetting.rs`: `NO_COLOUR` for none), with the fluids' rest densities for the
+    /// weighted colour difference of those members.
+    pub wall_colour: Option<WallColours<'a>>,
+}
+
+/// The colours of the fictitious points (one per fictitious point) and the rest density of each
+/// fluid.
+#[derive(Clone, Copy)]
+pub struct WallColours<'a> {
+    pub colour: &'a [u8],
+    pub rest_density: &'a [f64],
 }
 
 impl InterfaceInput<'_> {
@@ -189,30 +202,41 @@ impl InterfaceInput<'_> {
     }
 
     /// Plain (Eq. 61) and chosen-colour colour gradients of fluid point i, in one pass, and
-    /// whether its family holds fictitious points.
+    /// whether its family holds fictitious points. With wall colours the fictitious members of
+    /// another colour complete the gradients of points that have a fluid member of another
+    /// phase; they make no other point an interface point.
     fn colour_gradients(&self, i: usize) -> (Vec2, Vec2, bool) {
         let points = self.points;
         let (phase, rho) = (points.phase[i], self.density[i]);
         let weighted = self.colour == Colour::DensityWeighted;
+        let dc = |rho_j: f64| if weighted { 2.0 * rho / (rho + rho_j) } else { 1.0 };
         let mut plain = Vec2::zeros();
         let mut chosen = Vec2::zeros();
+        let mut wall_plain = Vec2::zeros();
+        let mut wall_chosen = Vec2::zeros();
         let mut beside_wall = false;
         for (b, &j) in self.neighbours.range(i).zip(self.neighbours.of(i)) {
             let j = j as usize;
+            let g = self.operators.gradient[b];
             if j >= points.n_fluid {
                 beside_wall = true;
-                continue;
-            }
-            if points.phase[j] == phase {
-                continue;
-            }
-            let g = self.operators.gradient[b];
-            plain += g;
-            if weighted {
-                chosen += g * (2.0 * rho / (rho + self.density[j]));
+                if let Some(walls) = self.wall_colour {
+                    let colour = walls.colour[j - points.n_fluid];
+                    if colour != NO_COLOUR && colour != phase {
+                        wall_plain += g;
+                        wall_chosen += g * dc(walls.rest_density[colour as usize]);
+                    }
+                }
+            } else if points.phase[j] != phase {
+                plain += g;
+                chosen += g * dc(self.density[j]);
             }
         }
-        (plain, if weighted { chosen } else { plain }, beside_wall)
+        if plain != Vec2::zeros() {
+            plain += wall_plain;
+            chosen += wall_chosen;
+        }
+        (plain, chosen, beside_wall)
     }
 
     /// Unit normal of fluid point i from the kernel average of the plain colour gradients of its

@@ -51,13 +51,30 @@
 //! This is applied to interface points (non-zero colour gradient) with a wall normal; elsewhere
 //! n* = n. The curvature and the normal force then use n* (`surface_tension.rs`), which drives
 //! the contact line towards theta.
+//!
+//! Wall colour (`wall_colour = "contact-angle"`, not in the paper; the ghost-cell contact angle
+//! of VOF and level-set codes, e.g. Afkhami & Bussmann 2008, carried to the fictitious layers):
+//! the fictitious members of a family carry no colour, so beside a wall grad c is one-sided, and
+//! at a 150° foot the raw normals of the first layer are 61–67° off the cap's (test
+//! `coloured_walls_turn_the_foot_normals_to_the_cap`). With this option each fictitious point
+//! of a listed wall beside a contact line takes the phase on its side of the interface
+//! continued into the wall: the reliable interface point beside it with the largest f_w (the
+//! nearest among equal ones) places the interface half a spacing from itself along its n*
+//! (the previous evaluation's), and the line through that place normal to n* is the
+//! continuation. Those members then complete the colour gradient of the interface points
+//! (`surface_tension.rs`; they make no other point an interface point), which brings the
+//! foot's raw normals within 9° of the cap's, and the wall bonds to a fictitious point of
+//! another colour carry the Laplace jump gamma_i kappa_i in the pressure sum
+//! (`flow.rs::WallJump`), which keeps the static jump balanced beside the wall (test
+//! `coloured_walls_carry_the_laplace_jump`). Fictitious points with no reliable interface
+//! point in reach carry none.
 
 use super::surface_tension::RELIABLE_FRACTION;
 use super::Term;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::{MaterialPoints, WallPlacement};
-use crate::scene::{WallSide, Wetting};
+use crate::scene::{WallColour, WallSide, Wetting};
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -83,6 +100,10 @@ pub const TERMS: &[Term] = &[
         equation: "Eqs. 65, 69-71",
     },
 ];
+
+/// The wall colour of a fictitious point that carries none (it takes the phase of every fluid
+/// point that reads it).
+pub const NO_COLOUR: u8 = u8::MAX;
 
 /// Whether a fictitious point belongs to one of `walls` (corner points to both of theirs).
 fn listed(walls: &[WallSide], placement: &WallPlacement) -> bool {
@@ -113,6 +134,7 @@ pub struct TripleLine {
     /// Union-find parents of the band's pieces, and each piece's sums (buffers).
     piece: Vec<usize>,
     piece_sums: Vec<[(f64, f64); 2]>,
+    colour_mode: WallColour,
 }
 
 /// The curvature of the last evaluation, which the height correction of the prescribed angle
@@ -144,6 +166,77 @@ impl TripleLine {
             cap_curvature: Vec::new(),
             piece: Vec::new(),
             piece_sums: Vec::new(),
+            colour_mode: wetting.wall_colour,
+        }
+    }
+
+    /// Whether the fictitious points carry a colour (`wall_colour = "contact-angle"`).
+    pub fn colours_walls(&self) -> bool {
+        self.colour_mode == WallColour::ContactAngle
+    }
+
+    /// The colour of the listed walls' fictitious points near a contact line (the phase each
+    /// stands for in the colour gradient, [`NO_COLOUR`] for none), one per fictitious point
+    /// into `colour`, from the interface continued into the wall along its tangent at the
+    /// prescribed angle. Each fictitious point takes the interface point of the wetting band
+    /// beside it with the largest blend f_w (the first layer first), the nearest among equal
+    /// ones; the interface lies half a spacing from that point along its normal n*, and the
+    /// fictitious point is of the wetting fluid on the wetting fluid's side of the line through
+    /// it normal to n*, of the other fluid on the other side. Fictitious points with no such
+    /// point in reach carry no colour. `normals` are the corrected normals n* (those of the last
+    /// evaluation), `reliable[i]` whether point i has a reliable normal.
+    pub fn colour_walls(
+        &self,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        normals: &[Vec2],
+        reliable: impl Fn(usize) -> bool,
+        colour: &mut Vec<u8>,
+    ) {
+        let n = points.n_fluid;
+        let rows = points.len() - n;
+        colour.clear();
+        colour.resize(rows, NO_COLOUR);
+        let walls = &self.walls;
+        let mut best = vec![(0.0_f64, f64::INFINITY, usize::MAX); rows];
+        for i in (0..n).filter(|&i| self.blend[i] > 0.0 && reliable(i) && normals[i] != Vec2::zeros()) {
+            let xi = points.position[i];
+            for j in neighbours.of(i).iter().map(|&j| j as usize) {
+                if j < n || !listed(walls, &points.walls[j - n]) {
+                    continue;
+                }
+                let distance = points.periodicity.bond(xi, points.position[j]).norm_squared();
+                let kept = &mut best[j - n];
+                if self.blend[i] > kept.0 || (self.blend[i] == kept.0 && distance < kept.1) {
+                    *kept = (self.blend[i], distance, i);
+                }
+            }
+        }
+        for (r, &(_, _, i)) in best.iter().enumerate() {
+            if i == usize::MAX {
+                continue;
+            }
+            let wetting = points.phase[i] == self.liquid;
+            let other = if wetting {
+                match neighbours
+                    .of(i)
+                    .iter()
+                    .map(|&j| j as usize)
+                    .find(|&j| j < n && points.phase[j] != self.liquid)
+                {
+                    Some(j) => points.phase[j],
+                    None => continue,
+                }
+            } else {
+                points.phase[i]
+            };
+            let s = if wetting { 1.0 } else { -1.0 };
+            let liquid_normal = normals[i] * s;
+            let bond = points
+                .periodicity
+                .bond(points.position[i], points.position[n + r]);
+            let beyond = bond.dot(&liquid_normal) - s * 0.5 * points.spacing;
+            colour[r] = if beyond < 0.0 { self.liquid } else { other };
         }
     }
 

@@ -44,7 +44,8 @@
 //!                              # weighted colour, else "point"); temperature_coefficient and
 //!                              # reference_temperature (both or neither)
 //! [effects.marangoni]          # no keys
-//! [effects.wetting]            # contact_angle, fluid (required); walls (default all four)
+//! [effects.wetting]            # contact_angle, fluid (required); walls (default all four);
+//!                              # wall_colour = "none" (default) | "contact-angle"
 //! [numerics]
 //! time_step = 1.0e-5           # optional fixed dt
 //! cfl = 0.25                   # default 0.25
@@ -241,6 +242,7 @@ pub struct RawWetting {
     pub contact_angle: f64,
     pub fluid: String,
     pub walls: Option<Vec<String>>,
+    pub wall_colour: Option<String>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -274,10 +274,21 @@ fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid], domain: &Domain) -> Re
             walls
         }
     };
+    let wall_colour = ctx.choice(
+        "effects.wetting.wall_colour",
+        "wall colour",
+        raw.wall_colour.as_deref(),
+        WallColour::None,
+        &[
+            ("none", WallColour::None),
+            ("contact-angle", WallColour::ContactAngle),
+        ],
+    )?;
     Ok(Wetting {
         contact_angle,
         fluid,
         walls,
+        wall_colour,
     })
 }
 

@@ -341,6 +341,18 @@ pub struct Wetting {
     pub fluid: usize,
     /// Walls where the contact angle is prescribed (default: all walls, periodic sides excluded).
     pub walls: Vec<WallSide>,
+    /// The colour the fictitious points of those walls carry.
+    pub wall_colour: WallColour,
+}
+
+/// The colour of the fictitious points at wetting walls (`effects/wetting.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WallColour {
+    /// None (default): the colour gradient beside a wall is one-sided.
+    None,
+    /// The phase on their side of the interface continued into the wall at the prescribed
+    /// angle, with the Laplace jump across it in their ghost pressures.
+    ContactAngle,
 }
 
 /// How the value of a fictitious point is extrapolated from the fluid average (spec §5.8).

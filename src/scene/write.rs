@@ -226,6 +226,13 @@ fn effects(out: &mut Out, scene: &Scene) {
         out.kv("fluid", fluid_name(scene, wetting.fluid));
         let walls: Vec<String> = wetting.walls.iter().map(|w| string(w.name())).collect();
         out.kv("walls", format!("[{}]", walls.join(", ")));
+        out.kv(
+            "wall_colour",
+            string(match wetting.wall_colour {
+                WallColour::None => "none",
+                WallColour::ContactAngle => "contact-angle",
+            }),
+        );
     }
 }
 

@@ -9,7 +9,7 @@
 //! density deviation of 1.3 % (1.8 % without any smoothing).
 
 use super::{Fields, Timings};
-use crate::effects::flow::{AccelerationInput, FlowModel};
+use crate::effects::flow::{AccelerationInput, FlowModel, WallJump};
 use crate::mls::MlsSmoother;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
@@ -190,6 +190,7 @@ impl FlowState {
         operators: &Operators,
         fields: &Fields,
         interface_force: Option<&[Vec2]>,
+        wall_jump: Option<WallJump>,
         timings: &mut Timings,
     ) {
         let start = Instant::now();
@@ -206,6 +207,7 @@ impl FlowState {
             density,
             body: self.body,
             interface_force,
+            wall_jump,
         };
         self.model.acceleration(&input, &mut self.acceleration);
         timings.flow += start.elapsed();

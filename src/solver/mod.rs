@@ -258,8 +258,8 @@ impl Simulation {
     fn forces(&mut self) {
         let flow = self.flow.as_mut().expect("forces need flow");
         let density = &self.fields.density.as_ref().expect("flow allocates density")[..self.points.n_fluid];
-        let interface_force = match self.surface.as_mut() {
-            None => None,
+        let (interface_force, wall_jump) = match self.surface.as_mut() {
+            None => (None, None),
             Some(surface) => {
                 let input = SurfaceInput {
                     points: &self.points,
@@ -276,7 +276,8 @@ impl Simulation {
                     surface.marangoni(&input);
                     self.timings.marangoni += start.elapsed();
                 }
-                Some(surface.sum_forces())
+                let (force, jump) = surface.sum_forces();
+                (Some(force), jump)
             }
         };
         flow.forces(
@@ -285,6 +286,7 @@ impl Simulation {
             &self.operators,
             &self.fields,
             interface_force,
+            wall_jump,
             &mut self.timings,
         );
         if let Some(surface) = self.surface.as_ref() {

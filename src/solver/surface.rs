@@ -13,8 +13,9 @@
 //! curvature, no normal force, no velocity.
 
 use super::Fields;
+use crate::effects::flow::WallJump;
 use crate::effects::marangoni::{self, MigrationScale, SurfaceTensionLaw};
-use crate::effects::surface_tension::{Colour, Interface, InterfaceInput};
+use crate::effects::surface_tension::{Colour, Interface, InterfaceInput, WallColours};
 use crate::effects::wetting::{LastCurvature, TripleLine};
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
@@ -65,6 +66,12 @@ pub(super) struct SurfaceState {
     /// Eq. 79 plus F_s,t, see [`Self::sum_forces`].
     reaction: Vec<Vec2>,
     triple_line: Option<TripleLine>,
+    /// With `wall_colour = "contact-angle"`: the colour of each fictitious point, the rest
+    /// density of each fluid, and gamma_i kappa_i of each fluid point (the jump the wall bonds
+    /// carry, `effects/flow.rs`).
+    wall_colour: Vec<u8>,
+    rest_density: Vec<f64>,
+    jump: Vec<f64>,
     marangoni: Option<MarangoniState>,
 }
 
@@ -116,12 +123,32 @@ impl SurfaceState {
                 Vec::new()
             },
             triple_line: scene.effects.wetting.as_ref().map(TripleLine::new),
+            wall_colour: Vec::new(),
+            rest_density: scene.fluids.iter().map(|f| f.density).collect(),
+            jump: Vec::new(),
             marangoni,
         })
     }
 
     /// Interface, corrected normals, and the normal force with flow.
     pub(super) fn detect(&mut self, input: &SurfaceInput) {
+        let n = input.points.n_fluid;
+        if let Some(triple_line) = self.triple_line.as_mut() {
+            triple_line.detect_walls(input.points, input.neighbours, input.operators);
+            if triple_line.colours_walls() {
+                // from the last evaluation's corrected normals and reliable flags; none at the
+                // first
+                let reliable = &self.interface.reliable;
+                let band = |i: usize| reliable.len() == n && reliable[i];
+                triple_line.colour_walls(
+                    input.points,
+                    input.neighbours,
+                    &self.normals,
+                    band,
+                    &mut self.wall_colour,
+                );
+            }
+        }
         let interface_input = InterfaceInput {
             points: input.points,
             density: input.density,
@@ -131,13 +158,16 @@ impl SurfaceState {
             normals: self.normal_estimate,
             correction: self.correction,
             force_curvature: self.force_curvature,
+            wall_colour: (!self.wall_colour.is_empty()).then_some(WallColours {
+                colour: &self.wall_colour,
+                rest_density: &self.rest_density,
+            }),
         };
         self.interface.detect(&interface_input);
         self.normals.copy_from_slice(&self.interface.normal);
         if let Some(triple_line) = self.triple_line.as_mut() {
-            triple_line.detect_walls(input.points, input.neighbours, input.operators);
             let interface = &self.interface;
-            let last = (interface.curvature.len() == input.points.n_fluid).then(|| LastCurvature {
+            let last = (interface.curvature.len() == n).then(|| LastCurvature {
                 curvature: &interface.curvature,
                 delta: &interface.delta,
                 reliable: &interface.reliable,
@@ -167,6 +197,29 @@ impl SurfaceState {
         self.reaction.iter_mut().for_each(|f| *f = Vec2::zeros());
         self.interface
             .add_normal_force(&self.gamma, &self.normals, &mut self.force, &mut self.reaction);
+        if !self.wall_colour.is_empty() {
+            let interface = &self.interface;
+            self.jump.resize(n, 0.0);
+            self.jump
+                .par_iter_mut()
+                .zip(self.gamma.par_iter())
+                .enumerate()
+                .for_each(|(i, (jump, &gamma))| {
+                    *jump = if interface.delta[i] > 0.0 {
+                        gamma * interface.force_curvature[i]
+                    } else {
+                        0.0
+                    };
+                });
+        }
+    }
+
+    /// The jump the wall bonds carry, with coloured fictitious points (after [`Self::detect`]).
+    fn wall_jump(&self) -> Option<WallJump<'_>> {
+        (!self.wall_colour.is_empty() && self.jump.len() == self.gamma.len()).then_some(WallJump {
+            colour: &self.wall_colour,
+            jump: &self.jump,
+        })
     }
 
     /// Whether the Marangoni force is on.
@@ -196,15 +249,17 @@ impl SurfaceState {
     }
 
     /// Adds the Marangoni force of the last evaluation to the force the wall pressure condition
-    /// reads (with flow, `effects/flow.rs`) and returns that force: F_s,n of Eq. 79 plus F_s,t.
-    pub(super) fn sum_forces(&mut self) -> &[Vec2] {
+    /// reads (with flow, `effects/flow.rs`) and returns that force, F_s,n of Eq. 79 plus F_s,t,
+    /// with the jump the wall bonds carry.
+    pub(super) fn sum_forces(&mut self) -> (&[Vec2], Option<WallJump<'_>>) {
         if let Some(state) = &self.marangoni {
             self.reaction
                 .par_iter_mut()
                 .zip(state.force.par_iter())
                 .for_each(|(t, f)| *t += f);
         }
-        &self.reaction
+        let this = &*self;
+        (&this.reaction, this.wall_jump())
     }
 
     /// a += (F_s,n + F_s,t) / rho, F_s,n as applied (balanced beside walls).

@@ -280,6 +280,7 @@ fn column_accelerations(
         density: &density,
         body: sim.plan.body,
         interface_force: None,
+        wall_jump: None,
     };
     model.acceleration(&input, &mut acceleration);
     (sim, acceleration)
@@ -485,6 +486,7 @@ outputs = []
         normals: NormalEstimate::Smoothed,
         correction: CurvatureCorrection::ReliableFamily,
         force_curvature: ForceCurvature::Point,
+        wall_colour: None,
     };
     let mut interface = Interface::default();
     interface.detect(&input);
@@ -538,6 +540,7 @@ outputs = []
             density: &density,
             body: sim.plan.body,
             interface_force: None,
+            wall_jump: None,
         },
         &mut acceleration,
     );

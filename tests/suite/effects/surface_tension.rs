@@ -74,6 +74,7 @@ impl Setup {
             normals,
             correction,
             force_curvature,
+            wall_colour: None,
         }
     }
 

@@ -1,7 +1,11 @@
 //! Wetting: the triple-line normal correction of spec §6.2 (Eqs. 65–71) against the exact
 //! normals of the circular caps the scenes paint.
 
-use crate::common::case;
+use crate::common::{case, repo, scene};
+use pddo::effects::flow::{AccelerationInput, WallJump};
+use pddo::effects::surface_tension::{Colour, Interface, InterfaceInput, WallColours};
+use pddo::effects::wetting::TripleLine;
+use pddo::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use pddo::solver::Simulation;
 use pddo::Vec2;
 
@@ -208,4 +212,227 @@ fn wall_normals_of_moved_points_point_away_from_the_wall() {
         worst < 10.0,
         "a wall normal {worst:.1} deg off +y ({count} points)"
     );
+}
+
+/// A 150° cap of radius 12.5 mm on the bottom wall of the §6.2 box (dx = 1.25e-3), with its
+/// exact normals (from each point's phase towards the other), its interface detected with
+/// fictitious points coloured from those normals (`wall_colour = "contact-angle"`) or without.
+struct Cap150 {
+    sim: Simulation,
+    centre: Vec2,
+    exact: Vec<Vec2>,
+    colour: Vec<u8>,
+}
+
+const CAP_RADIUS: f64 = 0.0125;
+
+impl Cap150 {
+    fn new() -> Cap150 {
+        let theta = 150.0_f64.to_radians();
+        let centre = Vec2::new(0.05, -CAP_RADIUS * theta.cos());
+        let text = std::fs::read_to_string(repo().join("cases/triple_line_90.toml"))
+            .unwrap()
+            .replace(
+                "center = [0.05, -7.65404e-19]",
+                &format!("center = [0.05, {}]", centre.y),
+            )
+            .replace(
+                "contact_angle = 90.0",
+                "contact_angle = 150.0\nwall_colour = \"contact-angle\"",
+            );
+        let sim = Simulation::new(scene(&text)).unwrap();
+        let p = &sim.points;
+        let exact = (0..p.n_fluid)
+            .map(|i| {
+                let radial = (p.position[i] - centre).normalize();
+                if p.phase[i] == 1 {
+                    radial
+                } else {
+                    -radial
+                }
+            })
+            .collect();
+        let mut cap = Cap150 {
+            sim,
+            centre,
+            exact,
+            colour: Vec::new(),
+        };
+        let band = cap.interface(None);
+        let wetting = cap.sim.scene.effects.wetting.as_ref().unwrap();
+        let mut triple_line = TripleLine::new(wetting);
+        let s = &cap.sim;
+        triple_line.detect_walls(&s.points, &s.neighbours, &s.operators);
+        let mut colour = Vec::new();
+        triple_line.colour_walls(
+            &s.points,
+            &s.neighbours,
+            &cap.exact,
+            |i| band.reliable[i],
+            &mut colour,
+        );
+        cap.colour = colour;
+        cap
+    }
+
+    fn densities(&self) -> Vec<f64> {
+        self.sim.scene.fluids.iter().map(|f| f.density).collect()
+    }
+
+    /// The interface of the painted cap, with the fictitious points' colours or without.
+    fn interface(&self, colour: Option<&[u8]>) -> Interface {
+        let p = &self.sim.points;
+        let rest = self.densities();
+        let density: Vec<f64> = p.phase[..p.n_fluid].iter().map(|&k| rest[k as usize]).collect();
+        let mut interface = Interface::default();
+        interface.detect(&InterfaceInput {
+            points: p,
+            density: &density,
+            neighbours: &self.sim.neighbours,
+            operators: &self.sim.operators,
+            colour: Colour::DensityWeighted,
+            normals: NormalEstimate::Raw,
+            correction: CurvatureCorrection::ReliableFamily,
+            force_curvature: ForceCurvature::Point,
+            wall_colour: colour.map(|colour| WallColours {
+                colour,
+                rest_density: &rest,
+            }),
+        });
+        interface
+    }
+
+    /// Fluid points of the band in the first `layers` layers within `reach` of a contact point.
+    fn feet(&self, interface: &Interface, layers: f64, reach: f64) -> Vec<usize> {
+        let p = &self.sim.points;
+        let half_base = (CAP_RADIUS * CAP_RADIUS - self.centre.y * self.centre.y).sqrt();
+        (0..p.n_fluid)
+            .filter(|&i| {
+                let x = p.position[i];
+                x.y < layers * p.spacing
+                    && ((x.x - self.centre.x).abs() - half_base).abs() <= reach * p.spacing
+                    && interface.plain[i] != Vec2::zeros()
+            })
+            .collect()
+    }
+}
+
+/// With `wall_colour = "contact-angle"` the fictitious points under the foot of a 150° cap take
+/// the phase of the cap continued into the wall, so the colour gradient of the first three
+/// layers is two-sided: their raw normals (Eq. 63) come within 15° of the exact cap normal,
+/// where without a wall colour they are off by more than 40° (measured: 66.8° and 8.9°).
+#[test]
+fn coloured_walls_turn_the_foot_normals_to_the_cap() {
+    let cap = Cap150::new();
+    let liquid_under = cap.colour.iter().filter(|&&c| c == 1).count();
+    let gas_under = cap.colour.iter().filter(|&&c| c == 0).count();
+    assert!(
+        liquid_under >= 2 && gas_under >= 2,
+        "{liquid_under} liquid, {gas_under} gas"
+    );
+    let deviation = |interface: &Interface| {
+        let feet = cap.feet(interface, 3.0, 3.0);
+        assert!(feet.len() >= 12, "{} points", feet.len());
+        feet.iter()
+            .map(|&i| angle(interface.normal[i], cap.exact[i]))
+            .fold(0.0f64, f64::max)
+    };
+    let one_sided = deviation(&cap.interface(None));
+    let two_sided = deviation(&cap.interface(Some(&cap.colour)));
+    println!("150 deg cap: foot raw normals off the cap's by {one_sided:.1} deg one-sided, {two_sided:.1} deg with coloured walls");
+    assert!(one_sided > 40.0, "{one_sided}");
+    assert!(two_sided < 15.0, "{two_sided}");
+}
+
+/// A Laplace jump meeting the wall at 150° with coloured fictitious points: beside the wall the
+/// force gamma kappa grad c now holds the coloured members' part, and the pressure sum balances
+/// it only if the wall bonds to a fictitious point of the other colour carry the jump
+/// (`effects/flow.rs`, `WallJump`): to round-off with it, by more than a tenth of the force
+/// without.
+#[test]
+fn coloured_walls_carry_the_laplace_jump() {
+    let cap = Cap150::new();
+    let p = &cap.sim.points;
+    let n = p.n_fluid;
+    let interface = {
+        let mut interface = cap.interface(Some(&cap.colour));
+        let own_sign = |i: usize| if p.phase[i] == 1 { 1.0 } else { -1.0 };
+        interface.force_curvature = (0..n)
+            .map(|i| {
+                if interface.delta[i] > 0.0 {
+                    -own_sign(i) / CAP_RADIUS
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        interface.curvature = interface.force_curvature.clone();
+        interface
+    };
+    let gamma = 0.07;
+    let mut force = vec![Vec2::zeros(); n];
+    interface.add_normal_force(
+        &vec![gamma; n],
+        &cap.exact,
+        &mut force,
+        &mut vec![Vec2::zeros(); n],
+    );
+    let jump: Vec<f64> = interface.force_curvature.iter().map(|k| gamma * k).collect();
+    let pressure: Vec<f64> = (0..p.len())
+        .map(|i| {
+            if i < n && p.phase[i] == 1 {
+                10.0 + gamma / CAP_RADIUS
+            } else {
+                10.0
+            }
+        })
+        .collect();
+    let rest = cap.densities();
+    let density: Vec<f64> = p.phase[..n].iter().map(|&k| rest[k as usize]).collect();
+    let walls = pddo::wall_bc::FlowWalls::new(
+        p,
+        &cap.sim.scene.walls,
+        &cap.sim.wall_neighbours,
+        cap.sim.scene.numerics.wall_extrapolation,
+        2,
+    );
+    let flow = pddo::effects::flow::FlowModel::new(&cap.sim.scene).unwrap();
+    let residual = |wall_jump: Option<WallJump>| {
+        let velocity = vec![Vec2::zeros(); p.len()];
+        let mut acceleration = vec![Vec2::zeros(); n];
+        flow.acceleration(
+            &AccelerationInput {
+                points: p,
+                neighbours: &cap.sim.neighbours,
+                operators: &cap.sim.operators,
+                velocity: &velocity,
+                pressure: &pressure,
+                wall_sides: walls.sides(),
+                density: &density,
+                body: Vec2::zeros(),
+                interface_force: None,
+                wall_jump,
+            },
+            &mut acceleration,
+        );
+        let (mut worst, mut scale) = (0.0f64, 0.0f64);
+        for i in (0..n).filter(|&i| interface.beside_wall[i] && force[i] != Vec2::zeros()) {
+            let surface = force[i] / density[i];
+            scale = scale.max(surface.norm());
+            worst = worst.max((acceleration[i] + surface).norm());
+        }
+        (worst, scale)
+    };
+    let (carried, scale) = residual(Some(WallJump {
+        colour: &cap.colour,
+        jump: &jump,
+    }));
+    let (dropped, _) = residual(None);
+    println!(
+        "150 deg jump at coloured walls: max |a_pressure + F / rho| beside the wall {carried:.3e} \
+         with the wall bonds' jump, {dropped:.3e} without, against max |F / rho| = {scale:.3e} m/s^2"
+    );
+    assert!(scale > 0.0);
+    assert!(carried < 1e-9 * scale, "{carried:e} against {scale:e}");
+    assert!(dropped > 0.1 * scale, "{dropped:e} against {scale:e}");
 }
