@@ -54,20 +54,20 @@
 //!
 //! Wall colour (`wall_colour = "contact-angle"`, not in the paper; the ghost-cell contact angle
 //! of VOF and level-set codes, e.g. Afkhami & Bussmann 2008, carried to the fictitious layers):
-//! the fictitious members of a family carry no colour, so beside a wall grad c is one-sided, and
-//! at a 150° foot the raw normals of the first layer are 61–67° off the cap's (test
-//! `coloured_walls_turn_the_foot_normals_to_the_cap`). With this option each fictitious point
-//! of a listed wall beside a contact line takes the phase on its side of the interface
-//! continued into the wall: the reliable interface point beside it with the largest f_w (the
-//! nearest among equal ones) places the interface half a spacing from itself along its n*
-//! (the previous evaluation's), and the line through that place normal to n* is the
-//! continuation. Those members then complete the colour gradient of the interface points
-//! (`surface_tension.rs`; they make no other point an interface point), which brings the
-//! foot's raw normals within 9° of the cap's, and the wall bonds to a fictitious point of
-//! another colour carry the Laplace jump gamma_i kappa_i in the pressure sum
-//! (`flow.rs::WallJump`), which keeps the static jump balanced beside the wall (test
-//! `coloured_walls_carry_the_laplace_jump`). Fictitious points with no reliable interface
-//! point in reach carry none.
+//! the fictitious members of a family carry no colour, so beside a wall grad c is one-sided:
+//! at the foot of a 150° cap and of a 30° cap the reliable raw normals of the first three
+//! layers are up to 61° off the cap's (test `coloured_walls_turn_the_foot_normals_to_the_cap`).
+//! With this option each fictitious point of a listed wall beside a contact line takes the
+//! phase on its side of the interface continued into the wall: the reliable interface point
+//! beside it with the largest f_w (the nearest among equal ones) places the interface half a
+//! spacing from itself along its n* (the previous evaluation's), and the line through that
+//! place normal to n* is the continuation. Those members then complete the colour gradient of
+//! the interface points (`surface_tension.rs`; they make no other point an interface point),
+//! which brings the foot's raw normals within 6.0° (150°) and 4.7° (30°) of the cap's, and
+//! the wall bonds to a fictitious point of another colour carry the Laplace jump
+//! gamma_i kappa_i in the pressure sum (`flow.rs::WallJump`), which keeps the static jump
+//! balanced beside the wall (test `coloured_walls_carry_the_laplace_jump`). Fictitious points
+//! with no reliable interface point in reach carry none.
 
 use super::surface_tension::RELIABLE_FRACTION;
 use super::Term;

@@ -214,31 +214,33 @@ fn wall_normals_of_moved_points_point_away_from_the_wall() {
     );
 }
 
-/// A 150° cap of radius 12.5 mm on the bottom wall of the §6.2 box (dx = 1.25e-3), with its
-/// exact normals (from each point's phase towards the other), its interface detected with
-/// fictitious points coloured from those normals (`wall_colour = "contact-angle"`) or without.
-struct Cap150 {
+/// A cap of contact angle `theta` (degrees) and radius `radius` on the bottom wall of the §6.2
+/// box (dx = 1.25e-3), with its exact normals (from each point's phase towards the other), its
+/// interface detected with fictitious points coloured from those normals (`wall_colour =
+/// "contact-angle"`) or without.
+struct Cap {
     sim: Simulation,
     centre: Vec2,
+    radius: f64,
     exact: Vec<Vec2>,
     colour: Vec<u8>,
 }
 
-const CAP_RADIUS: f64 = 0.0125;
+/// The 150° cap of the coloured-wall tests.
+const OBTUSE: (f64, f64) = (150.0, 0.0125);
 
-impl Cap150 {
-    fn new() -> Cap150 {
-        let theta = 150.0_f64.to_radians();
-        let centre = Vec2::new(0.05, -CAP_RADIUS * theta.cos());
+impl Cap {
+    fn new((theta, radius): (f64, f64)) -> Cap {
+        let centre = Vec2::new(0.05, -radius * theta.to_radians().cos());
         let text = std::fs::read_to_string(repo().join("cases/triple_line_90.toml"))
             .unwrap()
             .replace(
-                "center = [0.05, -7.65404e-19]",
-                &format!("center = [0.05, {}]", centre.y),
+                "center = [0.05, -7.65404e-19], radius = 0.0125",
+                &format!("center = [0.05, {}], radius = {radius}", centre.y),
             )
             .replace(
                 "contact_angle = 90.0",
-                "contact_angle = 150.0\nwall_colour = \"contact-angle\"",
+                &format!("contact_angle = {theta}\nwall_colour = \"contact-angle\""),
             );
         let sim = Simulation::new(scene(&text)).unwrap();
         let p = &sim.points;
@@ -252,9 +254,10 @@ impl Cap150 {
                 }
             })
             .collect();
-        let mut cap = Cap150 {
+        let mut cap = Cap {
             sim,
             centre,
+            radius,
             exact,
             colour: Vec::new(),
         };
@@ -302,46 +305,54 @@ impl Cap150 {
         interface
     }
 
-    /// Fluid points of the band in the first `layers` layers within `reach` of a contact point.
+    /// Fluid points with a reliable normal (Eq. 73) in the first `layers` layers within `reach`
+    /// spacings of a contact point.
     fn feet(&self, interface: &Interface, layers: f64, reach: f64) -> Vec<usize> {
         let p = &self.sim.points;
-        let half_base = (CAP_RADIUS * CAP_RADIUS - self.centre.y * self.centre.y).sqrt();
+        let half_base = (self.radius * self.radius - self.centre.y * self.centre.y).sqrt();
         (0..p.n_fluid)
             .filter(|&i| {
                 let x = p.position[i];
                 x.y < layers * p.spacing
                     && ((x.x - self.centre.x).abs() - half_base).abs() <= reach * p.spacing
-                    && interface.plain[i] != Vec2::zeros()
+                    && interface.reliable[i]
             })
             .collect()
     }
 }
 
-/// With `wall_colour = "contact-angle"` the fictitious points under the foot of a 150° cap take
-/// the phase of the cap continued into the wall, so the colour gradient of the first three
-/// layers is two-sided: their raw normals (Eq. 63) come within 15° of the exact cap normal,
-/// where without a wall colour they are off by more than 40° (measured: 66.8° and 8.9°).
+/// With `wall_colour = "contact-angle"` the fictitious points under the foot of a cap take the
+/// phase of the cap continued into the wall, so the colour gradient of the first three layers
+/// is two-sided: their reliable raw normals (Eq. 63) come within 10° of the exact cap normal,
+/// where without a wall colour they are off by more than 40°. Measured: 150° (R 12.5 mm) 61.1°
+/// one-sided, 6.0° coloured; 30° (R 52 mm, the liquid wedge) 60.7° and 4.7°.
 #[test]
 fn coloured_walls_turn_the_foot_normals_to_the_cap() {
-    let cap = Cap150::new();
-    let liquid_under = cap.colour.iter().filter(|&&c| c == 1).count();
-    let gas_under = cap.colour.iter().filter(|&&c| c == 0).count();
-    assert!(
-        liquid_under >= 2 && gas_under >= 2,
-        "{liquid_under} liquid, {gas_under} gas"
-    );
-    let deviation = |interface: &Interface| {
-        let feet = cap.feet(interface, 3.0, 3.0);
-        assert!(feet.len() >= 12, "{} points", feet.len());
-        feet.iter()
-            .map(|&i| angle(interface.normal[i], cap.exact[i]))
-            .fold(0.0f64, f64::max)
-    };
-    let one_sided = deviation(&cap.interface(None));
-    let two_sided = deviation(&cap.interface(Some(&cap.colour)));
-    println!("150 deg cap: foot raw normals off the cap's by {one_sided:.1} deg one-sided, {two_sided:.1} deg with coloured walls");
-    assert!(one_sided > 40.0, "{one_sided}");
-    assert!(two_sided < 15.0, "{two_sided}");
+    for shape in [OBTUSE, (30.0, 0.052)] {
+        let cap = Cap::new(shape);
+        let liquid_under = cap.colour.iter().filter(|&&c| c == 1).count();
+        let gas_under = cap.colour.iter().filter(|&&c| c == 0).count();
+        assert!(
+            liquid_under >= 2 && gas_under >= 2,
+            "{liquid_under} liquid, {gas_under} gas"
+        );
+        let deviation = |interface: &Interface| {
+            let feet = cap.feet(interface, 3.0, 3.0);
+            assert!(feet.len() >= 12, "{} points", feet.len());
+            feet.iter()
+                .map(|&i| angle(interface.normal[i], cap.exact[i]))
+                .fold(0.0f64, f64::max)
+        };
+        let one_sided = deviation(&cap.interface(None));
+        let two_sided = deviation(&cap.interface(Some(&cap.colour)));
+        println!(
+            "{} deg cap: foot raw normals off the cap's by {one_sided:.1} deg one-sided, \
+             {two_sided:.1} deg with coloured walls",
+            shape.0
+        );
+        assert!(one_sided > 40.0, "{one_sided}");
+        assert!(two_sided < 10.0, "{two_sided}");
+    }
 }
 
 /// A Laplace jump meeting the wall at 150° with coloured fictitious points: beside the wall the
@@ -351,7 +362,7 @@ fn coloured_walls_turn_the_foot_normals_to_the_cap() {
 /// without.
 #[test]
 fn coloured_walls_carry_the_laplace_jump() {
-    let cap = Cap150::new();
+    let cap = Cap::new(OBTUSE);
     let p = &cap.sim.points;
     let n = p.n_fluid;
     let interface = {
@@ -360,7 +371,7 @@ fn coloured_walls_carry_the_laplace_jump() {
         interface.force_curvature = (0..n)
             .map(|i| {
                 if interface.delta[i] > 0.0 {
-                    -own_sign(i) / CAP_RADIUS
+                    -own_sign(i) / cap.radius
                 } else {
                     0.0
                 }
@@ -381,7 +392,7 @@ fn coloured_walls_carry_the_laplace_jump() {
     let pressure: Vec<f64> = (0..p.len())
         .map(|i| {
             if i < n && p.phase[i] == 1 {
-                10.0 + gamma / CAP_RADIUS
+                10.0 + gamma / cap.radius
             } else {
                 10.0
             }
