@@ -15,6 +15,7 @@ RAYON_NUM_THREADS=1 cargo test --release --locked --test suite -- --ignored \
     thermocapillary_migration_reaches_the_confined_plateau \
     density_ratio_1000_migration_stays_stable wetting_90_coarse_keeps_every_fluid_point_in_the_box \
     heavy_drop_pressure_jump_with_the_density_weighted_colour \
+    heavy_drop_point_curvature_overshoots_the_jump \
     >"$long_log" 2>&1 &
 long=$!
 status=0

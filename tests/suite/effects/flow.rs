@@ -122,13 +122,22 @@ fn heavy_drop_jump(force_curvature: &str) -> f64 {
 /// interface on average: the force carries the curvature of that level set unless it is
 /// carried to the interface (`effects/surface_tension.rs`). Measured at R/dx = 16 after 4 s:
 /// Delta p R / gamma 1.170 with N decided on the weighted delta and the point curvature, 1.050
-/// with N on the plain gradient, 1.006 with the interface curvature.
+/// with N on the plain gradient, 1.006 with the interface curvature. At R/dx = 8 over 3
+/// capillary times this test and `heavy_drop_point_curvature_overshoots_the_jump` (two tests,
+/// so that the CI's long group runs them side by side) hold the two ends.
 #[test]
-#[ignore = "long (two runs of 3 capillary times, 328 s on 2 threads); CI runs it (scripts/test.sh --include-ignored)"]
+#[ignore = "long (3 capillary times, 536 s at 1 thread); CI runs it (scripts/test.sh)"]
 fn heavy_drop_pressure_jump_with_the_density_weighted_colour() {
     let interface = heavy_drop_jump("interface");
-    let point = heavy_drop_jump("point");
     assert!((interface - 1.0).abs() < 0.03, "Delta p R / gamma {interface:.4}");
+}
+
+/// The point curvature (Eq. 79 as printed) of the same heavy drop: the jump more than 5 % above
+/// gamma / R (see `heavy_drop_pressure_jump_with_the_density_weighted_colour`).
+#[test]
+#[ignore = "long (3 capillary times, 536 s at 1 thread); CI runs it (scripts/test.sh)"]
+fn heavy_drop_point_curvature_overshoots_the_jump() {
+    let point = heavy_drop_jump("point");
     assert!(point - 1.0 > 0.05, "point curvature: {point:.4}");
 }
 
