@@ -359,14 +359,15 @@ impl FlowModel {
             };
             // the force per unit volume the wall's normal pressure gradient balances
             let normal_force = rho_i * body + interface_force.map_or(Vec2::zeros(), |f| f[i]);
-            let jump = wall_jump.map_or(0.0, |walls| walls.jump[i]);
+            // the coloured walls' jump at i, where a surface force acts there
+            let jump = wall_jump.filter(|walls| walls.jump[i] != 0.0);
             for (b, &j) in neighbours.range(i).zip(members) {
                 let j = j as usize;
-                if j >= n_fluid && jump != 0.0 {
-                    let colour = wall_jump.expect("a jump needs colours").colour[j - n_fluid];
+                if let Some(walls) = jump.filter(|_| j >= n_fluid) {
+                    let colour = walls.colour[j - n_fluid];
                     if colour != NO_COLOUR && colour != phase[i] {
                         let rho_k = self.rest_density[colour as usize];
-                        pressure_sum += pair_weight(self.pressure_sum, rho_i, rho_k) * jump * g[b];
+                        pressure_sum += pair_weight(self.pressure_sum, rho_i, rho_k) * walls.jump[i] * g[b];
                     }
                 }
                 let (mu_ij, rho_j, dp) = if j < n_fluid {

@@ -135,6 +135,9 @@ pub struct TripleLine {
     piece: Vec<usize>,
     piece_sums: Vec<[(f64, f64); 2]>,
     colour_mode: WallColour,
+    /// Per fictitious point, the (blend, squared distance, index) of the interface point its
+    /// wall colour comes from (buffer of `colour_walls`; index `usize::MAX` for none).
+    colour_source: Vec<(f64, f64, usize)>,
 }
 
 /// The curvature of the last evaluation, which the height correction of the prescribed angle
@@ -167,6 +170,7 @@ impl TripleLine {
             piece: Vec::new(),
             piece_sums: Vec::new(),
             colour_mode: wetting.wall_colour,
+            colour_source: Vec::new(),
         }
     }
 
@@ -178,15 +182,15 @@ impl TripleLine {
     /// The colour of the listed walls' fictitious points near a contact line (the phase each
     /// stands for in the colour gradient, [`NO_COLOUR`] for none), one per fictitious point
     /// into `colour`, from the interface continued into the wall along its tangent at the
-    /// prescribed angle. Each fictitious point takes the interface point of the wetting band
-    /// beside it with the largest blend f_w (the first layer first), the nearest among equal
-    /// ones; the interface lies half a spacing from that point along its normal n*, and the
-    /// fictitious point is of the wetting fluid on the wetting fluid's side of the line through
-    /// it normal to n*, of the other fluid on the other side. Fictitious points with no such
-    /// point in reach carry no colour. `normals` are the corrected normals n* (those of the last
-    /// evaluation), `reliable[i]` whether point i has a reliable normal.
+    /// prescribed angle. Each fictitious point takes the reliable interface point beside it
+    /// with the largest blend f_w (the first layer first), the nearest among equal ones; the
+    /// interface lies half a spacing from that point along its normal n*, and the fictitious
+    /// point is of the wetting fluid on the wetting fluid's side of the line through it normal
+    /// to n*, of the other fluid on the other side. Fictitious points with no such point in
+    /// reach carry no colour. `normals` are the corrected normals n* (those of the last
+    /// evaluation), `reliable[i]` whether point i has a reliable normal (Eq. 73).
     pub fn colour_walls(
-        &self,
+        &mut self,
         points: &MaterialPoints,
         neighbours: &NeighbourList,
         normals: &[Vec2],
@@ -198,7 +202,9 @@ impl TripleLine {
         colour.clear();
         colour.resize(rows, NO_COLOUR);
         let walls = &self.walls;
-        let mut best = vec![(0.0_f64, f64::INFINITY, usize::MAX); rows];
+        let best = &mut self.colour_source;
+        best.clear();
+        best.resize(rows, (0.0, f64::INFINITY, usize::MAX));
         for i in (0..n).filter(|&i| self.blend[i] > 0.0 && reliable(i) && normals[i] != Vec2::zeros()) {
             let xi = points.position[i];
             for j in neighbours.of(i).iter().map(|&j| j as usize) {
@@ -212,7 +218,7 @@ impl TripleLine {
                 }
             }
         }
-        for (r, &(_, _, i)) in best.iter().enumerate() {
+        for (r, &(_, _, i)) in self.colour_source.iter().enumerate() {
             if i == usize::MAX {
                 continue;
             }

@@ -138,13 +138,13 @@ impl SurfaceState {
             if triple_line.colours_walls() {
                 // from the last evaluation's corrected normals and reliable flags; none at the
                 // first
-                let reliable = &self.interface.reliable;
-                let band = |i: usize| reliable.len() == n && reliable[i];
+                let last = &self.interface.reliable;
+                let reliable = |i: usize| last.len() == n && last[i];
                 triple_line.colour_walls(
                     input.points,
                     input.neighbours,
                     &self.normals,
-                    band,
+                    reliable,
                     &mut self.wall_colour,
                 );
             }
