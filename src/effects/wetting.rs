@@ -48,6 +48,30 @@
 //! without (test `the_prescribed_angle_holds_at_the_wall_plane`). The first evaluation, which
 //! has no curvature yet, prescribes theta.
 //!
+//! The cap continued through the point (not in the paper): the angle at a point's own height
+//! is the cap's normal there only for a point on the interface. Band points sit up to two
+//! spacings off it, and beside a wall at 150° the liquid under the overhang (its interface a
+//! spacing or more below it) and at 30° the gas over the liquid wedge then took normals up to
+//! 23° and 14° off the cap's (stop 22's form, on §6.2's caps at dx = 1.25e-3). So the
+//! contact line is located first: a contact crossing is the midpoint m of a first-layer pair
+//! (height under one spacing) of a wetting point a and a point b of another fluid that are
+//! each other's nearest first-layer member of the other kind along the wall (|xi_ab . n_sf|
+//! under half a spacing), and the cap's liquid-oriented normal there is
+//! n_m = n_sf cos theta_m + t sin theta_m at m's height, t the wall tangent from a to b. A
+//! band point with a crossing in its family (its own or a member's; the nearest) takes the
+//! normal of the circle of curvature kappa through m with normal n_m, continued through the
+//! point itself,
+//!
+//!   n_cor,i = s (n_m + kappa (x_i - m)) / |n_m + kappa (x_i - m)|,
+//!
+//! the radial direction of that circle at x_i (exact for a circular cap, any sign of kappa,
+//! and the tangent line's normal for kappa = 0), with f_w = 1 wherever f_w > 0: it is the
+//! cap's own normal away from the wall too, so there is nothing to blend it out of. The first
+//! two layers of §6.2's caps then follow the cap within 3.2° (150°), 0.6° (30°) and 2.3° (90°)
+//! (test `the_cap_continued_from_the_crossing_holds_beside_the_wall`). A point with no crossing
+//! in reach (an interface near a wall it does not touch) keeps the angle at its own height,
+//! blended by Eq. 71.
+//!
 //! This is applied to interface points (non-zero colour gradient) with a wall normal; elsewhere
 //! n* = n. The curvature and the normal force then use n* (`surface_tension.rs`), which drives
 //! the contact line towards theta.
@@ -95,8 +119,9 @@ pub const TERMS: &[Term] = &[
     Term {
         effect: EFFECT,
         name: "prescribed normal n_sf cos theta_h + n_t sin theta_h (liquid orientation; \
-               cos theta_h = cos theta + h kappa at height h above the wall), blended with the \
-               computed one by f_w = 1 - d_w / 2dx",
+               cos theta_h = cos theta + h kappa at height h above the wall), continued from \
+               the first layer's contact crossing through each band point on the circle of \
+               curvature kappa, else blended with the computed one by f_w = 1 - d_w / 2dx",
         equation: "Eqs. 65, 69-71",
     },
 ];
@@ -138,6 +163,9 @@ pub struct TripleLine {
     /// Per fictitious point, the (blend, squared distance, index) of the interface point its
     /// wall colour comes from (buffer of `colour_walls`; index `usize::MAX` for none).
     colour_source: Vec<(f64, f64, usize)>,
+    /// Per fluid point, its contact crossing on the first layer (see `find_crossings`): the
+    /// bond to the crossing and the cap's liquid-oriented normal there.
+    crossing: Vec<Option<(Vec2, Vec2)>>,
 }
 
 /// The curvature of the last evaluation, which the height correction of the prescribed angle
@@ -171,6 +199,7 @@ impl TripleLine {
             piece_sums: Vec::new(),
             colour_mode: wetting.wall_colour,
             colour_source: Vec::new(),
+            crossing: Vec::new(),
         }
     }
 
@@ -365,43 +394,121 @@ impl TripleLine {
         }
     }
 
-    /// n* (Eq. 70) of the interface points near listed walls, in place; `phase` of the fluid
-    /// points, `band[i]` whether point i has a non-zero colour gradient. With `last` (the
-    /// curvature of the previous evaluation) the angle is prescribed at the wall plane: a
-    /// point at height h gets the angle of the interface continued to it with the cap's
-    /// curvature, cos theta_h = cos theta + h kappa (see the module notes).
+    /// The liquid-oriented normal the cap has at height `height` on the wall of normal `wall`,
+    /// turned along `tangent` (liquid to gas): n_sf cos theta_h + t sin theta_h with cos theta_h
+    /// = cos theta + h kappa (theta itself without a curvature).
+    fn wall_plane_normal(&self, wall: Vec2, tangent: Vec2, height: f64, kappa: Option<f64>) -> Vec2 {
+        let (cos, sin) = match kappa {
+            Some(kappa) => {
+                let cos = (self.cos + height * kappa).clamp(-1.0, 1.0);
+                (cos, (1.0 - cos * cos).sqrt())
+            }
+            None => (self.cos, self.sin),
+        };
+        wall * cos + tangent * sin
+    }
+
+    /// The contact crossings of the first layer, into `crossing`: for each first-layer point
+    /// a of the wetting fluid (height under one spacing) whose nearest first-layer member b of
+    /// another fluid lies along the wall (|xi_ab . n_sf| under half a spacing), the bond
+    /// from a to the midpoint m of ab and the liquid-oriented normal the cap has at m.
+    fn find_crossings(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
+        let n = points.n_fluid;
+        let spacing = points.spacing;
+        let mut crossing = std::mem::take(&mut self.crossing);
+        let this = &*self;
+        let first_layer =
+            |i: usize| i < n && this.wall_normal[i] != Vec2::zeros() && this.height[i] < spacing;
+        crossing.clear();
+        crossing.resize(n, None);
+        crossing.par_iter_mut().enumerate().for_each(|(a, crossing)| {
+            if !first_layer(a) || points.phase[a] != this.liquid {
+                return;
+            }
+            let wall = this.wall_normal[a];
+            // the nearest first-layer member along the wall of the other kind than `from`'s
+            let nearest = |from: usize| {
+                let x = points.position[from];
+                let wetting = points.phase[from] == this.liquid;
+                neighbours
+                    .of(from)
+                    .iter()
+                    .map(|&b| b as usize)
+                    .filter(|&b| first_layer(b) && (points.phase[b] == this.liquid) != wetting)
+                    .map(|b| (b, points.periodicity.bond(x, points.position[b])))
+                    .filter(|(_, bond)| bond.dot(&this.wall_normal[from]).abs() < 0.5 * spacing)
+                    .min_by(|x, y| x.1.norm_squared().total_cmp(&y.1.norm_squared()))
+            };
+            let pair = nearest(a).filter(|&(b, _)| nearest(b).map(|(c, _)| c) == Some(a));
+            if let Some((b, bond)) = pair {
+                let along = bond - wall * bond.dot(&wall);
+                let size = along.norm();
+                if size > 0.0 {
+                    let height = 0.5 * (this.height[a] + this.height[b]);
+                    let kappa = this.cap_curvature.get(a).copied();
+                    let normal = this.wall_plane_normal(wall, along / size, height, kappa);
+                    *crossing = Some((bond * 0.5, normal));
+                }
+            }
+        });
+        self.crossing = crossing;
+    }
+
+    /// n* (Eq. 70) of the interface points near listed walls, in place; `band[i]` whether
+    /// point i has a non-zero colour gradient. A point with a contact crossing in its family
+    /// (its own or a member's, the nearest) gets the normal of the cap continued from that
+    /// crossing through the point, the circle of the cap's curvature kappa:
+    /// n_cor = s (n_m + kappa (x_i - m)) / |...|, n_m the cap's normal at the crossing m (at
+    /// the wall plane's angle); a point with none the angle at its own height. With `last`
+    /// (the curvature of the previous evaluation) the angle is prescribed at the wall plane:
+    /// cos theta_h = cos theta + h kappa at height h (see the module notes); without it theta
+    /// and kappa = 0.
     pub fn correct(
         &mut self,
+        points: &MaterialPoints,
         neighbours: &NeighbourList,
-        phase: &[u8],
         band: impl Fn(usize) -> bool + Sync,
         last: Option<&LastCurvature>,
         normals: &mut [Vec2],
     ) {
+        let phase = &points.phase;
         match last {
             Some(last) => self.cap_curvatures(neighbours, phase, &band, last),
             None => self.cap_curvature.clear(),
         }
+        self.find_crossings(points, neighbours);
         let this = &*self;
         normals.par_iter_mut().enumerate().for_each(|(i, normal)| {
             let blend = this.blend[i];
             if blend == 0.0 || !band(i) {
                 return;
             }
-            let (cos, sin) = match this.cap_curvature.get(i) {
-                Some(&kappa) => {
-                    let cos = (this.cos + this.height[i] * kappa).clamp(-1.0, 1.0);
-                    (cos, (1.0 - cos * cos).sqrt())
-                }
-                None => (this.cos, this.sin),
-            };
-            let wall = this.wall_normal[i];
+            let kappa = this.cap_curvature.get(i).copied();
+            let xi = points.position[i];
+            let continued = std::iter::once(i)
+                .chain(neighbours.of(i).iter().map(|&j| j as usize))
+                .filter_map(|a| {
+                    let (half, normal) = this.crossing.get(a).copied().flatten()?;
+                    let from_m = points.periodicity.bond(points.position[a], xi) - half;
+                    Some((from_m, normal))
+                })
+                .min_by(|x, y| x.0.norm_squared().total_cmp(&y.0.norm_squared()))
+                .map(|(from_m, normal)| normal + from_m * kappa.unwrap_or(0.0))
+                .filter(|normal| normal.norm() > 0.5);
             let s = if phase[i] == this.liquid { 1.0 } else { -1.0 };
-            let liquid = *normal * s;
-            let along = liquid - wall * liquid.dot(&wall);
-            let size = along.norm();
-            let tangent = if size < 1e-12 { liquid } else { along / size };
-            let prescribed = (wall * cos + tangent * sin) * s;
+            let liquid = match continued {
+                Some(normal) => normal.normalize(),
+                None => {
+                    let wall = this.wall_normal[i];
+                    let liquid = *normal * s;
+                    let along = liquid - wall * liquid.dot(&wall);
+                    let size = along.norm();
+                    let tangent = if size < 1e-12 { liquid } else { along / size };
+                    this.wall_plane_normal(wall, tangent, this.height[i], kappa)
+                }
+            };
+            let prescribed = liquid * s;
+            let blend = if continued.is_some() { 1.0 } else { blend };
             let blended = prescribed * blend + *normal * (1.0 - blend);
             let size = blended.norm();
             if size > 0.0 {

@@ -174,8 +174,8 @@ impl SurfaceState {
                 beside_wall: &interface.beside_wall,
             });
             triple_line.correct(
+                input.points,
                 input.neighbours,
-                &input.points.phase,
                 |i| interface.plain[i] != Vec2::zeros(),
                 last.as_ref(),
                 &mut self.normals,
