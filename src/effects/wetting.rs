@@ -48,11 +48,12 @@
 //! without (test `the_prescribed_angle_holds_at_the_wall_plane`). The first evaluation, which
 //! has no curvature yet, prescribes theta.
 //!
-//! The cap continued through the point (not in the paper): the angle at a point's own height
+//! The cap continued through the point (`prescribed_normal = "continued-cap"`, not in the
+//! paper; the default `"own-height"` is the form above): the angle at a point's own height
 //! is the cap's normal there only for a point on the interface. Band points sit up to two
 //! spacings off it, and beside a wall at 150° the liquid under the overhang (its interface a
 //! spacing or more below it) and at 30° the gas over the liquid wedge then took normals up to
-//! 23° and 14° off the cap's (stop 22's form, on §6.2's caps at dx = 1.25e-3). So the
+//! 23° and 11° off the cap's (stop 22's form, on §6.2's caps at dx = 1.25e-3). So the
 //! contact line is located first: a contact crossing is the midpoint m of a first-layer pair
 //! (height under one spacing) of a wetting point a and a point b of another fluid that are
 //! each other's nearest first-layer member of the other kind along the wall (|xi_ab . n_sf|
@@ -70,7 +71,9 @@
 //! two layers of §6.2's caps then follow the cap within 3.2° (150°), 0.6° (30°) and 2.3° (90°)
 //! (test `the_cap_continued_from_the_crossing_holds_beside_the_wall`). A point with no crossing
 //! in reach (an interface near a wall it does not touch) keeps the angle at its own height,
-//! blended by Eq. 71.
+//! blended by Eq. 71. On the §6.3 rectangles at dx = 1e-3 it moves the 150° equilibrium from
+//! 139.5° to 146.3°, but the drops swing wider (60°: 41–78°, against 46–67°, with no fitted
+//! equilibrium in 1 s), so it is not the default (`docs/wetting_log.md`, stop 25).
 //!
 //! This is applied to interface points (non-zero colour gradient) with a wall normal; elsewhere
 //! n* = n. The curvature and the normal force then use n* (`surface_tension.rs`), which drives
@@ -98,7 +101,7 @@ use super::Term;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::{MaterialPoints, WallPlacement};
-use crate::scene::{WallColour, WallSide, Wetting};
+use crate::scene::{PrescribedNormal, WallColour, WallSide, Wetting};
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -160,6 +163,7 @@ pub struct TripleLine {
     piece: Vec<usize>,
     piece_sums: Vec<[(f64, f64); 2]>,
     colour_mode: WallColour,
+    prescription: PrescribedNormal,
     /// Per fictitious point, the (blend, squared distance, index) of the interface point its
     /// wall colour comes from (buffer of `colour_walls`; index `usize::MAX` for none).
     colour_source: Vec<(f64, f64, usize)>,
@@ -198,6 +202,7 @@ impl TripleLine {
             piece: Vec::new(),
             piece_sums: Vec::new(),
             colour_mode: wetting.wall_colour,
+            prescription: wetting.prescribed_normal,
             colour_source: Vec::new(),
             crossing: Vec::new(),
         }
@@ -455,11 +460,13 @@ impl TripleLine {
     }
 
     /// n* (Eq. 70) of the interface points near listed walls, in place; `band[i]` whether
-    /// point i has a non-zero colour gradient. A point with a contact crossing in its family
-    /// (its own or a member's, the nearest) gets the normal of the cap continued from that
+    /// point i has a non-zero colour gradient. With `prescribed_normal = "continued-cap"` a
+    /// point with a contact crossing in its family (its own or a member's, the nearest) gets
+    /// the normal of the cap continued from that
     /// crossing through the point, the circle of the cap's curvature kappa:
     /// n_cor = s (n_m + kappa (x_i - m)) / |...|, n_m the cap's normal at the crossing m (at
-    /// the wall plane's angle); a point with none the angle at its own height. With `last`
+    /// the wall plane's angle); other points (all with the default `"own-height"`) the angle
+    /// at their own height, blended by Eq. 71. With `last`
     /// (the curvature of the previous evaluation) the angle is prescribed at the wall plane:
     /// cos theta_h = cos theta + h kappa at height h (see the module notes); without it theta
     /// and kappa = 0.
@@ -476,7 +483,11 @@ impl TripleLine {
             Some(last) => self.cap_curvatures(neighbours, phase, &band, last),
             None => self.cap_curvature.clear(),
         }
-        self.find_crossings(points, neighbours);
+        if self.prescription == PrescribedNormal::ContinuedCap {
+            self.find_crossings(points, neighbours);
+        } else {
+            self.crossing.clear();
+        }
         let this = &*self;
         normals.par_iter_mut().enumerate().for_each(|(i, normal)| {
             let blend = this.blend[i];

@@ -45,7 +45,9 @@
 //!                              # reference_temperature (both or neither)
 //! [effects.marangoni]          # no keys
 //! [effects.wetting]            # contact_angle, fluid (required); walls (default all four);
-//!                              # wall_colour = "none" (default) | "contact-angle"
+//!                              # wall_colour = "none" (default) | "contact-angle";
+//!                              # prescribed_normal = "own-height" (default) |
+//!                              # "continued-cap"
 //! [numerics]
 //! time_step = 1.0e-5           # optional fixed dt
 //! cfl = 0.25                   # default 0.25
@@ -243,6 +245,7 @@ pub struct RawWetting {
     pub fluid: String,
     pub walls: Option<Vec<String>>,
     pub wall_colour: Option<String>,
+    pub prescribed_normal: Option<String>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -284,11 +284,22 @@ fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid], domain: &Domain) -> Re
             ("contact-angle", WallColour::ContactAngle),
         ],
     )?;
+    let prescribed_normal = ctx.choice(
+        "effects.wetting.prescribed_normal",
+        "prescribed normal",
+        raw.prescribed_normal.as_deref(),
+        PrescribedNormal::OwnHeight,
+        &[
+            ("own-height", PrescribedNormal::OwnHeight),
+            ("continued-cap", PrescribedNormal::ContinuedCap),
+        ],
+    )?;
     Ok(Wetting {
         contact_angle,
         fluid,
         walls,
         wall_colour,
+        prescribed_normal,
     })
 }
 

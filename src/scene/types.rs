@@ -343,6 +343,18 @@ pub struct Wetting {
     pub walls: Vec<WallSide>,
     /// The colour the fictitious points of those walls carry.
     pub wall_colour: WallColour,
+    /// Where the prescribed normal of a band point beside those walls comes from.
+    pub prescribed_normal: PrescribedNormal,
+}
+
+/// The prescribed normal of the band points beside a wetting wall (`effects/wetting.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PrescribedNormal {
+    /// The angle at the point's own height above the wall, blended out by Eq. 71 (default).
+    OwnHeight,
+    /// The cap continued from the first layer's contact crossing through the point, over the
+    /// whole transition.
+    ContinuedCap,
 }
 
 /// The colour of the fictitious points at wetting walls (`effects/wetting.rs`).

@@ -233,6 +233,13 @@ fn effects(out: &mut Out, scene: &Scene) {
                 WallColour::ContactAngle => "contact-angle",
             }),
         );
+        out.kv(
+            "prescribed_normal",
+            string(match wetting.prescribed_normal {
+                PrescribedNormal::OwnHeight => "own-height",
+                PrescribedNormal::ContinuedCap => "continued-cap",
+            }),
+        );
     }
 }
 

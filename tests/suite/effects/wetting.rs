@@ -451,8 +451,9 @@ fn coloured_walls_carry_the_laplace_jump() {
 /// The largest deviation in degrees of the corrected normals (Eq. 70) from the exact cap normal
 /// over the band points of the first two layers within 4 dx of a contact point, for a cap of
 /// contact angle `theta` and radius `radius` on the bottom wall of the §6.2 box (dx =
-/// 1.25e-3), after one step of 1e-9 s (so that the correction has a curvature to read).
-fn band_deviation_beside_the_wall((theta, radius): (f64, f64)) -> f64 {
+/// 1.25e-3), after one step of 1e-9 s (so that the correction has a curvature to read), with
+/// `prescribed_normal` set to `mode`.
+fn band_deviation_beside_the_wall((theta, radius): (f64, f64), mode: &str) -> f64 {
     let centre = Vec2::new(0.05, -radius * theta.to_radians().cos());
     let text = std::fs::read_to_string(repo().join("cases/triple_line_90.toml"))
         .unwrap()
@@ -460,7 +461,10 @@ fn band_deviation_beside_the_wall((theta, radius): (f64, f64)) -> f64 {
             "center = [0.05, -7.65404e-19], radius = 0.0125",
             &format!("center = [0.05, {}], radius = {radius}", centre.y),
         )
-        .replace("contact_angle = 90.0", &format!("contact_angle = {theta}"));
+        .replace(
+            "contact_angle = 90.0",
+            &format!("contact_angle = {theta}\nprescribed_normal = \"{mode}\""),
+        );
     let mut sim = Simulation::new(scene(&text)).unwrap();
     sim.step(1e-9).unwrap();
     sim.refresh_outputs();
@@ -483,20 +487,26 @@ fn band_deviation_beside_the_wall((theta, radius): (f64, f64)) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Every band point beside the wall near a contact line takes the normal of the cap continued
-/// from the first layer's crossing through the point (`effects/wetting.rs`), so the corrected
-/// normals of the first two layers follow the cap within 3.5°. Measured: 150° 3.15°, 30°
-/// 0.64°, 90° 2.30°; with the angle at each point's own height, blended into the second layer
-/// (stop 22's form), 23.1°, 13.7° and 3.4°: the liquid under a 150° overhang and the gas over
-/// a 30° wedge took the contact line's normal a spacing or more from the interface beside them.
+/// With `prescribed_normal = "continued-cap"` every band point beside the wall near a contact
+/// line takes the normal of the cap continued from the first layer's crossing through the
+/// point (`effects/wetting.rs`), so the corrected normals of the first two layers follow the
+/// cap within 3.5°; with the default (the angle at each point's own height, blended into the
+/// second layer) the liquid under a 150° overhang and the gas over a 30° wedge take the
+/// contact line's normal a spacing or more from the interface beside them, more than 10° off.
+/// Measured: continued 3.15° (150°), 0.64° (30°), 2.30° (90°); own height 23.1°, 11.4°, 3.4°.
 #[test]
 fn the_cap_continued_from_the_crossing_holds_beside_the_wall() {
     for shape in [OBTUSE, (30.0, 0.052), (90.0, 0.0125)] {
-        let worst = band_deviation_beside_the_wall(shape);
+        let continued = band_deviation_beside_the_wall(shape, "continued-cap");
+        let own = band_deviation_beside_the_wall(shape, "own-height");
         println!(
-            "{} deg cap: corrected normals of the first two layers off by {worst:.2} deg",
+            "{} deg cap: corrected normals of the first two layers off by {continued:.2} deg \
+             continued, {own:.2} deg at their own height",
             shape.0
         );
-        assert!(worst < 3.5, "{} deg: {worst} deg", shape.0);
+        assert!(continued < 3.5, "{} deg: {continued} deg", shape.0);
+        if shape.0 != 90.0 {
+            assert!(own > 10.0, "{} deg: {own} deg at the own height", shape.0);
+        }
     }
 }
