@@ -44,10 +44,11 @@ fn static_drop(label: &str, sets: &[&str], gamma: f64, rho_outer: f64, capillary
 /// `effects/flow.rs` (delta-SPH, at its usual delta = 0.1): without it the run fails at
 /// t = 41 s (10.4 t_c) with a 50 % density deviation, heavy points entering the drop along the
 /// lattice axes from t = 24 s after the largest speed has grown exponentially from t = 12 s.
-/// With it (measured by this test, 20 t_c = 79 s, 183 194 steps, sampled every t_c / 10):
-/// kinetic energy peak 1.39e-3 J/m, 3.18e-7 J/m over the last quarter, max |rho/rho0 - 1|
-/// 1.23 %, no point outside, mass error 0; `pddo run` of the same scene (outputs every 1 s):
-/// largest speed 1.1e-4 to 1.8e-4 m/s after t = 8 s.
+/// With it (measured by this test, 2026-12-19: 12 t_c = 47.4 s, 109 917 steps, sampled every
+/// t_c / 10): kinetic energy peak 1.92e-3 J/m, 1.78e-7 J/m over the last quarter, max
+/// |rho/rho0 - 1| 1.46 %, no point outside, mass error 0. 12 t_c, not 20 (the figure until
+/// stop 24), to keep the CI's stability binary short: the failure without the diffusion comes
+/// at 10.4 t_c, so the shorter run still tells the two apart.
 #[test]
 fn density_ratio_1000_with_surface_tension() {
     static_drop(
@@ -60,7 +61,7 @@ fn density_ratio_1000_with_surface_tension() {
         ],
         1.0,
         1000.0,
-        20.0,
+        12.0,
     );
 }
 
