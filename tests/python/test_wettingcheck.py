@@ -195,3 +195,29 @@ def test_sessile_drop_90_at_50_cells_meets_the_issue_figures(sessile_90_at_50_ce
     -1.19 %. Over 0.5 s (stop 22) interFoam's last quarter gave 95.25 deg, +5.15 deg."""
     (res,) = sessile_90_at_50_cells[1]["resolutions"]
     assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res
+
+
+def test_viscous_sessile_drop_60_of_both_solvers_at_50_cells(tmp_path):
+    """wetting_60 with a liquid 16 000 times more viscous (0.5 Pa s: Ohnesorge number
+    mu / sqrt(rho gamma R) about 0.6, so that the drop creeps to its cap instead of sloshing;
+    the equilibrium shape of spec §6.3 does not depend on the viscosity) at 50 x 25 cells to
+    1.5 s, with pddo's settings at this spacing (as above). With the scene's own liquid
+    interFoam's 60 deg drop sloshes over 22-103 deg for 3 s (period about 0.75 s) and has no
+    equilibrium to compare. Measured: interFoam 57.36 deg (the fit, an exponential approach,
+    RMS 0.12 deg; 57.24 at 1.5 s), pddo 59.69 deg (the last quarter: its series creeps back
+    up from 57.3 deg at 0.5 s); difference -2.33 deg, cap height -3.25 %, within the issue's
+    3 deg and 5 %."""
+    out = tmp_path / "report"
+    sets = SLIP + ["numerics.density_variation=0.01", "run.end_time=1.5", "fluids.liquid.viscosity=0.5"]
+    run = crosscheck(
+        "openfoam", str(REPO / "cases/wetting_60.toml"), "--cells=50", *[f"--set={s}" for s in sets], f"--out={out}"
+    )
+    (res,) = json.loads((out / "report.json").read_text())["resolutions"]
+    assert run.returncode == 0, run.stdout + run.stderr
+    foam = res["openfoam"]
+    t, angle = np.array(foam["series"]["time"]), np.array(foam["series"]["angle_deg"])
+    # interFoam's drop creeps: no swing back above its value 0.5 s before the end
+    late = angle[t >= 1.0]
+    assert np.all(np.diff(late) <= 1e-6), late
+    assert foam["equilibrium_fit"]["angle_deg"]["method"] == "fit"
+    assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res
