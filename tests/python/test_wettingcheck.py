@@ -216,7 +216,7 @@ def test_viscous_sessile_drop_60_of_both_solvers_at_50_cells(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     foam = res["openfoam"]
     t, angle = np.array(foam["series"]["time"]), np.array(foam["series"]["angle_deg"])
-    # interFoam's drop creeps: no swing back above its value 0.5 s before the end
+    # interFoam's drop creeps: its angle does not rise again over the last 0.5 s
     late = angle[t >= 1.0]
     assert np.all(np.diff(late) <= 1e-6), late
     assert foam["equilibrium_fit"]["angle_deg"]["method"] == "fit"
