@@ -1,10 +1,13 @@
 """The sessile-drop cross-check of pddo and interFoam (issue 6, spec §6.3; `pddo.wettingcheck`):
 the circle fit and the angle / height / width formulas of src/contact_angle.rs on exact arcs, the
-analytic cap of spec §6.3, the input errors, and one short run of both solvers through
-`pddo crosscheck openfoam` (which routes wetting scenes to `pddo.wettingcheck`)."""
+analytic cap of spec §6.3, the input errors, short runs of both solvers through
+`pddo crosscheck openfoam` (which routes wetting scenes to `pddo.wettingcheck`), and pddo's
+150 deg drop with equal densities."""
 
 import json
 import math
+import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -13,6 +16,8 @@ from test_openfoam import REPO, crosscheck
 import pddo
 from pddo import wettingcheck
 from pddo.wettingcheck import circular_cap, fit_circle, measure, resting_wall
+
+PDDO_BIN = os.environ.get("PDDO_BIN", str(REPO / "target/release/pddo"))
 
 # the settings under which pddo runs the spec §6.3 drops at dx = 2e-3 (Navier slip on the bottom)
 SLIP = ["numerics.shifting=0.1", "walls.bottom.velocity={ slip_length = 2e-3 }", 'numerics.shifting_speed="family"']
@@ -221,3 +226,31 @@ def test_viscous_sessile_drop_60_of_both_solvers_at_50_cells(tmp_path):
     assert np.all(np.diff(late) <= 1e-6), late
     assert foam["equilibrium_fit"]["angle_deg"]["method"] == "fit"
     assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res
+
+
+def test_obtuse_drop_reaches_150_deg_when_the_phases_have_equal_densities(tmp_path):
+    """The wetting prescription itself, apart from the density ratio: cases/wetting_150.toml at
+    dx = 1e-3 with the gas as dense as the liquid (1000 kg/m^3) and both fluids at 0.5 Pa s (the
+    drop creeps to its cap; spec §6.3's equilibrium shape depends on neither density nor
+    viscosity), 2 s. Measured (stop 27): 148.60 deg (the fit, an exponential approach), cap
+    height 17.91 mm against the cap's 18.07 (-0.87 %), base width 10.07 mm against 9.68
+    (+4.1 %, within half a spacing), 167 s at 1 thread. At the scene's 1000 : 1.2 the same
+    method gives 144.9 deg with the viscous liquid (docs/wetting_log.md, stop 27: the exact
+    150 deg cap released at rest keeps 152.4 deg at equal densities, spreads to 138.5 deg at
+    1000 : 1.2)."""
+    out = tmp_path / "run"
+    sets = ["fluids.gas.density=1000.0", "fluids.gas.viscosity=0.5", "fluids.liquid.viscosity=0.5", "run.end_time=2.0"]
+    run = subprocess.run(
+        [str(PDDO_BIN), "run", str(REPO / "cases/wetting_150.toml"), f"--out={out}", "--threads=1", "--quiet",
+         *[a for s in sets for a in ("--set", s)]],
+        capture_output=True, text=True, timeout=900,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    series = json.loads((out / "summary.json").read_text())["series"]
+    t = np.array(series["time"])
+    cap = circular_cap(22 * 13 * DX * DX, 150.0)
+    angle = pddo.equilibrium(t, np.array(series["contact_angle_deg"]["liquid"], dtype=float))
+    height = pddo.equilibrium(t, np.array(series["cap_height"]["liquid"], dtype=float))
+    assert angle["method"] == "fit", angle
+    assert abs(angle["value"] - 150.0) < 3.0, angle
+    assert abs(height["value"] / cap["cap_height"] - 1) < 0.03, (height, cap)
