@@ -6,18 +6,15 @@ analytic cap of spec §6.3, the input errors, short runs of both solvers through
 
 import json
 import math
-import os
 import subprocess
 
 import numpy as np
 import pytest
-from test_openfoam import REPO, crosscheck
+from test_openfoam import PDDO_BIN, REPO, crosscheck
 
 import pddo
 from pddo import wettingcheck
 from pddo.wettingcheck import circular_cap, fit_circle, measure, resting_wall
-
-PDDO_BIN = os.environ.get("PDDO_BIN", str(REPO / "target/release/pddo"))
 
 # the settings under which pddo runs the spec §6.3 drops at dx = 2e-3 (Navier slip on the bottom)
 SLIP = ["numerics.shifting=0.1", "walls.bottom.velocity={ slip_length = 2e-3 }", 'numerics.shifting_speed="family"']
@@ -234,7 +231,7 @@ def test_obtuse_drop_reaches_150_deg_when_the_phases_have_equal_densities(tmp_pa
     drop creeps to its cap; spec §6.3's equilibrium shape depends on neither density nor
     viscosity), 2 s. Measured (stop 27): 148.60 deg (the fit, an exponential approach), cap
     height 17.91 mm against the cap's 18.07 (-0.87 %), base width 10.07 mm against 9.68
-    (+4.1 %, within half a spacing), 167 s at 1 thread. At the scene's 1000 : 1.2 the same
+    (+4.1 %, within half a spacing), 105-167 s at 1 thread. At the scene's 1000 : 1.2 the same
     method gives 144.9 deg with the viscous liquid (docs/wetting_log.md, stop 27: the exact
     150 deg cap released at rest keeps 152.4 deg at equal densities, spreads to 138.5 deg at
     1000 : 1.2)."""
