@@ -369,6 +369,10 @@ pub struct Interface {
     /// The curvature the normal force carries: kappa** itself, or carried along the normal
     /// to the interface, kappa** / max(1 - kappa** d, 1/2) (see the module comment).
     pub force_curvature: Vec<f64>,
+    /// d: the distance along the point's normal to the interface (`band_offset`), where the
+    /// curvature is non-zero; 0 elsewhere. The wetting correction places the band's jump with
+    /// it (`effects/wetting.rs`).
+    pub offset: Vec<f64>,
 }
 
 impl Interface {
@@ -422,19 +426,24 @@ impl Interface {
         assert_eq!(normals.len(), n, "one normal per fluid point");
         self.curvature.resize(n, 0.0);
         self.force_curvature.resize(n, 0.0);
+        self.offset.resize(n, 0.0);
         let reliable = &self.reliable;
-        (&mut self.curvature, &mut self.force_curvature)
+        (&mut self.curvature, &mut self.force_curvature, &mut self.offset)
             .into_par_iter()
             .enumerate()
-            .for_each(|(i, (kappa, carried))| {
+            .for_each(|(i, (kappa, carried, offset))| {
                 *kappa = if reliable[i] {
                     input.curvature(i, reliable, normals)
                 } else {
                     0.0
                 };
+                *offset = if *kappa != 0.0 {
+                    input.band_offset(i, normals[i])
+                } else {
+                    0.0
+                };
                 *carried = if *kappa != 0.0 && input.force_curvature == ForceCurvature::Interface {
-                    let d = input.band_offset(i, normals[i]);
-                    *kappa / (1.0 - *kappa * d).max(MIN_OFFSET_FACTOR)
+                    *kappa / (1.0 - *kappa * *offset).max(MIN_OFFSET_FACTOR)
                 } else {
                     *kappa
                 };

@@ -48,6 +48,28 @@
 //! without (test `the_prescribed_angle_holds_at_the_wall_plane`). The first evaluation, which
 //! has no curvature yet, prescribes theta.
 //!
+//! The band's jump (not in the paper): the force-balanced pressure sum puts the Laplace jump
+//! where the force acts, and with the density-weighted colour (Eq. 62) at a large density
+//! ratio that is the heavy side's half of the band, whose delta-weighted centre lies d_b =
+//! 0.79 dx inside the interface on a lattice. The contact angle then holds on that parallel
+//! curve, not on the interface, and a parallel curve of a cap meets the wall at another angle:
+//! with the cap's centre fixed, cos theta_jump = cos theta R / (R - d_b), so a 150° cap of R/dx
+//! 9.7 whose jump curve meets the wall at 150° meets it itself at 142.7°. Measured on spec
+//! §6.3's 150° drop (dx 1e-3, liquid 0.5 Pa s, gas 10 kg/m^3, 1 s): prescribing 150° gives
+//! 142.5°, prescribing the 160.6° the relation asks for gives 149.3-150.0°; at equal densities,
+//! where the band is centred, 150° gives 148.6°. So the angle at height h is prescribed on the
+//! circle of the jump, concentric with the cap: with kappa the wetting fluid's band curvature
+//! (above), d_l the delta-weighted mean distance of its band points inside the interface and
+//! d_b that of the whole band (both fluids' points, signed, positive inside the wetting fluid;
+//! `Interface::offset`), per piece of the band, the cap's radius is R = 1 / kappa + d_l and
+//!
+//!   cos theta_h = (h kappa + (1 + kappa d_l) cos theta) / (1 + kappa (d_l - d_b)),
+//!
+//! which is cos theta + h / R for a centred band (d_b = 0, the plain colour) and cos theta
+//! itself for a flat interface; at 90° only the h term changes (h / (R - d_b) for h kappa).
+//! Test `the_weighted_band_takes_the_angle_on_its_jump`. The continued cap below prescribes
+//! the interface's own circle and does not use the offsets.
+//!
 //! The cap continued through the point (`prescribed_normal = "continued-cap"`, not in the
 //! paper; the default `"own-height"` is the form above): the angle at a point's own height
 //! is the cap's normal there only for a point on the interface. Band points sit up to two
@@ -96,7 +118,7 @@
 //! balanced beside the wall (test `coloured_walls_carry_the_laplace_jump`). Fictitious points
 //! with no reliable interface point in reach carry none.
 
-use super::surface_tension::RELIABLE_FRACTION;
+use super::surface_tension::{MIN_OFFSET_FACTOR, RELIABLE_FRACTION};
 use super::Term;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
@@ -122,7 +144,8 @@ pub const TERMS: &[Term] = &[
     Term {
         effect: EFFECT,
         name: "prescribed normal n_sf cos theta_h + n_t sin theta_h (liquid orientation; \
-               cos theta_h = cos theta + h kappa at height h above the wall), continued from \
+               theta_h the angle at height h above the wall on the circle of the band's jump, \
+               cos theta_h = (h kappa + (1 + kappa d_l) cos theta) / (1 + kappa (d_l - d_b))), continued from \
                the first layer's contact crossing through each band point on the circle of \
                curvature kappa, else blended with the computed one by f_w = 1 - d_w / 2dx",
         equation: "Eqs. 65, 69-71",
@@ -157,11 +180,11 @@ pub struct TripleLine {
     /// Height h of the point above the wall plane, half a spacing beyond the nearest
     /// fictitious point (zero where there is no wall normal).
     height: Vec<f64>,
-    /// The cap curvature the height correction uses (empty without a last curvature).
-    cap_curvature: Vec<f64>,
+    /// The cap the height correction uses, per fluid point (empty without a last curvature).
+    cap: Vec<CapShape>,
     /// Union-find parents of the band's pieces, and each piece's sums (buffers).
     piece: Vec<usize>,
-    piece_sums: Vec<[(f64, f64); 2]>,
+    piece_sums: Vec<[PieceSums; 2]>,
     colour_mode: WallColour,
     prescription: PrescribedNormal,
     /// Per fictitious point, the (blend, squared distance, index) of the interface point its
@@ -170,6 +193,29 @@ pub struct TripleLine {
     /// Per fluid point, its contact crossing on the first layer (see `find_crossings`): the
     /// bond to the crossing and the cap's liquid-oriented normal there.
     crossing: Vec<Option<(Vec2, Vec2)>>,
+}
+
+/// The cap of a band piece, from the last evaluation: its curvature kappa (positive when
+/// convex seen from the wetting fluid: the delta-weighted mean of -kappa** over the wetting
+/// fluid's band points), the delta-weighted mean distance d_l of those points inside the
+/// interface, and the delta-weighted mean signed distance d_b of the whole band's points
+/// (both fluids', positive inside the wetting fluid): where the band's jump lies.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CapShape {
+    pub curvature: f64,
+    pub own_offset: f64,
+    pub band_offset: f64,
+}
+
+/// Delta-weighted sums of one band piece: (-kappa delta, delta, d delta) over the wetting
+/// fluid's points, (s d delta, delta) over all its points (s = +1 wetting, -1 other).
+#[derive(Debug, Clone, Copy, Default)]
+struct PieceSums {
+    curvature: f64,
+    weight: f64,
+    own_offset: f64,
+    band_offset: f64,
+    band_weight: f64,
 }
 
 /// The curvature of the last evaluation, which the height correction of the prescribed angle
@@ -181,6 +227,8 @@ pub struct LastCurvature<'a> {
     pub curvature: &'a [f64],
     /// The current delta of each point, the weight of its curvature.
     pub delta: &'a [f64],
+    /// d of each point at the last evaluation (`Interface::offset`).
+    pub offset: &'a [f64],
     /// The current reliable flags (Eq. 73).
     pub reliable: &'a [bool],
     /// Whether each point's family holds fictitious points (current).
@@ -198,7 +246,7 @@ impl TripleLine {
             wall_normal: Vec::new(),
             blend: Vec::new(),
             height: Vec::new(),
-            cap_curvature: Vec::new(),
+            cap: Vec::new(),
             piece: Vec::new(),
             piece_sums: Vec::new(),
             colour_mode: wetting.wall_colour,
@@ -332,11 +380,13 @@ impl TripleLine {
             });
     }
 
-    /// The curvature of the wetting fluid's interface (positive for a convex cap of it) for
-    /// every fluid point, into `cap_curvature`: the delta-weighted mean of the last curvature
-    /// over the reliable band points of the wetting fluid not beside a wall, per connected
-    /// piece of its band (points joined through their families), so that each drop gets its
-    /// own; over all its reliable band points if every one is beside a wall. A point of another
+    /// The cap of the wetting fluid's interface for every fluid point, into `cap`: its
+    /// curvature (positive for a convex cap of it), the delta-weighted mean of the last
+    /// curvature over the reliable band points of the wetting fluid not beside a wall, per
+    /// connected piece of its band (points joined through their families), so that each drop
+    /// gets its own; over all its reliable band points if every one is beside a wall. The two
+    /// offsets of [`CapShape`] are delta-weighted means over the same points, the band's over
+    /// them and the reliable points of the other fluids that take the piece. A point of another
     /// fluid takes the piece of its first wetting band member; zero if it has none.
     fn cap_curvatures(
         &mut self,
@@ -364,23 +414,9 @@ impl TripleLine {
                 }
             }
         }
-        // [away from walls, all]: (sum of -kappa delta, sum of delta); a point beside a wall
-        // adds to the second only
-        self.piece_sums.clear();
-        self.piece_sums.resize(n, [(0.0, 0.0); 2]);
-        for i in (0..n).filter(|&i| wetting(i) && last.reliable[i]) {
-            let r = root(&mut self.piece, i);
-            let (sum, weight) = (-last.curvature[i] * last.delta[i], last.delta[i]);
-            let kept = if last.beside_wall[i] { 1 } else { 0 };
-            for pair in &mut self.piece_sums[r][kept..] {
-                pair.0 += sum;
-                pair.1 += weight;
-            }
-        }
-        self.cap_curvature.clear();
-        self.cap_curvature.resize(n, 0.0);
-        for i in (0..n).filter(|&i| self.blend[i] > 0.0 && band(i)) {
-            let member = if wetting(i) {
+        // the wetting band member whose piece a point takes
+        let member = |i: usize| {
+            if wetting(i) {
                 Some(i)
             } else {
                 neighbours
@@ -388,24 +424,57 @@ impl TripleLine {
                     .iter()
                     .map(|&j| j as usize)
                     .find(|&j| j < n && wetting(j))
-            };
-            if let Some(member) = member {
-                let sums = self.piece_sums[root(&mut self.piece, member)];
-                let (sum, weight) = if sums[0].1 > 0.0 { sums[0] } else { sums[1] };
-                if weight > 0.0 {
-                    self.cap_curvature[i] = sum / weight;
+            }
+        };
+        // [away from walls, all]: a point beside a wall adds to the second only
+        self.piece_sums.clear();
+        self.piece_sums.resize(n, [PieceSums::default(); 2]);
+        for i in (0..n).filter(|&i| band(i) && last.reliable[i]) {
+            let Some(m) = member(i) else { continue };
+            let r = root(&mut self.piece, m);
+            let (delta, offset) = (last.delta[i], last.offset[i]);
+            let kept = if last.beside_wall[i] { 1 } else { 0 };
+            for sums in &mut self.piece_sums[r][kept..] {
+                if m == i {
+                    sums.curvature -= last.curvature[i] * delta;
+                    sums.weight += delta;
+                    sums.own_offset += offset * delta;
+                    sums.band_offset += offset * delta;
+                } else {
+                    sums.band_offset -= offset * delta;
+                }
+                sums.band_weight += delta;
+            }
+        }
+        self.cap.clear();
+        self.cap.resize(n, CapShape::default());
+        for i in (0..n).filter(|&i| self.blend[i] > 0.0 && band(i)) {
+            if let Some(m) = member(i) {
+                let sums = self.piece_sums[root(&mut self.piece, m)];
+                let sums = if sums[0].weight > 0.0 { sums[0] } else { sums[1] };
+                if sums.weight > 0.0 {
+                    self.cap[i] = CapShape {
+                        curvature: sums.curvature / sums.weight,
+                        own_offset: sums.own_offset / sums.weight,
+                        band_offset: sums.band_offset / sums.band_weight,
+                    };
                 }
             }
         }
     }
 
     /// The liquid-oriented normal the cap has at height `height` on the wall of normal `wall`,
-    /// turned along `tangent` (liquid to gas): n_sf cos theta_h + t sin theta_h with cos theta_h
-    /// = cos theta + h kappa (theta itself without a curvature).
-    fn wall_plane_normal(&self, wall: Vec2, tangent: Vec2, height: f64, kappa: Option<f64>) -> Vec2 {
-        let (cos, sin) = match kappa {
-            Some(kappa) => {
-                let cos = (self.cos + height * kappa).clamp(-1.0, 1.0);
+    /// turned along `tangent` (liquid to gas): n_sf cos theta_h + t sin theta_h with, on the
+    /// circle of the band's jump (see the module notes),
+    /// cos theta_h = (h kappa + (1 + kappa d_l) cos theta) / max(1 + kappa (d_l - d_b), 1/2),
+    /// which is cos theta + h kappa for d_l = d_b = 0 (theta itself without a cap).
+    fn wall_plane_normal(&self, wall: Vec2, tangent: Vec2, height: f64, cap: Option<CapShape>) -> Vec2 {
+        let (cos, sin) = match cap {
+            Some(cap) => {
+                let kappa = cap.curvature;
+                let scale = (1.0 + kappa * (cap.own_offset - cap.band_offset)).max(MIN_OFFSET_FACTOR);
+                let cos = ((height * kappa + (1.0 + kappa * cap.own_offset) * self.cos) / scale)
+                    .clamp(-1.0, 1.0);
                 (cos, (1.0 - cos * cos).sqrt())
             }
             None => (self.cos, self.sin),
@@ -450,8 +519,12 @@ impl TripleLine {
                 let size = along.norm();
                 if size > 0.0 {
                     let height = 0.5 * (this.height[a] + this.height[b]);
-                    let kappa = this.cap_curvature.get(a).copied();
-                    let normal = this.wall_plane_normal(wall, along / size, height, kappa);
+                    // the crossing is on the interface itself: no band offsets
+                    let cap = this.cap.get(a).map(|cap| CapShape {
+                        curvature: cap.curvature,
+                        ..CapShape::default()
+                    });
+                    let normal = this.wall_plane_normal(wall, along / size, height, cap);
                     *crossing = Some((bond * 0.5, normal));
                 }
             }
@@ -481,7 +554,7 @@ impl TripleLine {
         let phase = &points.phase;
         match last {
             Some(last) => self.cap_curvatures(neighbours, phase, &band, last),
-            None => self.cap_curvature.clear(),
+            None => self.cap.clear(),
         }
         if self.prescription == PrescribedNormal::ContinuedCap {
             self.find_crossings(points, neighbours);
@@ -494,7 +567,15 @@ impl TripleLine {
             if blend == 0.0 || !band(i) {
                 return;
             }
-            let kappa = this.cap_curvature.get(i).copied();
+            // the continued cap prescribes the interface's own circle throughout
+            let cap = this.cap.get(i).map(|&cap| match this.prescription {
+                PrescribedNormal::OwnHeight => cap,
+                PrescribedNormal::ContinuedCap => CapShape {
+                    curvature: cap.curvature,
+                    ..CapShape::default()
+                },
+            });
+            let kappa = cap.map(|cap| cap.curvature);
             let xi = points.position[i];
             let continued = std::iter::once(i)
                 .chain(neighbours.of(i).iter().map(|&j| j as usize))
@@ -515,7 +596,7 @@ impl TripleLine {
                     let along = liquid - wall * liquid.dot(&wall);
                     let size = along.norm();
                     let tangent = if size < 1e-12 { liquid } else { along / size };
-                    this.wall_plane_normal(wall, tangent, this.height[i], kappa)
+                    this.wall_plane_normal(wall, tangent, this.height[i], cap)
                 }
             };
             let prescribed = liquid * s;

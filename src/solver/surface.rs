@@ -170,6 +170,7 @@ impl SurfaceState {
             let last = (interface.curvature.len() == n).then(|| LastCurvature {
                 curvature: &interface.curvature,
                 delta: &interface.delta,
+                offset: &interface.offset,
                 reliable: &interface.reliable,
                 beside_wall: &interface.beside_wall,
             });

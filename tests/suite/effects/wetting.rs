@@ -73,10 +73,16 @@ fn triple_line_normals_follow_the_prescribed_angle() {
 /// Signed angle from the exact cap normal to the corrected one at the first layer's crossing
 /// of the cap (interpolated between the two first-layer band points around it), positive when
 /// the corrected normal is turned towards the wall's normal, after `steps` steps of 1e-9 s
-/// (with none the correction has no curvature of a previous evaluation to read): the larger
-/// of the two contact points in magnitude.
-fn deviation_at_the_first_layer_crossing(name: &str, centre_y: f64, radius: f64, steps: usize) -> f64 {
-    let mut sim = Simulation::new(case(name, &[])).unwrap();
+/// (with none the correction has no curvature of a previous evaluation to read), with the
+/// scene `overrides`: the larger of the two contact points in magnitude.
+fn deviation_at_the_first_layer_crossing(
+    name: &str,
+    centre_y: f64,
+    radius: f64,
+    steps: usize,
+    overrides: &[&str],
+) -> f64 {
+    let mut sim = Simulation::new(case(name, overrides)).unwrap();
     for _ in 0..steps {
         sim.step(1e-9).unwrap();
     }
@@ -116,20 +122,46 @@ fn deviation_at_the_first_layer_crossing(name: &str, centre_y: f64, radius: f64,
     worst
 }
 
+/// The two §6.2 caps: scene, centre height and radius.
+const SECTION_6_2_CAPS: [(&str, f64, f64); 2] = [
+    ("triple_line_90.toml", 0.0, 0.0125),
+    ("triple_line_30.toml", -0.0450785, 0.0520522),
+];
+
 /// The angle holds at the wall plane, half a spacing below the first layer: with the curvature
-/// of a previous evaluation the corrected normal at the first layer's crossing of the cap is
-/// the cap's own normal there, within 0.5°; without, it is the prescribed angle's, off by the
-/// height correction asin(h / R) (2.9° for the 90° cap at R / dx = 10, 1.5° for the 30° one).
+/// of a previous evaluation and a band centred on the interface (the plain colour), the
+/// corrected normal at the first layer's crossing of the cap is the cap's own normal there,
+/// within 0.5°; without, it is the prescribed angle's, off by the height correction
+/// asin(h / R) (2.9° for the 90° cap at R / dx = 10, 1.5° for the 30° one).
 #[test]
 fn the_prescribed_angle_holds_at_the_wall_plane() {
-    for (name, centre_y, radius) in [
-        ("triple_line_90.toml", 0.0, 0.0125),
-        ("triple_line_30.toml", -0.0450785, 0.0520522),
-    ] {
-        let at_layer = deviation_at_the_first_layer_crossing(name, centre_y, radius, 0);
-        let at_wall = deviation_at_the_first_layer_crossing(name, centre_y, radius, 1);
+    let plain = ["effects.surface_tension.colour=\"plain\""];
+    for (name, centre_y, radius) in SECTION_6_2_CAPS {
+        let at_layer = deviation_at_the_first_layer_crossing(name, centre_y, radius, 0, &plain);
+        let at_wall = deviation_at_the_first_layer_crossing(name, centre_y, radius, 1, &plain);
         assert!(at_layer < -1.0, "{name}: {at_layer} deg without the correction");
         assert!(at_wall.abs() < 0.5, "{name}: {at_wall} deg with it");
+    }
+}
+
+/// With the density-weighted colour of the scenes (1000 : 1.2) the band's jump lies on the
+/// liquid's side, d = 0.79 dx inside the interface on the lattice (its delta-weighted layers
+/// 0.724, 0.260, 0.015 at 0.5, 1.5, 2.5 dx), and the first layer's corrected normal at the
+/// cap's crossing is the normal of the concentric circle of radius R - d at that height:
+/// turned towards the wall's normal from the cap's own by
+/// theta(h) - theta_jump(h), cos theta(h) = (h - c_y) / R, cos theta_jump(h) = (h - c_y) / (R - d),
+/// within 0.5° (0.0° at 90°, 2.1° at 30°).
+#[test]
+fn the_weighted_band_takes_the_angle_on_its_jump() {
+    for (name, centre_y, radius) in SECTION_6_2_CAPS {
+        let scene = case(name, &[]);
+        let dx = scene.domain.spacing;
+        let (h, d) = (0.5 * dx, 0.79 * dx);
+        let turn = ((h - centre_y) / radius).acos().to_degrees()
+            - ((h - centre_y) / (radius - d)).acos().to_degrees();
+        let at_wall = deviation_at_the_first_layer_crossing(name, centre_y, radius, 1, &[]);
+        println!("{name}: {at_wall:.2} deg, the jump's circle {turn:.2} deg");
+        assert!((at_wall - turn).abs() < 0.5, "{name}: {at_wall} deg against {turn}");
     }
 }
 
