@@ -44,7 +44,8 @@
 //! of the band (one per drop). The curvature of the points beside the wall is not used: on the
 //! §6.2 caps their family mean is about twice 1/R (the normals turn faster across the
 //! transition than along the cap). With it the corrected first-layer normal at the cap's
-//! crossing is the cap's own within 0.1° on §6.2's caps, against 2.9° (90°) and 1.4° (30°)
+//! crossing is the cap's own within 0.35° on §6.2's caps with a centred band (the plain
+//! colour; the jump's circle below for the weighted one), against 2.9° (90°) and 1.4° (30°)
 //! without (test `the_prescribed_angle_holds_at_the_wall_plane`). The first evaluation, which
 //! has no curvature yet, prescribes theta.
 //!
