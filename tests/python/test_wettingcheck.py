@@ -206,9 +206,10 @@ def test_viscous_sessile_drop_60_of_both_solvers_at_50_cells(tmp_path):
     1.5 s, with pddo's settings at this spacing (as above). With the scene's own liquid
     interFoam's 60 deg drop sloshes over 22-103 deg for 3 s (period about 0.75 s) and has no
     equilibrium to compare. Measured: interFoam 57.36 deg (the fit, an exponential approach,
-    RMS 0.12 deg; 57.24 at 1.5 s), pddo 59.69 deg (the last quarter: its series creeps back
-    up from 57.3 deg at 0.5 s); difference -2.33 deg, cap height -3.25 %, within the issue's
-    3 deg and 5 %."""
+    RMS 0.12 deg; 57.24 at 1.5 s), pddo 58.10 deg (the last quarter, 56.9-58.9 deg; 488 s at
+    1 thread beside other runs); difference -0.74 deg, cap height -1.73 %, within the issue's
+    3 deg and 5 % (stop 29; before the angle was prescribed on the circle of the band's jump,
+    pddo 59.69 deg, -2.33 deg, -3.25 %)."""
     out = tmp_path / "report"
     sets = SLIP + ["numerics.density_variation=0.01", "run.end_time=1.5", "fluids.liquid.viscosity=0.5"]
     run = crosscheck(
