@@ -233,7 +233,8 @@ def test_obtuse_drop_reaches_150_deg_when_the_phases_have_equal_densities(tmp_pa
     viscosity), 2 s. Measured (stop 27): 148.60 deg (the fit, an exponential approach), cap
     height 17.91 mm against the cap's 18.07 (-0.87 %), base width 10.07 mm against 9.68
     (+4.1 %, within half a spacing), 105-167 s at 1 thread. At the scene's 1000 : 1.2 the same
-    method gives 144.9 deg with the viscous liquid (docs/wetting_log.md, stop 27: the exact
+    viscous drop settled at 144.9 deg before the angle was prescribed on the circle of the
+    band's jump, 151.6 deg since (docs/wetting_log.md, stops 27 and 29; stop 27: the exact
     150 deg cap released at rest keeps 152.4 deg at equal densities, spreads to 138.5 deg at
     1000 : 1.2)."""
     out = tmp_path / "run"
