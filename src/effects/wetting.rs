@@ -58,7 +58,8 @@
 //! 9.7 whose jump curve meets the wall at 150° meets it itself at 142.7°. Measured on spec
 //! §6.3's 150° drop (dx 1e-3, liquid 0.5 Pa s, gas 10 kg/m^3, 1 s): prescribing 150° gives
 //! 142.5°, prescribing the 160.6° the relation asks for gives 149.3-150.0°; at equal densities,
-//! where the band is centred, 150° gives 148.6°. So the angle at height h is prescribed on the
+//! where the band is centred, 150° gives 148.6°; with the form below the drop settles at 149.7°
+//! (gas 10) and 151.6° (gas 1.2, 144.9° before). So the angle at height h is prescribed on the
 //! circle of the jump, concentric with the cap: with kappa the wetting fluid's band curvature
 //! (above), d_l the delta-weighted mean distance of its band points inside the interface and
 //! d_b that of the whole band (both fluids' points, signed, positive inside the wetting fluid;
