@@ -465,6 +465,19 @@ impl TripleLine {
         }
     }
 
+    /// The cap point i's prescription reads (none without a last curvature): with the continued
+    /// cap, which prescribes the interface's own circle throughout, without the band offsets.
+    fn cap_at(&self, i: usize) -> Option<CapShape> {
+        let cap = *self.cap.get(i)?;
+        Some(match self.prescription {
+            PrescribedNormal::OwnHeight => cap,
+            PrescribedNormal::ContinuedCap => CapShape {
+                curvature: cap.curvature,
+                ..CapShape::default()
+            },
+        })
+    }
+
     /// The liquid-oriented normal the cap has at height `height` on the wall of normal `wall`,
     /// turned along `tangent` (liquid to gas): n_sf cos theta_h + t sin theta_h with, on the
     /// circle of the band's jump (see the module notes),
@@ -521,12 +534,7 @@ impl TripleLine {
                 let size = along.norm();
                 if size > 0.0 {
                     let height = 0.5 * (this.height[a] + this.height[b]);
-                    // the crossing is on the interface itself: no band offsets
-                    let cap = this.cap.get(a).map(|cap| CapShape {
-                        curvature: cap.curvature,
-                        ..CapShape::default()
-                    });
-                    let normal = this.wall_plane_normal(wall, along / size, height, cap);
+                    let normal = this.wall_plane_normal(wall, along / size, height, this.cap_at(a));
                     *crossing = Some((bond * 0.5, normal));
                 }
             }
@@ -569,14 +577,7 @@ impl TripleLine {
             if blend == 0.0 || !band(i) {
                 return;
             }
-            // the continued cap prescribes the interface's own circle throughout
-            let cap = this.cap.get(i).map(|&cap| match this.prescription {
-                PrescribedNormal::OwnHeight => cap,
-                PrescribedNormal::ContinuedCap => CapShape {
-                    curvature: cap.curvature,
-                    ..CapShape::default()
-                },
-            });
+            let cap = this.cap_at(i);
             let kappa = cap.map(|cap| cap.curvature);
             let xi = points.position[i];
             let continued = std::iter::once(i)
