@@ -10,6 +10,9 @@
 //! solvers, passing its exit status through: 0 agreement within the tolerances, 1 worse, 2
 //! invalid input (3 when OpenFOAM or pddo fails during the openfoam cross-check).
 //!
+//! `--threads N` reaches the subprocess as `RAYON_NUM_THREADS=N`, the pool size of the pddo
+//! bindings the Python side runs (without it, rayon's default: all cores).
+//!
 //! Interpreter: `--python PATH`, else `$PDDO_PYTHON`, else the `.venv/bin/python` of the
 //! repository the binary was built in (`scripts/setup.sh` makes it), else `.venv/bin/python` in
 //! the working directory, else `python3` on the PATH.
@@ -61,6 +64,8 @@ pub struct Request {
     /// openfoam: passes of the smoothed CSF curvature (0: interFoam's own).
     pub curvature_smoothing: u32,
     pub quiet: bool,
+    /// Worker threads of pddo's side (`pddo --threads`); None: the environment's or all cores.
+    pub threads: Option<usize>,
 }
 
 /// Why the cross-check could not run (its own exit status is passed through otherwise).
@@ -123,10 +128,19 @@ pub fn arguments(request: &Request) -> Vec<String> {
     args
 }
 
+/// The subprocess of a request: `python` with its arguments and, for `--threads`, the pool size.
+pub fn command(request: &Request, python: &Path) -> Command {
+    let mut command = Command::new(python);
+    command.args(arguments(request));
+    if let Some(n) = request.threads {
+        command.env("RAYON_NUM_THREADS", n.to_string());
+    }
+    command
+}
+
 /// Run the Python cross-check; its exit status.
 pub fn run(request: &Request, python: &Path) -> Result<i32, CrosscheckError> {
-    let status = Command::new(python)
-        .args(arguments(request))
+    let status = command(request, python)
         .status()
         .map_err(|source| CrosscheckError::Spawn {
             python: python.to_path_buf(),

@@ -192,6 +192,7 @@ fn main() -> ExitCode {
                 height_tolerance,
                 curvature_smoothing,
                 quiet,
+                threads: cli.threads,
             },
             python,
         ),

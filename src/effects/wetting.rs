@@ -488,8 +488,8 @@ impl TripleLine {
             Some(cap) => {
                 let kappa = cap.curvature;
                 let scale = (1.0 + kappa * (cap.own_offset - cap.band_offset)).max(MIN_OFFSET_FACTOR);
-                let cos = ((height * kappa + (1.0 + kappa * cap.own_offset) * self.cos) / scale)
-                    .clamp(-1.0, 1.0);
+                let cos =
+                    ((height * kappa + (1.0 + kappa * cap.own_offset) * self.cos) / scale).clamp(-1.0, 1.0);
                 (cos, (1.0 - cos * cos).sqrt())
             }
             None => (self.cos, self.sin),

@@ -5,6 +5,7 @@ mod cli;
 mod common;
 mod compare;
 mod contact_angle;
+mod crosscheck;
 #[path = "../shared/diagnostics.rs"]
 mod diagnostics;
 mod effects;

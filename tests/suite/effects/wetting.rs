@@ -161,7 +161,10 @@ fn the_weighted_band_takes_the_angle_on_its_jump() {
             - ((h - centre_y) / (radius - d)).acos().to_degrees();
         let at_wall = deviation_at_the_first_layer_crossing(name, centre_y, radius, 1, &[]);
         println!("{name}: {at_wall:.2} deg, the jump's circle {turn:.2} deg");
-        assert!((at_wall - turn).abs() < 0.5, "{name}: {at_wall} deg against {turn}");
+        assert!(
+            (at_wall - turn).abs() < 0.5,
+            "{name}: {at_wall} deg against {turn}"
+        );
     }
 }
 
