@@ -63,6 +63,8 @@ pub struct Request {
     pub height_tolerance: f64,
     /// openfoam: passes of the smoothed CSF curvature (0: interFoam's own).
     pub curvature_smoothing: u32,
+    /// openfoam: MPI processes of OpenFOAM (1: serial).
+    pub processes: u32,
     pub quiet: bool,
     /// Worker threads of pddo's side (`pddo --threads`); None: the environment's or all cores.
     pub threads: Option<usize>,
@@ -107,6 +109,7 @@ pub fn arguments(request: &Request) -> Vec<String> {
         args.push(format!("--angle-tolerance={:e}", request.angle_tolerance));
         args.push(format!("--height-tolerance={:e}", request.height_tolerance));
         args.push(format!("--curvature-smoothing={}", request.curvature_smoothing));
+        args.push(format!("--processes={}", request.processes));
     } else {
         args.push(format!("--tolerance={:e}", request.tolerance));
         args.push(format!("--metric={}", request.metric));

@@ -87,6 +87,10 @@ enum Command {
         /// alpha smoothed N times, instead of interFoam (no wetting walls).
         #[arg(long, default_value_t = 0)]
         curvature_smoothing: u32,
+        /// openfoam: MPI processes of OpenFOAM (1: serial; more: decomposePar, mpirun -np N
+        /// --allow-run-as-root --oversubscribe, reconstructPar).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+        processes: u32,
         /// Python interpreter with the pddo package (default: PDDO_PYTHON, else .venv/bin/python).
         #[arg(long)]
         python: Option<PathBuf>,
@@ -174,6 +178,7 @@ fn main() -> ExitCode {
             angle_tolerance,
             height_tolerance,
             curvature_smoothing,
+            processes,
             python,
             quiet,
         } => crosscheck(
@@ -191,6 +196,7 @@ fn main() -> ExitCode {
                 angle_tolerance,
                 height_tolerance,
                 curvature_smoothing,
+                processes,
                 quiet,
                 threads: cli.threads,
             },

@@ -3,7 +3,8 @@ runs this module through ``python -m pddo.crosscheck openfoam``.
 
 For each resolution (``--cells N``: N cells across Lx for interFoam and pddo dx = Lx / N; default
 the scene's spacing) the scene is written as an interFoam case (``pddo.openfoam``) into
-``OUT/openfoam-N/``, run there serially (its ``Allrun``), read back with foamlib (cell centres C,
+``OUT/openfoam-N/``, run there (its ``Allrun``: serially, or with ``--processes P`` > 1 on P MPI
+processes, ``Allrun -parallel P``: decomposePar, mpirun, reconstructPar), read back with foamlib (cell centres C,
 volumes V, alpha, U, p at every written time), and run by pddo (``pddo.run``, into ``OUT/pddo-N/``).
 With ``--curvature-smoothing N`` (N > 0, no wetting walls) the case runs interThermocapillaryFoam
 instead, isothermal, whose CSF curvature is that of alpha smoothed N times by the cell-face-cell
@@ -28,7 +29,7 @@ relative to its own outer bulk mean (the two solvers fix the level differently: 
 p = 0 in cell 0, pddo its equation of state). L1 / L2 / Linf of the differences, weighted by V.
 
 A scene with ``[effects.wetting]`` (sessile drops, spec §6.3) goes to ``pddo.wettingcheck``
-instead, with the same ``--out``, ``--cells``, ``--set`` and ``--quiet``: contact angle, cap
+instead, with the same ``--out``, ``--cells``, ``--set``, ``--processes`` and ``--quiet``: contact angle, cap
 height and base width of both solvers, and its own verdict (angle within ``--angle-tolerance``
 degrees, default 3, cap height within ``--height-tolerance``, default 5 %); the radius and jump
 tolerances below do not apply to it.
@@ -44,7 +45,7 @@ Outputs in ``--out``: ``report.md``, ``report.json`` (every output time under ``
 ``interface.png`` (contours over pddo's interface points), ``fields.png`` (alpha, speed and
 pressure of both and their differences), ``series.png`` (radius and jump against time, with the
 2D Young-Laplace jump sigma / R). Run times: wall seconds of each solver at the same resolution
-(interFoam serial; pddo on rayon's threads, ``RAYON_NUM_THREADS``).
+(interFoam on its ``--processes``; pddo on rayon's threads, ``RAYON_NUM_THREADS``).
 
 References: the square droplet of spec §6.1; interFoam: Deshpande, Anumolu & Trujillo, Comput.
 Sci. Disc. 5 (2012) 014016; the bulk-pressure jump: Brackbill, Kothe & Zemach (1992).
@@ -93,22 +94,32 @@ class FoamResult:
     execution: float  # interFoam's own ExecutionTime (CPU s)
 
 
-def write_and_run(problem: FoamProblem, directory: Path, progress: bool, label: str = "crosscheck") -> tuple[float, float]:
+def _where(processes: int) -> str:
+    return "serial" if processes == 1 else f"mpirun -np {processes}"
+
+
+def write_and_run(
+    problem: FoamProblem, directory: Path, progress: bool, label: str = "crosscheck", processes: int = 1
+) -> tuple[float, float]:
     """Write ``problem`` into a fresh ``directory`` (the time directories of an earlier run would
     be read back) and run it: (wall seconds, ExecutionTime), see ``run_case``."""
     if directory.exists():
         shutil.rmtree(directory)
     write_case(problem, directory)
     if progress:
-        print(f"{label}: openfoam {problem.cells[0]}x{problem.cells[1]} cells in {directory}", file=sys.stderr, flush=True)
-    return run_case(directory, problem.end_time, progress, problem.solver)
+        print(f"{label}: openfoam {problem.cells[0]}x{problem.cells[1]} cells ({_where(processes)}) in {directory}", file=sys.stderr, flush=True)
+    return run_case(directory, problem.end_time, progress, problem.solver, processes)
 
 
-def run_case(directory: Path, end_time: float, progress: bool, solver: str = "interFoam") -> tuple[float, float]:
-    """Run ``directory/Allrun``; (wall seconds, the solver's ExecutionTime). Progress lines from
-    log.SOLVER every 10 % of the end time."""
+def run_case(
+    directory: Path, end_time: float, progress: bool, solver: str = "interFoam", processes: int = 1
+) -> tuple[float, float]:
+    """Run ``directory/Allrun`` (``Allrun -parallel PROCESSES`` for more than one process); (wall
+    seconds, the solver's ExecutionTime: the master's). Progress lines from log.SOLVER every 10 %
+    of the end time."""
     started = time.perf_counter()
-    process = subprocess.Popen(["sh", str(directory / "Allrun")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    command = ["sh", str(directory / "Allrun")] + (["-parallel", str(processes)] if processes > 1 else [])
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     log = directory / f"log.{solver}"
     reported = -1
     while process.poll() is None:
@@ -308,11 +319,11 @@ def late_mean(times, values, end_time: float) -> float:
     return float(values[late].mean()) if late.any() else float("nan")
 
 
-def resolution(scene, cells: int, out: Path, progress: bool, curvature_smoothing: int = 0) -> dict:
+def resolution(scene, cells: int, out: Path, progress: bool, curvature_smoothing: int = 0, processes: int = 1) -> dict:
     """Generate, run both solvers and compare at one resolution."""
     problem = FoamProblem.from_scene(scene, cells, thermal=False, curvature_smoothing=curvature_smoothing)
     case = out / f"openfoam-{cells}"
-    seconds, execution = write_and_run(problem, case, progress)
+    seconds, execution = write_and_run(problem, case, progress, processes=processes)
     foam = read_case(case, problem, seconds, execution)
     if progress:
         print(f"crosscheck: openfoam done in {seconds:.1f} s; pddo dx = {problem.spacing:.4e} m", file=sys.stderr, flush=True)
@@ -438,7 +449,7 @@ def markdown(report: dict) -> str:
         f"# OpenFOAM cross-check: {report['scene']}",
         "",
         f"Scene `{report['source']}`{' with ' + ', '.join(report['overrides']) if report['overrides'] else ''}: "
-        f"{solver} (OpenFOAM v1912, serial) and pddo to {report['end_time']:g} s. Drop = `{report['drop']}` "
+        f"{solver} (OpenFOAM v1912, {_where(report['openfoam_processes'])}) and pddo to {report['end_time']:g} s. Drop = `{report['drop']}` "
         f"(alpha1); late jump = mean over t >= {LATE:g} end_time.",
         "",
         "| cells | dx (m) | R OpenFOAM (m) | R pddo (m) | R diff | jump OpenFOAM (Pa) | jump pddo (Pa) | late jump OpenFOAM | late jump pddo | jump diff | interface distance mean / max (cells) | OpenFOAM s | pddo s |",
@@ -500,9 +511,12 @@ def main(argv=None) -> int:
         default=0,
         help="N > 0: interThermocapillaryFoam with the CSF curvature of alpha smoothed N times (default 0: interFoam)",
     )
+    parser.add_argument("--processes", type=int, default=1, help="MPI processes of OpenFOAM (default 1: serial)")
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
+        if args.processes < 1:
+            raise ValueError(f"--processes: must be at least 1, got {args.processes}")
         for key in ("radius_tolerance", "jump_tolerance"):
             if not (getattr(args, key) > 0):
                 raise ValueError(f"--{key.replace('_', '-')}: must be positive, got {getattr(args, key)}")
@@ -524,13 +538,14 @@ def main(argv=None) -> int:
 
         forwarded = [str(args.scene), f"--out={out}", *(f"--set={s}" for s in args.overrides)]
         forwarded += [f"--angle-tolerance={args.angle_tolerance}", f"--height-tolerance={args.height_tolerance}"]
+        forwarded += [f"--processes={args.processes}"]
         forwarded += [f"--cells={args.cells}"] if args.cells.strip() else []
         return wettingcheck.main(forwarded + (["--quiet"] if args.quiet else []))
     out.mkdir(parents=True, exist_ok=True)
     runs = []
     try:
         for n, scene in scenes:
-            runs.append(resolution(scene, n, out, not args.quiet, args.curvature_smoothing))
+            runs.append(resolution(scene, n, out, not args.quiet, args.curvature_smoothing, args.processes))
     except (SolverFailure, pddo.NumericalFailure) as e:
         print(f"error: {e}", file=sys.stderr)
         return 3
@@ -551,6 +566,7 @@ def main(argv=None) -> int:
         "jump_tolerance": args.jump_tolerance,
         "openfoam_solver": problem.solver,
         "curvature_smoothing": args.curvature_smoothing,
+        "openfoam_processes": args.processes,
         "passed": passed,
         "resolutions": [{k: v for k, v in r.items() if k != "_plot"} for r in runs],
     }

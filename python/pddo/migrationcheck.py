@@ -41,10 +41,10 @@ def number(kind, option: str, text: str):
         raise ValueError(f"{option}: {text.strip()!r} is not a {'whole number' if kind is int else 'number'}") from None
 
 
-def run_openfoam(scene, cells: int, out: Path, progress: bool) -> dict:
+def run_openfoam(scene, cells: int, out: Path, progress: bool, processes: int = 1) -> dict:
     problem = FoamProblem.from_scene(scene, cells)
     case = out / f"openfoam-{cells}"
-    seconds, execution = write_and_run(problem, case, progress, "migrationcheck")
+    seconds, execution = write_and_run(problem, case, progress, "migrationcheck", processes)
     m = migration(read_thermocapillary(case, problem, seconds), problem)
     return {
         "solver": "openfoam",
@@ -135,9 +135,12 @@ def main(argv=None) -> int:
     parser.add_argument("--out", type=Path)
     parser.add_argument("--tolerance", type=float, default=0.10, help="relative plateau difference (default 0.10)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--processes", type=int, default=1, help="MPI processes of OpenFOAM (default 1: serial)")
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
+        if args.processes < 1:
+            raise ValueError(f"--processes: must be at least 1, got {args.processes}")
         cells = [number(int, "--cells", c) for c in args.cells.split(",") if c.strip()]
         extra = [number(float, "--spacings", s) for s in args.spacings.split(",") if s.strip()]
         if not cells:
@@ -156,7 +159,7 @@ def main(argv=None) -> int:
     runs, pairs = [], []
     try:
         for n in cells:
-            foam = run_openfoam(scene, n, out, progress)
+            foam = run_openfoam(scene, n, out, progress, args.processes)
             ours = run_pddo(args.scene, args.overrides, width / n, out, progress)
             runs += [foam, ours]
             pairs.append({"cells": n, "spacing": width / n, "difference": foam["plateau"] / ours["plateau"] - 1})

@@ -5,11 +5,11 @@ width of both solvers, measured the same way.
                                 [--height-tolerance 0.05] [--set KEY=VALUE]... [--quiet]
 
 ``pddo crosscheck openfoam SCENE`` comes here for a scene with ``[effects.wetting]``
-(``pddo.foamcheck.main`` routes it, with ``--out``, ``--cells``, ``--set``, the two tolerances
-and ``--quiet``). The wetting fluid must be the scene's second fluid, the drop the regions paint
+(``pddo.foamcheck.main`` routes it, with ``--out``, ``--cells``, ``--set``, the two tolerances,
+``--processes`` and ``--quiet``). The wetting fluid must be the scene's second fluid, the drop the regions paint
 (alpha1). At each ``--cells`` N (default Lx / the scene's spacing) the
 scene, with the ``--set`` overrides, is written as an interFoam case (``pddo.openfoam``: the
-wetting walls get ``constantAlphaContactAngle``) into ``OUT/openfoam-N/`` and run serially, and
+wetting walls get ``constantAlphaContactAngle``) into ``OUT/openfoam-N/`` and run (serially, or on ``--processes`` MPI processes), and
 pddo runs it at the matched spacing dx = Lx / N into ``OUT/pddo-N/``.
 
 Measurement (the method of ``src/contact_angle.rs``, applied to both): the interface points are
@@ -47,7 +47,7 @@ Exit status 2 for invalid input (``FILE: KEY: MESSAGE``), 3 when a solver fails.
 
 Outputs in DIR (default runs/wettingcheck-NAME): ``report.json`` (every written time under
 ``series``), ``report.md`` and ``wetting.png`` (both interfaces at the end time with their fitted
-circles; the angle against time of every run). Run times are wall seconds (interFoam serial,
+circles; the angle against time of every run). Run times are wall seconds (interFoam on its ``--processes``,
 pddo on rayon's ``RAYON_NUM_THREADS`` threads).
 
 References: Kasa, IEEE Trans. Instrum. Meas. 25 (1976) 8; the interFoam contact-angle condition:
@@ -69,7 +69,7 @@ import numpy as np
 import pddo
 
 from .crosscheck import write_report
-from .foamcheck import SolverFailure, contour, pddo_interface, read_case, write_and_run
+from .foamcheck import SolverFailure, _where, contour, pddo_interface, read_case, write_and_run
 from .openfoam import FoamProblem
 
 CLEARANCE = 2.0  # interface points closer than CLEARANCE dx to a side are left out (Eq. 71's d_max)
@@ -208,10 +208,10 @@ def figures(series: dict, end_time: float, cap: dict, seconds: float) -> dict:
     }
 
 
-def run_openfoam(scene, cells: int, out: Path, progress: bool, angle: float) -> dict:
+def run_openfoam(scene, cells: int, out: Path, progress: bool, angle: float, processes: int = 1) -> dict:
     problem = FoamProblem.from_scene(scene, cells, thermal=False)
     case = out / f"openfoam-{cells}"
-    seconds, execution = write_and_run(problem, case, progress, "wettingcheck")
+    seconds, execution = write_and_run(problem, case, progress, "wettingcheck", processes)
     foam = read_case(case, problem, seconds, execution)
     series = {"time": foam.times.tolist(), "angle_deg": [], "cap_height": [], "base_width": [], "area": []}
     fits = []
@@ -259,12 +259,12 @@ def run_pddo(scene, cells: int, fluid: str, walls: list[str], out: Path, progres
     return figures_ | {"_plot": {"points": points}}
 
 
-def resolution(path: Path, overrides: list[str], cells: int, out: Path, progress: bool) -> dict:
+def resolution(path: Path, overrides: list[str], cells: int, out: Path, progress: bool, processes: int = 1) -> dict:
     scene = pddo.Scene.load(path, overrides)
     scene.set("domain.spacing", float(scene.domain["size"][0]) / cells)
     wetting = scene.effects["wetting"]
     angle = float(wetting["contact_angle"])
-    foam = run_openfoam(scene, cells, out, progress, angle)
+    foam = run_openfoam(scene, cells, out, progress, angle, processes)
     ours = run_pddo(scene, cells, wetting["fluid"], list(wetting["walls"]), out, progress, angle)
     f, p = foam["equilibrium"], ours["equilibrium"]
     return {
@@ -374,7 +374,7 @@ def markdown(report: dict) -> str:
         "",
         f"pddo: {p['points']} fluid points ({p['liquid_points']} liquid), {p['steps']} steps on {p['threads']} thread(s); "
         f"its end-time angle refitted here from the snapshot: {p['end_fit']['angle_deg']:.6f} deg (summary "
-        f"{p['final']['angle_deg']:.6f}). OpenFOAM: interFoam serial, ExecutionTime {finest['openfoam']['execution_seconds']:.1f} s.",
+        f"{p['final']['angle_deg']:.6f}). OpenFOAM: interFoam {_where(report['openfoam_processes'])}, ExecutionTime {finest['openfoam']['execution_seconds']:.1f} s.",
         "",
         f"**{verdict}** at {finest['cells'][0]} cells: angle difference {finest['angle_difference']:+.2f} deg "
         f"(tolerance {report['angle_tolerance']:g}), cap height difference {100 * finest['height_difference']:+.2f} % "
@@ -388,6 +388,8 @@ def markdown(report: dict) -> str:
 
 def validate(args) -> tuple[object, list[int]]:
     """The scene with the overrides and the resolutions; ValueError / SceneError on bad input."""
+    if args.processes < 1:
+        raise ValueError(f"--processes: must be at least 1, got {args.processes}")
     for key in ("angle_tolerance", "height_tolerance"):
         value = getattr(args, key)
         if not (value > 0 and math.isfinite(value)):
@@ -421,6 +423,7 @@ def main(argv=None) -> int:
     parser.add_argument("--angle-tolerance", type=float, default=3.0, help="degrees (default 3)")
     parser.add_argument("--height-tolerance", type=float, default=0.05, help="relative (default 0.05)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--processes", type=int, default=1, help="MPI processes of OpenFOAM (default 1: serial)")
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
@@ -431,7 +434,7 @@ def main(argv=None) -> int:
     out = args.out or Path("runs") / f"wettingcheck-{scene.name}"
     out.mkdir(parents=True, exist_ok=True)
     try:
-        runs = [resolution(args.scene, args.overrides, n, out, not args.quiet) for n in cells]
+        runs = [resolution(args.scene, args.overrides, n, out, not args.quiet, args.processes) for n in cells]
     except (SolverFailure, pddo.NumericalFailure) as e:
         print(f"error: {e}", file=sys.stderr)
         return 3
@@ -447,6 +450,7 @@ def main(argv=None) -> int:
         "after end_time / 4 (pddo.equilibrium), else the mean over whole periods or the last quarter",
         "angle_tolerance": args.angle_tolerance,
         "height_tolerance": args.height_tolerance,
+        "openfoam_processes": args.processes,
         "passed": bool(
             abs(finest["angle_difference"]) <= args.angle_tolerance and abs(finest["height_difference"]) <= args.height_tolerance
         ),

@@ -151,6 +151,29 @@ def test_generated_cases_run_in_openfoam(tmp_path):
     assert "constantAlphaContactAngle" in alpha and "theta0          60;" in alpha
 
 
+def test_allrun_parallel_matches_the_serial_run(tmp_path):
+    """``Allrun -parallel 2`` (decomposePar into two slabs, mpirun, reconstructPar) gives the
+    serial run's fields up to the linear solvers' tolerances: the static drop at 32 cells, 0.1 s."""
+    from pddo.foamcheck import read_case, run_case
+
+    problem = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/static_drop.toml", ["run.end_time=0.1", "run.output_interval=0.05"]), 32)
+    results = {}
+    for processes in (1, 2):
+        case = tmp_path / f"np{processes}"
+        openfoam.write_case(problem, case)
+        seconds, execution = run_case(case, problem.end_time, False, problem.solver, processes)
+        results[processes] = read_case(case, problem, seconds, execution)
+    assert "nProcs : 2" in (tmp_path / "np2/log.interFoam").read_text()
+    assert (tmp_path / "np2/processor1/0.1").is_dir() and (tmp_path / "np2/0.1/alpha.drop").exists()
+    serial, parallel = results[1], results[2]
+    assert np.allclose(serial.times, parallel.times)
+    assert np.abs(parallel.alpha[-1] - serial.alpha[-1]).max() < 1e-4
+    speed = np.abs(serial.velocity[-1]).max()
+    assert 0 < speed and np.abs(parallel.velocity[-1] - serial.velocity[-1]).max() < 0.05 * speed
+    bad = subprocess.run(["sh", str(tmp_path / "np2/Allrun"), "-parallel", "two"], capture_output=True, text=True, env=FOAM_ENV)
+    assert bad.returncode == 2 and "N must be a whole number >= 1, got 'two'" in bad.stderr
+
+
 def crosscheck(*args, timeout=1200):
     if not PDDO_BIN.exists():
         pytest.fail(f"pddo binary {PDDO_BIN} not built (set PDDO_BIN)")
@@ -168,7 +191,8 @@ def test_crosscheck_openfoam_refuses_bad_input(tmp_path):
 
 
 def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
-    """The static drop at R/dx = 8 (32 x 32 cells, 1 s): interFoam and pddo through the binary.
+    """The static drop at R/dx = 8 (32 x 32 cells, 1 s): interFoam (on two MPI processes) and
+    pddo through the binary.
 
     Figures reached (report of this run): OpenFOAM keeps the exact circle area (R = 0.24999 m),
     pddo starts from its lattice circle (208 points: R0 = 0.25357 m) and ends at 0.25329 m, so the
@@ -179,8 +203,9 @@ def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
     run at 10 % must fail (exit 1)."""
     out = tmp_path / "report"
     common = ["openfoam", str(REPO / "cases/static_drop.toml"), "--cells=32", "--radius-tolerance=0.02"]
-    run = crosscheck(*common, "--jump-tolerance=0.2", f"--out={out}")
+    run = crosscheck(*common, "--jump-tolerance=0.2", "--processes=2", f"--out={out}")
     assert run.returncode == 0, run.stdout + run.stderr
+    assert "(mpirun -np 2)" in run.stderr and (out / "openfoam-32/processor1").is_dir()
     assert "crosscheck: openfoam t = 1 / 1 s" in run.stderr and "step" in run.stderr  # both solvers' progress
     for name in ("report.md", "report.json", "interface.png", "fields.png", "series.png"):
         assert (out / name).stat().st_size > 0, name
@@ -203,6 +228,7 @@ def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
     assert res["fields"]["speed"]["linf"] < 0.02 and res["fields"]["alpha"]["l1"] < 0.03
     assert res["seconds"]["openfoam"] > 0 and res["seconds"]["pddo"] > 0
     assert "| 32x32 | 3.1250e-02 |" in (out / "report.md").read_text()
+    assert "interFoam (OpenFOAM v1912, mpirun -np 2)" in (out / "report.md").read_text() and report["openfoam_processes"] == 2
 
     # into the same folder, shorter: the earlier time directories are not read back
     strict = crosscheck(*common, "--jump-tolerance=0.1", "--set=run.end_time=0.5", f"--out={out}", "--quiet")
