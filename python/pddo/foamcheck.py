@@ -94,8 +94,24 @@ class FoamResult:
     execution: float  # interFoam's own ExecutionTime (CPU s)
 
 
-def _where(processes: int) -> str:
+def run_mode(processes: int) -> str:
+    """How OpenFOAM runs on ``processes``, for reports and progress lines."""
     return "serial" if processes == 1 else f"mpirun -np {processes}"
+
+
+def _processes(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}")
+    return value
+
+
+def add_processes_argument(parser: argparse.ArgumentParser) -> None:
+    """``--processes P``: OpenFOAM on P MPI processes (``Allrun -parallel P``), default 1: serial."""
+    parser.add_argument("--processes", type=_processes, default=1, help="MPI processes of OpenFOAM (default 1: serial)")
 
 
 def write_and_run(
@@ -107,7 +123,7 @@ def write_and_run(
         shutil.rmtree(directory)
     write_case(problem, directory)
     if progress:
-        print(f"{label}: openfoam {problem.cells[0]}x{problem.cells[1]} cells ({_where(processes)}) in {directory}", file=sys.stderr, flush=True)
+        print(f"{label}: openfoam {problem.cells[0]}x{problem.cells[1]} cells ({run_mode(processes)}) in {directory}", file=sys.stderr, flush=True)
     return run_case(directory, problem.end_time, progress, problem.solver, processes)
 
 
@@ -449,7 +465,7 @@ def markdown(report: dict) -> str:
         f"# OpenFOAM cross-check: {report['scene']}",
         "",
         f"Scene `{report['source']}`{' with ' + ', '.join(report['overrides']) if report['overrides'] else ''}: "
-        f"{solver} (OpenFOAM v1912, {_where(report['openfoam_processes'])}) and pddo to {report['end_time']:g} s. Drop = `{report['drop']}` "
+        f"{solver} (OpenFOAM v1912, {run_mode(report['openfoam_processes'])}) and pddo to {report['end_time']:g} s. Drop = `{report['drop']}` "
         f"(alpha1); late jump = mean over t >= {LATE:g} end_time.",
         "",
         "| cells | dx (m) | R OpenFOAM (m) | R pddo (m) | R diff | jump OpenFOAM (Pa) | jump pddo (Pa) | late jump OpenFOAM | late jump pddo | jump diff | interface distance mean / max (cells) | OpenFOAM s | pddo s |",
@@ -511,12 +527,10 @@ def main(argv=None) -> int:
         default=0,
         help="N > 0: interThermocapillaryFoam with the CSF curvature of alpha smoothed N times (default 0: interFoam)",
     )
-    parser.add_argument("--processes", type=int, default=1, help="MPI processes of OpenFOAM (default 1: serial)")
+    add_processes_argument(parser)
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
-        if args.processes < 1:
-            raise ValueError(f"--processes: must be at least 1, got {args.processes}")
         for key in ("radius_tolerance", "jump_tolerance"):
             if not (getattr(args, key) > 0):
                 raise ValueError(f"--{key.replace('_', '-')}: must be positive, got {getattr(args, key)}")

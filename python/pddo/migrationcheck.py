@@ -28,7 +28,7 @@ import numpy as np
 import pddo
 
 from .crosscheck import write_report
-from .foamcheck import SolverFailure, write_and_run
+from .foamcheck import SolverFailure, add_processes_argument, write_and_run
 from .thermocheck import migration, plateau, read_thermocapillary
 from .openfoam import FoamProblem
 
@@ -135,12 +135,10 @@ def main(argv=None) -> int:
     parser.add_argument("--out", type=Path)
     parser.add_argument("--tolerance", type=float, default=0.10, help="relative plateau difference (default 0.10)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
-    parser.add_argument("--processes", type=int, default=1, help="MPI processes of OpenFOAM (default 1: serial)")
+    add_processes_argument(parser)
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:
-        if args.processes < 1:
-            raise ValueError(f"--processes: must be at least 1, got {args.processes}")
         cells = [number(int, "--cells", c) for c in args.cells.split(",") if c.strip()]
         extra = [number(float, "--spacings", s) for s in args.spacings.split(",") if s.strip()]
         if not cells:

@@ -69,7 +69,7 @@ import numpy as np
 import pddo
 
 from .crosscheck import write_report
-from .foamcheck import SolverFailure, _where, contour, pddo_interface, read_case, write_and_run
+from .foamcheck import SolverFailure, add_processes_argument, contour, pddo_interface, read_case, run_mode, write_and_run
 from .openfoam import FoamProblem
 
 CLEARANCE = 2.0  # interface points closer than CLEARANCE dx to a side are left out (Eq. 71's d_max)
@@ -374,7 +374,7 @@ def markdown(report: dict) -> str:
         "",
         f"pddo: {p['points']} fluid points ({p['liquid_points']} liquid), {p['steps']} steps on {p['threads']} thread(s); "
         f"its end-time angle refitted here from the snapshot: {p['end_fit']['angle_deg']:.6f} deg (summary "
-        f"{p['final']['angle_deg']:.6f}). OpenFOAM: interFoam {_where(report['openfoam_processes'])}, ExecutionTime {finest['openfoam']['execution_seconds']:.1f} s.",
+        f"{p['final']['angle_deg']:.6f}). OpenFOAM: interFoam {run_mode(report['openfoam_processes'])}, ExecutionTime {finest['openfoam']['execution_seconds']:.1f} s.",
         "",
         f"**{verdict}** at {finest['cells'][0]} cells: angle difference {finest['angle_difference']:+.2f} deg "
         f"(tolerance {report['angle_tolerance']:g}), cap height difference {100 * finest['height_difference']:+.2f} % "
@@ -388,8 +388,6 @@ def markdown(report: dict) -> str:
 
 def validate(args) -> tuple[object, list[int]]:
     """The scene with the overrides and the resolutions; ValueError / SceneError on bad input."""
-    if args.processes < 1:
-        raise ValueError(f"--processes: must be at least 1, got {args.processes}")
     for key in ("angle_tolerance", "height_tolerance"):
         value = getattr(args, key)
         if not (value > 0 and math.isfinite(value)):
@@ -423,7 +421,7 @@ def main(argv=None) -> int:
     parser.add_argument("--angle-tolerance", type=float, default=3.0, help="degrees (default 3)")
     parser.add_argument("--height-tolerance", type=float, default=0.05, help="relative (default 0.05)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
-    parser.add_argument("--processes", type=int, default=1, help="MPI processes of OpenFOAM (default 1: serial)")
+    add_processes_argument(parser)
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     try:

@@ -174,6 +174,18 @@ def test_allrun_parallel_matches_the_serial_run(tmp_path):
     assert bad.returncode == 2 and "N must be a whole number >= 1, got 'two'" in bad.stderr
 
 
+@pytest.mark.parametrize("module", ["foamcheck", "wettingcheck", "migrationcheck"])
+def test_processes_below_one_are_refused(module, capsys):
+    import importlib
+
+    main = importlib.import_module(f"pddo.{module}").main
+    for bad in ("0", "-2", "two"):
+        with pytest.raises(SystemExit) as exit_:
+            main([str(REPO / "cases/wetting_90.toml"), f"--processes={bad}"])
+        assert exit_.value.code == 2
+        assert f"--processes: must be a whole number >= 1, got '{bad}'" in capsys.readouterr().err
+
+
 def crosscheck(*args, timeout=1200):
     if not PDDO_BIN.exists():
         pytest.fail(f"pddo binary {PDDO_BIN} not built (set PDDO_BIN)")
