@@ -205,7 +205,7 @@ impl Interpolator {
         }
         let inverse = m.try_inverse()?;
         let rcond = 1.0 / (one_norm(&m) * one_norm(&inverse));
-        if !(rcond >= MIN_RCOND) {
+        if rcond.is_nan() || rcond < MIN_RCOND {
             return None;
         }
         let beta = inverse.column(0).into_owned();

@@ -36,13 +36,13 @@ pub fn norms(a: &[f64], b: &[f64], weights: Option<&[f64]>) -> Result<Norms, Nor
         if w.len() != a.len() {
             return Err(NormsError::Weights(w.len(), a.len()));
         }
-        if w.iter().any(|&v| !(v >= 0.0)) {
+        if w.iter().any(|&v| v.is_nan() || v < 0.0) {
             return Err(NormsError::BadWeights);
         }
     }
     let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
     let total: f64 = (0..a.len()).map(weight).sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return Err(NormsError::BadWeights);
     }
     let (mut l1, mut l2, mut linf) = (0.0, 0.0, 0.0f64);

@@ -16,8 +16,8 @@
 //!   with f the interface force per unit volume of the point, its normal part in the form of
 //!   Eq. 79 (`surface_tension.rs`: beside walls); Adami, Hu & Adams 2012 for the
 //!   body-force term, the per-bond form of Morris, Fox & Zhu 1997) and a wall-gap pressure:
-//!     p_ij - p_i = [(I - n n) G_i + ((rho_i b + f_i) . n) n] . xi_ij
-//!                  + rho_i c0_i^2 max(0, d0 / max(d_i, d0 / 10) - 1),  rho_j = rho_i,
+//!   p_ij - p_i = [(I - n n) G_i + ((rho_i b + f_i) . n) n] . xi_ij +
+//!   rho_i c0_i^2 max(0, d0 / max(d_i, d0 / 10) - 1),  rho_j = rho_i,
 //!   G_i the weighted least-squares gradient of p over i's fluid members of its own phase; with
 //!   coloured fictitious points (`wetting.rs`, `wall_colour = "contact-angle"`) a bond to one of
 //!   another colour k adds w_ik gamma_i kappa_i, the jump of the surface force at i. It is

@@ -18,8 +18,8 @@
 //! fictitious members of the third layer sit at the horizon with zero weight, so their
 //! grad c_sf is round-off with a random direction (it gave n* 80° off on §6.2 before the cut).
 //!
-//! Wall distance (spec [R], Meier/4C): d_w,i = min_{j fictitious, listed wall} (-xi_ij . n_sf,i)
-//! - dx, the projected distance to the nearest fictitious point minus one spacing; on the lattice
+//! Wall distance (spec [R], Meier/4C): d_w,i = min_{j fictitious, listed wall} (-xi_ij . n_sf,i) -
+//! dx, the projected distance to the nearest fictitious point minus one spacing; on the lattice
 //! the first three fluid layers get d_w = 0, dx, 2 dx. Transition (Eq. 71, linear form):
 //! f_w = 1 - d_w / d_max clamped to [0, 1], d_max = 2 dx.
 //!

@@ -20,6 +20,14 @@ use crate::Vec2;
 use rayon::prelude::*;
 use std::time::Instant;
 
+/// The interface forces F_s of the surface state (`solver/surface.rs`) as the wall pressure
+/// condition reads them: the force per unit volume of each fluid point and, with coloured
+/// walls, the Laplace jump the wall bonds carry.
+pub(super) struct InterfaceLoad<'a> {
+    pub force: &'a [Vec2],
+    pub wall_jump: Option<WallJump<'a>>,
+}
+
 pub(super) struct FlowState {
     model: FlowModel,
     pub(super) walls: FlowWalls,
@@ -190,8 +198,7 @@ impl FlowState {
         neighbours: &NeighbourList,
         operators: &Operators,
         fields: &Fields,
-        interface_force: Option<&[Vec2]>,
-        wall_jump: Option<WallJump>,
+        interface: Option<InterfaceLoad>,
         timings: &mut Timings,
     ) {
         let start = Instant::now();
@@ -207,8 +214,8 @@ impl FlowState {
             wall_sides: self.walls.sides(),
             density,
             body: self.body,
-            interface_force,
-            wall_jump,
+            interface_force: interface.as_ref().map(|load| load.force),
+            wall_jump: interface.and_then(|load| load.wall_jump),
         };
         self.model.acceleration(&input, &mut self.acceleration);
         timings.flow += start.elapsed();

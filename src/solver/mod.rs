@@ -26,7 +26,7 @@ use crate::scene::{Scene, SceneError, ShiftingSpeed};
 use crate::shifting::ShiftScale;
 use crate::wall_bc::wall_family_radius;
 use crate::Vec2;
-use flow::FlowState;
+use flow::{FlowState, InterfaceLoad};
 use heat::HeatState;
 use std::time::{Duration, Instant};
 use surface::{SurfaceInput, SurfaceState};
@@ -277,7 +277,7 @@ impl Simulation {
                     .acceleration
                     .copy_from_slice(acceleration);
             }
-        } else if sim.surface.is_some() {
+        } else if let Some(surface) = sim.surface.as_mut() {
             let points = &sim.points;
             sim.rest_density = points.phase[..points.n_fluid]
                 .iter()
@@ -291,7 +291,7 @@ impl Simulation {
                 temperature: sim.fields.temperature.as_deref(),
             };
             let start = Instant::now();
-            sim.surface.as_mut().expect("checked").detect(&input);
+            surface.detect(&input);
             sim.timings.surface_tension += start.elapsed();
         }
         if let Some(state) = state {
@@ -308,8 +308,8 @@ impl Simulation {
     fn forces(&mut self) {
         let flow = self.flow.as_mut().expect("forces need flow");
         let density = &self.fields.density.as_ref().expect("flow allocates density")[..self.points.n_fluid];
-        let (interface_force, wall_jump) = match self.surface.as_mut() {
-            None => (None, None),
+        let interface = match self.surface.as_mut() {
+            None => None,
             Some(surface) => {
                 let input = SurfaceInput {
                     points: &self.points,
@@ -326,8 +326,8 @@ impl Simulation {
                     surface.marangoni(&input);
                     self.timings.marangoni += start.elapsed();
                 }
-                let (force, jump) = surface.sum_forces();
-                (Some(force), jump)
+                let (force, wall_jump) = surface.sum_forces();
+                Some(InterfaceLoad { force, wall_jump })
             }
         };
         flow.forces(
@@ -335,8 +335,7 @@ impl Simulation {
             &self.neighbours,
             &self.operators,
             &self.fields,
-            interface_force,
-            wall_jump,
+            interface,
             &mut self.timings,
         );
         if let Some(surface) = self.surface.as_ref() {

@@ -114,3 +114,24 @@ fn summary_reports_the_contact_of_the_wetting_fluid() {
         );
     }
 }
+
+/// `cases/wetting_150_fine.toml` is measured against the 150 deg cap of `wetting_150.toml`'s
+/// discrete liquid area (22 x 13 mm): at half the spacing it must paint the same area, and its
+/// box must hold that cap (R = 9.682 mm, centre 8.385 mm above the wall) with gas around it.
+#[test]
+fn wetting_150_fine_paints_the_area_of_wetting_150() {
+    let liquid = |name: &str| {
+        let sim = Simulation::new(case(name, &[])).unwrap();
+        let phase = sim.scene.fluids.iter().position(|f| f.name == "liquid").unwrap() as u8;
+        let dx = sim.scene.domain.spacing;
+        let points = &sim.points;
+        let n = points.phase[..points.n_fluid].iter().filter(|&&p| p == phase).count();
+        (n as f64 * dx * dx, sim.scene.domain.size)
+    };
+    let (coarse, _) = liquid("wetting_150.toml");
+    let (fine, size) = liquid("wetting_150_fine.toml");
+    assert_relative_eq!(fine, coarse, max_relative = 1e-9);
+    assert_relative_eq!(coarse, 0.022 * 0.013, max_relative = 1e-9);
+    let (radius, centre) = (0.009682, 0.008385);
+    assert!(size[0] > 2.0 * radius + 0.02 && size[1] > centre + radius + 0.01, "{size:?}");
+}

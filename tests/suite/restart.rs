@@ -204,8 +204,7 @@ fn a_restart_refuses_a_run_of_another_scene() {
         &["regions.0.rectangle={min=[0.041,0.0],max=[0.063,0.013]}"],
     )
     .regions[0]
-        .shape
-        .clone();
+        .shape;
     assert_eq!(
         refuse(moved_drop),
         format!(

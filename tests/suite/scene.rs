@@ -44,6 +44,24 @@ fn key_message(e: &SceneError) -> String {
     format!("{}: {}", e.key, e.message)
 }
 
+/// Every scene under `cases/` (the README's validation table and `cases/README.md` run them).
+#[test]
+fn every_shipped_case_loads() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let mut files: Vec<PathBuf> = fs::read_dir(&dir)
+        .expect("cases/ exists")
+        .map(|entry| entry.expect("readable directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 16, "expected at least 16 cases, found {}", files.len());
+    let failures: Vec<String> = files
+        .iter()
+        .filter_map(|p| Scene::load(p).err().map(|e| e.to_string()))
+        .collect();
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
 #[test]
 fn every_good_scene_loads() {
     let files = scene_files("good");

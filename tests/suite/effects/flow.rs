@@ -304,13 +304,12 @@ fn wall_ghost_pressure_is_exact_for_the_hydrostatic_and_tangential_gradients() {
         let (sim, a) = column_accelerations(|_| {}, |x| 10.0 + rho * g * (h - x.y) + tangential * x.x, true);
         let p = &sim.points;
         let mut worst = 0.0f64;
-        for i in 0..p.n_fluid {
-            let x = p.position[i];
+        for (&x, &a_i) in p.position[..p.n_fluid].iter().zip(&a) {
             if tangential != 0.0 && !(x.x > 0.02 && x.x < 0.08 && x.y < 0.02) {
                 continue;
             }
             let exact = pddo::Vec2::new(-tangential / rho, 0.0);
-            worst = worst.max((a[i] - exact).norm());
+            worst = worst.max((a_i - exact).norm());
         }
         println!("linear pressure, G = {tangential}: max |a - a_exact| = {worst:.3e} m/s^2");
         assert!(worst < 1e-9 * g, "G = {tangential}: {worst}");

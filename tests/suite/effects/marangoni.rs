@@ -60,14 +60,12 @@ fn per_layer_force_matches_the_spec_table() {
         let dx = L / cells as f64;
         let force = sim.fields.marangoni_force.as_ref().unwrap();
         let mid = (cells / 2) as f64 + 0.5;
-        for i in 0..sim.points.n_fluid {
-            let x = sim.points.position[i];
+        for (&x, &f) in sim.points.position[..sim.points.n_fluid].iter().zip(force) {
             if ((x.y / dx) - mid).abs() > 1e-6 {
                 continue;
             }
             let layer = ((x.x - 0.5 * L).abs() / dx - 0.5).round() as usize;
             let expected = fractions.get(layer).map_or(0.0, |f| TRACTION * f / dx);
-            let f = force[i];
             assert!(f.x.abs() < 1e-9 * TRACTION / dx, "tangential only: {f:?}");
             assert!(
                 (-f.y - expected).abs() <= 1e-4 * TRACTION / dx,
