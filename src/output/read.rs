@@ -49,7 +49,7 @@ pub struct ReadError {
 
 /// The one `*.h5` file of an output directory (a run's `NAME.h5`), else the one
 /// `.NAME.h5.partial` of a run that is going or was stopped (it is flushed after every
-/// snapshot; the file of a live run may be locked by its writer).
+/// snapshot; the file of a live run is locked by its writer, `open_message`).
 pub fn find_hdf5(dir: &Path) -> Result<PathBuf, ReadError> {
     let fail = |message: String| ReadError {
         path: dir.to_path_buf(),
@@ -95,6 +95,20 @@ pub fn read_one_snapshot(path: &Path, time: Option<f64>) -> Result<StoredRun, Re
     read_file(path, time.map_or(Pick::Last, Pick::At))
 }
 
+/// HDF5's error on opening a file, told in the run's terms where it is the lock of a writer: a
+/// run that is still going holds its `.partial` file locked until it ends.
+fn open_message(e: &hdf5::Error) -> String {
+    let text = e.to_string();
+    if text.contains("unable to lock file") {
+        format!(
+            "locked by the process writing it (a run still going?): it can be read when that \
+             process ends; its VTK snapshots can be read meanwhile ({text})"
+        )
+    } else {
+        text
+    }
+}
+
 /// Which snapshots `read_file` reads.
 enum Pick {
     All,
@@ -108,7 +122,7 @@ fn read_file(path: &Path, pick: Pick) -> Result<StoredRun, ReadError> {
         message,
     };
     let hdf5_fail = |e: hdf5::Error| fail(e.to_string());
-    let file = File::open(path).map_err(hdf5_fail)?;
+    let file = File::open(path).map_err(|e| fail(open_message(&e)))?;
     let scene = string_attr(&file, "scene").map_err(hdf5_fail)?;
     let version = string_attr(&file, "version").map_err(hdf5_fail)?;
     let group = file.group("snapshots").map_err(hdf5_fail)?;

@@ -128,6 +128,17 @@ def test_run_without_out_and_open_errors(tmp_path):
         pddo.open(tmp_path)
 
 
+def test_open_names_the_lock_of_a_file_being_written(tmp_path):
+    import h5py
+
+    pddo.run(small_scene(), out=tmp_path / "run", progress=False)
+    path = tmp_path / "run/conduction_inclusion.h5"
+    with h5py.File(path, "a"):
+        with pytest.raises(OSError, match=r"conduction_inclusion\.h5: locked by the process writing it"):
+            pddo.open(tmp_path / "run")
+    assert len(pddo.open(tmp_path / "run")) == 3
+
+
 def test_interpolate_is_exact_for_a_linear_field():
     scene = pddo.Scene.load(REPO / "cases/conduction_inclusion.toml")
     scene.set("domain.spacing", 5.76e-3 / 24)
