@@ -182,9 +182,15 @@ pub struct TripleLine {
     /// Height h of the point above the wall plane, half a spacing beyond the nearest
     /// fictitious point (zero where there is no wall normal).
     height: Vec<f64>,
-    /// The cap the height correction uses, per fluid point (empty without a last curvature).
+    /// The cap the height correction uses, per fluid point (empty without a last curvature;
+    /// zero but for the points of `cap_written`).
     cap: Vec<CapShape>,
-    /// Union-find parents of the band's pieces, and each piece's sums (buffers).
+    /// The points whose `cap` entry the last evaluation wrote (reset at the next).
+    cap_written: Vec<usize>,
+    /// The band's points (buffer of `cap_curvatures`).
+    band_points: Vec<usize>,
+    /// Union-find parents of the band's pieces, and each piece's sums, per fluid point; only
+    /// the entries of the wetting fluid's band points are set and read (buffers).
     piece: Vec<usize>,
     piece_sums: Vec<[PieceSums; 2]>,
     colour_mode: WallColour,
@@ -249,6 +255,8 @@ impl TripleLine {
             blend: Vec::new(),
             height: Vec::new(),
             cap: Vec::new(),
+            cap_written: Vec::new(),
+            band_points: Vec::new(),
             piece: Vec::new(),
             piece_sums: Vec::new(),
             colour_mode: wetting.wall_colour,
@@ -352,17 +360,18 @@ impl TripleLine {
                 *wall_normal = Vec2::zeros();
                 *blend = 0.0;
                 *height = 0.0;
-                let members = neighbours.of(i);
+                // members are sorted ascending: the fictitious ones (index n and up) come last
+                let bonds = neighbours.range(i);
+                let first_wall = neighbours.of(i).partition_point(|&j| (j as usize) < n);
+                let members = &neighbours.of(i)[first_wall..];
                 if !members.iter().any(|&j| listed(j as usize)) {
                     return;
                 }
                 // Eq. 67 in the difference form: c_sf(x_j) - c_sf(x_i) = -1 for a fictitious
                 // (solid) member, 0 for a fluid one (see the module notes)
                 let mut gradient = Vec2::zeros();
-                for (b, &j) in neighbours.range(i).zip(members) {
-                    if (j as usize) >= n {
-                        gradient -= operators.gradient[b];
-                    }
+                for b in bonds.start + first_wall..bonds.end {
+                    gradient -= operators.gradient[b];
                 }
                 let size = gradient.norm();
                 if size <= threshold {
@@ -406,9 +415,18 @@ impl TripleLine {
             }
             i
         };
-        self.piece.clear();
-        self.piece.extend(0..n);
-        for i in (0..n).filter(|&i| wetting(i)) {
+        // only the band's points are visited: the buffers keep one entry per fluid point, of
+        // which those of the wetting band are set here and the caps written last time reset
+        let mut band_points = std::mem::take(&mut self.band_points);
+        band_points.clear();
+        band_points.par_extend((0..n).into_par_iter().filter(|&i| band(i)));
+        self.piece.resize(n, 0);
+        self.piece_sums.resize(n, [PieceSums::default(); 2]);
+        for &i in band_points.iter().filter(|&&i| wetting(i)) {
+            self.piece[i] = i;
+            self.piece_sums[i] = [PieceSums::default(); 2];
+        }
+        for &i in band_points.iter().filter(|&&i| wetting(i)) {
             for j in neighbours.of(i).iter().map(|&j| j as usize) {
                 if j < n && wetting(j) {
                     let (a, b) = (root(&mut self.piece, i), root(&mut self.piece, j));
@@ -429,9 +447,7 @@ impl TripleLine {
             }
         };
         // [away from walls, all]: a point beside a wall adds to the second only
-        self.piece_sums.clear();
-        self.piece_sums.resize(n, [PieceSums::default(); 2]);
-        for i in (0..n).filter(|&i| band(i) && last.reliable[i]) {
+        for &i in band_points.iter().filter(|&&i| last.reliable[i]) {
             let Some(m) = member(i) else { continue };
             let r = root(&mut self.piece, m);
             let (delta, offset) = (last.delta[i], last.offset[i]);
@@ -448,9 +464,16 @@ impl TripleLine {
                 sums.band_weight += delta;
             }
         }
-        self.cap.clear();
-        self.cap.resize(n, CapShape::default());
-        for i in (0..n).filter(|&i| self.blend[i] > 0.0 && band(i)) {
+        if self.cap.len() == n {
+            for &i in &self.cap_written {
+                self.cap[i] = CapShape::default();
+            }
+        } else {
+            self.cap.clear();
+            self.cap.resize(n, CapShape::default());
+        }
+        self.cap_written.clear();
+        for &i in band_points.iter().filter(|&&i| self.blend[i] > 0.0) {
             if let Some(m) = member(i) {
                 let sums = self.piece_sums[root(&mut self.piece, m)];
                 let sums = if sums[0].weight > 0.0 { sums[0] } else { sums[1] };
@@ -460,9 +483,11 @@ impl TripleLine {
                         own_offset: sums.own_offset / sums.weight,
                         band_offset: sums.band_offset / sums.band_weight,
                     };
+                    self.cap_written.push(i);
                 }
             }
         }
+        self.band_points = band_points;
     }
 
     /// The cap point i's prescription reads (none without a last curvature): with the continued

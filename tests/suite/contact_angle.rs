@@ -125,7 +125,10 @@ fn wetting_150_fine_paints_the_area_of_wetting_150() {
         let phase = sim.scene.fluids.iter().position(|f| f.name == "liquid").unwrap() as u8;
         let dx = sim.scene.domain.spacing;
         let points = &sim.points;
-        let n = points.phase[..points.n_fluid].iter().filter(|&&p| p == phase).count();
+        let n = points.phase[..points.n_fluid]
+            .iter()
+            .filter(|&&p| p == phase)
+            .count();
         (n as f64 * dx * dx, sim.scene.domain.size)
     };
     let (coarse, _) = liquid("wetting_150.toml");
@@ -133,5 +136,8 @@ fn wetting_150_fine_paints_the_area_of_wetting_150() {
     assert_relative_eq!(fine, coarse, max_relative = 1e-9);
     assert_relative_eq!(coarse, 0.022 * 0.013, max_relative = 1e-9);
     let (radius, centre) = (0.009682, 0.008385);
-    assert!(size[0] > 2.0 * radius + 0.02 && size[1] > centre + radius + 0.01, "{size:?}");
+    assert!(
+        size[0] > 2.0 * radius + 0.02 && size[1] > centre + radius + 0.01,
+        "{size:?}"
+    );
 }

@@ -54,7 +54,11 @@ fn every_shipped_case_loads() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
-    assert!(files.len() >= 16, "expected at least 16 cases, found {}", files.len());
+    assert!(
+        files.len() >= 16,
+        "expected at least 16 cases, found {}",
+        files.len()
+    );
     let failures: Vec<String> = files
         .iter()
         .filter_map(|p| Scene::load(p).err().map(|e| e.to_string()))
