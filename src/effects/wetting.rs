@@ -362,8 +362,9 @@ impl TripleLine {
                 *height = 0.0;
                 // members are sorted ascending: the fictitious ones (index n and up) come last
                 let bonds = neighbours.range(i);
-                let first_wall = neighbours.of(i).partition_point(|&j| (j as usize) < n);
-                let members = &neighbours.of(i)[first_wall..];
+                let family = neighbours.of(i);
+                let first_wall = family.partition_point(|&j| (j as usize) < n);
+                let members = &family[first_wall..];
                 if !members.iter().any(|&j| listed(j as usize)) {
                     return;
                 }

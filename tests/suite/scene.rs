@@ -12,15 +12,35 @@ fn scenes_dir(kind: &str) -> PathBuf {
         .join(kind)
 }
 
-/// The `.toml` files of `tests/scenes/KIND`, sorted.
-fn scene_files(kind: &str) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = fs::read_dir(scenes_dir(kind))
-        .expect("scene directory exists")
+/// The `.toml` files of `dir`, sorted.
+fn toml_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|entry| entry.expect("readable directory entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
     files
+}
+
+/// The `.toml` files of `tests/scenes/KIND`, sorted.
+fn scene_files(kind: &str) -> Vec<PathBuf> {
+    toml_files(&scenes_dir(kind))
+}
+
+/// Asserts that there are at least `at_least` of `files` (`what` names them) and that every one
+/// loads.
+fn assert_all_load(files: &[PathBuf], at_least: usize, what: &str) {
+    assert!(
+        files.len() >= at_least,
+        "expected at least {at_least} {what}, found {}",
+        files.len()
+    );
+    let failures: Vec<String> = files
+        .iter()
+        .filter_map(|p| Scene::load(p).err().map(|e| e.to_string()))
+        .collect();
+    assert!(failures.is_empty(), "{what} failed:\n{}", failures.join("\n"));
 }
 
 fn good(name: &str) -> Scene {
@@ -48,41 +68,12 @@ fn key_message(e: &SceneError) -> String {
 #[test]
 fn every_shipped_case_loads() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
-    let mut files: Vec<PathBuf> = fs::read_dir(&dir)
-        .expect("cases/ exists")
-        .map(|entry| entry.expect("readable directory entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    assert!(
-        files.len() >= 16,
-        "expected at least 16 cases, found {}",
-        files.len()
-    );
-    let failures: Vec<String> = files
-        .iter()
-        .filter_map(|p| Scene::load(p).err().map(|e| e.to_string()))
-        .collect();
-    assert!(failures.is_empty(), "{failures:#?}");
+    assert_all_load(&toml_files(&dir), 16, "cases");
 }
 
 #[test]
 fn every_good_scene_loads() {
-    let files = scene_files("good");
-    assert!(
-        files.len() >= 6,
-        "expected at least 6 good scenes, found {}",
-        files.len()
-    );
-    let failures: Vec<String> = files
-        .iter()
-        .filter_map(|p| Scene::load(p).err().map(|e| e.to_string()))
-        .collect();
-    assert!(
-        failures.is_empty(),
-        "good scenes failed:\n{}",
-        failures.join("\n")
-    );
+    assert_all_load(&scene_files("good"), 6, "good scenes");
 }
 
 #[test]
