@@ -56,7 +56,9 @@
 //! density_diffusion = 0.1      # delta of the same-phase density diffusion, default 0 (off)
 //! density_variation = 0.01     # eta of Eq. 34 for estimated sound speeds, default 0.01
 //! mls_every = 20               # default 20
-//! wall_extrapolation = "linear"  # "linear" (default) | "mirror"
+//! wall_extrapolation = "linear"  # velocity and pressure: "linear" (default) | "quadratic" | "mirror"
+//! temperature_extrapolation = "quadratic"  # default: wall_extrapolation if written, else
+//!                              # "quadratic" on fixed points, "linear" with flow
 //! second_order_gradient = false  # default false
 //! pressure_sum = "own"         # "own" | "arithmetic" | "harmonic"; default "own", or
 //!                              # "arithmetic" with the density-weighted colour
@@ -259,6 +261,7 @@ pub struct RawNumerics {
     pub density_variation: Option<f64>,
     pub mls_every: Option<usize>,
     pub wall_extrapolation: Option<String>,
+    pub temperature_extrapolation: Option<String>,
     pub second_order_gradient: Option<bool>,
     pub pressure_sum: Option<String>,
     pub pddo_weight: Option<String>,

@@ -342,15 +342,28 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         |eta| eta > 0.0 && eta <= 0.1,
         "(0, 0.1]",
     )?;
+    let extrapolations = [
+        ("linear", WallExtrapolation::Linear),
+        ("quadratic", WallExtrapolation::Quadratic),
+        ("mirror", WallExtrapolation::Mirror),
+    ];
     let wall_extrapolation = ctx.choice(
         "numerics.wall_extrapolation",
         "wall extrapolation",
         raw.wall_extrapolation.as_deref(),
         WallExtrapolation::Linear,
-        &[
-            ("linear", WallExtrapolation::Linear),
-            ("mirror", WallExtrapolation::Mirror),
-        ],
+        &extrapolations,
+    )?;
+    let temperature_extrapolation = ctx.choice(
+        "numerics.temperature_extrapolation",
+        "wall extrapolation",
+        raw.temperature_extrapolation.as_deref(),
+        match (raw.wall_extrapolation.is_some(), effects.flow.is_some()) {
+            (true, _) => wall_extrapolation,
+            (false, true) => WallExtrapolation::Linear,
+            (false, false) => WallExtrapolation::Quadratic,
+        },
+        &extrapolations,
     )?;
     let weighted = effects
         .surface_tension
@@ -394,6 +407,7 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         density_variation,
         mls_every: raw.mls_every.unwrap_or(20),
         wall_extrapolation,
+        temperature_extrapolation,
         second_order_gradient: raw.second_order_gradient.unwrap_or(false),
         pressure_sum,
         pddo_weight,

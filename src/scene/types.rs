@@ -372,8 +372,10 @@ pub enum WallColour {
 pub enum WallExtrapolation {
     /// Eqs. 113/117 as printed: phi_w = 2 phi_wall - phi_avg.
     Mirror,
-    /// Distance-weighted mirror (spec §5.8 notes): linear exactness at the wall.
+    /// Weighted linear least-squares fit at the mirror image (spec §5.8 notes).
     Linear,
+    /// The member at the mirror image, else a weighted quadratic fit there (`wall_bc`).
+    Quadratic,
 }
 
 /// The speed that scales the shift of each point (spec Eq. 130, `shifting.rs`).
@@ -422,8 +424,11 @@ pub struct Numerics {
     pub density_variation: f64,
     /// Steps between MLS smoothing, 0 = off (default 20).
     pub mls_every: usize,
-    /// Wall extrapolation rule (default linear).
+    /// Wall extrapolation rule of the velocity and pressure (default linear).
     pub wall_extrapolation: WallExtrapolation,
+    /// Wall extrapolation rule of the temperature (default: `wall_extrapolation` when the
+    /// scene writes it, else quadratic on fixed points and linear with flow).
+    pub temperature_extrapolation: WallExtrapolation,
     /// Take first derivatives from the N = 2 system instead of N = 1 (default false).
     pub second_order_gradient: bool,
     /// Density in the pressure sum (default: own, or arithmetic with the density-weighted colour).

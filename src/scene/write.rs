@@ -122,12 +122,15 @@ pub fn to_toml(scene: &Scene) -> String {
     out.kv("density_diffusion", float(numerics.density_diffusion));
     out.kv("density_variation", float(numerics.density_variation));
     out.kv("mls_every", numerics.mls_every.to_string());
+    let extrapolation = |rule: WallExtrapolation| match rule {
+        WallExtrapolation::Linear => "linear",
+        WallExtrapolation::Quadratic => "quadratic",
+        WallExtrapolation::Mirror => "mirror",
+    };
+    out.kv("wall_extrapolation", string(extrapolation(numerics.wall_extrapolation)));
     out.kv(
-        "wall_extrapolation",
-        string(match numerics.wall_extrapolation {
-            WallExtrapolation::Linear => "linear",
-            WallExtrapolation::Mirror => "mirror",
-        }),
+        "temperature_extrapolation",
+        string(extrapolation(numerics.temperature_extrapolation)),
     );
     out.kv(
         "second_order_gradient",

@@ -44,7 +44,7 @@ impl HeatState {
             points,
             &scene.walls,
             walls_nbrs,
-            scene.numerics.wall_extrapolation,
+            scene.numerics.temperature_extrapolation,
         );
         walls.apply(walls_nbrs, &mut temperature, points.n_fluid);
         let model = HeatConduction::new(scene, points, walls.mirror_phase());

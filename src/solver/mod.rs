@@ -22,9 +22,9 @@ use crate::output::{Field, FieldData};
 use crate::plan::Plan;
 use crate::points::MaterialPoints;
 use crate::restart::RestartState;
-use crate::scene::{Scene, SceneError, ShiftingSpeed};
+use crate::scene::{Scene, SceneError, ShiftingSpeed, WallExtrapolation};
 use crate::shifting::ShiftScale;
-use crate::wall_bc::wall_family_radius;
+use crate::wall_bc::{image_reach, wall_family_radius};
 use crate::Vec2;
 use flow::{FlowState, InterfaceLoad};
 use heat::HeatState;
@@ -161,6 +161,23 @@ impl Fields {
     }
 }
 
+/// The fictitious families' radius (see [`Simulation::wall_radius`]); the images stay out of
+/// reach where a period is too short for the larger families.
+fn wall_radius(scene: &Scene, points: &MaterialPoints) -> f64 {
+    let base = wall_family_radius(points);
+    let quadratic = scene.numerics.temperature_extrapolation == WallExtrapolation::Quadratic;
+    if scene.effects.heat.is_none() || scene.effects.flow.is_some() || !quadratic {
+        return base;
+    }
+    let reach = image_reach(points) * (1.0 + 1e-6);
+    let fits = points.periodicity.period.iter().flatten().all(|&period| 2.0 * reach < period);
+    if fits {
+        base.max(reach)
+    } else {
+        base
+    }
+}
+
 /// A running simulation.
 pub struct Simulation {
     pub scene: Scene,
@@ -178,6 +195,9 @@ pub struct Simulation {
     pub neighbour_skin: f64,
     /// The candidate families of the skin.
     pub verlet: VerletLists,
+    /// Radius of the fictitious families: delta + dx, or with the temperature's `quadratic`
+    /// walls on fixed points the distance that reaches every point's mirror image.
+    pub wall_radius: f64,
     heat: Option<HeatState>,
     flow: Option<FlowState>,
     surface: Option<SurfaceState>,
@@ -218,6 +238,7 @@ impl Simulation {
             fields: Fields::default(),
             neighbour_skin: NEIGHBOUR_SKIN,
             verlet: VerletLists::default(),
+            wall_radius: 0.0,
             heat: None,
             flow: None,
             surface: None,
@@ -228,6 +249,7 @@ impl Simulation {
             timings: Timings::default(),
             scene,
         };
+        sim.wall_radius = wall_radius(&sim.scene, &sim.points);
         sim.rebuild_geometry();
         if sim.scene.effects.heat.is_some() {
             let heat = HeatState::new(&sim.scene, &sim.points, &sim.wall_neighbours, &mut sim.fields);
@@ -364,7 +386,7 @@ impl Simulation {
             },
             Query {
                 rows: n_fluid..points.len(),
-                radius: wall_family_radius(points) * (1.0 + HORIZON_TOLERANCE),
+                radius: self.wall_radius * (1.0 + HORIZON_TOLERANCE),
                 accept: &|j| j < n_fluid,
             },
         ];

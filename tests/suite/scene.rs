@@ -480,7 +480,7 @@ fn checks_from_inline_text() {
         ("[walls.top]\nvelocity = { slip = 1e-3 }", "walls.top.velocity: expected \"no-slip\", \"free-slip\", a velocity [u, v] or { slip_length = L }"),
         ("[walls.top]\nvelocity = \"partial\"", "walls.top.velocity: unknown wall velocity \"partial\"; expected \"no-slip\", \"free-slip\", [u, v] or { slip_length = L }"),
         ("[walls.front]", "walls.front: unknown key; expected one of: bottom, top, left, right"),
-        ("[numerics]\nwall_extrapolation = \"cubic\"", "numerics.wall_extrapolation: unknown wall extrapolation \"cubic\"; expected \"linear\" or \"mirror\""),
+        ("[numerics]\nwall_extrapolation = \"cubic\"", "numerics.wall_extrapolation: unknown wall extrapolation \"cubic\"; expected \"linear\", \"quadratic\" or \"mirror\""),
         ("[numerics]\nshifting = -0.5", "numerics.shifting: must be in [0, 1], got -0.5"),
         ("[numerics]\nshifting_speed = \"local\"", "numerics.shifting_speed: unknown shifting speed \"local\"; expected \"global\" or \"family\""),
         ("[numerics]\nmls_every = 2.5", "numerics.mls_every: expected a non-negative integer, got floating point `2.5`"),
