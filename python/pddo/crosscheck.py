@@ -12,8 +12,18 @@ given), scikit-fem through its element interpolation (``Basis.probes``). Each so
 compared with the analytic series at its own points (pddo fluid points, FiPy cells, scikit-fem
 nodes) when the scene has one (``pddo.analytic``). Norms are weighted by the cell areas.
 
+Time to accuracy (``pddo.accuracy``): at each resolution every solver's error at the end time is
+measured on the lattice cell centres (the same points for all three) against a reference: the
+analytic solution where the scene has one, else a scikit-fem run at ``--reference-cells`` cells
+across Lx (default twice the finest requested) with its steps per output scaled by the same
+factor over the finest. With the wall time of each run this gives each solver's error against
+wall time, and pddo's wall time over each peer's at equal error. Wall times are those of whole
+runs (set-up included); each external solver is first run once untimed on the coarsest scene
+(one step per output) so that its imports and first-call set-up are not counted.
+
 Outputs in ``--out``: ``report.json``, ``report.md``, ``fields.png`` (the three final fields and
-their differences) and ``profile.png`` (the centre line x = Lx / 2, with the analytic solution).
+their differences), ``profile.png`` (the centre line x = Lx / 2, with the analytic solution) and
+``error_vs_time.png`` (log-log error against wall time, one marker per resolution).
 The figures of the tables and the verdict are those of the end time (``report.json`` also has
 every output time under ``series``; at t = 0 a uniform start next to a Dirichlet wall is
 discontinuous, which each method represents differently). Exit status: 0 when every pairwise
@@ -25,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -33,8 +44,8 @@ import numpy as np
 
 import pddo
 
-from . import compare
-from .analytic import layer_solution
+from . import accuracy, compare
+from .analytic import solution as analytic_solution
 from .heat import HeatProblem
 
 SOLVERS = {"heat": ("fipy", "skfem"), "fipy": ("fipy",), "skfem": ("skfem",)}
@@ -51,7 +62,7 @@ def _external(name: str):
 def resolution(scene, steps_per_output: int, solvers, progress: bool) -> dict:
     """Run pddo and the external solvers on one scene; the comparison figures and fields."""
     problem = HeatProblem.from_scene(scene)
-    exact = layer_solution(problem)
+    exact = analytic_solution(problem)
     centres = problem.cell_centres()
     centre_phase = problem.phase_at(centres[:, 0], centres[:, 1])
     area = np.full(len(centres), problem.spacing**2)
@@ -103,9 +114,57 @@ def resolution(scene, steps_per_output: int, solvers, progress: bool) -> dict:
     }
 
 
+def warm_up(scene, solvers) -> None:
+    """Run each external solver once, untimed, with one step per output interval: the timed
+    runs then exclude the imports and first-call set-up (about 0.5 s for FiPy)."""
+    for name in solvers:
+        _external(name).setup(scene, steps_per_output=1).run()
+
+
 def final(series: list[dict], metric: str) -> float:
     """The norm at the end time."""
     return series[-1][metric]
+
+
+def reference(scene_path: Path, overrides: list[str], runs: list[dict], cells: int | None, steps_per_output: int):
+    """The reference of the errors: its report entry and its values at given points at the end
+    time: the analytic solution when the scene has one, else a scikit-fem run at ``cells``
+    cells across Lx (default twice the finest run) with ``steps_per_output`` scaled by the same
+    factor over the finest (rounded up)."""
+    finest = max(runs, key=lambda r: r["cells"][0])
+    exact = finest["exact_solution"]
+    end = finest["times"][-1]
+    if exact is not None:
+        entry = {"kind": "analytic", "description": exact.description, "cells": None, "steps_per_output": None, "seconds": None}
+        return entry, lambda points: exact(points, end)
+    from . import skfem
+
+    n = cells or 2 * finest["cells"][0]
+    steps = steps_per_output * max(1, math.ceil(n / finest["cells"][0]))
+    scene = pddo.Scene.load(scene_path, overrides)
+    scene.set("domain.spacing", finest["problem"].size[0] / n)
+    started = time.perf_counter()
+    model = skfem.setup(scene, steps_per_output=steps)
+    sol = model.run()
+    entry = {
+        "kind": "skfem",
+        "description": f"scikit-fem at {n} cells across Lx",
+        "cells": list(model.problem.cells),
+        "steps_per_output": steps,
+        "seconds": time.perf_counter() - started,
+    }
+    return entry, lambda points: sol.at(points, -1)
+
+
+def errors(run: dict, values) -> dict:
+    """Each solver's norms against the reference at the end time, on the lattice cell centres."""
+    area = np.full(len(run["centres"]), run["problem"].spacing ** 2)
+    target = values(run["centres"])
+    out = {}
+    for name, field in run["fields"].items():
+        norms = compare.norms(field[-1], target, area)
+        out[name] = {m: float(norms[m]) for m in ("l1", "l2", "linf")}
+    return out
 
 
 def plots(run: dict, out: Path) -> list[str]:
@@ -196,6 +255,7 @@ def markdown(report: dict) -> str:
               "|---|" + "---|" * len(report["resolutions"][0]["seconds"])]
     for r in report["resolutions"]:
         lines.append(f"| {r['spacing']:.4e} | " + " | ".join(f"{v:.2f}" for v in r["seconds"].values()) + " |")
+    lines += ["", *accuracy.markdown(report["time_to_accuracy"], report["reference"])]
     verdict = "PASS" if report["passed"] else "FAIL"
     lines += [
         "",
@@ -206,6 +266,8 @@ def markdown(report: dict) -> str:
         "![fields](fields.png)",
         "",
         "![profile](profile.png)",
+        "",
+        "![error against wall time](error_vs_time.png)",
         "",
     ]
     return "\n".join(lines)
@@ -226,6 +288,11 @@ def main(argv=None) -> int:
     parser.add_argument("--cells", default="", help="comma-separated cells across Lx, e.g. 16,32,64")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--steps-per-output", type=int, default=20, help="FiPy / scikit-fem steps per output interval")
+    parser.add_argument(
+        "--reference-cells",
+        type=int,
+        help="cells across Lx of the scikit-fem reference of scenes without an analytic solution (default 2x the finest)",
+    )
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     if not (args.tolerance > 0):
@@ -237,6 +304,8 @@ def main(argv=None) -> int:
         cells = [int(c) for c in args.cells.split(",") if c.strip()]
         if any(c < 4 for c in cells):
             raise ValueError(f"--cells: each entry must be at least 4, got {args.cells}")
+        if args.reference_cells is not None and args.reference_cells < 4:
+            raise ValueError(f"--reference-cells: must be at least 4, got {args.reference_cells}")
         scenes = []
         for n in cells or [None]:
             scene = pddo.Scene.load(args.scene, args.overrides)
@@ -249,12 +318,15 @@ def main(argv=None) -> int:
     solvers = SOLVERS[args.solvers]
     out = args.out or Path("runs") / f"crosscheck-{base.name}"
     out.mkdir(parents=True, exist_ok=True)
+    warm_up(min(scenes, key=lambda s: s.domain["size"][0] / s.domain["spacing"]), solvers)
     runs = []
     for scene in scenes:
         if not args.quiet:
             print(f"crosscheck: {scene.name} at dx = {scene.domain['spacing']:.4e} m", file=sys.stderr)
         runs.append(resolution(scene, args.steps_per_output, solvers, progress=not args.quiet))
     finest = runs[-1]
+    reference_entry, reference_values = reference(args.scene, args.overrides, runs, args.reference_cells, args.steps_per_output)
+    versus_reference = [errors(r, reference_values) for r in runs]
     series = list(finest["pairs"].values()) + list(finest["exact"].values())
     worst_value = max(final(s, args.metric) for s in series)
     passed = bool(worst_value <= args.tolerance)
@@ -269,6 +341,7 @@ def main(argv=None) -> int:
         "steps_per_output": args.steps_per_output,
         "worst": worst_value,
         "passed": passed,
+        "reference": reference_entry,
         "resolutions": [
             {
                 "spacing": r["spacing"],
@@ -276,12 +349,14 @@ def main(argv=None) -> int:
                 "seconds": r["seconds"],
                 "pairs": {k: {m: final(v, m) for m in ("l1", "l2", "linf")} for k, v in r["pairs"].items()},
                 "exact": {k: {m: final(v, m) for m in ("l1", "l2", "linf")} for k, v in r["exact"].items()},
+                "error": e,
                 "series": {"time": r["times"], "pairs": r["pairs"], "exact": r["exact"]},
             }
-            for r in runs
+            for r, e in zip(runs, versus_reference)
         ],
+        "time_to_accuracy": accuracy.time_to_accuracy(runs, versus_reference, solvers),
     }
-    report["plots"] = plots(finest, out)
+    report["plots"] = [*plots(finest, out), accuracy.plot(report["time_to_accuracy"], reference_entry, out)]
     return write_report(out, report, markdown(report), args.quiet)
 
 

@@ -59,6 +59,8 @@
 //! wall_extrapolation = "linear"  # velocity and pressure: "linear" (default) | "quadratic" | "mirror"
 //! temperature_extrapolation = "quadratic"  # default: wall_extrapolation if written, else
 //!                              # "quadratic" on fixed points, "linear" with flow
+//! bond_conductivity = "series"  # "series" (default on fixed points) | "harmonic" (with flow)
+//! heat_scheme = "implicit"     # fixed points: "implicit" (default) | "explicit"
 //! second_order_gradient = false  # default false
 //! pressure_sum = "own"         # "own" | "arithmetic" | "harmonic"; default "own", or
 //!                              # "arithmetic" with the density-weighted colour
@@ -262,6 +264,8 @@ pub struct RawNumerics {
     pub mls_every: Option<usize>,
     pub wall_extrapolation: Option<String>,
     pub temperature_extrapolation: Option<String>,
+    pub bond_conductivity: Option<String>,
+    pub heat_scheme: Option<String>,
     pub second_order_gradient: Option<bool>,
     pub pressure_sum: Option<String>,
     pub pddo_weight: Option<String>,

@@ -365,6 +365,43 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         },
         &extrapolations,
     )?;
+    let bond_conductivity = ctx.choice(
+        "numerics.bond_conductivity",
+        "bond conductivity",
+        raw.bond_conductivity.as_deref(),
+        if effects.flow.is_some() {
+            BondConductivity::Harmonic
+        } else {
+            BondConductivity::Series
+        },
+        &[
+            ("series", BondConductivity::Series),
+            ("harmonic", BondConductivity::Harmonic),
+        ],
+    )?;
+    if bond_conductivity == BondConductivity::Series && effects.flow.is_some() {
+        return Err(ctx.err(
+            "numerics.bond_conductivity",
+            "\"series\" is tabulated once for fixed points; with [effects.flow] use \"harmonic\"",
+        ));
+    }
+    let heat_scheme = ctx.choice(
+        "numerics.heat_scheme",
+        "heat scheme",
+        raw.heat_scheme.as_deref(),
+        HeatScheme::Implicit,
+        &[
+            ("implicit", HeatScheme::Implicit),
+            ("explicit", HeatScheme::Explicit),
+        ],
+    )?;
+    if raw.heat_scheme.is_some() && (effects.heat.is_none() || effects.flow.is_some()) {
+        return Err(ctx.err(
+            "numerics.heat_scheme",
+            "chooses how heat advances on fixed points: it needs [effects.heat] without [effects.flow] \
+             (with flow the coupled step is explicit)",
+        ));
+    }
     let weighted = effects
         .surface_tension
         .as_ref()
@@ -408,6 +445,8 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         mls_every: raw.mls_every.unwrap_or(20),
         wall_extrapolation,
         temperature_extrapolation,
+        bond_conductivity,
+        heat_scheme,
         second_order_gradient: raw.second_order_gradient.unwrap_or(false),
         pressure_sum,
         pddo_weight,

@@ -378,6 +378,24 @@ pub enum WallExtrapolation {
     Quadratic,
 }
 
+/// The conductivity of a bond between two materials (`effects::heat::bond_conductivity`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BondConductivity {
+    /// 2 k_i k_j / (k_i + k_j), Eq. 112.
+    Harmonic,
+    /// The bond's pieces in each material in series (fixed points).
+    Series,
+}
+
+/// How heat conduction advances on fixed points (`effects::heat::implicit`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeatScheme {
+    /// Crank–Nicolson after two backward-Euler steps, one sparse LU per time step.
+    Implicit,
+    /// Forward Euler (Eq. 111) at the measured stability bound of the assembled operator.
+    Explicit,
+}
+
 /// The speed that scales the shift of each point (spec Eq. 130, `shifting.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ShiftingSpeed {
@@ -429,6 +447,10 @@ pub struct Numerics {
     /// Wall extrapolation rule of the temperature (default: `wall_extrapolation` when the
     /// scene writes it, else quadratic on fixed points and linear with flow).
     pub temperature_extrapolation: WallExtrapolation,
+    /// Bond conductivity between materials (default: series on fixed points, harmonic with flow).
+    pub bond_conductivity: BondConductivity,
+    /// Heat on fixed points (default implicit; with flow the coupled step is explicit).
+    pub heat_scheme: HeatScheme,
     /// Take first derivatives from the N = 2 system instead of N = 1 (default false).
     pub second_order_gradient: bool,
     /// Density in the pressure sum (default: own, or arithmetic with the density-weighted colour).

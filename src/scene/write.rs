@@ -133,6 +133,16 @@ pub fn to_toml(scene: &Scene) -> String {
         string(extrapolation(numerics.temperature_extrapolation)),
     );
     out.kv(
+        "bond_conductivity",
+        string(match numerics.bond_conductivity {
+            BondConductivity::Harmonic => "harmonic",
+            BondConductivity::Series => "series",
+        }),
+    );
+    if numerics.heat_scheme == HeatScheme::Explicit {
+        out.kv("heat_scheme", string("explicit"));
+    }
+    out.kv(
         "second_order_gradient",
         numerics.second_order_gradient.to_string(),
     );

@@ -1,12 +1,14 @@
-//! State of the heat effect inside the step: rate, explicit update (Eq. 111), wall values
-//! (Eqs. 117/118), energy balance, blow-up bounds.
+//! State of the heat effect inside the step: with flow the rate and explicit update (Eq. 111) of
+//! the coupled step; on fixed points the assembled operator stepped implicitly or explicitly
+//! (`effects::heat::implicit`); wall values (Eqs. 117/118), energy balance, blow-up bounds.
 
 use super::{Fields, Timings};
-use crate::effects::heat::HeatConduction;
+use crate::effects::heat::implicit::{accuracy_time_step, ConductionOperator, ThetaStepper};
+use crate::effects::heat::{max_diffusivity, HeatConduction};
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
-use crate::scene::{InitialTemperature, Scene};
+use crate::scene::{HeatScheme, InitialTemperature, Scene};
 use crate::wall_bc::TemperatureWalls;
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -25,13 +27,31 @@ pub(super) struct HeatState {
     wall_heat_rate: f64,
     /// Temperatures outside [low, high] mean a blow-up (the maximum principle bounds them).
     bounds: (f64, f64),
+    /// On fixed points: the assembled operator and how it advances.
+    fixed: Option<FixedPoints>,
 }
+
+/// Conduction on fixed points.
+struct FixedPoints {
+    scheme: Scheme,
+    /// The step this scheme takes when the scene fixes none (s).
+    time_step: f64,
+}
+
+enum Scheme {
+    Implicit(ThetaStepper),
+    /// Forward Euler with the operator; `rate` is scratch.
+    Explicit { operator: ConductionOperator, rate: Vec<f64> },
+}
+
 
 impl HeatState {
     /// Allocates the temperature field and fills it with the initial and wall values.
     pub(super) fn new(
         scene: &Scene,
         points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        operators: &Operators,
         walls_nbrs: &NeighbourList,
         fields: &mut Fields,
     ) -> HeatState {
@@ -47,12 +67,35 @@ impl HeatState {
             scene.numerics.temperature_extrapolation,
         );
         walls.apply(walls_nbrs, &mut temperature, points.n_fluid);
-        let model = HeatConduction::new(scene, points, walls.mirror_phase());
+        let model = HeatConduction::new(scene, points, neighbours, walls.mirror_phase());
         let initial_energy = model.energy(points, &temperature);
         let dirichlet = (0..points.n_wall()).map(|r| walls.is_dirichlet(r)).collect();
         let bounds = temperature_bounds(scene, &temperature[..points.n_fluid], initial);
+        let fixed = scene.effects.flow.is_none().then(|| {
+            let operator =
+                ConductionOperator::assemble(&model, points, neighbours, operators, &walls, walls_nbrs, &temperature);
+            match scene.numerics.heat_scheme {
+                HeatScheme::Implicit => FixedPoints {
+                    time_step: accuracy_time_step(
+                        scene.domain.spacing,
+                        scene.domain.size,
+                        max_diffusivity(scene),
+                        scene.run.output_interval.min(scene.run.end_time.max(f64::MIN_POSITIVE)),
+                    ),
+                    scheme: Scheme::Implicit(ThetaStepper::new(operator)),
+                },
+                HeatScheme::Explicit => FixedPoints {
+                    time_step: 0.9 * 2.0 / operator.spectral_radius(),
+                    scheme: Scheme::Explicit {
+                        rate: vec![0.0; operator.len()],
+                        operator,
+                    },
+                },
+            }
+        });
         fields.temperature = Some(temperature);
         HeatState {
+            fixed,
             rate: vec![0.0; points.n_fluid],
             bounds,
             model,
@@ -83,6 +126,40 @@ impl HeatState {
             &self.dirichlet,
             &mut self.rate,
         );
+        timings.heat += start.elapsed();
+    }
+
+    /// The step of conduction on fixed points when the scene fixes none (None with flow).
+    pub(super) fn fixed_time_step(&self) -> Option<f64> {
+        self.fixed.as_ref().map(|f| f.time_step)
+    }
+
+    /// One step on fixed points (`step`: the run's step count before it) and the wall heat by
+    /// the scheme's own quadrature; the fictitious values, which the assembled operator does not
+    /// read, are left to [`HeatState::boundary_values`]. Without flow only.
+    pub(super) fn fixed_step(
+        &mut self,
+        dt: f64,
+        step: u64,
+        points: &MaterialPoints,
+        fields: &mut Fields,
+        timings: &mut Timings,
+    ) {
+        let start = Instant::now();
+        let fixed = self.fixed.as_mut().expect("fixed_step on fixed points");
+        let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
+        let fluid = &mut temperature[..points.n_fluid];
+        match &mut fixed.scheme {
+            Scheme::Implicit(stepper) => match stepper.step(fluid, dt, ThetaStepper::startup(step)) {
+                Ok(heat) => self.wall_heat += heat,
+                Err(_) => fluid.fill(f64::NAN),
+            },
+            Scheme::Explicit { operator, rate } => {
+                self.wall_heat += dt * operator.wall_heat_rate(fluid);
+                operator.rate(fluid, rate);
+                fluid.par_iter_mut().zip(rate.par_iter()).for_each(|(t, r)| *t += dt * r);
+            }
+        }
         timings.heat += start.elapsed();
     }
 

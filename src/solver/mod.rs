@@ -252,7 +252,14 @@ impl Simulation {
         sim.wall_radius = wall_radius(&sim.scene, &sim.points);
         sim.rebuild_geometry();
         if sim.scene.effects.heat.is_some() {
-            let heat = HeatState::new(&sim.scene, &sim.points, &sim.wall_neighbours, &mut sim.fields);
+            let heat = HeatState::new(
+                &sim.scene,
+                &sim.points,
+                &sim.neighbours,
+                &sim.operators,
+                &sim.wall_neighbours,
+                &mut sim.fields,
+            );
             if let Some(stored) = state.and_then(|s| s.temperature.as_ref()) {
                 let temperature = sim
                     .fields
@@ -424,8 +431,15 @@ impl Simulation {
 
     /// The time step for the next step: fixed, or the smallest current limit.
     pub fn time_step(&self) -> f64 {
-        if self.plan.fixed_time_step || self.flow.is_none() {
+        if self.plan.fixed_time_step {
             return self.plan.time_step;
+        }
+        if self.flow.is_none() {
+            return self
+                .heat
+                .as_ref()
+                .and_then(HeatState::fixed_time_step)
+                .unwrap_or(self.plan.time_step);
         }
         let limits = self.plan.limits(&self.scene, self.max_speed());
         self.plan.adaptive(&limits).unwrap_or(self.plan.time_step)
@@ -450,23 +464,10 @@ impl Simulation {
         self.check_health(dt)
     }
 
-    /// Heat on fixed points: explicit update and wall values.
+    /// Heat on fixed points: one step of its scheme and the wall values.
     fn heat_step(&mut self, dt: f64) {
         if let Some(heat) = self.heat.as_mut() {
-            heat.rate(
-                &self.points,
-                &self.neighbours,
-                &self.operators,
-                &self.fields,
-                &mut self.timings,
-            );
-            heat.update(
-                dt,
-                &self.points,
-                &self.wall_neighbours,
-                &mut self.fields,
-                &mut self.timings,
-            );
+            heat.fixed_step(dt, self.steps, &self.points, &mut self.fields, &mut self.timings);
         }
     }
 
@@ -548,11 +549,17 @@ impl Simulation {
     }
 
     /// Refresh the derived output fields (normals, curvature, surface and Marangoni forces);
-    /// without flow this is where the Marangoni force on the fixed points is evaluated.
+    /// without flow this is where the fictitious temperatures are filled and the Marangoni
+    /// force on the fixed points is evaluated.
     pub fn refresh_outputs(&mut self) {
         let n = self.points.n_fluid;
         if let (Some(flow), Some(acceleration)) = (self.flow.as_ref(), self.fields.acceleration.as_mut()) {
             acceleration[..n].copy_from_slice(&flow.acceleration);
+        }
+        if let (None, Some(heat)) = (self.flow.as_ref(), self.heat.as_ref()) {
+            let start = Instant::now();
+            heat.boundary_values(&self.points, &self.wall_neighbours, &mut self.fields);
+            self.timings.boundary_conditions += start.elapsed();
         }
         let Some(surface) = self.surface.as_mut() else {
             return;

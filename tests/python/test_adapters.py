@@ -48,8 +48,8 @@ def test_series_matches_its_initial_and_steady_states():
     exact = layer_solution(problem)
     y = np.linspace(0.1, 0.9, 9) * L
     points = np.column_stack([np.full_like(y, L / 2), y])
-    # at t = 0 the 400-term series converges only as 1 / n (measured 1.5e-3 K at y = 0.5 L)
-    np.testing.assert_allclose(exact(points[:5], 0.0), 289.424, atol=2e-3)
+    # at t = 0 the solution is the limit t -> 0+: the initial field inside the box
+    np.testing.assert_allclose(exact(points[:5], 0.0), 289.424, atol=1e-12)
     np.testing.assert_allclose(exact(points, 100.0), 289.424 + 1.152 * y / L, atol=1e-12)
     assert layer_solution(HeatProblem.from_scene(scene("conduction_inclusion.toml", 16))) is None
 

@@ -1,20 +1,23 @@
 //! Heat conduction on material points (spec §4.8 and §5.7, Eqs. 111–112; §3.5 Eq. 48).
 //!
 //!   rho_i cp_i dT_i/dt = sum_j k_ij (T_j - T_i) (g2^20 + g2^02)(xi_ij) V_j,
-//!   k_ij = 2 k_i k_j / (k_i + k_j) (Eq. 112),
 //!
-//! integrated explicitly (Eq. 111). Fictitious temperatures come from `wall_bc` (Eqs. 117/118).
-//! A fictitious point j takes the conductivity of the phase at its mirror image (spec §5.7
-//! suggests k_ij = k_i): where a material interface meets an insulated wall, the bond i–j then
-//! has the conductivity of its mirror bond inside the box, which keeps a layered field layered
-//! (tests/suite/effects/heat.rs, two materials).
-//! Stability: dt <= 0.125 dx^2 / max(k / (rho cp)) (Eq. 126).
+//! with the bond conductivity k_ij of `bond_conductivity` (harmonic, Eq. 112, or series), and
+//! integrated explicitly (Eq. 111) or, on fixed points, implicitly (`implicit`). Fictitious
+//! temperatures come from `wall_bc` (Eqs. 117/118). A fictitious point j takes the conductivity
+//! of the phase at its mirror image (spec §5.7 suggests k_ij = k_i): where a material interface
+//! meets a wall, the bond i–j then has the conductivity of its mirror bond inside the box.
+//! Explicit stability: dt <= 0.125 dx^2 / max(k / (rho cp)) (Eq. 126).
 //!
 //! The rate also returns the heat exchanged with Dirichlet fictitious points,
 //! Q = sum_i V_i sum_{j Dirichlet} k_i (T_j - T_i) L_ij, so that the energy balance
 //! E(t) - E(0) - int Q dt can be checked (it vanishes for an exactly conservative operator).
 
+pub mod bond_conductivity;
+pub mod implicit;
+
 use super::{DtLimit, Term};
+use crate::scene::BondConductivity;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
@@ -24,7 +27,7 @@ use rayon::prelude::*;
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[Term {
     effect: "heat",
-    name: "heat conduction k_ij (T_j - T_i) (g2^20 + g2^02) V_j, harmonic-mean k",
+    name: "heat conduction k_ij (T_j - T_i) (g2^20 + g2^02) V_j",
     equation: "Eqs. 111-112",
 }];
 
@@ -37,12 +40,21 @@ pub struct HeatConduction {
     heat_capacity: Vec<f64>,
     /// max over fluids of k / (rho0 cp).
     max_diffusivity: f64,
+    /// k_ij of every bond of the fluid families (series rule, fixed points); None: harmonic.
+    bond: Option<Vec<f64>>,
 }
 
 impl HeatConduction {
     /// The scene has been validated: with heat on, every fluid has k and cp. `mirror_phase`:
     /// the phase each fictitious point stands for.
-    pub fn new(scene: &Scene, points: &MaterialPoints, mirror_phase: &[u8]) -> HeatConduction {
+    /// `neighbours`: the fluid families, fixed for the length of the run when the series rule
+    /// tabulates k_ij.
+    pub fn new(
+        scene: &Scene,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        mirror_phase: &[u8],
+    ) -> HeatConduction {
         let k_of = |p: u8| {
             scene.fluids[p as usize]
                 .conductivity
@@ -54,12 +66,12 @@ impl HeatConduction {
                 .expect("validated: heat needs heat_capacity")
         };
         let n = points.n_fluid;
-        let conductivity = points.phase[..n]
-            .iter()
-            .chain(mirror_phase)
-            .map(|&p| k_of(p))
-            .collect();
+        let phase: Vec<u8> = points.phase[..n].iter().chain(mirror_phase).copied().collect();
+        let conductivity: Vec<f64> = phase.iter().map(|&p| k_of(p)).collect();
+        let bond = (scene.numerics.bond_conductivity == BondConductivity::Series)
+            .then(|| bond_conductivity::series(points, neighbours, &conductivity, &phase));
         HeatConduction {
+            bond,
             conductivity,
             heat_capacity: points.phase[..n].iter().map(|&p| cp_of(p)).collect(),
             max_diffusivity: max_diffusivity(scene),
@@ -82,18 +94,16 @@ impl HeatConduction {
         rate: &mut [f64],
     ) -> f64 {
         let n_fluid = points.n_fluid;
-        let k = &self.conductivity;
         let lap = &operators.laplacian;
         rate.par_iter_mut()
             .enumerate()
             .map(|(i, out)| {
-                let (ti, ki) = (temperature[i], k[i]);
+                let ti = temperature[i];
                 let mut sum = 0.0;
                 let mut from_dirichlet = 0.0;
                 for (b, &j) in neighbours.range(i).zip(neighbours.of(i)) {
                     let j = j as usize;
-                    let kj = k[j];
-                    let flux = 2.0 * ki * kj / (ki + kj) * (temperature[j] - ti) * lap[b];
+                    let flux = self.bond_conductivity(i, b, j) * (temperature[j] - ti) * lap[b];
                     sum += flux;
                     if j >= n_fluid && dirichlet[j - n_fluid] {
                         from_dirichlet += flux;
@@ -104,6 +114,21 @@ impl HeatConduction {
                 from_dirichlet * volume
             })
             .sum()
+    }
+
+    /// k_ij of bond `b` from fluid point i to point j.
+    #[inline(always)]
+    pub fn bond_conductivity(&self, i: usize, b: usize, j: usize) -> f64 {
+        match &self.bond {
+            Some(table) => table[b],
+            None => bond_conductivity::harmonic(self.conductivity[i], self.conductivity[j]),
+        }
+    }
+
+    /// V_i / (m_i cp_i) of fluid point i: dT_i/dt = that times the sum of the bond fluxes.
+    #[inline(always)]
+    pub fn inverse_capacity(&self, points: &MaterialPoints, i: usize) -> f64 {
+        points.volume[i] / (points.mass[i] * self.heat_capacity[i])
     }
 
     /// Thermal energy sum_i m_i cp_i T_i (J per m of depth).
