@@ -62,11 +62,12 @@ pub fn report(sim: &Simulation) -> String {
         sim.operators.degenerate.len()
     );
     let _ = writeln!(w, "time-step limits:");
-    if plan.dt_limits.is_empty() {
+    let limits = sim.dt_limits();
+    if limits.is_empty() {
         let _ = writeln!(w, "  (none)");
     }
-    let binding = plan.binding_limit();
-    for l in &plan.dt_limits {
+    let binding = limits.iter().min_by(|a, b| a.value.total_cmp(&b.value));
+    for l in &limits {
         let mark = if Some(l) == binding { "  (binding)" } else { "" };
         let _ = writeln!(w, "  {:<15} {:<60} {:.4e} s{mark}", l.effect, l.name, l.value);
     }
@@ -75,9 +76,11 @@ pub fn report(sim: &Simulation) -> String {
     } else {
         "adaptive"
     };
-    let _ = writeln!(w, "time step: {:.4e} s ({kind})", plan.time_step);
-    if let Some(l) = binding {
-        if plan.fixed_time_step && plan.time_step > l.value {
+    let time_step = sim.time_step();
+    let _ = writeln!(w, "time step: {time_step:.4e} s ({kind})");
+    let implicit = sim.scene.effects.flow.is_none() && sim.scene.numerics.heat_scheme == crate::scene::HeatScheme::Implicit;
+    if let Some(l) = binding.filter(|_| !implicit) {
+        if plan.fixed_time_step && time_step > l.value {
             let _ = writeln!(
                 w,
                 "warning: the fixed time step exceeds the {} limit ({:.4e} s): expect a blow-up",
@@ -85,7 +88,7 @@ pub fn report(sim: &Simulation) -> String {
             );
         }
     }
-    let steps = (scene.run.end_time / plan.time_step).ceil();
+    let steps = (scene.run.end_time / time_step).ceil();
     let _ = writeln!(
         w,
         "run: end_time {} s, about {steps} steps, snapshots every {} s, outputs: {:?}",

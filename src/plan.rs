@@ -2,7 +2,8 @@
 //!
 //! The time step is the fixed `numerics.time_step` when given, otherwise the smallest limit of
 //! the enabled effects (spec §5.10, Eqs. 123–127), re-evaluated every step while points move
-//! (the acoustic limit depends on |v|max). `pddo check` prints this plan.
+//! (the acoustic limit depends on |v|max). Heat on fixed points sets its own step from its
+//! assembled operator (`effects::heat::implicit`). `pddo check` prints this plan.
 
 use crate::effects::flow::FlowModel;
 use crate::effects::marangoni::{self, SurfaceTensionLaw};
@@ -135,7 +136,7 @@ impl Plan {
     pub fn limits(&self, scene: &Scene, max_speed: f64) -> Vec<DtLimit> {
         let dx = scene.domain.spacing;
         let mut limits = Vec::new();
-        if scene.effects.heat.is_some() {
+        if scene.effects.heat.is_some() && self.flow.is_some() {
             limits.push(heat::thermal_limit(dx, heat::max_diffusivity(scene)));
         }
         if let Some(model) = &self.flow {

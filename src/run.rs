@@ -188,7 +188,7 @@ fn summary_json(
         "points": { "fluid": n_fluid, "wall": sim.points.n_wall() },
         "steps": steps,
         "time_step": sim.time_step(),
-        "dt_limits": sim.plan.dt_limits,
+        "dt_limits": sim.dt_limits(),
         "end_time": sim.time,
         "wall_seconds": wall_seconds,
         "point_steps_per_second": if wall_seconds > 0.0 { n_fluid as f64 * steps as f64 / wall_seconds } else { 0.0 },

@@ -4,7 +4,8 @@
 
 use super::{Fields, Timings};
 use crate::effects::heat::implicit::{accuracy_time_step, ConductionOperator, ThetaStepper};
-use crate::effects::heat::{max_diffusivity, HeatConduction};
+use crate::effects::heat::{fixed_points_limit, max_diffusivity, HeatConduction};
+use crate::effects::DtLimit;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
@@ -132,6 +133,22 @@ impl HeatState {
     /// The step of conduction on fixed points when the scene fixes none (None with flow).
     pub(super) fn fixed_time_step(&self) -> Option<f64> {
         self.fixed.as_ref().map(|f| f.time_step)
+    }
+
+    /// The stability limit of the explicit step on fixed points (None otherwise).
+    pub(super) fn stability_limit(&self) -> Option<DtLimit> {
+        self.fixed_limit().filter(|_| {
+            matches!(self.fixed.as_ref().map(|f| &f.scheme), Some(Scheme::Explicit { .. }))
+        })
+    }
+
+    /// That step as a limit (None with flow).
+    pub(super) fn fixed_limit(&self) -> Option<DtLimit> {
+        let fixed = self.fixed.as_ref()?;
+        Some(fixed_points_limit(
+            matches!(fixed.scheme, Scheme::Implicit(_)),
+            fixed.time_step,
+        ))
     }
 
     /// One step on fixed points (`step`: the run's step count before it) and the wall heat by

@@ -445,6 +445,13 @@ impl Simulation {
         self.plan.adaptive(&limits).unwrap_or(self.plan.time_step)
     }
 
+    /// The time-step limits at the start: the plan's, and that of heat on fixed points.
+    pub fn dt_limits(&self) -> Vec<crate::effects::DtLimit> {
+        let mut limits = self.plan.dt_limits.clone();
+        limits.extend(self.heat.as_ref().and_then(HeatState::fixed_limit));
+        limits
+    }
+
     /// Largest fluid speed (0 without flow).
     pub fn max_speed(&self) -> f64 {
         self.fields
@@ -598,8 +605,9 @@ impl Simulation {
                 let adaptive = !self.plan.fixed_time_step && self.flow.is_some();
                 let limit = (!adaptive)
                     .then(|| {
-                        self.plan
-                            .adaptive(&self.plan.limits(&self.scene, self.max_speed()))
+                        let mut limits = self.plan.limits(&self.scene, self.max_speed());
+                        limits.extend(self.heat.as_ref().and_then(HeatState::stability_limit));
+                        self.plan.adaptive(&limits)
                     })
                     .flatten();
                 let hint = match limit {

@@ -42,12 +42,18 @@ fn check_prints_terms_fields_limits_and_counts() {
     assert!(text.contains("effects: heat"), "{text}");
     assert!(text.contains("Eqs. 111-112"), "{text}");
     assert!(text.contains("temperature"), "{text}");
-    assert!(text.contains("Eq. 126"), "{text}");
+    assert!(text.contains("Crank-Nicolson"), "{text}");
     assert!(text.contains("4096 fluid (left 2048, right 2048)"), "{text}");
-    assert!(
-        text.contains("1.0547e-5 s"),
-        "thermal limit 0.125 dx^2/alpha: {text}"
-    );
+    // 0.01 s between outputs in steps of at most 0.2 dx L / (pi alpha) = 3.44e-4 s
+    assert!(text.contains("3.3333e-4 s"), "Crank-Nicolson step: {text}");
+    let o = pddo(&[
+        "check",
+        "cases/marangoni_layer.toml",
+        "--set",
+        "numerics.heat_scheme=\"explicit\"",
+    ]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("forward Euler at 0.9 x 2 / rho(A)"), "{text}");
 }
 
 #[test]
@@ -140,6 +146,7 @@ fn blow_up_exits_3_and_keeps_the_good_snapshots() {
         &out,
         &[
             "domain.spacing=3.6e-4",
+            "numerics.heat_scheme=\"explicit\"",
             "numerics.time_step=1.0e-2",
             "run.end_time=1.0",
             "run.output_interval=0.02",

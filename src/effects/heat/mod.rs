@@ -149,6 +149,20 @@ pub fn max_diffusivity(scene: &Scene) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The step of conduction on fixed points: Crank–Nicolson by accuracy, or forward Euler at the
+/// measured bound.
+pub fn fixed_points_limit(implicit: bool, value: f64) -> DtLimit {
+    DtLimit {
+        effect: "heat",
+        name: if implicit {
+            "Crank-Nicolson: the output interval in steps <= 0.2 dx l / (pi alpha)"
+        } else {
+            "forward Euler at 0.9 x 2 / rho(A), rho measured (Eq. 126: about 12x less)"
+        },
+        value,
+    }
+}
+
 /// Eq. 126.
 pub fn thermal_limit(spacing: f64, max_diffusivity: f64) -> DtLimit {
     DtLimit {
