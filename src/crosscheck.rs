@@ -53,6 +53,8 @@ pub struct Request {
     pub cells: Vec<usize>,
     pub set: Vec<String>,
     pub steps_per_output: usize,
+    /// heat: cells of the scikit-fem reference where there is no analytic solution.
+    pub reference_cells: Option<usize>,
     /// openfoam: largest relative difference of the equivalent radii.
     pub radius_tolerance: f64,
     /// openfoam: largest relative difference of the late pressure jumps.
@@ -114,6 +116,9 @@ pub fn arguments(request: &Request) -> Vec<String> {
         args.push(format!("--tolerance={:e}", request.tolerance));
         args.push(format!("--metric={}", request.metric));
         args.push(format!("--steps-per-output={}", request.steps_per_output));
+        if let Some(cells) = request.reference_cells {
+            args.push(format!("--reference-cells={cells}"));
+        }
     }
     if let Some(out) = &request.out {
         args.push(format!("--out={}", out.display()));

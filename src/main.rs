@@ -79,6 +79,10 @@ enum Command {
         /// Time steps of FiPy and scikit-fem per output interval.
         #[arg(long, default_value_t = 20)]
         steps_per_output: usize,
+        /// heat: cells of the scikit-fem reference run where the scene has no analytic
+        /// solution (default twice the finest of --cells).
+        #[arg(long)]
+        reference_cells: Option<usize>,
         /// openfoam: largest relative difference of the equivalent radii at the end time.
         #[arg(long, default_value_t = 0.005)]
         radius_tolerance: f64,
@@ -196,6 +200,7 @@ fn main() -> ExitCode {
             cells,
             set,
             steps_per_output,
+            reference_cells,
             radius_tolerance,
             jump_tolerance,
             angle_tolerance,
@@ -214,6 +219,7 @@ fn main() -> ExitCode {
                 cells,
                 set,
                 steps_per_output,
+                reference_cells,
                 radius_tolerance,
                 jump_tolerance,
                 angle_tolerance,
@@ -392,6 +398,10 @@ fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> Ex
     }
     if request.steps_per_output == 0 {
         eprintln!("error: --steps-per-output: must be at least 1");
+        return ExitCode::from(2);
+    }
+    if request.reference_cells.is_some_and(|n| n < 4) {
+        eprintln!("error: --reference-cells: must be at least 4");
         return ExitCode::from(2);
     }
     let python = pddo::crosscheck::python(python.as_deref());

@@ -68,7 +68,13 @@ def time_to_accuracy(runs: list[dict], errors: list[dict], solvers, metric: str 
         for name in ("pddo", *solvers)
     }
     ratios = {name: equal_error_ratio(table["pddo"], table[name], name, metric) for name in solvers}
-    return {"metric": metric, "solvers": table, "ratios": ratios}
+    other = "l2" if metric == "linf" else "linf"
+    return {
+        "metric": metric,
+        "solvers": table,
+        "ratios": ratios,
+        f"ratios_{other}": {name: equal_error_ratio(table["pddo"], table[name], name, other) for name in solvers},
+    }
 
 
 def plot(accuracy: dict, reference: dict, out: Path) -> str:

@@ -311,6 +311,8 @@ def main(argv=None) -> int:
             scene = pddo.Scene.load(args.scene, args.overrides)
             if n is not None:
                 scene.set("domain.spacing", base.domain["size"][0] / n)
+            # pddo's snapshots are read back from its HDF5 file; VTK files would only cost time
+            scene.set("run.outputs", ["hdf5"])
             scenes.append(scene)
     except (pddo.SceneError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)

@@ -3,7 +3,7 @@ runs `python -m pddo.crosscheck` in the venv, which runs pddo, FiPy and scikit-f
 the reports and plots; the exit status follows the tolerance. Time to accuracy: the errors
 against the analytic series (conduction bar) or a finer scikit-fem run (the inclusion), the
 equal-error wall-time ratios, and on the bar at 30, 60 and 120 cells pddo's agreement with the
-peers and its wall time at equal error against scikit-fem."""
+peers. The wall times at equal error are a benchmark (`benches/heat/run.sh`), not a test."""
 
 import json
 import os
@@ -157,10 +157,3 @@ def test_bar_pddo_is_as_close_to_each_peer_as_the_peers_are_to_each_other(bar_re
     limit = 2 * pairs["fipy-skfem"]["linf"]
     assert pairs["pddo-fipy"]["linf"] <= limit, pairs
     assert pairs["pddo-skfem"]["linf"] <= limit, pairs
-
-
-def test_bar_pddo_reaches_equal_accuracy_no_later_than_skfem(bar_report):
-    """pddo's wall time over scikit-fem's at equal linf error against the series is at most 1."""
-    entry = bar_report["time_to_accuracy"]["ratios"]["skfem"]
-    assert entry["ratio"] is not None, entry["reason"]
-    assert entry["ratio"] <= 1.0, (entry, bar_report["time_to_accuracy"]["solvers"])

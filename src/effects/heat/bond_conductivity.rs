@@ -11,7 +11,8 @@
 //!   the midpoints of `SAMPLES` equal pieces: exact crossing fractions on a lattice, where an
 //!   interface between layers cuts a bond spanning n <= 3 layers at a multiple of 1/(2n).
 //!
-//! `series` is computed once for fixed points; bonds away from interfaces keep k_i.
+//! `series` is computed once for fixed points; bonds whose neighbourhood holds one material keep
+//! k_i.
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
@@ -19,6 +20,11 @@ use rayon::prelude::*;
 
 /// Pieces of a bond in the series integral (a multiple of 2, 4 and 6).
 pub const SAMPLES: usize = 12;
+
+/// The candidates for the point nearest to a sample lie within this many dx of the bond: more
+/// than the largest distance from any place in the body to its nearest point (dx / sqrt 2 on a
+/// lattice, below 1.5 dx with the largest initial perturbation).
+const REACH: f64 = 1.5;
 
 /// The series conductivity of every bond of the fluid families (aligned with `neighbours`).
 /// `conductivity` and `phase` of every point (fictitious points: those of their mirror image).
@@ -52,13 +58,27 @@ pub fn series(
             if !crosses {
                 continue;
             }
+            // the points whose cells the bond can cross: within REACH of the segment
+            let xi = bond(i, j);
+            let length2 = xi.norm_squared();
+            let reach2 = (REACH * points.spacing).powi(2);
+            let near_segment = |c: usize| {
+                let d = bond(i, c);
+                let s = (d.dot(&xi) / length2).clamp(0.0, 1.0);
+                (d - xi * s).norm_squared() <= reach2
+            };
             candidates.clear();
             candidates.push(i);
-            candidates.extend(neighbours.of(i).iter().map(|&c| c as usize));
-            if j < n_fluid {
-                candidates.extend(neighbours.of(j).iter().map(|&c| c as usize));
+            let family_j = if j < n_fluid { neighbours.of(j) } else { &[] };
+            for &c in neighbours.of(i).iter().chain(family_j) {
+                let c = c as usize;
+                if c != i && near_segment(c) && !candidates.contains(&c) {
+                    candidates.push(c);
+                }
             }
-            let xi = bond(i, j);
+            if candidates.iter().all(|&c| phase[c] == phase[i]) {
+                continue;
+            }
             let mut resistance = 0.0;
             let mut uniform = true;
             for s in 0..SAMPLES {
