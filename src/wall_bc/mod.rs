@@ -207,9 +207,15 @@ impl WallStencil {
                 }
                 // a row whose members span no plane keeps the weighted average
                 let same_phase = |j: u32| points.phase[j as usize] == phase;
-                let fitted = fit(extrapolation, xm, h, members, &bond, &same_phase, row, scratch);
-                let _ = fitted
-                    || (restrict.is_none() && fit(extrapolation, xm, h, members, &bond, &|_| true, row, scratch));
+                let site = |include| FitSite {
+                    xm,
+                    h,
+                    members,
+                    bond: &bond,
+                    include,
+                };
+                let fitted = site(&same_phase).fit(extrapolation, row, scratch);
+                let _ = fitted || (restrict.is_none() && site(&|_| true).fit(extrapolation, row, scratch));
                 (true, phase, fitted)
             })
             .collect();
@@ -252,93 +258,84 @@ struct FitScratch {
     quadratic: Vec<(SVector<f64, 6>, f64)>,
 }
 
-/// Replace the weights `row` by the stencil of `extrapolation` at `xm` from the members that
-/// `include` accepts (see the module notes); false (the weights left) if their positions do not
-/// determine it.
-#[allow(clippy::too_many_arguments)]
-fn fit(
-    extrapolation: WallExtrapolation,
+/// Where and from what a row's stencil is fitted: the mirror image `xm`, the weight width `h`,
+/// the members, the bond from `xm` to member j, and which members count.
+struct FitSite<'a, B: Fn(Vec2, u32) -> Vec2> {
     xm: Vec2,
     h: f64,
-    members: &[u32],
-    bond: &impl Fn(Vec2, u32) -> Vec2,
-    include: &dyn Fn(u32) -> bool,
-    row: &mut [f64],
-    scratch: &mut FitScratch,
-) -> bool {
-    let linear = |d: Vec2| SVector::<f64, 3>::new(1.0, d.x, d.y);
-    match extrapolation {
-        WallExtrapolation::Mirror => false,
-        WallExtrapolation::Linear => fit_at(xm, h, members, bond, include, row, &mut scratch.linear, linear),
-        WallExtrapolation::Quadratic => {
-            let quadratic = |d: Vec2| SVector::<f64, 6>::from([1.0, d.x, d.y, d.x * d.x, d.x * d.y, d.y * d.y]);
-            image_member(xm, h, members, bond, include, row)
-                || fit_at(xm, h, members, bond, include, row, &mut scratch.quadratic, quadratic)
-                || fit_at(xm, h, members, bond, include, row, &mut scratch.linear, linear)
+    members: &'a [u32],
+    bond: &'a B,
+    include: &'a dyn Fn(u32) -> bool,
+}
+
+impl<B: Fn(Vec2, u32) -> Vec2> FitSite<'_, B> {
+    /// Replace the weights `row` by the stencil of `extrapolation` (see the module notes);
+    /// false (the weights left) if the members' positions do not determine it.
+    fn fit(&self, extrapolation: WallExtrapolation, row: &mut [f64], scratch: &mut FitScratch) -> bool {
+        let linear = |d: Vec2| SVector::<f64, 3>::new(1.0, d.x, d.y);
+        match extrapolation {
+            WallExtrapolation::Mirror => false,
+            WallExtrapolation::Linear => self.least_squares(row, &mut scratch.linear, linear),
+            WallExtrapolation::Quadratic => {
+                let quadratic =
+                    |d: Vec2| SVector::<f64, 6>::from([1.0, d.x, d.y, d.x * d.x, d.x * d.y, d.y * d.y]);
+                self.image_member(row)
+                    || self.least_squares(row, &mut scratch.quadratic, quadratic)
+                    || self.least_squares(row, &mut scratch.linear, linear)
+            }
         }
     }
-}
 
-/// The stencil that reads the member lying at `xm` (within 1e-6 h), if `include` accepts one.
-fn image_member(
-    xm: Vec2,
-    h: f64,
-    members: &[u32],
-    bond: &impl Fn(Vec2, u32) -> Vec2,
-    include: &dyn Fn(u32) -> bool,
-    row: &mut [f64],
-) -> bool {
-    let tolerance = (1e-6 * h).powi(2);
-    let Some(at) = members
-        .iter()
-        .position(|&j| include(j) && bond(xm, j).norm_squared() <= tolerance)
-    else {
-        return false;
-    };
-    row.fill(0.0);
-    row[at] = 1.0;
-    true
-}
-
-/// Replace the weights `row` by the coefficients of a least-squares fit of the members in the
-/// monomials `basis_of` of the scaled bond, weighted by a Gaussian of width `h` around `xm` and
-/// evaluated at `xm`; `bond(xm, j)` is the bond from `xm` to member j; `basis` is scratch.
-/// Returns false (and leaves the weights) if the moment matrix is singular or ill-conditioned.
-#[allow(clippy::too_many_arguments)]
-fn fit_at<const N: usize>(
-    xm: Vec2,
-    h: f64,
-    members: &[u32],
-    bond: &impl Fn(Vec2, u32) -> Vec2,
-    include: &dyn Fn(u32) -> bool,
-    row: &mut [f64],
-    basis: &mut Vec<(SVector<f64, N>, f64)>,
-    basis_of: impl Fn(Vec2) -> SVector<f64, N>,
-) -> bool {
-    // the monomials and the weight of each member, computed once
-    basis.clear();
-    basis.extend(members.iter().map(|&j| {
-        let d = bond(xm, j) / h;
-        let w = if include(j) {
-            (-d.norm_squared()).exp()
-        } else {
-            0.0
+    /// The stencil that reads the member lying at `xm` (within 1e-6 h), if one counts.
+    fn image_member(&self, row: &mut [f64]) -> bool {
+        let tolerance = (1e-6 * self.h).powi(2);
+        let Some(at) = self
+            .members
+            .iter()
+            .position(|&j| (self.include)(j) && (self.bond)(self.xm, j).norm_squared() <= tolerance)
+        else {
+            return false;
         };
-        (basis_of(d), w)
-    }));
-    let moment: SMatrix<f64, N, N> = basis.iter().map(|(p, w)| p * p.transpose() * *w).sum();
-    let Some(inverse) = moment.try_inverse() else {
-        return false;
-    };
-    let norm = moment.abs().max() * inverse.abs().max();
-    if !norm.is_finite() || norm > 1e10 {
-        return false;
+        row.fill(0.0);
+        row[at] = 1.0;
+        true
     }
-    let e0 = inverse.row(0).transpose();
-    for (a, (p, w)) in row.iter_mut().zip(basis.iter()) {
-        *a = w * e0.dot(p);
+
+    /// The coefficients of a least-squares fit of the members in the monomials `basis_of` of
+    /// the bond scaled by h, weighted by exp(-(|x_j - xm| / h)^2) and evaluated at `xm`;
+    /// `basis` is scratch. False (the weights left) if the moment matrix is singular or
+    /// ill-conditioned.
+    fn least_squares<const N: usize>(
+        &self,
+        row: &mut [f64],
+        basis: &mut Vec<(SVector<f64, N>, f64)>,
+        basis_of: impl Fn(Vec2) -> SVector<f64, N>,
+    ) -> bool {
+        // the monomials and the weight of each member, computed once
+        basis.clear();
+        basis.extend(self.members.iter().map(|&j| {
+            let d = (self.bond)(self.xm, j) / self.h;
+            let w = if (self.include)(j) {
+                (-d.norm_squared()).exp()
+            } else {
+                0.0
+            };
+            (basis_of(d), w)
+        }));
+        let moment: SMatrix<f64, N, N> = basis.iter().map(|(p, w)| p * p.transpose() * *w).sum();
+        let Some(inverse) = moment.try_inverse() else {
+            return false;
+        };
+        let norm = moment.abs().max() * inverse.abs().max();
+        if !norm.is_finite() || norm > 1e10 {
+            return false;
+        }
+        let e0 = inverse.row(0).transpose();
+        for (a, (p, w)) in row.iter_mut().zip(basis.iter()) {
+            *a = w * e0.dot(p);
+        }
+        true
     }
-    true
 }
 
 /// The wall row r is mirrored across, given which walls are Dirichlet for this field.
