@@ -101,12 +101,9 @@ fn heat_with_marangoni_and_no_flow_allocates_no_flow_fields() {
     let sim = steady_layer(16);
     assert_eq!(sim.fields.names(), ["temperature", "normal", "marangoni_force"]);
     assert!(sim.plan.effects.iter().all(|e| *e != "flow"));
-    assert_eq!(
-        sim.plan.dt_limits.len(),
-        1,
-        "only the thermal limit: {:?}",
-        sim.plan.dt_limits
-    );
+    let limits = sim.dt_limits();
+    assert_eq!(limits.len(), 1, "only the heat step: {limits:?}");
+    assert_eq!(limits[0].effect, "heat");
 }
 
 #[test]
