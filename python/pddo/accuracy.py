@@ -4,7 +4,7 @@ ratio of pddo's wall time to a peer's at equal error.
 Each solver gives one point per resolution: (cells, wall seconds, error at the end time against
 the reference, on the lattice cell centres). ``seconds_at`` interpolates log(seconds) against
 log(error) piecewise linearly along the resolutions, in the order they were run, and returns the
-time of the first segment that reaches the error. ``equal_error_ratio`` evaluates pddo and a
+time at which the curve first comes down to the error. ``equal_error_ratio`` evaluates pddo and a
 peer at the error both reach, the larger of their errors at the finest resolution, and gives
 ``pddo_seconds / peer_seconds`` there (a ratio below 1: pddo reaches that accuracy sooner), or
 None with the reason when one of them does not span that error. ``plot`` draws the log-log
@@ -18,14 +18,15 @@ from pathlib import Path
 
 
 def seconds_at(points: list[dict], error: float, metric: str = "linf") -> float | None:
-    """The wall time at which a solver's piecewise log-log curve first reaches ``error``;
-    ``points`` are ``{"seconds", metric}`` per resolution in run order. None if never."""
-    for p in points:
-        if p[metric] == error:
-            return p["seconds"]
+    """The wall time at which a solver's piecewise log-log curve first comes down to ``error``;
+    ``points`` are ``{"seconds", metric}`` per resolution in run order. None if it never does,
+    or if ``error`` lies above the coarsest resolution's (no run is that cheap)."""
+    if not points or points[0][metric] < error:
+        return None
+    if points[0][metric] == error:
+        return points[0]["seconds"]
     for a, b in zip(points, points[1:]):
-        lo, hi = sorted((a[metric], b[metric]))
-        if lo < error < hi:
+        if b[metric] <= error < a[metric]:
             w = (math.log(error) - math.log(a[metric])) / (math.log(b[metric]) - math.log(a[metric]))
             return math.exp(math.log(a["seconds"]) + w * (math.log(b["seconds"]) - math.log(a["seconds"])))
     return None
