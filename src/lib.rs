@@ -10,6 +10,7 @@ pub mod diagnostics;
 pub mod effects;
 pub mod equilibrium;
 pub mod heap;
+pub mod interrupt;
 pub mod mls;
 pub mod neighbours;
 pub mod operators;

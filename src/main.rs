@@ -1,11 +1,13 @@
 //! `pddo` command line: run a scene, check a scene, benchmark, cross-check heat conduction,
 //! study accuracy against cost over a grid of parameters.
 //!
-//! Exit codes: 0 ok; 2 invalid input (the message names the file, the key and the problem);
-//! 3 numerical failure (NaN or blow-up; the outputs written before it are kept); 1 other errors
-//! (I/O).
+//! Exit codes: 0 ok; 2 invalid input or a refused output directory (the message names the file,
+//! the key and the problem); 3 numerical failure (NaN or blow-up; the outputs written before it
+//! are kept); 130 interrupted (SIGINT or SIGTERM: a final snapshot, and the command that
+//! continues the run); 1 other errors (I/O).
 
 use clap::{Parser, Subcommand};
+use pddo::output::dir::{DirError, Existing, OutputDir};
 use pddo::restart::RestartState;
 use pddo::run::{Progress, RunError};
 use pddo::solver::Simulation;
@@ -29,12 +31,21 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a scene and write VTK, HDF5 and summary.json.
+    /// Run a scene and write VTK, HDF5 and summary.json. The output directory is locked for
+    /// the run (DIR/.pddo.lock): a second run on it is refused. SIGINT or SIGTERM ends the run
+    /// after the current step with a final snapshot, summary.json "status": "interrupted", the
+    /// command that continues it and exit code 130.
     Run {
         scene: PathBuf,
         /// Output directory (default runs/NAME).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace the results of an earlier run in the output directory (NAME.pvd, vtk/*.vtu,
+        /// NAME.h5, .NAME.h5.partial, summary.json; other files are kept). Without it such a
+        /// directory is refused. This holds for a restart too, which may never write into its
+        /// source's directory.
+        #[arg(long)]
+        overwrite: bool,
         /// Override a scene key by its dotted path, value in TOML syntax (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
@@ -42,7 +53,8 @@ enum Command {
         #[arg(long)]
         quiet: bool,
         /// Continue from the last snapshot of a run (its output directory or HDF5 file, also
-        /// the `.partial` file of a stopped run) to the scene's end time.
+        /// the `.partial` file of a stopped run) to the scene's end time, into another
+        /// directory than the run's own.
         #[arg(long, value_name = "RUN")]
         restart: Option<PathBuf>,
         /// With --restart: the time of the snapshot to continue from (default the last).
@@ -179,17 +191,20 @@ fn main() -> ExitCode {
         Command::Run {
             scene,
             out,
+            overwrite,
             set,
             quiet,
             restart,
             restart_time,
-        } => run(
+        } => run(RunArgs {
             scene,
             out,
-            &set,
+            overwrite,
+            set,
             quiet,
-            restart.as_deref().map(|r| (r, restart_time)),
-        ),
+            restart: restart.map(|r| (r, restart_time)),
+            threads: cli.threads,
+        }),
         Command::Check { scene, set } => check(scene, &set),
         Command::Crosscheck {
             solvers,
@@ -277,31 +292,40 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(
-    path: PathBuf,
+/// The options of `pddo run`.
+struct RunArgs {
+    scene: PathBuf,
     out: Option<PathBuf>,
-    set: &[String],
+    overwrite: bool,
+    set: Vec<String>,
     quiet: bool,
-    restart: Option<(&Path, Option<f64>)>,
-) -> ExitCode {
-    let scene = match pddo::load_scene(&path, set) {
+    restart: Option<(PathBuf, Option<f64>)>,
+    threads: Option<usize>,
+}
+
+fn run(args: RunArgs) -> ExitCode {
+    let scene = match pddo::load_scene(&args.scene, &args.set) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };
-    let out = out.unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
-    let progress = if quiet {
+    let name = scene.name.clone();
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(&name));
+    let progress = if args.quiet {
         Progress::Quiet
     } else if std::io::stderr().is_terminal() {
         Progress::Bar
     } else {
         Progress::Lines
     };
-    let built = match restart {
+    let built = match &args.restart {
         None => Simulation::new(scene).map_err(|e| e.to_string()),
-        Some((source, time)) => restart_simulation(source, time, &out, scene),
+        Some((source, time)) => restart_simulation(source, *time, &out, scene),
     };
     let mut sim = match built {
         Ok(sim) => sim,
@@ -310,15 +334,44 @@ fn run(
             return ExitCode::from(2);
         }
     };
+    let existing = if args.overwrite {
+        Existing::Replace
+    } else {
+        Existing::Refuse
+    };
+    let dir = match OutputDir::claim(&out, &name, existing) {
+        Ok(dir) => dir,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(if matches!(e, DirError::Io { .. }) { 1 } else { 2 });
+        }
+    };
+    let stop = match pddo::interrupt::stop_on_signals() {
+        Ok(stop) => stop,
+        Err(e) => {
+            eprintln!("error: cannot handle SIGINT and SIGTERM: {e}");
+            return ExitCode::from(1);
+        }
+    };
     if !sim.operators.degenerate.is_empty() {
         eprintln!(
             "warning: {} point families are degenerate (pseudo-inverse fallback)",
             sim.operators.degenerate.len()
         );
     }
-    match pddo::run::run(&mut sim, &out, progress) {
+    match pddo::run::run_in(&mut sim, &dir, progress, &stop) {
+        Ok(report) if report.interrupted => {
+            eprintln!(
+                "interrupted at t = {} s: the last snapshot and summary.json are in {}; to \
+                 continue the run:\n  {}",
+                sim.time,
+                out.display(),
+                pddo::interrupt::continue_command(args.threads, &args.scene, &args.set, args.quiet, &out)
+            );
+            ExitCode::from(130)
+        }
         Ok(report) => {
-            if !quiet {
+            if !args.quiet {
                 let s = &report.summary;
                 eprintln!(
                     "done: {} steps, {:.2} s wall, {:.3e} point-steps/s; results in {}",

@@ -20,7 +20,7 @@
 //!
 //! The source is an HDF5 file or a run's output directory (its `NAME.h5`, or the
 //! `.NAME.h5.partial` that a run stopped without warning leaves: it is flushed after every
-//! snapshot).
+//! snapshot); a directory that holds both is refused, since either could be the one meant.
 
 use crate::output::read::{find_hdf5, read_one_snapshot, FieldValues, StoredSnapshot};
 use crate::points::{MaterialPoints, KIND_FLUID};
@@ -154,10 +154,27 @@ fn resolve(source: &Path) -> Result<PathBuf, RestartError> {
             message: "no such file or directory".into(),
         });
     }
-    find_hdf5(source).map_err(|e| RestartError {
+    let path = find_hdf5(source).map_err(|e| RestartError {
         path: e.path,
         message: e.message,
-    })
+    })?;
+    let finished = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .filter(|n| !n.starts_with('.'));
+    if let Some(name) = finished {
+        let partial = format!(".{name}.partial");
+        if source.join(&partial).exists() {
+            return Err(RestartError {
+                path: source.to_path_buf(),
+                message: format!(
+                    "holds both {name} (finished) and {partial} (stopped or still going): \
+                     which one to continue is not clear; pass that file as --restart FILE"
+                ),
+            });
+        }
+    }
+    Ok(path)
 }
 
 /// The stored points are the scene's: count, kinds, fluid phases, fictitious positions.

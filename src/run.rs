@@ -3,13 +3,17 @@
 //! Snapshots are written at t = 0, every `run.output_interval` and at `run.end_time`; the step is
 //! shortened to land on them exactly. Diagnostics are recorded at every snapshot. On a numerical
 //! failure the outputs written so far are closed properly (the last good snapshot is kept) and
-//! the summary records the failure.
+//! the summary records the failure. A stop request (the `pddo` binary sets it on SIGINT and
+//! SIGTERM) ends the run after the current step with a snapshot of that state and the summary
+//! `"status": "interrupted"`, from which `--restart` continues.
 
+use crate::output::dir::{DirError, Existing, OutputDir};
 use crate::output::{write_atomic, OutputError, OutputSet, Snapshot};
 use crate::solver::{NumericalFailure, Simulation};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// How progress is shown.
@@ -26,6 +30,8 @@ pub enum Progress {
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error(transparent)]
+    Dir(#[from] DirError),
+    #[error(transparent)]
     Output(#[from] OutputError),
     #[error("{path}: {source}")]
     Summary { path: PathBuf, source: std::io::Error },
@@ -38,6 +44,8 @@ pub enum RunError {
 pub struct RunReport {
     pub summary: Value,
     pub files: Vec<PathBuf>,
+    /// A stop request ended the run before the scene's end time.
+    pub interrupted: bool,
 }
 
 /// Time series of the diagnostics, one entry per snapshot.
@@ -85,14 +93,24 @@ fn insert_dotted(map: &mut Map<String, Value>, name: &str, value: Value) {
     }
 }
 
-/// Run `sim` to the scene's end time, writing outputs and `summary.json` into `out_dir`.
+/// Run `sim` to the scene's end time, writing outputs and `summary.json` into `out_dir`, which
+/// is claimed for the run (the results of an earlier run in it are replaced).
 pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<RunReport, RunError> {
+    let dir = OutputDir::claim(out_dir, &sim.scene.name, Existing::Replace)?;
+    run_in(sim, &dir, progress, &AtomicBool::new(false))
+}
+
+/// Run `sim` in the claimed `dir` to the scene's end time, or until `stop` is set: then the
+/// current step is finished and its state written as the last snapshot.
+pub fn run_in(
+    sim: &mut Simulation,
+    dir: &OutputDir,
+    progress: Progress,
+    stop: &AtomicBool,
+) -> Result<RunReport, RunError> {
     let started = Instant::now();
     let scene = sim.scene.clone();
-    std::fs::create_dir_all(out_dir).map_err(|source| RunError::Summary {
-        path: out_dir.to_path_buf(),
-        source,
-    })?;
+    let out_dir = dir.path();
     let mut outputs = OutputSet::create(out_dir, &scene.name, &scene.run.outputs, &scene.to_toml())?;
     let mut series = Series::default();
     let end = scene.run.end_time;
@@ -108,6 +126,7 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     let mut next_output = first_output_after(time_at_start, interval);
     let mut reporter = Reporter::new(progress, time_at_start, end, steps_at_start);
     let mut failure = None;
+    let mut interrupted = false;
     while sim.time < end * (1.0 - 1e-12) {
         let target = (next_output as f64 * interval).min(end);
         let dt = sim.time_step().min(target - sim.time);
@@ -122,6 +141,13 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
             next_output += 1;
         }
         reporter.step(sim, reached);
+        if stop.load(Ordering::Relaxed) && sim.time < end * (1.0 - 1e-12) {
+            if !reached {
+                snapshot(sim, &mut outputs, &mut series)?;
+            }
+            interrupted = true;
+            break;
+        }
     }
     reporter.finish();
 
@@ -131,7 +157,12 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
     let restart = sim.restarted_from.as_ref().map(|source| {
         json!({ "source": source.display().to_string(), "time": time_at_start, "step": steps_at_start })
     });
-    let summary = summary_json(sim, &series, steps, wall_seconds, failure.as_ref(), restart);
+    let status = match (&failure, interrupted) {
+        (Some(_), _) => "failed",
+        (None, true) => "interrupted",
+        (None, false) => "ok",
+    };
+    let summary = summary_json(sim, &series, steps, wall_seconds, (status, failure.as_ref()), restart);
     let summary_path = out_dir.join("summary.json");
     let text = serde_json::to_string_pretty(&summary).expect("summary is plain JSON");
     write_atomic(&summary_path, text.as_bytes()).map_err(|source| RunError::Summary {
@@ -143,6 +174,7 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
         None => Ok(RunReport {
             summary,
             files: files.into_iter().chain([summary_path]).collect(),
+            interrupted,
         }),
     }
 }
@@ -171,7 +203,7 @@ fn summary_json(
     series: &Series,
     steps: u64,
     wall_seconds: f64,
-    failure: Option<&NumericalFailure>,
+    (status, failure): (&str, Option<&NumericalFailure>),
     restart: Option<Value>,
 ) -> Value {
     let mut final_values = Map::new();
@@ -182,7 +214,7 @@ fn summary_json(
     json!({
         "name": sim.scene.name,
         "version": env!("CARGO_PKG_VERSION"),
-        "status": if failure.is_some() { "failed" } else { "ok" },
+        "status": status,
         "failure": failure.map(|f| f.to_string()),
         "restart": restart,
         "points": { "fluid": n_fluid, "wall": sim.points.n_wall() },

@@ -39,7 +39,9 @@ pub(super) struct Hdf5Series {
 }
 
 impl Hdf5Series {
-    /// Create the `.partial` file (replacing a stale one) with its root attributes.
+    /// Create the `.partial` file with its root attributes, exclusively: an existing path of
+    /// that name (a stale file, a symbolic link) is refused, never opened; the claim of the
+    /// output directory (`super::dir`) removes a stale one first.
     pub(super) fn create(dir: &Path, name: &str, scene_toml: &str) -> Result<Hdf5Series, OutputError> {
         let path = dir.join(format!("{name}.h5"));
         let partial = dir.join(format!(".{name}.h5.partial"));
@@ -47,7 +49,7 @@ impl Hdf5Series {
             path: partial.clone(),
             source,
         };
-        let file = File::create(&partial).map_err(err)?;
+        let file = File::create_excl(&partial).map_err(err)?;
         write_string_attr(&file, "scene", scene_toml).map_err(err)?;
         write_string_attr(&file, "version", env!("CARGO_PKG_VERSION")).map_err(err)?;
         file.create_group(SNAPSHOTS).map_err(err)?;

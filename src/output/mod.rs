@@ -16,6 +16,7 @@
 //! Every snapshot holds the point positions, `kind` (0 fluid, 1 wall), `phase` and the solver's
 //! fields, under the same names in both formats.
 
+pub mod dir;
 mod hdf5;
 pub mod read;
 mod vtk;
@@ -237,22 +238,23 @@ fn index_tag(index: usize) -> String {
 
 /// Write bytes to `path` through a temporary file in the same folder and a rename.
 ///
-/// The temporary file is `.FILENAME.tmp` (hidden); it is synced before the rename and removed
-/// if anything fails, so `path` holds either its old contents or all of `bytes`.
+/// The temporary file is `.FILENAME.PID.RANDOM.tmp` (hidden, its name not known in advance),
+/// created exclusively: an existing path of that name, a symbolic link included, is never
+/// opened. It is synced before the rename and removed if anything fails, so `path` holds either
+/// its old contents or all of `bytes`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let file_name = path
         .file_name()
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "path has no file name"))?;
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(file_name);
-    tmp_name.push(".tmp");
+    tmp_name.push(format!(".{}.{:016x}.tmp", std::process::id(), rand::random::<u64>()));
     let tmp = path.with_file_name(tmp_name);
-    let result = (|| {
-        let mut file = fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
+    let mut file = fs::OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+    let result = file
+        .write_all(bytes)
+        .and_then(|()| file.sync_all())
+        .and_then(|()| fs::rename(&tmp, path));
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }

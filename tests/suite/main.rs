@@ -16,6 +16,7 @@ mod operators;
 mod output;
 mod periodic;
 mod points;
+mod reliability;
 mod restart;
 mod scene;
 mod shifting;

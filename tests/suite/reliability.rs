@@ -1,0 +1,331 @@
+//! `pddo run` loses and overwrites nothing: the output directory is locked for the length of a
+//! run, another run's results are refused without `--overwrite`, temporary files never follow a
+//! planted symbolic link, and SIGINT / SIGTERM end a run with a final snapshot that a restart
+//! continues.
+
+use crate::common::{pddo_bin, repo};
+use pddo::output::read::read_hdf5;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const NAME: &str = "marangoni_layer";
+const COARSE: &str = "domain.spacing=3.6e-4";
+
+/// `pddo run cases/marangoni_layer.toml --out OUT --quiet ARGS...`, not waited for.
+fn command(out: &Path, args: &[&str]) -> Command {
+    let mut command = Command::new(pddo_bin());
+    command
+        .args(["run", "cases/marangoni_layer.toml", "--quiet", "--out"])
+        .arg(out)
+        .args(args)
+        .current_dir(repo());
+    command
+}
+
+/// The run to its end, or killed after 120 s (a run that should have been refused at once).
+fn run(out: &Path, args: &[&str]) -> Output {
+    let child = command(out, args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("pddo starts");
+    finish(child, Duration::from_secs(120))
+}
+
+/// Wait for `child` for at most `limit`, then kill it; its output.
+fn finish(mut child: Child, limit: Duration) -> Output {
+    let started = Instant::now();
+    while child.try_wait().expect("wait").is_none() && started.elapsed() < limit {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    if child.try_wait().expect("wait").is_none() {
+        child.kill().expect("kill");
+    }
+    child.wait_with_output().expect("output")
+}
+
+/// A run of many output intervals in the background, to be killed.
+fn start_long_run(out: &Path) -> Child {
+    command(out, &["--set", COARSE, "--set", "run.end_time=1000"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("pddo starts")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn signal(child: &Child, name: &str) {
+    let status = Command::new("kill")
+        .args([format!("-{name}"), child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success(), "kill -{name}");
+}
+
+fn kill(child: Child) {
+    signal(&child, "KILL");
+    let _ = finish(child, Duration::from_secs(10));
+}
+
+/// Snapshots listed in the run's `.pvd` so far.
+fn pvd_entries(out: &Path) -> usize {
+    fs::read_to_string(out.join(format!("{NAME}.pvd"))).map_or(0, |t| t.matches("<DataSet").count())
+}
+
+/// Wait until the run's `.pvd` lists `n` snapshots (at most 120 s).
+fn wait_for_snapshots(out: &Path, n: usize) {
+    let started = Instant::now();
+    while pvd_entries(out) < n {
+        assert!(started.elapsed() < Duration::from_secs(120), "no snapshot {n} in {}", out.display());
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Every file under `dir` (relative path) with its bytes, sorted.
+fn contents(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut files = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let bytes = fs::read(&path).unwrap();
+                files.push((path.strip_prefix(dir).unwrap().to_path_buf(), bytes));
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+fn read_summary(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+/// A second run on a directory that a run holds exits 2 at once, naming the lock file and the
+/// holder's pid, and changes none of the first run's files; the first run's HDF5 file stays
+/// readable.
+#[test]
+fn a_second_run_on_a_locked_directory_is_refused_and_changes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let first = start_long_run(&out);
+    wait_for_snapshots(&out, 2);
+    signal(&first, "STOP");
+    let before = contents(&out);
+
+    let second = run(&out, &["--set", COARSE, "--set", "run.end_time=0.02"]);
+    let message = stderr(&second);
+    let after = contents(&out);
+    kill(first);
+
+    assert_eq!(second.status.code(), Some(2), "{message}");
+    assert!(message.contains(&out.join(".pddo.lock").display().to_string()), "{message}");
+    assert!(message.contains("pid"), "{message}");
+    assert!(after == before, "the second run changed the first run's files");
+    let stored = read_hdf5(&out.join(format!(".{NAME}.h5.partial"))).unwrap_or_else(|e| panic!("{e}"));
+    assert!(stored.snapshots.len() >= 2, "{} snapshots", stored.snapshots.len());
+}
+
+/// The holder's pid is the one in the message.
+#[test]
+fn the_lock_message_names_the_holders_pid() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let first = start_long_run(&out);
+    wait_for_snapshots(&out, 1);
+    let second = run(&out, &["--set", COARSE, "--overwrite"]);
+    let pid = first.id();
+    kill(first);
+    let message = stderr(&second);
+    assert_eq!(second.status.code(), Some(2), "{message}");
+    assert!(message.contains(&format!("(pid {pid})")), "{message}");
+}
+
+/// Another run's results are refused without `--overwrite` (exit 2 naming the directory, the
+/// files and the flag); with it they alone are removed before the run.
+#[test]
+fn another_runs_results_are_replaced_only_with_overwrite() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.04"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    fs::write(out.join("notes.txt"), "mine").unwrap();
+    let before = contents(&out);
+
+    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.02"]);
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    for part in [
+        out.display().to_string(),
+        format!("{NAME}.h5"),
+        format!("{NAME}.pvd"),
+        "summary.json".to_string(),
+        "vtk/".to_string(),
+        "--overwrite".to_string(),
+    ] {
+        assert!(message.contains(&part), "{part} not in: {message}");
+    }
+    assert!(contents(&out) == before, "a refused run changed the directory");
+
+    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.02", "--overwrite"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    let vtus = fs::read_dir(out.join("vtk")).unwrap().count();
+    assert_eq!(vtus, 3, "the old run's five .vtu files are gone, the new run's three written");
+    assert_eq!(read_summary(&out)["end_time"], 0.02);
+}
+
+/// A restart writes into a new directory, or into another run's with `--overwrite`; the
+/// source's own directory stays refused (its outputs would replace the file it reads).
+#[test]
+fn a_restart_into_another_runs_directory_needs_overwrite() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (first, other) = (tmp.path().join("first"), tmp.path().join("other"));
+    for dir in [&first, &other] {
+        let o = run(dir, &["--set", COARSE, "--set", "run.end_time=0.02"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let source = first.to_str().unwrap();
+    let restart = ["--set", COARSE, "--set", "run.end_time=0.04", "--restart", source];
+    let o = run(&other, &restart);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--overwrite"), "{}", stderr(&o));
+
+    let o = run(&other, &[&restart[..], &["--overwrite"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(read_summary(&other)["restart"]["time"], 0.02);
+
+    let o = run(&first, &[&restart[..], &["--overwrite"]].concat());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("the run would replace it"), "{}", stderr(&o));
+    assert!(read_hdf5(&first.join(format!("{NAME}.h5"))).is_ok());
+}
+
+/// A source directory with both a finished file and a `.partial` one is refused, naming each.
+#[test]
+fn a_restart_refuses_a_source_with_a_finished_and_a_partial_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let first = tmp.path().join("first");
+    let o = run(&first, &["--set", COARSE, "--set", "run.end_time=0.02"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    fs::copy(
+        first.join(format!("{NAME}.h5")),
+        first.join(format!(".{NAME}.h5.partial")),
+    )
+    .unwrap();
+    let o = run(
+        &tmp.path().join("second"),
+        &["--set", COARSE, "--set", "run.end_time=0.04", "--restart", first.to_str().unwrap()],
+    );
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert!(message.contains(&format!("{NAME}.h5 (finished)")), "{message}");
+    assert!(message.contains(&format!(".{NAME}.h5.partial (stopped or still going)")), "{message}");
+}
+
+/// Symbolic links planted at the names of the temporary files point outside the directory:
+/// the run writes through none of them.
+#[test]
+fn planted_symlinks_at_temporary_names_are_not_written_through() {
+    let tmp = tempfile::tempdir().unwrap();
+    let victim = tmp.path().join("victim.txt");
+    fs::write(&victim, "untouched").unwrap();
+    let out = tmp.path().join("out");
+    fs::create_dir_all(out.join("vtk")).unwrap();
+    for link in [
+        format!(".{NAME}.pvd.tmp"),
+        ".summary.json.tmp".to_string(),
+        format!("vtk/.{NAME}_000000.vtu.tmp"),
+        format!("vtk/.{NAME}_000001.vtu.tmp"),
+    ] {
+        std::os::unix::fs::symlink(&victim, out.join(link)).unwrap();
+    }
+    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.01"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(fs::read_to_string(&victim).unwrap(), "untouched");
+    assert_eq!(pvd_entries(&out), 2);
+
+    let out = tmp.path().join("partial");
+    fs::create_dir(&out).unwrap();
+    let partial = out.join(format!(".{NAME}.h5.partial"));
+    std::os::unix::fs::symlink(&victim, &partial).unwrap();
+    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.01"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains(&format!(".{NAME}.h5.partial")), "{}", stderr(&o));
+    assert_eq!(fs::read_to_string(&victim).unwrap(), "untouched");
+    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.01", "--overwrite"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(fs::read_to_string(&victim).unwrap(), "untouched");
+    assert!(read_hdf5(&out.join(format!("{NAME}.h5"))).is_ok());
+}
+
+/// SIGTERM: the run ends after the current step with a final snapshot and summary
+/// (`"status": "interrupted"`), exit 130 and the command that continues it; that command
+/// (with the options given: `--threads`, `--set`, `--quiet`) reaches the uninterrupted run's
+/// final values bit for bit (heat on fixed points).
+#[test]
+fn sigterm_ends_a_run_that_its_printed_command_continues() {
+    let tmp = tempfile::tempdir().unwrap();
+    // One thread: the sums of the diagnostics in one order in both runs.
+    let sets = ["--set", "domain.spacing=1.8e-4", "--set", "run.end_time=3", "--threads", "1"];
+    let whole = tmp.path().join("whole");
+    let o = run(&whole, &sets);
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let out = tmp.path().join("stopped");
+    let child = command(&out, &sets)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for_snapshots(&out, 2);
+    signal(&child, "TERM");
+    let o = finish(child, Duration::from_secs(60));
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{message}");
+    let summary = read_summary(&out);
+    assert_eq!(summary["status"], "interrupted");
+    let stopped_at = summary["end_time"].as_f64().unwrap();
+    assert!(stopped_at > 0.0 && stopped_at < 3.0, "{stopped_at}");
+    let stored = read_hdf5(&out.join(format!("{NAME}.h5"))).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(stored.snapshots.last().unwrap().time, stopped_at);
+
+    let line = message
+        .lines()
+        .find(|l| l.contains("--restart"))
+        .unwrap_or_else(|| panic!("no restart command in: {message}"));
+    assert!(line.contains(" --threads 1 run "), "{line}");
+    let words: Vec<&str> = line[line.find(&pddo_bin().display().to_string()).expect("the binary")..]
+        .split_whitespace()
+        .collect();
+    let o = Command::new(words[0])
+        .args(&words[1..])
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let continued = words[words.iter().position(|w| *w == "--out").unwrap() + 1];
+    let rest = read_summary(Path::new(continued));
+    assert_eq!(rest["restart"]["time"], stopped_at);
+    let mut finals = [rest["final"].clone(), read_summary(&whole)["final"].clone()];
+    for last in &mut finals {
+        // The energy balance is counted from the start of each process's run.
+        last.as_object_mut().unwrap().remove("energy_error");
+    }
+    assert_eq!(finals[0], finals[1]);
+    let last = |dir: &Path| {
+        let stored = read_hdf5(&dir.join(format!("{NAME}.h5"))).unwrap_or_else(|e| panic!("{e}"));
+        stored.snapshots.last().unwrap().clone()
+    };
+    let (a, b) = (last(Path::new(continued)), last(&whole));
+    assert_eq!((a.time, a.step), (b.time, b.step));
+    assert!(a.fields == b.fields, "the continued run ends where the uninterrupted one does");
+}
