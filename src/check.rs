@@ -78,7 +78,8 @@ pub fn report(sim: &Simulation) -> String {
     };
     let time_step = sim.time_step();
     let _ = writeln!(w, "time step: {time_step:.4e} s ({kind})");
-    let implicit = sim.scene.effects.flow.is_none() && sim.scene.numerics.heat_scheme == crate::scene::HeatScheme::Implicit;
+    let implicit = sim.scene.effects.flow.is_none()
+        && sim.scene.numerics.heat_scheme == crate::scene::HeatScheme::Implicit;
     if let Some(l) = binding.filter(|_| !implicit) {
         if plan.fixed_time_step && time_step > l.value {
             let _ = writeln!(

@@ -162,7 +162,14 @@ pub fn run_in(
         (None, true) => "interrupted",
         (None, false) => "ok",
     };
-    let summary = summary_json(sim, &series, steps, wall_seconds, (status, failure.as_ref()), restart);
+    let summary = summary_json(
+        sim,
+        &series,
+        steps,
+        wall_seconds,
+        (status, failure.as_ref()),
+        restart,
+    );
     let summary_path = out_dir.join("summary.json");
     let text = serde_json::to_string_pretty(&summary).expect("summary is plain JSON");
     write_atomic(&summary_path, text.as_bytes()).map_err(|source| RunError::Summary {

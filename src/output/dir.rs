@@ -39,7 +39,11 @@ pub enum DirError {
         lock.display(),
         dir.display()
     )]
-    Locked { dir: PathBuf, lock: PathBuf, pid: String },
+    Locked {
+        dir: PathBuf,
+        lock: PathBuf,
+        pid: String,
+    },
     #[error(
         "{}: holds the results of another run ({}); pass --overwrite to replace them, or choose \
          another --out",

@@ -248,7 +248,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "path has no file name"))?;
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(file_name);
-    tmp_name.push(format!(".{}.{:016x}.tmp", std::process::id(), rand::random::<u64>()));
+    tmp_name.push(format!(
+        ".{}.{:016x}.tmp",
+        std::process::id(),
+        rand::random::<u64>()
+    ));
     let tmp = path.with_file_name(tmp_name);
     let mut file = fs::OpenOptions::new().write(true).create_new(true).open(&tmp)?;
     let result = file

@@ -127,7 +127,10 @@ pub fn to_toml(scene: &Scene) -> String {
         WallExtrapolation::Quadratic => "quadratic",
         WallExtrapolation::Mirror => "mirror",
     };
-    out.kv("wall_extrapolation", string(extrapolation(numerics.wall_extrapolation)));
+    out.kv(
+        "wall_extrapolation",
+        string(extrapolation(numerics.wall_extrapolation)),
+    );
     out.kv(
         "temperature_extrapolation",
         string(extrapolation(numerics.temperature_extrapolation)),

@@ -42,9 +42,11 @@ struct FixedPoints {
 enum Scheme {
     Implicit(ThetaStepper),
     /// Forward Euler with the operator; `rate` is scratch.
-    Explicit { operator: ConductionOperator, rate: Vec<f64> },
+    Explicit {
+        operator: ConductionOperator,
+        rate: Vec<f64>,
+    },
 }
-
 
 impl HeatState {
     /// Allocates the temperature field and fills it with the initial and wall values.
@@ -73,15 +75,25 @@ impl HeatState {
         let dirichlet = (0..points.n_wall()).map(|r| walls.is_dirichlet(r)).collect();
         let bounds = temperature_bounds(scene, &temperature[..points.n_fluid], initial);
         let fixed = scene.effects.flow.is_none().then(|| {
-            let operator =
-                ConductionOperator::assemble(&model, points, neighbours, operators, &walls, walls_nbrs, &temperature);
+            let operator = ConductionOperator::assemble(
+                &model,
+                points,
+                neighbours,
+                operators,
+                &walls,
+                walls_nbrs,
+                &temperature,
+            );
             match scene.numerics.heat_scheme {
                 HeatScheme::Implicit => FixedPoints {
                     time_step: accuracy_time_step(
                         scene.domain.spacing,
                         scene.domain.size,
                         max_diffusivity(scene),
-                        scene.run.output_interval.min(scene.run.end_time.max(f64::MIN_POSITIVE)),
+                        scene
+                            .run
+                            .output_interval
+                            .min(scene.run.end_time.max(f64::MIN_POSITIVE)),
                     ),
                     scheme: Scheme::Implicit(ThetaStepper::new(operator)),
                 },
@@ -138,7 +150,10 @@ impl HeatState {
     /// The stability limit of the explicit step on fixed points (None otherwise).
     pub(super) fn stability_limit(&self) -> Option<DtLimit> {
         self.fixed_limit().filter(|_| {
-            matches!(self.fixed.as_ref().map(|f| &f.scheme), Some(Scheme::Explicit { .. }))
+            matches!(
+                self.fixed.as_ref().map(|f| &f.scheme),
+                Some(Scheme::Explicit { .. })
+            )
         })
     }
 
@@ -174,7 +189,10 @@ impl HeatState {
             Scheme::Explicit { operator, rate } => {
                 self.wall_heat += dt * operator.wall_heat_rate(fluid);
                 operator.rate(fluid, rate);
-                fluid.par_iter_mut().zip(rate.par_iter()).for_each(|(t, r)| *t += dt * r);
+                fluid
+                    .par_iter_mut()
+                    .zip(rate.par_iter())
+                    .for_each(|(t, r)| *t += dt * r);
             }
         }
         timings.heat += start.elapsed();

@@ -170,7 +170,12 @@ fn wall_radius(scene: &Scene, points: &MaterialPoints) -> f64 {
         return base;
     }
     let reach = image_reach(points) * (1.0 + 1e-6);
-    let fits = points.periodicity.period.iter().flatten().all(|&period| 2.0 * reach < period);
+    let fits = points
+        .periodicity
+        .period
+        .iter()
+        .flatten()
+        .all(|&period| 2.0 * reach < period);
     if fits {
         base.max(reach)
     } else {

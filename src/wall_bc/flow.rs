@@ -208,7 +208,9 @@ impl FlowWalls {
                 return Some(inside);
             }
             let xi = x[n_fluid + r];
-            let hydrostatic: f64 = stencil.row(neighbours, r).expect("a reached row")
+            let hydrostatic: f64 = stencil
+                .row(neighbours, r)
+                .expect("a reached row")
                 .iter()
                 .zip(neighbours.of(r))
                 .map(|(&a, &j)| {

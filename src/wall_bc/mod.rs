@@ -339,7 +339,11 @@ impl<B: Fn(Vec2, u32) -> Vec2> FitSite<'_, B> {
 }
 
 /// The wall row r is mirrored across, given which walls are Dirichlet for this field.
-pub(super) fn choose_side(points: &MaterialPoints, r: usize, is_dirichlet: impl Fn(WallSide) -> bool) -> WallSide {
+pub(super) fn choose_side(
+    points: &MaterialPoints,
+    r: usize,
+    is_dirichlet: impl Fn(WallSide) -> bool,
+) -> WallSide {
     let placement = points.walls[r];
     let x = points.position[points.n_fluid + r];
     let candidates = [placement.y_side, placement.x_side];

@@ -175,8 +175,9 @@ fn a_drop_too_coarse_to_resolve_is_refused_before_it_starts() {
         assert_eq!(o.status.code(), Some(2), "{command}: {}", stderr(&o));
         let e = stderr(&o);
         assert!(
-            e.contains("cases/static_drop.toml: domain.spacing: regions[0] (fluid \"drop\") is 5.0 points across")
-                && e.contains("at least 6 (a spacing of at most 8.333333333333333e-2 m)"),
+            e.contains(
+                "cases/static_drop.toml: domain.spacing: regions[0] (fluid \"drop\") is 5.0 points across"
+            ) && e.contains("at least 6 (a spacing of at most 8.333333333333333e-2 m)"),
             "{e}"
         );
     }
@@ -188,7 +189,8 @@ fn a_run_of_more_than_a_billion_steps_is_refused_before_it_starts() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(
-        e.contains("cases/static_drop.toml: run.end_time: the ") && e.contains("steps to the end time, more than 1e9"),
+        e.contains("cases/static_drop.toml: run.end_time: the ")
+            && e.contains("steps to the end time, more than 1e9"),
         "{e}"
     );
 }

@@ -81,7 +81,11 @@ fn pvd_entries(out: &Path) -> usize {
 fn wait_for_snapshots(out: &Path, n: usize) {
     let started = Instant::now();
     while pvd_entries(out) < n {
-        assert!(started.elapsed() < Duration::from_secs(120), "no snapshot {n} in {}", out.display());
+        assert!(
+            started.elapsed() < Duration::from_secs(120),
+            "no snapshot {n} in {}",
+            out.display()
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
 }
@@ -127,11 +131,18 @@ fn a_second_run_on_a_locked_directory_is_refused_and_changes_nothing() {
     kill(first);
 
     assert_eq!(second.status.code(), Some(2), "{message}");
-    assert!(message.contains(&out.join(".pddo.lock").display().to_string()), "{message}");
+    assert!(
+        message.contains(&out.join(".pddo.lock").display().to_string()),
+        "{message}"
+    );
     assert!(message.contains("pid"), "{message}");
     assert!(after == before, "the second run changed the first run's files");
     let stored = read_hdf5(&out.join(format!(".{NAME}.h5.partial"))).unwrap_or_else(|e| panic!("{e}"));
-    assert!(stored.snapshots.len() >= 2, "{} snapshots", stored.snapshots.len());
+    assert!(
+        stored.snapshots.len() >= 2,
+        "{} snapshots",
+        stored.snapshots.len()
+    );
 }
 
 /// The holder's pid is the one in the message.
@@ -175,11 +186,17 @@ fn another_runs_results_are_replaced_only_with_overwrite() {
     }
     assert!(contents(&out) == before, "a refused run changed the directory");
 
-    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.02", "--overwrite"]);
+    let o = run(
+        &out,
+        &["--set", COARSE, "--set", "run.end_time=0.02", "--overwrite"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
     let vtus = fs::read_dir(out.join("vtk")).unwrap().count();
-    assert_eq!(vtus, 3, "the old run's five .vtu files are gone, the new run's three written");
+    assert_eq!(
+        vtus, 3,
+        "the old run's five .vtu files are gone, the new run's three written"
+    );
     assert_eq!(read_summary(&out)["end_time"], 0.02);
 }
 
@@ -223,12 +240,22 @@ fn a_restart_refuses_a_source_with_a_finished_and_a_partial_file() {
     .unwrap();
     let o = run(
         &tmp.path().join("second"),
-        &["--set", COARSE, "--set", "run.end_time=0.04", "--restart", first.to_str().unwrap()],
+        &[
+            "--set",
+            COARSE,
+            "--set",
+            "run.end_time=0.04",
+            "--restart",
+            first.to_str().unwrap(),
+        ],
     );
     let message = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{message}");
     assert!(message.contains(&format!("{NAME}.h5 (finished)")), "{message}");
-    assert!(message.contains(&format!(".{NAME}.h5.partial (stopped or still going)")), "{message}");
+    assert!(
+        message.contains(&format!(".{NAME}.h5.partial (stopped or still going)")),
+        "{message}"
+    );
 }
 
 /// Symbolic links planted at the names of the temporary files point outside the directory:
@@ -259,9 +286,16 @@ fn planted_symlinks_at_temporary_names_are_not_written_through() {
     std::os::unix::fs::symlink(&victim, &partial).unwrap();
     let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.01"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains(&format!(".{NAME}.h5.partial")), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!(".{NAME}.h5.partial")),
+        "{}",
+        stderr(&o)
+    );
     assert_eq!(fs::read_to_string(&victim).unwrap(), "untouched");
-    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=0.01", "--overwrite"]);
+    let o = run(
+        &out,
+        &["--set", COARSE, "--set", "run.end_time=0.01", "--overwrite"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(fs::read_to_string(&victim).unwrap(), "untouched");
     assert!(read_hdf5(&out.join(format!("{NAME}.h5"))).is_ok());
@@ -275,7 +309,14 @@ fn planted_symlinks_at_temporary_names_are_not_written_through() {
 fn sigterm_ends_a_run_that_its_printed_command_continues() {
     let tmp = tempfile::tempdir().unwrap();
     // One thread: the sums of the diagnostics in one order in both runs.
-    let sets = ["--set", "domain.spacing=1.8e-4", "--set", "run.end_time=3", "--threads", "1"];
+    let sets = [
+        "--set",
+        "domain.spacing=1.8e-4",
+        "--set",
+        "run.end_time=3",
+        "--threads",
+        "1",
+    ];
     let whole = tmp.path().join("whole");
     let o = run(&whole, &sets);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -327,5 +368,8 @@ fn sigterm_ends_a_run_that_its_printed_command_continues() {
     };
     let (a, b) = (last(Path::new(continued)), last(&whole));
     assert_eq!((a.time, a.step), (b.time, b.step));
-    assert!(a.fields == b.fields, "the continued run ends where the uninterrupted one does");
+    assert!(
+        a.fields == b.fields,
+        "the continued run ends where the uninterrupted one does"
+    );
 }

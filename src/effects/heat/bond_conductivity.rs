@@ -50,56 +50,58 @@ pub fn series(
         rows.push(row);
         rest = tail;
     }
-    rows.into_par_iter().enumerate().for_each_init(Vec::new, |candidates, (i, row)| {
-        for (k, &j) in row.iter_mut().zip(neighbours.of(i)) {
-            let j = j as usize;
-            let crosses = near_interface[i] || (j < n_fluid && near_interface[j]);
-            *k = conductivity[i];
-            if !crosses {
-                continue;
-            }
-            // the points whose cells the bond can cross: within REACH of the segment
-            let xi = bond(i, j);
-            let length2 = xi.norm_squared();
-            let reach2 = (REACH * points.spacing).powi(2);
-            let near_segment = |c: usize| {
-                let d = bond(i, c);
-                let s = (d.dot(&xi) / length2).clamp(0.0, 1.0);
-                (d - xi * s).norm_squared() <= reach2
-            };
-            candidates.clear();
-            candidates.push(i);
-            let family_j = if j < n_fluid { neighbours.of(j) } else { &[] };
-            for &c in neighbours.of(i).iter().chain(family_j) {
-                let c = c as usize;
-                if c != i && near_segment(c) && !candidates.contains(&c) {
-                    candidates.push(c);
+    rows.into_par_iter()
+        .enumerate()
+        .for_each_init(Vec::new, |candidates, (i, row)| {
+            for (k, &j) in row.iter_mut().zip(neighbours.of(i)) {
+                let j = j as usize;
+                let crosses = near_interface[i] || (j < n_fluid && near_interface[j]);
+                *k = conductivity[i];
+                if !crosses {
+                    continue;
+                }
+                // the points whose cells the bond can cross: within REACH of the segment
+                let xi = bond(i, j);
+                let length2 = xi.norm_squared();
+                let reach2 = (REACH * points.spacing).powi(2);
+                let near_segment = |c: usize| {
+                    let d = bond(i, c);
+                    let s = (d.dot(&xi) / length2).clamp(0.0, 1.0);
+                    (d - xi * s).norm_squared() <= reach2
+                };
+                candidates.clear();
+                candidates.push(i);
+                let family_j = if j < n_fluid { neighbours.of(j) } else { &[] };
+                for &c in neighbours.of(i).iter().chain(family_j) {
+                    let c = c as usize;
+                    if c != i && near_segment(c) && !candidates.contains(&c) {
+                        candidates.push(c);
+                    }
+                }
+                if candidates.iter().all(|&c| phase[c] == phase[i]) {
+                    continue;
+                }
+                let mut resistance = 0.0;
+                let mut uniform = true;
+                for s in 0..SAMPLES {
+                    let at = xi * ((s as f64 + 0.5) / SAMPLES as f64);
+                    let nearest = candidates
+                        .iter()
+                        .copied()
+                        .min_by(|&a, &b| {
+                            let da = (bond(i, a) - at).norm_squared();
+                            let db = (bond(i, b) - at).norm_squared();
+                            da.total_cmp(&db).then(a.cmp(&b))
+                        })
+                        .expect("the bond's own point is a candidate");
+                    uniform &= phase[nearest] == phase[i];
+                    resistance += 1.0 / conductivity[nearest];
+                }
+                if !uniform {
+                    *k = SAMPLES as f64 / resistance;
                 }
             }
-            if candidates.iter().all(|&c| phase[c] == phase[i]) {
-                continue;
-            }
-            let mut resistance = 0.0;
-            let mut uniform = true;
-            for s in 0..SAMPLES {
-                let at = xi * ((s as f64 + 0.5) / SAMPLES as f64);
-                let nearest = candidates
-                    .iter()
-                    .copied()
-                    .min_by(|&a, &b| {
-                        let da = (bond(i, a) - at).norm_squared();
-                        let db = (bond(i, b) - at).norm_squared();
-                        da.total_cmp(&db).then(a.cmp(&b))
-                    })
-                    .expect("the bond's own point is a candidate");
-                uniform &= phase[nearest] == phase[i];
-                resistance += 1.0 / conductivity[nearest];
-            }
-            if !uniform {
-                *k = SAMPLES as f64 / resistance;
-            }
-        }
-    });
+        });
     out
 }
 

@@ -26,8 +26,8 @@ use crate::points::MaterialPoints;
 use crate::wall_bc::TemperatureWalls;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, Lu};
-use faer::Side;
 use faer::sparse::{SparseColMat, Triplet};
+use faer::Side;
 use rayon::prelude::*;
 
 /// Backward-Euler steps at the start of a run before Crank–Nicolson.
@@ -65,7 +65,7 @@ pub struct ConductionOperator {
 #[derive(Debug, Clone)]
 enum Factors {
     Cholesky(Llt<usize, f64>),
-    Lu(Lu<usize, f64>),
+    Lu(Box<Lu<usize, f64>>),
 }
 
 /// Adds `value` to column `col` of a row kept as (column, value) pairs.
@@ -127,7 +127,11 @@ impl ConductionOperator {
                         }
                         None => {
                             source += w * c * temperature[j];
-                            heat_constant += if dirichlet { volume * c * temperature[j] } else { 0.0 };
+                            heat_constant += if dirichlet {
+                                volume * c * temperature[j]
+                            } else {
+                                0.0
+                            };
                         }
                     }
                 }
@@ -197,12 +201,7 @@ impl ConductionOperator {
 
     /// The heat rate Q (W per m of depth) that the Dirichlet walls give the fluid at `t`.
     pub fn wall_heat_rate(&self, t: &[f64]) -> f64 {
-        self.wall_heat
-            .par_iter()
-            .zip(t)
-            .map(|(q, t)| q * t)
-            .sum::<f64>()
-            + self.wall_heat_constant
+        self.wall_heat.par_iter().zip(t).map(|(q, t)| q * t).sum::<f64>() + self.wall_heat_constant
     }
 
     /// The spectral radius of A, by power iteration from a fixed start.
@@ -245,7 +244,7 @@ impl ConductionOperator {
         let matrix = SparseColMat::try_new_from_triplets(n, n, &triplets).map_err(|e| format!("{e:?}"))?;
         Ok(match self.symmetric {
             true => Factors::Cholesky(matrix.sp_cholesky(Side::Lower).map_err(|e| format!("{e:?}"))?),
-            false => Factors::Lu(matrix.sp_lu().map_err(|e| format!("{e:?}"))?),
+            false => Factors::Lu(Box::new(matrix.sp_lu().map_err(|e| format!("{e:?}"))?)),
         })
     }
 

@@ -17,10 +17,10 @@ pub mod bond_conductivity;
 pub mod implicit;
 
 use super::{DtLimit, Term};
-use crate::scene::BondConductivity;
 use crate::neighbours::NeighbourList;
 use crate::operators::Operators;
 use crate::points::MaterialPoints;
+use crate::scene::BondConductivity;
 use crate::scene::Scene;
 use rayon::prelude::*;
 

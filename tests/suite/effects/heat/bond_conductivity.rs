@@ -2,7 +2,7 @@
 //! (`cases/conduction_layered.toml`: k 4x and rho cp 2x apart, interface at L / 2).
 
 use super::series::TwoLayers;
-use super::{advance, L, T_BOTTOM, T_TOP};
+use super::{advance, line_spread, L, T_BOTTOM, T_TOP};
 use crate::common::case;
 use pddo::solver::Simulation;
 
@@ -32,19 +32,16 @@ fn layered_error(cells: usize, rule: &str, end: f64, slab: &TwoLayers, rotated: 
     let t = sim.fields.temperature.as_ref().unwrap();
     let across = |i: usize| {
         let x = sim.points.position[i];
-        if rotated { x.x } else { x.y }
+        if rotated {
+            x.x
+        } else {
+            x.y
+        }
     };
     let error = (0..sim.points.n_fluid)
         .map(|i| (t[i] - slab.at(across(i), end)).abs())
         .fold(0.0, f64::max);
-    let mut lines: std::collections::BTreeMap<i64, (f64, f64)> = Default::default();
-    for i in 0..sim.points.n_fluid {
-        let e = lines
-            .entry((across(i) / sim.points.spacing).floor() as i64)
-            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
-        *e = (e.0.min(t[i]), e.1.max(t[i]));
-    }
-    let spread = lines.values().map(|(lo, hi)| hi - lo).fold(0.0, f64::max);
+    let spread = line_spread(&sim, |x| if rotated { x.x } else { x.y });
     (error / (T_TOP - T_BOTTOM), spread / (T_TOP - T_BOTTOM))
 }
 
@@ -95,8 +92,18 @@ fn the_series_bond_conductivity_converges_faster_than_the_harmonic_mean() {
             report.push((errors, order));
         }
         let (harmonic, series) = (&report[0], &report[1]);
-        assert!(harmonic.1 < series.1, "harmonic order {:.2}, series {:.2}", harmonic.1, series.1);
+        assert!(
+            harmonic.1 < series.1,
+            "harmonic order {:.2}, series {:.2}",
+            harmonic.1,
+            series.1
+        );
         assert!(series.1 >= 1.5, "series order {:.2}: {:?}", series.1, series.0);
-        assert!(series.0[2] < harmonic.0[2] / 4.0, "{:?} against {:?}", series.0, harmonic.0);
+        assert!(
+            series.0[2] < harmonic.0[2] / 4.0,
+            "{:?} against {:?}",
+            series.0,
+            harmonic.0
+        );
     }
 }

@@ -4,7 +4,7 @@
 //! explicit option at the operator's stability bound; exact energy balance.
 
 use super::series::Bar;
-use super::advance;
+use super::{advance, line_spread};
 use crate::common::case;
 use pddo::solver::Simulation;
 
@@ -39,21 +39,6 @@ fn orders(errors: &[f64]) -> Vec<f64> {
     errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
 }
 
-/// Largest spread of T over the points of one lattice column (x) or row (y), `along` the
-/// direction the solution does not depend on: 0 for x-columns, 1 for y-rows.
-fn spread(sim: &Simulation, along: usize) -> f64 {
-    let t = sim.fields.temperature.as_ref().unwrap();
-    let dx = sim.points.spacing;
-    let mut lines: std::collections::BTreeMap<i64, (f64, f64)> = Default::default();
-    for i in 0..sim.points.n_fluid {
-        let x = sim.points.position[i];
-        let key = ((if along == 0 { x.x } else { x.y }) / dx).floor() as i64;
-        let e = lines.entry(key).or_insert((f64::INFINITY, f64::NEG_INFINITY));
-        *e = (e.0.min(t[i]), e.1.max(t[i]));
-    }
-    lines.values().map(|(lo, hi)| hi - lo).fold(0.0, f64::max)
-}
-
 const BAR_Y: &[&str] = &[
     "domain.size=[0.002,0.012]",
     "walls.left.temperature=\"insulated\"",
@@ -74,15 +59,26 @@ fn the_bar_converges_at_second_order_in_both_orientations_and_stays_uniform() {
                 "x" => max_error(&sim, |x, _| exact.at(x, t)),
                 _ => max_error(&sim, |_, y| exact.at(y, t)),
             };
-            let across = spread(&sim, usize::from(orientation == "y"));
-            println!("bar along {orientation}, {cells} cells: max error {error:.3e} K, spread {across:.2e} K");
+            let across = match orientation {
+                "x" => line_spread(&sim, |x| x.x),
+                _ => line_spread(&sim, |x| x.y),
+            };
+            println!(
+                "bar along {orientation}, {cells} cells: max error {error:.3e} K, spread {across:.2e} K"
+            );
             // 1e-6 of the 10 K between the walls
-            assert!(across <= 1e-5, "{orientation}, {cells} cells: spread {across:e} K");
+            assert!(
+                across <= 1e-5,
+                "{orientation}, {cells} cells: spread {across:e} K"
+            );
             errors.push(error);
         }
         let orders = orders(&errors);
         println!("bar along {orientation}: orders {orders:?}");
-        assert!(orders.iter().all(|&p| p >= 1.9), "{orientation}: {errors:?}, orders {orders:?}");
+        assert!(
+            orders.iter().all(|&p| p >= 1.9),
+            "{orientation}: {errors:?}, orders {orders:?}"
+        );
     }
 }
 
@@ -98,7 +94,9 @@ fn the_mixed_plate_converges_at_second_order() {
         let sim = run("conduction_plate.toml", lx, cells, &[]);
         let t = sim.time;
         // distances from the Dirichlet right and top walls
-        let error = max_error(&sim, |x, y| 310.0 - 10.0 * x_factor.at(lx - x, t) * y_factor.at(ly - y, t));
+        let error = max_error(&sim, |x, y| {
+            310.0 - 10.0 * x_factor.at(lx - x, t) * y_factor.at(ly - y, t)
+        });
         println!("mixed plate, {cells} cells: max error {error:.3e} K");
         errors.push(error);
     }
@@ -131,7 +129,12 @@ fn a_smooth_start_converges_at_second_order() {
 #[test]
 fn the_explicit_option_runs_at_the_measured_bound_and_agrees_with_the_implicit_step() {
     let implicit = run("conduction_bar.toml", BAR, 30, &[]);
-    let explicit = run("conduction_bar.toml", BAR, 30, &["numerics.heat_scheme=\"explicit\""]);
+    let explicit = run(
+        "conduction_bar.toml",
+        BAR,
+        30,
+        &["numerics.heat_scheme=\"explicit\""],
+    );
     let eq126 = 0.125 * (BAR / 30.0_f64).powi(2) / ALPHA;
     let dt = explicit.time_step();
     println!("explicit dt {dt:e} s, Eq. 126 {eq126:e} s ({:.1}x)", dt / eq126);
@@ -151,14 +154,22 @@ fn the_explicit_option_runs_at_the_measured_bound_and_agrees_with_the_implicit_s
     let spacing = format!("domain.spacing={:e}", BAR / 30.0);
     let mut sim = Simulation::new(case(
         "conduction_bar.toml",
-        &[&spacing, "run.outputs=[]", "numerics.heat_scheme=\"explicit\"", &unstable],
+        &[
+            &spacing,
+            "run.outputs=[]",
+            "numerics.heat_scheme=\"explicit\"",
+            &unstable,
+        ],
     ))
     .unwrap();
     let failed = (0..20_000).any(|_| {
         let dt = sim.time_step();
         sim.step(dt).is_err()
     });
-    assert!(failed, "forward Euler 1.2 x beyond the measured bound stayed bounded");
+    assert!(
+        failed,
+        "forward Euler 1.2 x beyond the measured bound stayed bounded"
+    );
 }
 
 #[test]

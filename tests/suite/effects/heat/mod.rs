@@ -12,6 +12,21 @@ pub(crate) const T_BOTTOM: f64 = 289.424;
 pub(crate) const T_TOP: f64 = 290.576;
 pub(crate) const L: f64 = 5.76e-3;
 
+/// The largest spread of T over the fluid points of one lattice line, the lines told apart by
+/// `coordinate(x) / dx` rounded down (the coordinate the solution depends on).
+pub(crate) fn line_spread(sim: &Simulation, coordinate: impl Fn(pddo::Vec2) -> f64) -> f64 {
+    let t = sim.fields.temperature.as_ref().unwrap();
+    let n = sim.points.n_fluid;
+    let mut lines: std::collections::BTreeMap<i64, (f64, f64)> = Default::default();
+    for (x, &ti) in sim.points.position[..n].iter().zip(&t[..n]) {
+        let line = lines
+            .entry((coordinate(*x) / sim.points.spacing).floor() as i64)
+            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+        *line = (line.0.min(ti), line.1.max(ti));
+    }
+    lines.values().map(|(lo, hi)| hi - lo).fold(0.0, f64::max)
+}
+
 /// Advance to `end` with the plan's dt, shortening the last step.
 pub(crate) fn advance(sim: &mut Simulation, end: f64) {
     while sim.time < end * (1.0 - 1e-12) {
@@ -67,7 +82,11 @@ fn conduction_matches_analytic_series_at_second_order() {
     let order = (errors[0] / errors[2]).log2() / 2.0;
     println!("spec 6.4 max error / dT at L/16, L/32, L/64: {errors:?}, order {order:.2}");
     // spec 6.4: within 1e-3 K of the series at L/64
-    assert!(errors[2] * (T_TOP - T_BOTTOM) < 1e-3, "error at L/64 = {:e} K", errors[2] * (T_TOP - T_BOTTOM));
+    assert!(
+        errors[2] * (T_TOP - T_BOTTOM) < 1e-3,
+        "error at L/64 = {:e} K",
+        errors[2] * (T_TOP - T_BOTTOM)
+    );
     assert!(order >= 1.9, "{errors:?}");
 }
 

@@ -29,7 +29,13 @@ impl Bar {
                 (nf * PI / length, c)
             })
             .unzip();
-        Bar { wall, slope, k, c, alpha }
+        Bar {
+            wall,
+            slope,
+            k,
+            c,
+            alpha,
+        }
     }
 
     /// Dirichlet `wall` at s = 0, insulated at s = length, start `start + gradient s`.
