@@ -9,7 +9,7 @@ use crate::effects::flow::FlowModel;
 use crate::effects::marangoni::{self, SurfaceTensionLaw};
 use crate::effects::{flow, gravity, heat, surface_tension, wetting, DtLimit, Term};
 use crate::operators::{GradientOrder, OperatorRequest, Weight};
-use crate::scene::{ColourDifference, InitialTemperature, PddoWeight, Scene, SceneError, Shape};
+use crate::scene::{ColourDifference, InitialTemperature, PddoWeight, Scene, SceneError};
 use crate::Vec2;
 
 /// Effects the solver can simulate in this version.
@@ -123,7 +123,6 @@ impl Plan {
             surface_tension,
         };
         plan.dt_limits = plan.limits(scene, initial_speed);
-        resolvable(scene, &plan)?;
         plan.time_step = match scene.numerics.time_step {
             Some(dt) => dt,
             None => plan
@@ -178,65 +177,6 @@ impl Plan {
     pub fn binding_limit(&self) -> Option<&DtLimit> {
         self.dt_limits.iter().min_by(|a, b| a.value.total_cmp(&b.value))
     }
-}
-
-/// Fewest lattice points across a region of another fluid for its interface to be resolved
-/// (normals and curvature need a band on both sides).
-pub const MIN_POINTS_ACROSS: f64 = 6.0;
-
-/// Most steps a run may take at its smallest initial limit (a time step below 1e-9 of the end
-/// time).
-pub const MAX_STEPS: f64 = 1e9;
-
-/// Refuse, before it starts, a scene the method cannot resolve: a region of another fluid with
-/// surface tension fewer than `MIN_POINTS_ACROSS` points across, or a smallest initial time-step
-/// limit that would take more than `MAX_STEPS` steps to the end time. The error names the key
-/// to change.
-fn resolvable(scene: &Scene, plan: &Plan) -> Result<(), SceneError> {
-    let dx = scene.domain.spacing;
-    if scene.effects.surface_tension.is_some() {
-        let [lx, ly] = scene.domain.size;
-        for (i, region) in scene.regions.iter().enumerate() {
-            if region.fluid == 0 {
-                continue;
-            }
-            let across = match region.shape {
-                Shape::Rectangle { min, max } => {
-                    let width = max[0].min(lx) - min[0].max(0.0);
-                    let height = max[1].min(ly) - min[1].max(0.0);
-                    width.min(height)
-                }
-                Shape::Circle { radius, .. } => 2.0 * radius,
-            } / dx;
-            if across < MIN_POINTS_ACROSS {
-                return Err(SceneError::new(
-                    &scene.source,
-                    "domain.spacing",
-                    format!(
-                        "regions[{i}] (fluid \"{}\") is {across:.1} points across its smallest extent; an \
-                         interface needs at least {MIN_POINTS_ACROSS} (a spacing of at most {:e} m)",
-                        scene.fluids[region.fluid].name,
-                        dx * across / MIN_POINTS_ACROSS
-                    ),
-                ));
-            }
-        }
-    }
-    if let (Some(limit), false) = (plan.binding_limit(), plan.fixed_time_step) {
-        let steps = scene.run.end_time / limit.value;
-        if steps > MAX_STEPS {
-            return Err(SceneError::new(
-                &scene.source,
-                "run.end_time",
-                format!(
-                    "the {} limit {} ({:e} s) would take about {steps:.1e} steps to the end time, more \
-                     than {MAX_STEPS:e}: shorten run.end_time or coarsen domain.spacing",
-                    limit.effect, limit.name, limit.value
-                ),
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// The norm of the gradient of a linear initial temperature (0 for a uniform one).

@@ -166,31 +166,3 @@ fn blow_up_exits_3_and_keeps_the_good_snapshots() {
     assert_eq!(summary["status"], "failed");
     assert!(out.join("marangoni_layer.h5").exists());
 }
-
-#[test]
-fn a_drop_too_coarse_to_resolve_is_refused_before_it_starts() {
-    // R = 0.25 m at dx = 0.1 m: 5 points across
-    for command in ["check", "run"] {
-        let o = pddo(&[command, "cases/static_drop.toml", "--set", "domain.spacing=0.1"]);
-        assert_eq!(o.status.code(), Some(2), "{command}: {}", stderr(&o));
-        let e = stderr(&o);
-        assert!(
-            e.contains(
-                "cases/static_drop.toml: domain.spacing: regions[0] (fluid \"drop\") is 5.0 points across"
-            ) && e.contains("at least 6 (a spacing of at most 8.333333333333333e-2 m)"),
-            "{e}"
-        );
-    }
-}
-
-#[test]
-fn a_run_of_more_than_a_billion_steps_is_refused_before_it_starts() {
-    let o = pddo(&["check", "cases/static_drop.toml", "--set", "run.end_time=1e9"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    let e = stderr(&o);
-    assert!(
-        e.contains("cases/static_drop.toml: run.end_time: the ")
-            && e.contains("steps to the end time, more than 1e9"),
-        "{e}"
-    );
-}

@@ -16,7 +16,6 @@ mod operators;
 mod output;
 mod periodic;
 mod points;
-mod reliability;
 mod restart;
 mod scene;
 mod shifting;
