@@ -129,12 +129,11 @@ pub fn run_in(
     let mut interrupted = false;
     while sim.time < end * (1.0 - 1e-12) {
         let target = (next_output as f64 * interval).min(end);
-        let dt = sim.time_step().min(target - sim.time);
+        let (dt, reached) = step_towards(sim.time_step(), target - sim.time);
         if let Err(e) = sim.step(dt) {
             failure = Some(e);
             break;
         }
-        let reached = sim.time >= target * (1.0 - 1e-12);
         if reached {
             sim.time = target;
             snapshot(sim, &mut outputs, &mut series)?;
@@ -188,6 +187,26 @@ pub fn run_in(
 
 /// Index k of the first output time k * interval after `time` (1 at t = 0; after a restart
 /// from a snapshot at an output time, the next one).
+/// The step to take with `nominal` the time step and `remaining` the time to the next output,
+/// and whether it reaches that output. A remainder within 1e-9 of the nominal step is the
+/// nominal step: the steps, and so the results, do not depend on rounding in the accumulated
+/// time (a continued run takes the steps of the uninterrupted one), and no sliver of a step is
+/// left before an output.
+fn step_towards(nominal: f64, remaining: f64) -> (f64, bool) {
+    if remaining <= nominal * (1.0 + 1e-9) {
+        (
+            if remaining < nominal * (1.0 - 1e-9) {
+                remaining
+            } else {
+                nominal
+            },
+            true,
+        )
+    } else {
+        (nominal, false)
+    }
+}
+
 fn first_output_after(time: f64, interval: f64) -> u64 {
     (time / interval * (1.0 + 1e-12)).floor() as u64 + 1
 }

@@ -106,7 +106,9 @@ fn a_restarted_run_continues_the_uninterrupted_one() {
 }
 
 /// Heat with the Marangoni force on fixed points (spec §6.4's layer): the state is the
-/// temperature alone, and the restarted run is the uninterrupted one bit for bit.
+/// temperature alone, and the restarted run is the uninterrupted one bit for bit, whether the
+/// first leg ends at an output or one step before one (the continued run's first step then
+/// ends at that output: it is the nominal step, as in the uninterrupted run).
 #[test]
 fn a_restarted_heat_run_is_bit_identical() {
     let scene = |end: f64| {
@@ -115,19 +117,25 @@ fn a_restarted_heat_run_is_bit_identical() {
             &[&format!("run.end_time={end}"), "run.output_interval=0.002"],
         )
     };
+    let dt = Simulation::new(scene(0.008)).unwrap().time_step();
+    let steps_per_output = (0.002 / dt).round();
+    assert!(steps_per_output >= 2.0, "{dt}");
     let tmp = tempfile::tempdir().unwrap();
-    let (whole, first, second) = (
-        tmp.path().join("whole"),
-        tmp.path().join("first"),
-        tmp.path().join("second"),
-    );
+    let whole = tmp.path().join("whole");
     run_into(scene(0.008), &whole, None);
-    run_into(scene(0.004), &first, None);
-    run_into(scene(0.008), &second, Some(&first));
-    let (a, b) = (last_snapshot(&whole), last_snapshot(&second));
-    assert_eq!(a.time, b.time);
-    assert_eq!(a.step, b.step);
-    assert_eq!(a.fields, b.fields);
+    let a = last_snapshot(&whole);
+    for first_end in [0.004, 0.004 + (steps_per_output - 1.0) * dt] {
+        let (first, second) = (
+            tmp.path().join(format!("first-{first_end}")),
+            tmp.path().join(format!("second-{first_end}")),
+        );
+        run_into(scene(first_end), &first, None);
+        run_into(scene(0.008), &second, Some(&first));
+        let b = last_snapshot(&second);
+        assert_eq!(a.time, b.time, "first leg to {first_end}");
+        assert_eq!(a.step, b.step, "first leg to {first_end}");
+        assert!(a.fields == b.fields, "first leg to {first_end}");
+    }
 }
 
 /// The `.partial` file a stopped run leaves is a source (`find_hdf5` takes it when the run has

@@ -126,7 +126,7 @@ fn heavy_drop_jump(force_curvature: &str) -> f64 {
 /// capillary times this test and `heavy_drop_point_curvature_overshoots_the_jump` (two tests,
 /// so that the CI's long group runs them side by side) hold the two ends.
 #[test]
-#[ignore = "long (3 capillary times, 536 s at 1 thread); CI runs it (scripts/test.sh)"]
+#[ignore = "long (3 capillary times, 536 s at 1 thread); scripts/validate.sh runs it"]
 fn heavy_drop_pressure_jump_with_the_density_weighted_colour() {
     let interface = heavy_drop_jump("interface");
     assert!((interface - 1.0).abs() < 0.03, "Delta p R / gamma {interface:.4}");
@@ -135,14 +135,14 @@ fn heavy_drop_pressure_jump_with_the_density_weighted_colour() {
 /// The point curvature (Eq. 79 as printed) of the same heavy drop: the jump more than 5 % above
 /// gamma / R (see `heavy_drop_pressure_jump_with_the_density_weighted_colour`).
 #[test]
-#[ignore = "long (3 capillary times, 536 s at 1 thread); CI runs it (scripts/test.sh)"]
+#[ignore = "long (3 capillary times, 536 s at 1 thread); scripts/validate.sh runs it"]
 fn heavy_drop_point_curvature_overshoots_the_jump() {
     let point = heavy_drop_jump("point");
     assert!(point - 1.0 > 0.05, "point curvature: {point:.4}");
 }
 
 #[test]
-#[ignore = "long (R/dx = 32, about 6 min); CI runs it (scripts/test.sh)"]
+#[ignore = "long (R/dx = 32, about 6 min); scripts/validate.sh runs it"]
 fn static_drop_at_r_over_dx_32() {
     let fine = static_drop(16.0, &[]);
     let finest = static_drop(32.0, &[]);
@@ -182,7 +182,7 @@ fn square_droplet() -> (f64, f64, f64, f64, f64) {
 }
 
 #[test]
-#[ignore = "long (32 000 steps, about 6 min); CI runs it (scripts/test.sh)"]
+#[ignore = "long (32 000 steps, about 6 min); scripts/validate.sh runs it"]
 fn square_droplet_relaxes_to_the_laplace_circle() {
     let (radius, roundness, jump, deviation, mass) = square_droplet();
     assert!((radius / 0.33851 - 1.0).abs() < 0.005, "{radius}");

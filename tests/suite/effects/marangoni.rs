@@ -207,7 +207,7 @@ fn coarse_migration_rises_towards_the_hot_side() {
 }
 
 #[test]
-#[ignore = "long (spec 6.5 at R/dx = 16, 12 000 steps, about 2 min); CI runs it (scripts/test.sh)"]
+#[ignore = "long (spec 6.5 at R/dx = 16, 12 000 steps, about 2 min); scripts/validate.sh runs it"]
 fn thermocapillary_migration_reaches_the_confined_plateau() {
     let run = Migration::run("thermocapillary_migration.toml", &[], 0.12, 0.004);
     let plateau = run.mean_after(&run.u_star, 1.0);
@@ -257,7 +257,7 @@ fn ten_times_the_marangoni_and_reynolds_numbers_stay_stable() {
 }
 
 #[test]
-#[ignore = "long (R/dx = 8, 50 000 steps at the light drop's acoustic limit, about 3 min); CI runs it (scripts/test.sh)"]
+#[ignore = "long (R/dx = 8, 50 000 steps at the light drop's acoustic limit, about 3 min); scripts/validate.sh runs it"]
 fn density_ratio_1000_migration_stays_stable() {
     // one t_r; drop 1000x lighter than the matrix, rho cp kept (so the thermal limit stays), lambda =
     // 0.005 (a gas bubble), the density-weighted colour (Eq. 62), c from Eq. 38

@@ -190,7 +190,7 @@ fn wetting_outputs_the_three_normals() {
 /// run the whole second (`pddo study` of this scene: 99 735 steps, no point outside at any
 /// output, equilibrium angle 98.8°).
 #[test]
-#[ignore = "long (about 100 000 steps, 5-8 min); CI runs it (scripts/test.sh)"]
+#[ignore = "long (about 100 000 steps, 5-8 min); scripts/validate.sh runs it"]
 fn wetting_90_coarse_keeps_every_fluid_point_in_the_box() {
     let mut sim = Simulation::new(case(
         "wetting_90.toml",
