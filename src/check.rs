@@ -1,4 +1,5 @@
-//! `pddo check`: the plan of a scene in words — terms, fields, dt limits, point counts.
+//! `pddo check`: the plan of a scene in words — terms, fields, the numerics derived from the
+//! scene, dt limits, point counts.
 
 use crate::solver::Simulation;
 use std::fmt::Write;
@@ -61,6 +62,12 @@ pub fn report(sim: &Simulation) -> String {
         max,
         sim.operators.degenerate.len()
     );
+    if !scene.derived.is_empty() {
+        let _ = writeln!(w, "derived from the scene (a key the scene writes wins):");
+        for d in &scene.derived {
+            let _ = writeln!(w, "  {} = {} ({})", d.key, d.value, d.reason);
+        }
+    }
     let _ = writeln!(w, "time-step limits:");
     let limits = sim.dt_limits();
     if limits.is_empty() {

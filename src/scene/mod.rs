@@ -6,6 +6,7 @@
 //! problem is a `SceneError` naming the file, the key and what is wrong.
 
 mod check;
+mod derive;
 pub mod error;
 mod load;
 mod overrides;

@@ -47,7 +47,9 @@
 //! [effects.wetting]            # contact_angle, fluid (required); walls (default all four);
 //!                              # wall_colour = "none" (default) | "contact-angle";
 //!                              # prescribed_normal = "own-height" (default) |
-//!                              # "continued-cap"
+//!                              # "continued-cap"; on no-slip walls Navier slip of
+//!                              # slip_length (m, default dx) within slip_band (m, default
+//!                              # the horizon; 0 = none) of each contact line
 //! [numerics]
 //! time_step = 1.0e-5           # optional fixed dt
 //! cfl = 0.25                   # default 0.25
@@ -250,6 +252,8 @@ pub struct RawWetting {
     pub walls: Option<Vec<String>>,
     pub wall_colour: Option<String>,
     pub prescribed_normal: Option<String>,
+    pub slip_length: Option<f64>,
+    pub slip_band: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -1,6 +1,7 @@
 //! Validation of the second half of a scene: initial state, effects, numerics and run settings.
 
 use super::check::{num, pair, quoted, Ctx};
+use super::derive::{self, Facts, Record};
 use super::error::SceneError;
 use super::raw::*;
 use super::types::*;
@@ -72,7 +73,9 @@ pub fn effects(
     raw: &RawEffects,
     fluids: &[Fluid],
     domain: &Domain,
+    record: &mut Record,
 ) -> Result<Effects, SceneError> {
+    let facts = Facts::new(fluids, raw.flow.is_some(), raw.wetting.is_some());
     let gravity = match &raw.gravity {
         Some(g) => Some(Gravity {
             acceleration: ctx.finite2("effects.gravity.acceleration", g.acceleration)?,
@@ -80,7 +83,7 @@ pub fn effects(
         None => None,
     };
     let surface_tension = match &raw.surface_tension {
-        Some(st) => Some(surface_tension(ctx, st, fluids)?),
+        Some(st) => Some(surface_tension(ctx, st, fluids, &facts, record)?),
         None => None,
     };
     if raw.marangoni.is_some() {
@@ -111,7 +114,7 @@ pub fn effects(
             if surface_tension.is_none() {
                 return Err(ctx.err("effects.wetting", "needs [effects.surface_tension]"));
             }
-            Some(wetting(ctx, w, fluids, domain)?)
+            Some(wetting(ctx, w, fluids, domain, record)?)
         }
         None => None,
     };
@@ -129,6 +132,8 @@ fn surface_tension(
     ctx: &Ctx,
     raw: &RawSurfaceTension,
     fluids: &[Fluid],
+    facts: &Facts,
+    record: &mut Record,
 ) -> Result<SurfaceTension, SceneError> {
     let key = "effects.surface_tension";
     let coefficient = ctx.positive(&format!("{key}.coefficient"), raw.coefficient)?;
@@ -161,16 +166,24 @@ fn surface_tension(
             format!("needs at least 2 fluids (an interface), got {}", fluids.len()),
         ));
     }
+    let weighted = derive::weighted_colour(facts);
+    let colours = [
+        ("plain", ColourDifference::Plain),
+        ("density-weighted", ColourDifference::DensityWeighted),
+    ];
     let colour = ctx.choice(
         &format!("{key}.colour"),
         "colour",
         raw.colour.as_deref(),
-        ColourDifference::Plain,
-        &[
-            ("plain", ColourDifference::Plain),
-            ("density-weighted", ColourDifference::DensityWeighted),
-        ],
+        colours[usize::from(weighted.value)].1,
+        &colours,
     )?;
+    record.note(
+        raw.colour.is_some(),
+        &format!("{key}.colour"),
+        colours[usize::from(weighted.value)].0,
+        weighted.reason,
+    );
     let normals = ctx.choice(
         &format!("{key}.normals"),
         "normals",
@@ -215,7 +228,13 @@ fn surface_tension(
     })
 }
 
-fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid], domain: &Domain) -> Result<Wetting, SceneError> {
+fn wetting(
+    ctx: &Ctx,
+    raw: &RawWetting,
+    fluids: &[Fluid],
+    domain: &Domain,
+    record: &mut Record,
+) -> Result<Wetting, SceneError> {
     let contact_angle = ctx.within(
         "effects.wetting.contact_angle",
         raw.contact_angle,
@@ -294,45 +313,91 @@ fn wetting(ctx: &Ctx, raw: &RawWetting, fluids: &[Fluid], domain: &Domain) -> Re
             ("continued-cap", PrescribedNormal::ContinuedCap),
         ],
     )?;
+    let slip_length = ctx.positive(
+        "effects.wetting.slip_length",
+        raw.slip_length.unwrap_or(domain.spacing),
+    )?;
+    let slip_band = ctx.non_negative(
+        "effects.wetting.slip_band",
+        raw.slip_band.unwrap_or(domain.horizon * domain.spacing),
+    )?;
+    record.number(
+        raw.slip_length.is_some(),
+        "effects.wetting.slip_length",
+        slip_length,
+        "one spacing, the numerical slip of a VOF cell",
+    );
+    record.number(
+        raw.slip_band.is_some(),
+        "effects.wetting.slip_band",
+        slip_band,
+        "the horizon: the families that reach the contact line",
+    );
     Ok(Wetting {
         contact_angle,
         fluid,
         walls,
         wall_colour,
         prescribed_normal,
+        slip_length,
+        slip_band,
     })
 }
 
-pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numerics, SceneError> {
+pub fn numerics(
+    ctx: &Ctx,
+    raw: &RawNumerics,
+    effects: &Effects,
+    fluids: &[Fluid],
+    record: &mut Record,
+) -> Result<Numerics, SceneError> {
+    let facts = Facts::new(fluids, effects.flow.is_some(), effects.wetting.is_some());
+    let flow = effects.flow.is_some();
     let time_step = raw
         .time_step
         .map(|dt| ctx.positive("numerics.time_step", dt))
         .transpose()?;
+    if effects.flow.is_some() || effects.heat.is_some() {
+        record.note(
+            raw.time_step.is_some(),
+            "numerics.time_step",
+            "adaptive",
+            "the smallest limit of the enabled effects, spec §5.12",
+        );
+    }
     let cfl = ctx.within(
         "numerics.cfl",
         raw.cfl.unwrap_or(0.25),
         |c| c > 0.0 && c <= 1.0,
         "(0, 1]",
     )?;
+    let derived_shift = derive::shifting(&facts);
     let shifting = ctx.within(
         "numerics.shifting",
-        raw.shifting.unwrap_or(0.01),
+        raw.shifting.unwrap_or(derived_shift.value.0),
         |c| (0.0..=1.0).contains(&c),
         "[0, 1]",
     )?;
+    let speeds = [
+        ("global", ShiftingSpeed::Global),
+        ("family", ShiftingSpeed::Family),
+    ];
+    let by_family = usize::from(derived_shift.value.1);
     let shifting_speed = ctx.choice(
         "numerics.shifting_speed",
         "shifting speed",
         raw.shifting_speed.as_deref(),
-        ShiftingSpeed::Global,
-        &[
-            ("global", ShiftingSpeed::Global),
-            ("family", ShiftingSpeed::Family),
-        ],
+        speeds[by_family].1,
+        &speeds,
     )?;
+    let weighted = effects
+        .surface_tension
+        .as_ref()
+        .is_some_and(|st| st.colour == ColourDifference::DensityWeighted);
+    let derived_diffusion = derive::density_diffusion(&facts, weighted);
     let density_diffusion = ctx.within(
         "numerics.density_diffusion",
-        raw.density_diffusion.unwrap_or(0.0),
+        raw.density_diffusion.unwrap_or(derived_diffusion.value),
         |c| (0.0..=1.0).contains(&c),
         "[0, 1]",
     )?;
@@ -342,6 +407,40 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         |eta| eta > 0.0 && eta <= 0.1,
         "(0, 0.1]",
     )?;
+    let mls_every = raw.mls_every.unwrap_or(20);
+    if flow {
+        record.number(raw.cfl.is_some(), "numerics.cfl", cfl, "spec Eq. 123");
+        record.number(
+            raw.shifting.is_some(),
+            "numerics.shifting",
+            shifting,
+            derived_shift.reason.clone(),
+        );
+        record.note(
+            raw.shifting_speed.is_some(),
+            "numerics.shifting_speed",
+            speeds[by_family].0,
+            derived_shift.reason,
+        );
+        record.number(
+            raw.density_diffusion.is_some(),
+            "numerics.density_diffusion",
+            density_diffusion,
+            derived_diffusion.reason,
+        );
+        record.number(
+            raw.density_variation.is_some(),
+            "numerics.density_variation",
+            density_variation,
+            "spec Eq. 34",
+        );
+        record.note(
+            raw.mls_every.is_some(),
+            "numerics.mls_every",
+            mls_every.to_string(),
+            "spec §5.10",
+        );
+    }
     let extrapolations = [
         ("linear", WallExtrapolation::Linear),
         ("quadratic", WallExtrapolation::Quadratic),
@@ -365,6 +464,10 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         },
         &extrapolations,
     )?;
+    let conductivities = [
+        ("series", BondConductivity::Series),
+        ("harmonic", BondConductivity::Harmonic),
+    ];
     let bond_conductivity = ctx.choice(
         "numerics.bond_conductivity",
         "bond conductivity",
@@ -374,10 +477,7 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         } else {
             BondConductivity::Series
         },
-        &[
-            ("series", BondConductivity::Series),
-            ("harmonic", BondConductivity::Harmonic),
-        ],
+        &conductivities,
     )?;
     if bond_conductivity == BondConductivity::Series && effects.flow.is_some() {
         return Err(ctx.err(
@@ -385,15 +485,16 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
             "\"series\" is tabulated once for fixed points; with [effects.flow] use \"harmonic\"",
         ));
     }
+    let schemes = [
+        ("implicit", HeatScheme::Implicit),
+        ("explicit", HeatScheme::Explicit),
+    ];
     let heat_scheme = ctx.choice(
         "numerics.heat_scheme",
         "heat scheme",
         raw.heat_scheme.as_deref(),
         HeatScheme::Implicit,
-        &[
-            ("implicit", HeatScheme::Implicit),
-            ("explicit", HeatScheme::Explicit),
-        ],
+        &schemes,
     )?;
     if raw.heat_scheme.is_some() && (effects.heat.is_none() || effects.flow.is_some()) {
         return Err(ctx.err(
@@ -402,10 +503,11 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
              (with flow the coupled step is explicit)",
         ));
     }
-    let weighted = effects
-        .surface_tension
-        .as_ref()
-        .is_some_and(|st| st.colour == ColourDifference::DensityWeighted);
+    let pressure_sums = [
+        ("own", PressureSum::Own),
+        ("arithmetic", PressureSum::Arithmetic),
+        ("harmonic", PressureSum::Harmonic),
+    ];
     let pressure_sum = ctx.choice(
         "numerics.pressure_sum",
         "pressure sum",
@@ -415,12 +517,12 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         } else {
             PressureSum::Own
         },
-        &[
-            ("own", PressureSum::Own),
-            ("arithmetic", PressureSum::Arithmetic),
-            ("harmonic", PressureSum::Harmonic),
-        ],
+        &pressure_sums,
     )?;
+    let weights = [
+        ("gaussian", PddoWeight::Gaussian),
+        ("tapered", PddoWeight::Tapered),
+    ];
     let pddo_weight = ctx.choice(
         "numerics.pddo_weight",
         "PDDO weight",
@@ -430,11 +532,74 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         } else {
             PddoWeight::Gaussian
         },
-        &[
-            ("gaussian", PddoWeight::Gaussian),
-            ("tapered", PddoWeight::Tapered),
-        ],
+        &weights,
     )?;
+    if flow {
+        record.note(
+            raw.wall_extrapolation.is_some(),
+            "numerics.wall_extrapolation",
+            name(&extrapolations, wall_extrapolation),
+            "spec §5.8: least squares over the family at the mirror point",
+        );
+        record.note(
+            raw.pressure_sum.is_some(),
+            "numerics.pressure_sum",
+            name(&pressure_sums, pressure_sum),
+            if weighted {
+                "the pair density of the density-weighted colour, spec §5.5.1"
+            } else {
+                "the own density balances the jump with the plain colour, spec §5.5.1"
+            },
+        );
+    }
+    if flow {
+        record.note(
+            raw.second_order_gradient.is_some(),
+            "numerics.second_order_gradient",
+            "false",
+            "first derivatives from the N = 1 system, as the spec",
+        );
+    }
+    if effects.heat.is_some() {
+        record.note(
+            raw.temperature_extrapolation.is_some() || raw.wall_extrapolation.is_some(),
+            "numerics.temperature_extrapolation",
+            name(&extrapolations, temperature_extrapolation),
+            if flow {
+                "with flow: the velocity walls' stencil"
+            } else {
+                "fixed points: second order at walls"
+            },
+        );
+        record.note(
+            raw.bond_conductivity.is_some(),
+            "numerics.bond_conductivity",
+            name(&conductivities, bond_conductivity),
+            if flow {
+                "with flow: Eq. 112 on moving points"
+            } else {
+                "fixed points: second order across materials"
+            },
+        );
+        if !flow {
+            record.note(
+                raw.heat_scheme.is_some(),
+                "numerics.heat_scheme",
+                name(&schemes, heat_scheme),
+                "fixed points: Crank-Nicolson at the accuracy step",
+            );
+        }
+    }
+    record.note(
+        raw.pddo_weight.is_some() || (!flow && effects.heat.is_none()),
+        "numerics.pddo_weight",
+        name(&weights, pddo_weight),
+        if flow {
+            "with flow: tapered to zero at the horizon"
+        } else {
+            "fixed points: the Gaussian of the spec"
+        },
+    );
     Ok(Numerics {
         time_step,
         cfl,
@@ -442,7 +607,7 @@ pub fn numerics(ctx: &Ctx, raw: &RawNumerics, effects: &Effects) -> Result<Numer
         shifting_speed,
         density_diffusion,
         density_variation,
-        mls_every: raw.mls_every.unwrap_or(20),
+        mls_every,
         wall_extrapolation,
         temperature_extrapolation,
         bond_conductivity,
@@ -493,4 +658,9 @@ pub fn run(ctx: &Ctx, raw: &RawRun) -> Result<Run, SceneError> {
         output_interval,
         outputs,
     })
+}
+
+/// The scene spelling of a chosen option.
+fn name<T: PartialEq>(options: &[(&'static str, T)], value: T) -> &'static str {
+    options.iter().find(|(_, v)| *v == value).map_or("", |(n, _)| *n)
 }

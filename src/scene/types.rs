@@ -5,6 +5,8 @@
 
 use std::path::PathBuf;
 
+pub use super::derive::Derived;
+
 /// A fully parsed and validated scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -22,6 +24,8 @@ pub struct Scene {
     pub initial: Initial,
     pub effects: Effects,
     pub numerics: Numerics,
+    /// The numerics the scene left out and the values derived for them (`derive`).
+    pub derived: Vec<Derived>,
     pub run: Run,
 }
 
@@ -345,6 +349,10 @@ pub struct Wetting {
     pub wall_colour: WallColour,
     /// Where the prescribed normal of a band point beside those walls comes from.
     pub prescribed_normal: PrescribedNormal,
+    /// Navier slip length (m) of a no-slip wetting wall within `slip_band` of a contact line.
+    pub slip_length: f64,
+    /// Half-width (m) of that band along the wall; 0 = no slip anywhere.
+    pub slip_band: f64,
 }
 
 /// The prescribed normal of the band points beside a wetting wall (`effects/wetting.rs`).

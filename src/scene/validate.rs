@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use super::check::{num, pair, quoted, Ctx};
+use super::derive::Record;
 use super::error::SceneError;
 use super::raw::*;
 use super::settings::{effects, initial, numerics, run};
@@ -25,8 +26,9 @@ pub fn resolve(raw: RawScene, file: &Path) -> Result<Scene, SceneError> {
     let fluids = fluids(&ctx, &raw.fluids, &raw.effects)?;
     let regions = regions(&ctx, &raw.regions, &fluids, &domain)?;
     let initial = initial(&ctx, &raw.initial, &raw.effects, &domain)?;
-    let effects = effects(&ctx, &raw.effects, &fluids, &domain)?;
-    let numerics = numerics(&ctx, &raw.numerics, &effects)?;
+    let mut record = Record::default();
+    let effects = effects(&ctx, &raw.effects, &fluids, &domain, &mut record)?;
+    let numerics = numerics(&ctx, &raw.numerics, &effects, &fluids, &mut record)?;
     let run = run(&ctx, &raw.run)?;
     Ok(Scene {
         source: file.to_path_buf(),
@@ -39,6 +41,7 @@ pub fn resolve(raw: RawScene, file: &Path) -> Result<Scene, SceneError> {
         initial,
         effects,
         numerics,
+        derived: record.0,
         run,
     })
 }

@@ -256,6 +256,8 @@ fn effects(out: &mut Out, scene: &Scene) {
                 PrescribedNormal::ContinuedCap => "continued-cap",
             }),
         );
+        out.kv("slip_length", float(wetting.slip_length));
+        out.kv("slip_band", float(wetting.slip_band));
     }
 }
 

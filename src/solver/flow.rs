@@ -89,6 +89,7 @@ impl FlowState {
                 walls_nbrs,
                 scene.numerics.wall_extrapolation,
                 scene.fluids.len(),
+                scene.effects.wetting.as_ref(),
             ),
             initial_mass: points.mass[..n].iter().sum(),
             model,
@@ -110,6 +111,7 @@ impl FlowState {
         fields: &mut Fields,
     ) {
         let n = points.n_fluid;
+        self.walls.locate_contact_lines(points);
         let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
         self.walls.apply_velocity(walls_nbrs, velocity, n);
         let density = fields.density.as_mut().expect("flow allocates density");

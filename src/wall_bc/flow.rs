@@ -13,10 +13,11 @@
 //! its own ghost pressure per bond (`effects::flow`); these values serve the outputs and the
 //! wall tests. Why: `docs/method/walls.md`.
 
+use super::contact_line::ContactLineSlip;
 use super::{choose_side, Mirror, WallStencil};
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;
-use crate::scene::{WallExtrapolation, WallSide, WallVelocity, Walls};
+use crate::scene::{WallExtrapolation, WallSide, WallVelocity, Walls, Wetting};
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -78,6 +79,11 @@ pub struct FlowWalls {
     fluids: usize,
     /// p_r^(k) at `r * fluids + k` for fictitious row r and fluid k.
     phase_pressure: Vec<f64>,
+    /// Navier slip near the contact lines of no-slip wetting walls (`contact_line`), the rule
+    /// each row takes in a band and whether it is in one now.
+    contact_line: Option<ContactLineSlip>,
+    band_rules: Vec<Option<VelocityRule>>,
+    slipping: Vec<bool>,
 }
 
 impl FlowWalls {
@@ -87,6 +93,7 @@ impl FlowWalls {
         neighbours: &NeighbourList,
         extrapolation: WallExtrapolation,
         fluids: usize,
+        wetting: Option<&Wetting>,
     ) -> FlowWalls {
         let no_slip = |side: WallSide| {
             matches!(
@@ -122,7 +129,7 @@ impl FlowWalls {
                 }
             })
             .collect();
-        let rules = mirrors
+        let rules: Vec<(VelocityRule, Option<VelocityRule>)> = mirrors
             .iter()
             .enumerate()
             .map(|(r, mirror)| match *mirror {
@@ -130,7 +137,34 @@ impl FlowWalls {
                 Mirror::Corner(side, other) => (rule(side, r), Some(rule(other, r))),
             })
             .collect();
+        let slipping_sides: Vec<WallSide> = wetting
+            .filter(|w| w.slip_band > 0.0)
+            .map(|w| {
+                w.walls
+                    .iter()
+                    .copied()
+                    .filter(|&s| walls.get(s).velocity == WallVelocity::NoSlip)
+                    .collect()
+            })
+            .unwrap_or_default();
+        let band_rules: Vec<Option<VelocityRule>> = sides
+            .iter()
+            .enumerate()
+            .map(|(r, &side)| {
+                let length = wetting?.slip_length;
+                slipping_sides.contains(&side).then(|| {
+                    let behind = -points.distance_inside(side, points.position[points.n_fluid + r]);
+                    VelocityRule::Navier(inward_normal(side), (length - behind) / (length + behind))
+                })
+            })
+            .collect();
+        let contact_line = wetting
+            .filter(|_| !slipping_sides.is_empty())
+            .map(|w| ContactLineSlip::new(w.fluid as u8, w.slip_band, slipping_sides));
         let mut walls = FlowWalls {
+            slipping: vec![false; rules.len()],
+            band_rules,
+            contact_line,
             rules,
             stencil: WallStencil::default(),
             phase_stencils: Vec::new(),
@@ -162,12 +196,40 @@ impl FlowWalls {
         }
     }
 
+    /// Find the contact lines of the slipping walls at the current positions and the rows in
+    /// their bands.
+    pub fn locate_contact_lines(&mut self, points: &MaterialPoints) {
+        let Some(contact_line) = self.contact_line.as_mut() else {
+            return;
+        };
+        contact_line.locate(points);
+        let contact_line = &*contact_line;
+        let (sides, band_rules) = (&self.sides, &self.band_rules);
+        self.slipping.par_iter_mut().enumerate().for_each(|(r, slips)| {
+            *slips = band_rules[r].is_some()
+                && contact_line.slips(points, sides[r], points.position[points.n_fluid + r]);
+        });
+    }
+
+    /// The contact-line slip, when a no-slip wall carries wetting.
+    pub fn contact_line(&self) -> Option<&ContactLineSlip> {
+        self.contact_line.as_ref()
+    }
+
+    /// Whether each fictitious row slips now (in a band around a contact line).
+    pub fn slipping(&self) -> &[bool] {
+        &self.slipping
+    }
+
     /// Fill the velocities of the fictitious points (`velocity[n_fluid..]`).
     pub fn apply_velocity(&self, neighbours: &NeighbourList, velocity: &mut [Vec2], n_fluid: usize) {
         let (fluid, wall) = velocity.split_at_mut(n_fluid);
         let fluid: &[Vec2] = fluid;
         wall.par_iter_mut().enumerate().for_each(|(r, v)| {
-            let (outer, inner) = self.rules[r];
+            let (mut outer, inner) = self.rules[r];
+            if self.slipping[r] {
+                outer = self.band_rules[r].expect("a slipping row has a band rule");
+            }
             *v = match self.stencil.value(neighbours, fluid, r) {
                 Some(inside) => outer.reflect(inner.map_or(inside, |rule| rule.reflect(inside))),
                 None => outer.unreached(),

@@ -21,6 +21,7 @@
 //! cut at delta would give the outermost layer no weight). Bonds are minimum images in periodic
 //! directions. Derivations and the corner rules: `docs/method/walls.md`.
 
+pub mod contact_line;
 mod flow;
 mod temperature;
 

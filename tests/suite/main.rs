@@ -18,6 +18,7 @@ mod periodic;
 mod points;
 mod restart;
 mod scene;
+mod scene_derive;
 mod shifting;
 mod solver;
 mod study;

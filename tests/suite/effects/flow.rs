@@ -274,6 +274,7 @@ fn column_accelerations(
         &sim.wall_neighbours,
         sim.scene.numerics.wall_extrapolation,
         1,
+        None,
     );
     let p: Vec<f64> = sim.points.position.iter().map(|&x| pressure(x)).collect();
     let density = vec![1000.0; n];
@@ -524,6 +525,7 @@ outputs = []
         &sim.wall_neighbours,
         sim.scene.numerics.wall_extrapolation,
         2,
+        None,
     );
     let pressure: Vec<f64> = (0..points.len())
         .map(|i| {

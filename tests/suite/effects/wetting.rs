@@ -441,6 +441,7 @@ fn coloured_walls_carry_the_laplace_jump() {
         &cap.sim.wall_neighbours,
         cap.sim.scene.numerics.wall_extrapolation,
         2,
+        None,
     );
     let flow = pddo::effects::flow::FlowModel::new(&cap.sim.scene).unwrap();
     let residual = |wall_jump: Option<WallJump>| {

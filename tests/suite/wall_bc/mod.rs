@@ -7,6 +7,8 @@ use pddo::solver::Simulation;
 use pddo::wall_bc::{truncated_gaussian, FlowWalls, WallStencil};
 use pddo::Vec2;
 
+mod contact_line;
+
 fn linear_scene(rule: &str, top: &str) -> String {
     format!(
         r#"
@@ -206,6 +208,7 @@ fn each_fluid_reads_its_own_pressure_behind_the_wall() {
             &sim.wall_neighbours,
             sim.scene.numerics.wall_extrapolation,
             2,
+            None,
         );
         let density = &sim.fields.density.as_ref().unwrap()[..n];
         walls.apply_pressure(p, &sim.wall_neighbours, density, Vec2::zeros(), &mut pressure);
@@ -250,7 +253,7 @@ fn stencil_built_from_the_phase_stencils_equals_the_direct_one() {
             *x += Vec2::new((1.3 * t).sin(), (2.1 * t).cos()) * 0.2 * dx;
         }
         let p = &sim.points;
-        let sides = FlowWalls::new(p, &sim.scene.walls, &sim.wall_neighbours, rule, 2)
+        let sides = FlowWalls::new(p, &sim.scene.walls, &sim.wall_neighbours, rule, 2, None)
             .mirrors()
             .to_vec();
         let phases: Vec<WallStencil> = (0..2u8)
@@ -295,6 +298,7 @@ fn a_corner_point_takes_both_walls_rules_at_its_diagonal_image() {
         &sim.wall_neighbours,
         WallExtrapolation::Linear,
         2,
+        None,
     );
     walls.apply_velocity(&sim.wall_neighbours, &mut velocity, n);
     let (mut corners, mut single) = (0, 0);

@@ -1,0 +1,142 @@
+//! Numerics derived from the scene (`src/scene/derive.rs`): each rule against the physics that
+//! selects it, a written key winning, and `pddo check` printing each value with its reason.
+
+use crate::common::{pddo_bin, scene};
+use pddo::scene::{ColourDifference, PressureSum, Scene, ShiftingSpeed};
+use std::process::Command;
+
+/// A drop of `liquid` kg/m^3 in gas of 1.2 (flow and surface tension), with `extra` appended.
+fn drop(liquid: f64, extra: &str) -> Scene {
+    scene(&format!(
+        r#"
+name = "drop"
+[domain]
+size = [0.02, 0.01]
+spacing = 1e-3
+[[fluids]]
+name = "gas"
+density = 1.2
+viscosity = 1e-3
+[[fluids]]
+name = "liquid"
+density = {liquid}
+viscosity = 1e-3
+[[regions]]
+fluid = "liquid"
+rectangle = {{ min = [0.006, 0.0], max = [0.014, 0.004] }}
+[effects.flow]
+[effects.surface_tension]
+coefficient = 0.07
+[run]
+end_time = 0.0
+{extra}
+"#
+    ))
+}
+
+const WETTING: &str = "[effects.wetting]\ncontact_angle = 60.0\nfluid = \"liquid\"";
+
+fn derived<'a>(scene: &'a Scene, key: &str) -> Option<&'a pddo::scene::Derived> {
+    scene.derived.iter().find(|d| d.key == key)
+}
+
+#[test]
+fn the_colour_is_density_weighted_from_a_ratio_of_30() {
+    for (liquid, weighted) in [(12.0, false), (35.0, false), (36.0, true), (1000.0, true)] {
+        let s = drop(liquid, "");
+        let expected = if weighted {
+            (ColourDifference::DensityWeighted, PressureSum::Arithmetic)
+        } else {
+            (ColourDifference::Plain, PressureSum::Own)
+        };
+        let st = s.effects.surface_tension.as_ref().unwrap();
+        assert_eq!(
+            (st.colour, s.numerics.pressure_sum),
+            expected,
+            "ratio {}",
+            liquid / 1.2
+        );
+        let d = derived(&s, "effects.surface_tension.colour").unwrap();
+        assert!(d.reason.contains("density ratio"), "{}", d.reason);
+    }
+}
+
+#[test]
+fn density_diffusion_comes_with_the_weighted_colour_or_wetting() {
+    let s = drop(1000.0, "");
+    assert_eq!(s.numerics.density_diffusion, 0.1);
+    assert_eq!(s.numerics.shifting, 0.01);
+    assert_eq!(s.numerics.shifting_speed, ShiftingSpeed::Global);
+    assert_eq!(drop(12.0, "").numerics.density_diffusion, 0.0);
+    assert_eq!(drop(12.0, WETTING).numerics.density_diffusion, 0.1);
+    let one = scene(
+        r#"
+name = "channel"
+[domain]
+size = [0.01, 0.01]
+spacing = 1e-3
+[[fluids]]
+name = "water"
+density = 1000.0
+viscosity = 1e-3
+[effects.flow]
+[run]
+end_time = 0.0
+"#,
+    );
+    assert_eq!(one.numerics.density_diffusion, 0.0);
+    assert_eq!(
+        derived(&one, "numerics.density_diffusion").unwrap().reason,
+        "one fluid"
+    );
+}
+
+#[test]
+fn wetting_shifts_by_the_family_speed() {
+    let s = drop(1000.0, WETTING);
+    assert_eq!(s.numerics.shifting, 0.1);
+    assert_eq!(s.numerics.shifting_speed, ShiftingSpeed::Family);
+    let d = derived(&s, "numerics.shifting").unwrap();
+    assert_eq!(d.value, "0.1");
+    assert!(d.reason.contains("contact line"), "{}", d.reason);
+}
+
+#[test]
+fn a_key_the_scene_writes_wins_and_is_not_listed() {
+    let s = drop(
+        1000.0,
+        &format!("{WETTING}\n[numerics]\nshifting = 0.02\ndensity_diffusion = 0.0"),
+    );
+    assert_eq!(s.numerics.shifting, 0.02);
+    assert_eq!(s.numerics.density_diffusion, 0.0);
+    assert!(derived(&s, "numerics.shifting").is_none());
+    assert!(derived(&s, "numerics.density_diffusion").is_none());
+    assert_eq!(s.numerics.shifting_speed, ShiftingSpeed::Family);
+    // the resolved scene writes every value (an adaptive step by leaving numerics.time_step
+    // out): read back, nothing else is derived and nothing changes
+    let again = Scene::from_toml_str(&s.to_toml(), std::path::Path::new("<again>"), &[]).unwrap();
+    assert_eq!(again.numerics, s.numerics);
+    let keys: Vec<&str> = again.derived.iter().map(|d| d.key.as_str()).collect();
+    assert_eq!(keys, ["numerics.time_step"]);
+}
+
+#[test]
+fn check_prints_each_derived_value_with_its_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("drop.toml");
+    let text = drop(1000.0, WETTING).to_toml();
+    // the scene as a user writes it: physics only
+    let physics: String = text.split("[numerics]").next().unwrap().to_string() + "[run]\nend_time = 0.0\n";
+    let physics = physics.replace("colour = \"density-weighted\"\n", "");
+    std::fs::write(&path, physics).unwrap();
+    let o = Command::new(pddo_bin()).arg("check").arg(&path).output().unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for line in [
+        "numerics.shifting = 0.1 (wetting: a contact line on a wall)",
+        "numerics.density_diffusion = 0.1 (wetting: damps the pressure noise at the contact line)",
+        "effects.surface_tension.colour = density-weighted (density ratio 833.33 >= 30: Eq. 62)",
+    ] {
+        assert!(out.contains(line), "{line} not in:\n{out}");
+    }
+}
