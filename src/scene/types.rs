@@ -7,8 +7,9 @@ use std::path::PathBuf;
 
 pub use super::derive::Derived;
 
-/// A fully parsed and validated scene.
-#[derive(Debug, Clone, PartialEq)]
+/// A fully parsed and validated scene. Two scenes are equal when they resolve to the same
+/// values, whichever of them were derived (`derived` is provenance).
+#[derive(Debug, Clone)]
 pub struct Scene {
     /// File the scene was read from (used in error messages).
     pub source: PathBuf,
@@ -27,6 +28,42 @@ pub struct Scene {
     /// The numerics the scene left out and the values derived for them (`derive`).
     pub derived: Vec<Derived>,
     pub run: Run,
+}
+
+impl PartialEq for Scene {
+    fn eq(&self, other: &Scene) -> bool {
+        let Scene {
+            source,
+            name,
+            description,
+            domain,
+            walls,
+            fluids,
+            regions,
+            initial,
+            effects,
+            numerics,
+            derived: _,
+            run,
+        } = self;
+        (source, name, description, domain, walls, fluids)
+            == (
+                &other.source,
+                &other.name,
+                &other.description,
+                &other.domain,
+                &other.walls,
+                &other.fluids,
+            )
+            && (regions, initial, effects, numerics, run)
+                == (
+                    &other.regions,
+                    &other.initial,
+                    &other.effects,
+                    &other.numerics,
+                    &other.run,
+                )
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
