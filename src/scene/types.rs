@@ -5,8 +5,11 @@
 
 use std::path::PathBuf;
 
-/// A fully parsed and validated scene.
-#[derive(Debug, Clone, PartialEq)]
+pub use super::derive::Derived;
+
+/// A fully parsed and validated scene. Two scenes are equal when they resolve to the same
+/// values, whichever of them were derived (`derived` is provenance).
+#[derive(Debug, Clone)]
 pub struct Scene {
     /// File the scene was read from (used in error messages).
     pub source: PathBuf,
@@ -22,7 +25,45 @@ pub struct Scene {
     pub initial: Initial,
     pub effects: Effects,
     pub numerics: Numerics,
+    /// The numerics the scene left out and the values derived for them (`derive`).
+    pub derived: Vec<Derived>,
     pub run: Run,
+}
+
+impl PartialEq for Scene {
+    fn eq(&self, other: &Scene) -> bool {
+        let Scene {
+            source,
+            name,
+            description,
+            domain,
+            walls,
+            fluids,
+            regions,
+            initial,
+            effects,
+            numerics,
+            derived: _,
+            run,
+        } = self;
+        (source, name, description, domain, walls, fluids)
+            == (
+                &other.source,
+                &other.name,
+                &other.description,
+                &other.domain,
+                &other.walls,
+                &other.fluids,
+            )
+            && (regions, initial, effects, numerics, run)
+                == (
+                    &other.regions,
+                    &other.initial,
+                    &other.effects,
+                    &other.numerics,
+                    &other.run,
+                )
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -345,6 +386,10 @@ pub struct Wetting {
     pub wall_colour: WallColour,
     /// Where the prescribed normal of a band point beside those walls comes from.
     pub prescribed_normal: PrescribedNormal,
+    /// Navier slip length (m) of a no-slip wetting wall within `slip_band` of a contact line.
+    pub slip_length: f64,
+    /// Half-width (m) of that band along the wall; 0 = no slip anywhere.
+    pub slip_band: f64,
 }
 
 /// The prescribed normal of the band points beside a wetting wall (`effects/wetting.rs`).
