@@ -213,14 +213,30 @@ fn ci_subset_runs_on_the_defaults() {
 }
 
 /// The whole matrix, one JSON line per scene into `$PDDO_ROBUSTNESS_OUT` (default
-/// `target/robustness.jsonl`); `scripts/robustness.sh` runs it.
+/// `target/robustness.jsonl`), each scene file beside it (`robustness_NN.toml`, for `pddo run`);
+/// `$PDDO_ROBUSTNESS_SCENES` (e.g. `3,12`) runs only those. `scripts/robustness.sh` runs it.
 #[test]
 #[ignore = "long (the whole matrix, about an hour on 2 cores); scripts/robustness.sh runs it"]
 fn whole_matrix() {
     let out = std::env::var("PDDO_ROBUSTNESS_OUT").unwrap_or_else(|_| "target/robustness.jsonl".into());
+    let only: Option<Vec<usize>> = std::env::var("PDDO_ROBUSTNESS_SCENES").ok().map(|list| {
+        list.split(',')
+            .map(|k| {
+                k.trim()
+                    .parse()
+                    .unwrap_or_else(|e| panic!("PDDO_ROBUSTNESS_SCENES: {k:?}: {e}"))
+            })
+            .collect()
+    });
+    let dir = Path::new(&out).parent().unwrap_or(Path::new("."));
     let mut file = std::fs::File::create(&out).unwrap_or_else(|e| panic!("{out}: {e}"));
     let mut failed = Vec::new();
-    for spec in the_matrix() {
+    let chosen = the_matrix()
+        .into_iter()
+        .filter(|s| only.as_ref().is_none_or(|o| o.contains(&s.index)));
+    for spec in chosen {
+        let scene_file = dir.join(format!("robustness_{:02}.toml", spec.index));
+        std::fs::write(&scene_file, spec.toml()).unwrap_or_else(|e| panic!("{}: {e}", scene_file.display()));
         let outcome = run(&spec);
         write!(file, "{}", report(std::slice::from_ref(&outcome))).unwrap();
         file.flush().unwrap();
