@@ -1,7 +1,7 @@
 //! Resolved scene types: what the physics reads after parsing, defaults and validation.
 //!
 //! Every physical parameter here was written in the scene file (no silent defaults); numerical
-//! parameters carry the defaults of spec §5.14. The TOML keys are documented in README.md.
+//! parameters carry the defaults of spec §5.14. The TOML keys are documented in docs/scenes.md.
 
 use std::path::PathBuf;
 
