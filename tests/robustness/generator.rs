@@ -6,8 +6,9 @@
 //! Physical scale: gamma = 0.05 N/m, liquid 1000 kg/m^3, R = 4 mm (the radius of the disc of
 //! the drop's area, or of its half-disc on a wall); mu_l = Oh sqrt(rho_l gamma R),
 //! t_c = sqrt(rho_l R^3 / gamma), the viscous time t_v = rho_l R^2 / mu_l = t_c / Oh. A run
-//! lasts 5 min(t_c, t_v); the equilibrium is checked where the drop is damped within it
-//! (Oh >= 0.1), free of gravity and off the side walls.
+//! lasts 5 min(t_c, t_v). The equilibrium is checked for Oh >= 0.1, free of gravity and off the
+//! side walls; those runs last at least 5 damping times of the drop's first capillary mode,
+//! R^2 / (4 nu) = t_v / 4 (2D, mode 2), so that the drop has settled.
 
 use std::f64::consts::PI;
 
@@ -75,7 +76,12 @@ impl Spec {
 
     pub fn end_time(&self) -> f64 {
         let viscous = LIQUID * RADIUS * RADIUS / self.viscosity();
-        5.0 * self.capillary_time().min(viscous)
+        let minimum = 5.0 * self.capillary_time().min(viscous);
+        if self.equilibrium() {
+            minimum.max(1.25 * viscous)
+        } else {
+            minimum
+        }
     }
 
     pub fn spacing(&self) -> f64 {

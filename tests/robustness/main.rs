@@ -4,8 +4,8 @@
 //! prescribed angle (5° at R/dx 8) and within 3 % of the cap height and the Laplace jump of
 //! the equilibrium cap (or disc) of its painted area.
 //!
-//! `ci_subset_*` runs the cheapest scenes and `whole_matrix` all of them (both ignored);
-//! `scripts/robustness.sh` runs the matrix and writes `docs/robustness.md` from its JSON lines.
+//! `ci_subset_*` runs the cheapest scenes (in CI), `whole_matrix` all of them (ignored:
+//! `scripts/robustness.sh` runs it and writes `docs/robustness.md` from its JSON lines).
 
 #[path = "../shared/diagnostics.rs"]
 mod diagnostics;
@@ -202,7 +202,6 @@ fn the_matrix_spans_every_level_and_is_reproducible() {
 
 /// The cheapest scenes of the matrix (about 4 min on 2 cores).
 #[test]
-#[ignore = "not every scene of the subset passes yet (docs/robustness.md); scripts/robustness.sh runs it"]
 fn ci_subset_runs_on_the_defaults() {
     let mut specs = the_matrix();
     specs.sort_by(|a, b| cost(a).1.total_cmp(&cost(b).1));
