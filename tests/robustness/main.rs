@@ -4,8 +4,8 @@
 //! prescribed angle (5° at R/dx 8) and within 3 % of the cap height and the Laplace jump of
 //! the equilibrium cap (or disc) of its painted area.
 //!
-//! `ci_subset_*` runs the cheapest scenes and `whole_matrix` all of them (both ignored);
-//! `scripts/robustness.sh` runs the matrix and writes `docs/robustness.md` from its JSON lines.
+//! `ci_subset_*` runs the cheapest scenes (in CI), `whole_matrix` all of them (ignored:
+//! `scripts/robustness.sh` runs it and writes `docs/robustness.md` from its JSON lines).
 
 #[path = "../shared/diagnostics.rs"]
 mod diagnostics;
@@ -202,7 +202,6 @@ fn the_matrix_spans_every_level_and_is_reproducible() {
 
 /// The cheapest scenes of the matrix (about 4 min on 2 cores).
 #[test]
-#[ignore = "not every scene of the subset passes yet (docs/robustness.md); scripts/robustness.sh runs it"]
 fn ci_subset_runs_on_the_defaults() {
     let mut specs = the_matrix();
     specs.sort_by(|a, b| cost(a).1.total_cmp(&cost(b).1));
@@ -213,14 +212,30 @@ fn ci_subset_runs_on_the_defaults() {
 }
 
 /// The whole matrix, one JSON line per scene into `$PDDO_ROBUSTNESS_OUT` (default
-/// `target/robustness.jsonl`); `scripts/robustness.sh` runs it.
+/// `target/robustness.jsonl`), each scene file beside it (`robustness_NN.toml`, for `pddo run`);
+/// `$PDDO_ROBUSTNESS_SCENES` (e.g. `3,12`) runs only those. `scripts/robustness.sh` runs it.
 #[test]
 #[ignore = "long (the whole matrix, about an hour on 2 cores); scripts/robustness.sh runs it"]
 fn whole_matrix() {
     let out = std::env::var("PDDO_ROBUSTNESS_OUT").unwrap_or_else(|_| "target/robustness.jsonl".into());
+    let only: Option<Vec<usize>> = std::env::var("PDDO_ROBUSTNESS_SCENES").ok().map(|list| {
+        list.split(',')
+            .map(|k| {
+                k.trim()
+                    .parse()
+                    .unwrap_or_else(|e| panic!("PDDO_ROBUSTNESS_SCENES: {k:?}: {e}"))
+            })
+            .collect()
+    });
+    let dir = Path::new(&out).parent().unwrap_or(Path::new("."));
     let mut file = std::fs::File::create(&out).unwrap_or_else(|e| panic!("{out}: {e}"));
     let mut failed = Vec::new();
-    for spec in the_matrix() {
+    let chosen = the_matrix()
+        .into_iter()
+        .filter(|s| only.as_ref().is_none_or(|o| o.contains(&s.index)));
+    for spec in chosen {
+        let scene_file = dir.join(format!("robustness_{:02}.toml", spec.index));
+        std::fs::write(&scene_file, spec.toml()).unwrap_or_else(|e| panic!("{}: {e}", scene_file.display()));
         let outcome = run(&spec);
         write!(file, "{}", report(std::slice::from_ref(&outcome))).unwrap();
         file.flush().unwrap();
