@@ -73,9 +73,9 @@ pub fn effects(
     raw: &RawEffects,
     fluids: &[Fluid],
     domain: &Domain,
+    facts: &Facts,
     record: &mut Record,
 ) -> Result<Effects, SceneError> {
-    let facts = Facts::new(fluids, raw.flow.is_some(), raw.wetting.is_some());
     let gravity = match &raw.gravity {
         Some(g) => Some(Gravity {
             acceleration: ctx.finite2("effects.gravity.acceleration", g.acceleration)?,
@@ -83,7 +83,7 @@ pub fn effects(
         None => None,
     };
     let surface_tension = match &raw.surface_tension {
-        Some(st) => Some(surface_tension(ctx, st, fluids, &facts, record)?),
+        Some(st) => Some(surface_tension(ctx, st, fluids, facts, record)?),
         None => None,
     };
     if raw.marangoni.is_some() {
@@ -348,10 +348,9 @@ pub fn numerics(
     ctx: &Ctx,
     raw: &RawNumerics,
     effects: &Effects,
-    fluids: &[Fluid],
+    facts: &Facts,
     record: &mut Record,
 ) -> Result<Numerics, SceneError> {
-    let facts = Facts::new(fluids, effects.flow.is_some(), effects.wetting.is_some());
     let flow = effects.flow.is_some();
     let time_step = raw
         .time_step
@@ -371,7 +370,7 @@ pub fn numerics(
         |c| c > 0.0 && c <= 1.0,
         "(0, 1]",
     )?;
-    let derived_shift = derive::shifting(&facts);
+    let derived_shift = derive::shifting(facts);
     let shifting = ctx.within(
         "numerics.shifting",
         raw.shifting.unwrap_or(derived_shift.value.0),
@@ -394,7 +393,7 @@ pub fn numerics(
         .surface_tension
         .as_ref()
         .is_some_and(|st| st.colour == ColourDifference::DensityWeighted);
-    let derived_diffusion = derive::density_diffusion(&facts, weighted);
+    let derived_diffusion = derive::density_diffusion(facts, weighted);
     let density_diffusion = ctx.within(
         "numerics.density_diffusion",
         raw.density_diffusion.unwrap_or(derived_diffusion.value),

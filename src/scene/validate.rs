@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use super::check::{num, pair, quoted, Ctx};
-use super::derive::Record;
+use super::derive::{Facts, Record};
 use super::error::SceneError;
 use super::raw::*;
 use super::settings::{effects, initial, numerics, run};
@@ -27,8 +27,9 @@ pub fn resolve(raw: RawScene, file: &Path) -> Result<Scene, SceneError> {
     let regions = regions(&ctx, &raw.regions, &fluids, &domain)?;
     let initial = initial(&ctx, &raw.initial, &raw.effects, &domain)?;
     let mut record = Record::default();
-    let effects = effects(&ctx, &raw.effects, &fluids, &domain, &mut record)?;
-    let numerics = numerics(&ctx, &raw.numerics, &effects, &fluids, &mut record)?;
+    let facts = Facts::new(&fluids, raw.effects.flow.is_some(), raw.effects.wetting.is_some());
+    let effects = effects(&ctx, &raw.effects, &fluids, &domain, &facts, &mut record)?;
+    let numerics = numerics(&ctx, &raw.numerics, &effects, &facts, &mut record)?;
     let run = run(&ctx, &raw.run)?;
     Ok(Scene {
         source: file.to_path_buf(),

@@ -32,6 +32,8 @@ pub struct ContactLineSlip {
     sides: Vec<WallSide>,
     /// The contact points on each of `sides`, at the last [`ContactLineSlip::locate`].
     contacts: Vec<Vec<Vec2>>,
+    /// Scratch: the first layer of one wall, sorted along it.
+    layer: Vec<(f64, usize)>,
 }
 
 impl ContactLineSlip {
@@ -40,6 +42,7 @@ impl ContactLineSlip {
             liquid,
             band,
             contacts: vec![Vec::new(); sides.len()],
+            layer: Vec::new(),
             sides,
         }
     }
@@ -47,7 +50,7 @@ impl ContactLineSlip {
     /// Find the contact points of every wall at the current positions.
     pub fn locate(&mut self, points: &MaterialPoints) {
         for (side, contacts) in self.sides.iter().zip(&mut self.contacts) {
-            *contacts = contact_points(points, *side, self.liquid);
+            contact_points(points, *side, self.liquid, &mut self.layer, contacts);
         }
     }
 
@@ -61,14 +64,6 @@ impl ContactLineSlip {
             .iter()
             .any(|&m| points.periodicity.bond(x, m).dot(&tangent).abs() <= self.band)
     }
-
-    /// The contact points on `side` at the last [`ContactLineSlip::locate`].
-    pub fn contacts(&self, side: WallSide) -> &[Vec2] {
-        self.sides
-            .iter()
-            .position(|&s| s == side)
-            .map_or(&[], |k| &self.contacts[k])
-    }
 }
 
 /// The unit direction along `side`.
@@ -79,26 +74,36 @@ fn tangent(side: WallSide) -> Vec2 {
     }
 }
 
-/// The contact points of the first layer on `side` (midpoints of the pairs that change
-/// between the `liquid` phase and another one along the wall).
-pub fn contact_points(points: &MaterialPoints, side: WallSide, liquid: u8) -> Vec<Vec2> {
+/// The contact points of the first layer on `side` into `out` (midpoints of the pairs that
+/// change between the `liquid` phase and another one along the wall); `layer` is scratch.
+pub fn contact_points(
+    points: &MaterialPoints,
+    side: WallSide,
+    liquid: u8,
+    layer: &mut Vec<(f64, usize)>,
+    out: &mut Vec<Vec2>,
+) {
     let tangent = tangent(side);
-    let mut layer: Vec<(f64, usize)> = (0..points.n_fluid)
-        .filter(|&i| points.distance_inside(side, points.position[i]) < points.spacing)
-        .map(|i| (points.position[i].dot(&tangent), i))
-        .collect();
+    layer.clear();
+    layer.extend(
+        (0..points.n_fluid)
+            .filter(|&i| points.distance_inside(side, points.position[i]) < points.spacing)
+            .map(|i| (points.position[i].dot(&tangent), i)),
+    );
     layer.sort_by(|a, b| a.0.total_cmp(&b.0));
     let periodic = points.periodicity.period[side.axis() ^ 1].is_some();
     let pairs = layer.len().saturating_sub(usize::from(!periodic));
     let wets = |i: usize| points.phase[i] == liquid;
-    (0..pairs)
-        .map(|k| (layer[k].1, layer[(k + 1) % layer.len()].1))
-        .filter(|&(a, b)| a != b && wets(a) != wets(b))
-        .map(|(a, b)| {
-            let (xa, xb) = (points.position[a], points.position[b]);
-            points
-                .periodicity
-                .wrap(xa + 0.5 * points.periodicity.bond(xa, xb))
-        })
-        .collect()
+    out.clear();
+    out.extend(
+        (0..pairs)
+            .map(|k| (layer[k].1, layer[(k + 1) % layer.len()].1))
+            .filter(|&(a, b)| a != b && wets(a) != wets(b))
+            .map(|(a, b)| {
+                let (xa, xb) = (points.position[a], points.position[b]);
+                points
+                    .periodicity
+                    .wrap(xa + 0.5 * points.periodicity.bond(xa, xb))
+            }),
+    );
 }

@@ -211,11 +211,6 @@ impl FlowWalls {
         });
     }
 
-    /// The contact-line slip, when a no-slip wall carries wetting.
-    pub fn contact_line(&self) -> Option<&ContactLineSlip> {
-        self.contact_line.as_ref()
-    }
-
     /// Whether each fictitious row slips now (in a band around a contact line).
     pub fn slipping(&self) -> &[bool] {
         &self.slipping

@@ -203,9 +203,9 @@ fn the_matrix_spans_every_level_and_is_reproducible() {
 /// The cheapest scenes of the matrix (about 4 min on 2 cores).
 #[test]
 fn ci_subset_runs_on_the_defaults() {
-    let mut specs = the_matrix();
-    specs.sort_by(|a, b| cost(a).1.total_cmp(&cost(b).1));
-    let outcomes: Vec<Outcome> = specs.iter().take(CI_SCENES).map(run).collect();
+    let mut specs: Vec<(f64, Spec)> = the_matrix().into_iter().map(|s| (cost(&s).1, s)).collect();
+    specs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let outcomes: Vec<Outcome> = specs.iter().take(CI_SCENES).map(|(_, s)| run(s)).collect();
     print!("{}", report(&outcomes));
     let failed: Vec<&Outcome> = outcomes.iter().filter(|o| !o.passed).collect();
     assert!(failed.is_empty(), "{failed:#?}");

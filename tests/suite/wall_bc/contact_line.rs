@@ -43,6 +43,13 @@ outputs = []
     .unwrap()
 }
 
+/// The contact points on `side` (the wetting fluid is phase 1).
+fn contacts(sim: &Simulation, side: WallSide) -> Vec<Vec2> {
+    let mut out = Vec::new();
+    contact_points(&sim.points, side, 1, &mut Vec::new(), &mut out);
+    out
+}
+
 fn xs(points: &[Vec2]) -> Vec<f64> {
     let mut x: Vec<f64> = points.iter().map(|p| p.x).collect();
     x.sort_by(f64::total_cmp);
@@ -52,20 +59,20 @@ fn xs(points: &[Vec2]) -> Vec<f64> {
 #[test]
 fn contact_points_sit_at_the_painted_feet() {
     let sim = sessile(0.012, 0.025, "");
-    let found = contact_points(&sim.points, WallSide::Bottom, 1);
+    let found = contacts(&sim, WallSide::Bottom);
     let x = xs(&found);
     assert_eq!(x.len(), 2, "{found:?}");
     approx::assert_abs_diff_eq!(x[0], 0.012, epsilon = 1e-12);
     approx::assert_abs_diff_eq!(x[1], 0.025, epsilon = 1e-12);
     assert!(found.iter().all(|m| (m.y - 0.0005).abs() < 1e-12), "{found:?}");
     // the top wall has no liquid in its first layer
-    assert!(contact_points(&sim.points, WallSide::Top, 1).is_empty());
+    assert!(contacts(&sim, WallSide::Top).is_empty());
 }
 
 #[test]
 fn a_foot_across_the_period_has_its_contact_point_at_the_seam() {
     let sim = sessile(0.0, 0.01, "periodic = [\"x\"]");
-    let x = xs(&contact_points(&sim.points, WallSide::Bottom, 1));
+    let x = xs(&contacts(&sim, WallSide::Bottom));
     assert_eq!(x.len(), 2, "{x:?}");
     approx::assert_abs_diff_eq!(x[0], 0.0, epsilon = 1e-12);
     approx::assert_abs_diff_eq!(x[1], 0.01, epsilon = 1e-12);
