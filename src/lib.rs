@@ -18,6 +18,7 @@ pub mod output;
 pub mod periodic;
 pub mod plan;
 pub mod points;
+pub mod resolution;
 pub mod restart;
 pub mod run;
 pub mod scene;

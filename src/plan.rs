@@ -22,6 +22,9 @@ pub const IMPLEMENTED_EFFECTS: &[&str] = &[
     "wetting",
 ];
 
+/// The most steps a run may take.
+pub const MAX_STEPS: f64 = 1e9;
+
 /// The work a scene selects.
 #[derive(Debug, Clone)]
 pub struct Plan {
@@ -129,7 +132,31 @@ impl Plan {
                 .adaptive(&plan.dt_limits)
                 .unwrap_or(scene.run.end_time.max(scene.run.output_interval)),
         };
+        plan.require_bounded_steps(scene)?;
         Ok(plan)
+    }
+
+    /// Refuse a run of more than [`MAX_STEPS`] steps at the initial time step, naming the
+    /// binding limit.
+    fn require_bounded_steps(&self, scene: &Scene) -> Result<(), SceneError> {
+        let steps = scene.run.end_time / self.time_step;
+        if steps <= MAX_STEPS {
+            return Ok(());
+        }
+        let (key, why) = match (self.fixed_time_step, self.binding_limit()) {
+            (true, _) | (false, None) => ("numerics.time_step", "the fixed time step".to_string()),
+            (false, Some(l)) => ("run.end_time", format!("the {} limit {}", l.effect, l.name)),
+        };
+        Err(SceneError::new(
+            &scene.source,
+            key,
+            format!(
+                "end_time {:e} s is about {steps:.2e} steps of {:.3e} s ({why}), more than \
+                 {MAX_STEPS:.0e}: shorten run.end_time, or coarsen domain.spacing or soften what \
+                 sets that limit",
+                scene.run.end_time, self.time_step
+            ),
+        ))
     }
 
     /// Every limit of the enabled effects for the largest speed `max_speed`.

@@ -231,6 +231,7 @@ impl Simulation {
     fn build(scene: Scene, state: Option<&RestartState>) -> Result<Simulation, SceneError> {
         let plan = Plan::new(&scene)?;
         let mut points = MaterialPoints::from_scene(&scene);
+        crate::resolution::require_resolved_bodies(&scene, &points)?;
         if let Some(state) = state {
             points.position[..points.n_fluid].copy_from_slice(&state.position);
         }

@@ -6,7 +6,7 @@ use std::path::Path;
 fn every_ablation_of_a_wetting_scene_runs_with_the_full_scenes_sound_speeds() {
     // wetting_90's sound speeds are estimated from its surface tension (Eq. 34), so the
     // variant without surface tension could not estimate its own
-    let table = pddo::bench::scene(Path::new("cases/wetting_90.toml"), &[5e-3], 2, &[1], true, 1)
+    let table = pddo::bench::scene(Path::new("cases/wetting_90.toml"), &[2e-3], 2, &[1], true, 1)
         .expect("every variant runs");
     for variant in ["all ", "no wetting", "no surface tension"] {
         assert!(

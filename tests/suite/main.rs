@@ -16,6 +16,7 @@ mod operators;
 mod output;
 mod periodic;
 mod points;
+mod resolution;
 mod restart;
 mod scene;
 mod scene_derive;

@@ -23,7 +23,7 @@ density = {liquid}
 viscosity = 1e-3
 [[regions]]
 fluid = "liquid"
-rectangle = {{ min = [0.006, 0.0], max = [0.014, 0.004] }}
+rectangle = {{ min = [0.004, 0.0], max = [0.016, 0.006] }}
 [effects.flow]
 [effects.surface_tension]
 coefficient = 0.07

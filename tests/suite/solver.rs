@@ -107,11 +107,11 @@ fn a_scene_allocates_only_the_fields_of_its_effects() {
         [&["temperature"], flow].concat()
     );
     assert_eq!(
-        allocated("wetting_90.toml", "domain.spacing=5e-3", |_| {}),
+        allocated("wetting_90.toml", "domain.spacing=2e-3", |_| {}),
         [flow, tension, &["raw_normal", "wall_normal"]].concat()
     );
     assert_eq!(
-        allocated("wetting_90.toml", "domain.spacing=5e-3", |s| s.effects.wetting =
+        allocated("wetting_90.toml", "domain.spacing=2e-3", |s| s.effects.wetting =
             None),
         [flow, tension].concat()
     );

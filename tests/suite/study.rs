@@ -147,7 +147,7 @@ fn a_run_without_the_metric_is_recorded_and_the_study_goes_on() {
             "--param",
             "regions.0.circle.center=[0.05, 0.0],[0.05, 0.025]",
             "--set",
-            "domain.spacing=2.5e-3",
+            "domain.spacing=2e-3",
         ],
         &out,
     );
