@@ -74,9 +74,10 @@ pub fn report(sim: &Simulation) -> String {
         let _ = writeln!(w, "  (none)");
     }
     let binding = limits.iter().min_by(|a, b| a.value.total_cmp(&b.value));
+    let width = limits.iter().map(|l| l.name.chars().count()).max().unwrap_or(0);
     for l in &limits {
         let mark = if Some(l) == binding { "  (binding)" } else { "" };
-        let _ = writeln!(w, "  {:<15} {:<60} {:.4e} s{mark}", l.effect, l.name, l.value);
+        let _ = writeln!(w, "  {:<15} {:<width$} {:.4e} s{mark}", l.effect, l.name, l.value);
     }
     let kind = if plan.fixed_time_step {
         "fixed by numerics.time_step"
@@ -97,10 +98,16 @@ pub fn report(sim: &Simulation) -> String {
         }
     }
     let steps = (scene.run.end_time / time_step).ceil();
+    let outputs: Vec<&str> = scene.run.outputs.iter().map(|f| f.name()).collect();
+    let outputs = if outputs.is_empty() {
+        "none".to_string()
+    } else {
+        outputs.join(", ")
+    };
     let _ = writeln!(
         w,
-        "run: end_time {} s, about {steps} steps, snapshots every {} s, outputs: {:?}",
-        scene.run.end_time, scene.run.output_interval, scene.run.outputs
+        "run: end_time {} s, about {steps} steps, snapshots every {} s, outputs: {outputs}",
+        scene.run.end_time, scene.run.output_interval
     );
     s
 }

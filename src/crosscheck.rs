@@ -25,7 +25,9 @@ use std::process::Command;
 pub enum Solvers {
     /// FiPy and scikit-fem.
     Heat,
+    /// FiPy only (finite volumes).
     Fipy,
+    /// scikit-fem only (finite elements).
     Skfem,
     /// OpenFOAM interFoam (two-fluid flow scenes).
     Openfoam,

@@ -36,6 +36,7 @@ enum Command {
     /// after the current step with a final snapshot, summary.json "status": "interrupted", the
     /// command that continues it and exit code 130.
     Run {
+        /// The scene file (TOML; keys in docs/scenes.md).
         scene: PathBuf,
         /// Output directory (default runs/NAME).
         #[arg(long)]
@@ -63,7 +64,9 @@ enum Command {
     },
     /// Print the enabled terms, allocated fields, time-step limits and point counts.
     Check {
+        /// The scene file (TOML; keys in docs/scenes.md).
         scene: PathBuf,
+        /// Override a scene key by its dotted path, value in TOML syntax (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
@@ -73,6 +76,7 @@ enum Command {
         /// heat = FiPy and scikit-fem; openfoam = interFoam.
         #[arg(value_enum)]
         solvers: pddo::crosscheck::Solvers,
+        /// The scene file (TOML; keys in docs/scenes.md).
         scene: PathBuf,
         /// Report directory (default runs/crosscheck-NAME).
         #[arg(long)]
@@ -86,6 +90,7 @@ enum Command {
         /// Resolutions: cells across Lx (comma-separated); default the scene's spacing.
         #[arg(long, value_delimiter = ',')]
         cells: Vec<usize>,
+        /// Override a scene key by its dotted path, value in TOML syntax (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
         /// Time steps of FiPy and scikit-fem per output interval.
@@ -118,12 +123,14 @@ enum Command {
         /// Python interpreter with the pddo package (default: PDDO_PYTHON, else .venv/bin/python).
         #[arg(long)]
         python: Option<PathBuf>,
+        /// No progress output.
         #[arg(long)]
         quiet: bool,
     },
     /// Run a scene over a grid of parameters: metric error, wall time and memory of each run,
     /// study.csv, study.json and plots (python -m pddo.study).
     Study {
+        /// The scene file (TOML; keys in docs/scenes.md).
         scene: PathBuf,
         /// A parameter and its values, e.g. domain.spacing=0.02,0.01,0.005 (repeatable: grid).
         #[arg(long = "param", value_name = "KEY=V1,V2,...", required = true)]
@@ -135,6 +142,7 @@ enum Command {
         /// The analytic target, or the finest run.
         #[arg(long, value_enum, default_value = "analytic")]
         reference: pddo::study::Reference,
+        /// Override a scene key by its dotted path, value in TOML syntax (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
         /// Study directory (default studies/NAME).
@@ -143,6 +151,7 @@ enum Command {
         /// Python interpreter with the pddo package, for the plots (default as crosscheck).
         #[arg(long)]
         python: Option<PathBuf>,
+        /// No progress output.
         #[arg(long)]
         quiet: bool,
     },
@@ -294,6 +303,7 @@ fn main() -> ExitCode {
 
 /// The options of `pddo run`.
 struct RunArgs {
+    /// The scene file (TOML; keys in docs/scenes.md).
     scene: PathBuf,
     out: Option<PathBuf>,
     overwrite: bool,
@@ -469,6 +479,7 @@ fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> Ex
 
 /// The options of `pddo study`.
 struct StudyArgs {
+    /// The scene file (TOML; keys in docs/scenes.md).
     scene: PathBuf,
     metric: Option<String>,
     reference: pddo::study::Reference,

@@ -30,7 +30,6 @@
 
 use crate::scene::{Scene, SceneError};
 use serde_json::{json, Value};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -415,40 +414,37 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
     Ok(study)
 }
 
-/// The runs as CSV, one row per run.
+/// The runs as CSV, one row per run (RFC 4180 quoting by the `csv` crate).
 pub fn csv(study: &Value) -> String {
-    let mut s = String::from(
-        "run,set,spacing,horizon,points,steps,wall_seconds,peak_memory_bytes,status,value,reference,error\n",
-    );
+    const COLUMNS: [&str; 12] = [
+        "run",
+        "set",
+        "spacing",
+        "horizon",
+        "points",
+        "steps",
+        "wall_seconds",
+        "peak_memory_bytes",
+        "status",
+        "value",
+        "reference",
+        "error",
+    ];
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(COLUMNS).expect("writes to memory");
     let empty = Vec::new();
     for r in study["runs"].as_array().unwrap_or(&empty) {
-        let set: Vec<&str> = r["set"]
-            .as_array()
-            .unwrap_or(&empty)
-            .iter()
-            .filter_map(Value::as_str)
-            .collect();
-        let field = |k: &str| match &r[k] {
-            Value::Null => String::new(),
-            Value::String(s) => s.clone(),
-            v => v.to_string(),
-        };
-        let _ = writeln!(
-            s,
-            "{},\"{}\",{},{},{},{},{},{},{},{},{},{}",
-            field("run"),
-            set.join(" "),
-            field("spacing"),
-            field("horizon"),
-            field("points"),
-            field("steps"),
-            field("wall_seconds"),
-            field("peak_memory_bytes"),
-            field("status"),
-            field("value"),
-            field("reference"),
-            field("error")
-        );
+        let row = COLUMNS.map(|k| match (k, &r[k]) {
+            ("set", Value::Array(sets)) => sets
+                .iter()
+                .filter_map(Value::as_str)
+                .collect::<Vec<_>>()
+                .join(" "),
+            (_, Value::Null) => String::new(),
+            (_, Value::String(s)) => s.clone(),
+            (_, v) => v.to_string(),
+        });
+        w.write_record(&row).expect("writes to memory");
     }
-    s
+    String::from_utf8(w.into_inner().expect("writes to memory")).expect("the fields are UTF-8")
 }

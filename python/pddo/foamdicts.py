@@ -59,7 +59,7 @@ def block_mesh(problem: FoamProblem) -> str:
     faces = {"bottom": "(0 1 5 4)", "top": "(3 7 6 2)", "left": "(0 4 7 3)", "right": "(1 2 6 5)"}
     partner = {"left": "right", "right": "left", "bottom": "top", "top": "bottom"}
     vertices = [(0, 0, 0), (lx, 0, 0), (lx, ly, 0), (0, ly, 0), (0, 0, dz), (lx, 0, dz), (lx, ly, dz), (0, ly, dz)]
-    text = "convertToMeters 1;\n\nvertices\n(\n"
+    text = "scale 1;\n\nvertices\n(\n"
     text += "".join(f"    ({' '.join(_number(c) for c in v)})\n" for v in vertices)
     text += f");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({nx} {ny} 1) simpleGrading (1 1 1)\n);\n\nedges\n(\n);\n\n"
     text += "boundary\n(\n"

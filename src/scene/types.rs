@@ -510,6 +510,16 @@ pub enum OutputFormat {
     Hdf5,
 }
 
+impl OutputFormat {
+    /// The name a scene writes (`run.outputs`).
+    pub fn name(self) -> &'static str {
+        match self {
+            OutputFormat::Vtk => "vtk",
+            OutputFormat::Hdf5 => "hdf5",
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
     /// Simulated end time (s); 0 writes the initial state only.

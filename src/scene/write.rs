@@ -168,17 +168,7 @@ pub fn to_toml(scene: &Scene) -> String {
     out.header("[run]");
     out.kv("end_time", float(scene.run.end_time));
     out.kv("output_interval", float(scene.run.output_interval));
-    let outputs: Vec<String> = scene
-        .run
-        .outputs
-        .iter()
-        .map(|f| {
-            string(match f {
-                OutputFormat::Vtk => "vtk",
-                OutputFormat::Hdf5 => "hdf5",
-            })
-        })
-        .collect();
+    let outputs: Vec<String> = scene.run.outputs.iter().map(|f| string(f.name())).collect();
     out.kv("outputs", format!("[{}]", outputs.join(", ")));
     out.text
 }

@@ -198,6 +198,23 @@ impl Spec {
     }
 }
 
+/// The free heavy drop that every matrix ends with: water-like in air-like gas (1000 : 1.2),
+/// R/dx = 16, Oh = 0.3, a circle that must hold gamma / R.
+pub fn heavy_drop(index: usize) -> Spec {
+    Spec {
+        index,
+        shape: Shape::FreeCircle,
+        angle: 90.0,
+        density_ratio: LIQUID / 1.2,
+        viscosity_ratio: 100.0,
+        ohnesorge: 0.3,
+        aspect: 1.0,
+        r_over_dx: 16.0,
+        wall: WallKind::NoSlip,
+        bond: 0.0,
+    }
+}
+
 /// splitmix64: a seeded stream of u64.
 pub struct Seeded(u64);
 
@@ -244,8 +261,8 @@ pub const WALLED: [Shape; 4] = [
 ];
 pub const WALLS: [WallKind; 3] = [WallKind::NoSlip, WallKind::FreeSlip, WallKind::Navier];
 
-/// `walled` scenes on walls and `free` free drops; `accept` keeps a draw (else it is drawn
-/// again from the same stream).
+/// `walled` scenes on walls and `free` free drops, then [`heavy_drop`]; `accept` keeps a draw
+/// (else it is drawn again from the same stream).
 pub fn matrix(seed: u64, walled: usize, free: usize, accept: impl Fn(&Spec) -> bool) -> Vec<Spec> {
     let mut rng = Seeded::new(seed);
     let n = walled + free;
@@ -292,5 +309,6 @@ pub fn matrix(seed: u64, walled: usize, free: usize, accept: impl Fn(&Spec) -> b
         assert!(accept(&spec), "no acceptable draw for scene {index}: {spec:?}");
         specs.push(spec);
     }
+    specs.push(heavy_drop(n));
     specs
 }

@@ -38,17 +38,16 @@ fn scene_of(spec: &Spec) -> Scene {
     .unwrap_or_else(|e| panic!("{e}\n{}", spec.toml()))
 }
 
-/// (steps, point-steps) at the initial time step.
-fn cost(spec: &Spec) -> (f64, f64) {
-    let sim = Simulation::new(scene_of(spec)).unwrap_or_else(|e| panic!("{e}"));
+/// (steps, point-steps) at the initial time step; None for a scene pddo refuses to run.
+fn cost(spec: &Spec) -> Option<(f64, f64)> {
+    let sim = Simulation::new(scene_of(spec)).ok()?;
     let steps = (spec.end_time() / sim.time_step()).ceil();
-    (steps, steps * sim.points.n_fluid as f64)
+    Some((steps, steps * sim.points.n_fluid as f64))
 }
 
 fn the_matrix() -> Vec<Spec> {
     matrix(SEED, WALLED, FREE, |s| {
-        let (steps, work) = cost(s);
-        steps <= MAX_STEPS && work <= MAX_WORK
+        cost(s).is_some_and(|(steps, work)| steps <= MAX_STEPS && work <= MAX_WORK)
     })
 }
 
@@ -163,7 +162,9 @@ fn report(outcomes: &[Outcome]) -> String {
 #[test]
 fn the_matrix_spans_every_level_and_is_reproducible() {
     let specs = the_matrix();
-    assert_eq!(specs.len(), WALLED + FREE);
+    assert_eq!(specs.len(), WALLED + FREE + 1);
+    let heavy = specs.last().unwrap();
+    assert!(heavy.free() && heavy.density_ratio > 800.0 && heavy.r_over_dx == 16.0 && heavy.equilibrium());
     assert_eq!(specs, the_matrix());
     let walled: Vec<&Spec> = specs.iter().filter(|s| !s.free()).collect();
     for angle in generator::ANGLES {
@@ -203,7 +204,10 @@ fn the_matrix_spans_every_level_and_is_reproducible() {
 /// The cheapest scenes of the matrix (about 4 min on 2 cores).
 #[test]
 fn ci_subset_runs_on_the_defaults() {
-    let mut specs: Vec<(f64, Spec)> = the_matrix().into_iter().map(|s| (cost(&s).1, s)).collect();
+    let mut specs: Vec<(f64, Spec)> = the_matrix()
+        .into_iter()
+        .map(|s| (cost(&s).expect("a matrix scene runs").1, s))
+        .collect();
     specs.sort_by(|a, b| a.0.total_cmp(&b.0));
     let outcomes: Vec<Outcome> = specs.iter().take(CI_SCENES).map(|(_, s)| run(s)).collect();
     print!("{}", report(&outcomes));

@@ -131,7 +131,7 @@ fn study_of_the_layer_traction_writes_csv_json_and_the_order() {
         "run,set,spacing,horizon,points,steps,wall_seconds,peak_memory_bytes,status,value,reference,error\n"
     ));
     assert!(
-        csv.contains("run_001,\"domain.spacing=9e-5\",0.00009,3.0,4096,0,"),
+        csv.contains("run_001,domain.spacing=9e-5,0.00009,3.0,4096,0,"),
         "{csv}"
     );
 }
@@ -170,4 +170,21 @@ fn a_run_without_the_metric_is_recorded_and_the_study_goes_on() {
         "{}",
         runs[1]
     );
+}
+
+#[test]
+fn a_parameter_value_with_quotes_and_commas_reads_back_from_the_csv() {
+    let set = [
+        r#"walls.top.velocity="free-slip""#,
+        "regions.0.circle.center=[0.05, 0.0]",
+    ];
+    let study = serde_json::json!({ "runs": [{ "run": "run_000", "set": set, "status": "ok" }] });
+    let text = pddo::study::csv(&study);
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let row = reader.records().next().unwrap().unwrap();
+    let column = |name: &str| &row[header.iter().position(|h| h == name).unwrap()];
+    assert_eq!(column("set"), set.join(" "));
+    assert_eq!(column("status"), "ok");
+    assert_eq!(column("value"), "");
 }
