@@ -3,7 +3,8 @@
 # hdf5 crate, OpenFOAM v1912 (Debian's openfoam: interFoam for `pddo crosscheck openfoam`) with
 # interThermocapillaryFoam built against it (scripts/build_openfoam_solver.sh), and a
 # Python virtual environment (.venv) with numpy, h5py, meshio, matplotlib, FiPy, scikit-fem,
-# foamlib, pytest and maturin, into which the pddo Python package (python/) is built.
+# foamlib, pyvista, pytest and maturin, into which the pddo Python package (python/) is built;
+# ParaView's pvpython with xvfb for the client tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,6 +18,17 @@ if [ ${#need_apt[@]} -gt 0 ]; then
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_apt[@]}" >/dev/null
 fi
 
+# ParaView 5.11 (pvpython) and an X server for off-screen rendering, for tests/python/test_clients.py
+need_viewer=()
+for pkg in paraview python3-paraview xvfb xauth; do
+    dpkg -s "$pkg" >/dev/null 2>&1 || need_viewer+=("$pkg")
+done
+if [ ${#need_viewer[@]} -gt 0 ]; then
+    echo "setup: installing ${need_viewer[*]} (apt, about 2 min)"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need_viewer[@]}" >/dev/null
+fi
+
 # the Marangoni solver for OpenFOAM (source package, wmake, solver; cached in .openfoam-src/)
 scripts/build_openfoam_solver.sh
 
@@ -24,7 +36,7 @@ if [ ! -x .venv/bin/python ]; then
     echo "setup: creating .venv"
     python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import meshio, h5py, numpy, pytest, matplotlib, fipy, skfem, foamlib, maturin" >/dev/null 2>&1; then
+if ! .venv/bin/python -c "import meshio, h5py, numpy, pytest, matplotlib, fipy, skfem, foamlib, maturin, pyvista" >/dev/null 2>&1; then
     echo "setup: installing Python packages into .venv"
     .venv/bin/pip install -q --disable-pip-version-check -r python/requirements-test.txt
 fi

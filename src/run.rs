@@ -8,7 +8,7 @@
 //! `"status": "interrupted"`, from which `--restart` continues.
 
 use crate::output::dir::{DirError, Existing, OutputDir};
-use crate::output::{write_atomic, OutputError, OutputSet, Snapshot};
+use crate::output::{write_atomic, OutputError, OutputSet, SeriesInfo, Snapshot};
 use crate::solver::{NumericalFailure, Simulation};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{json, Map, Value};
@@ -111,7 +111,16 @@ pub fn run_in(
     let started = Instant::now();
     let scene = sim.scene.clone();
     let out_dir = dir.path();
-    let mut outputs = OutputSet::create(out_dir, &scene.name, &scene.run.outputs, &scene.to_toml())?;
+    let fluids: Vec<&str> = scene.fluids.iter().map(|f| f.name.as_str()).collect();
+    let mut outputs = OutputSet::create(
+        out_dir,
+        &SeriesInfo {
+            name: &scene.name,
+            formats: &scene.run.outputs,
+            scene_toml: &scene.to_toml(),
+            fluids: &fluids,
+        },
+    )?;
     let mut series = Series::default();
     let end = scene.run.end_time;
     let interval = scene.run.output_interval;

@@ -7,7 +7,7 @@
 //! (removing it would let two runs lock two different files of the same name).
 //!
 //! Inside the locked directory the results of an earlier run of the same name (`NAME.pvd`,
-//! `vtk/*.vtu`, `NAME.h5`, `.NAME.h5.partial`, `summary.json`) are refused, or with
+//! `vtk/*.vtu`, `NAME.h5`, `.NAME.h5.partial`, `NAME.xdmf`, `summary.json`) are refused, or with
 //! [`Existing::Replace`] removed (those files only; a symbolic link among them is removed,
 //! never followed).
 
@@ -140,6 +140,7 @@ fn results(dir: &Path, name: &str) -> io::Result<Vec<String>> {
         format!("{name}.pvd"),
         format!("{name}.h5"),
         format!(".{name}.h5.partial"),
+        format!("{name}.xdmf"),
         "summary.json".to_string(),
     ]
     .into_iter()

@@ -1,16 +1,26 @@
-//! HDF5 output: `DIR/NAME.h5`, written as `DIR/.NAME.h5.partial` while the run goes.
+//! HDF5 output: `DIR/NAME.h5`, written as `DIR/.NAME.h5.partial` while the run goes, and its
+//! XDMF sidecar `DIR/NAME.xdmf` (written when the file gets its final name).
 //!
 //! Layout:
 //!
 //! ```text
-//! /                      attributes `scene` (variable-length UTF-8: the resolved scene TOML)
-//!                        and `version` (variable-length UTF-8: the pddo version)
-//! /snapshots/NNNNNN      one group per snapshot (6-digit index), attributes `time` (f64) and
+//! /                      attributes `scene` (variable-length UTF-8: the resolved scene TOML),
+//!                        `version` (the pddo version), `fluids` (their names, in phase order)
+//!                        and `vectors` (how vectors are stored)
+//! /snapshots/NNNNNN      one group per snapshot (6-digit index), attributes `time` (f64, s) and
 //!                        `step` (u64, steps taken to reach it), datasets
 //!     position           N x 2 f64
-//!     kind, phase        N u8
+//!     kind, phase        N u8 (phase: index into `fluids`, as the solver holds it on walls too)
 //!     <field>            N f64 (scalar) or N x 2 f64 (vector), named as in the VTK files
+//! /topology/vertices     N u32, 0..N: the sidecar's one vertex cell per point
 //! ```
+//!
+//! Every dataset has a `units` attribute (SI, `1` when dimensionless). Vectors are N x 2 (x, y)
+//! here and N x 3 with z = 0 in the VTK files; the root attribute `vectors` says so.
+//!
+//! The sidecar is an XDMF 3 temporal collection: per snapshot a Polyvertex grid whose XY
+//! geometry, scalars and vectors point into `NAME.h5`, so that ParaView opens the HDF5 series
+//! (`paraview NAME.xdmf`) with h5py, `pddo.open` and `--restart` reading the same file.
 //!
 //! The file is flushed after each snapshot, so the `.partial` file holds every snapshot written
 //! so far even if the process is killed; [`Hdf5Series::finish`] closes it and renames it.
@@ -23,11 +33,16 @@ use hdf5::types::VarLenUnicode;
 use hdf5::{File, Group, H5Type};
 use ndarray::{Array2, ArrayView1};
 
-use super::{index_tag, FieldData, OutputError, Snapshot};
+use super::{index_tag, write_atomic, FieldData, OutputError, SeriesInfo, Snapshot};
 use crate::Vec2;
+
+/// How vectors are stored, as the root attribute `vectors` says.
+const VECTORS: &str = "N x 2 (x, y); the VTK files hold the same vectors as N x 3 with z = 0";
 
 /// Group that holds one subgroup per snapshot.
 const SNAPSHOTS: &str = "snapshots";
+/// Group of the sidecar's vertex list (0..N, the same N in every snapshot).
+const TOPOLOGY: &str = "topology";
 
 /// The HDF5 side of an output set.
 pub(super) struct Hdf5Series {
@@ -36,13 +51,16 @@ pub(super) struct Hdf5Series {
     /// Where it goes in `finish`.
     path: PathBuf,
     file: File,
+    /// The sidecar's grids, by snapshot index.
+    grids: Vec<String>,
 }
 
 impl Hdf5Series {
     /// Create the `.partial` file with its root attributes, exclusively: an existing path of
     /// that name (a stale file, a symbolic link) is refused, never opened; the claim of the
     /// output directory (`super::dir`) removes a stale one first.
-    pub(super) fn create(dir: &Path, name: &str, scene_toml: &str) -> Result<Hdf5Series, OutputError> {
+    pub(super) fn create(dir: &Path, info: &SeriesInfo) -> Result<Hdf5Series, OutputError> {
+        let name = info.name;
         let path = dir.join(format!("{name}.h5"));
         let partial = dir.join(format!(".{name}.h5.partial"));
         let err = |source| OutputError::Hdf5 {
@@ -50,11 +68,18 @@ impl Hdf5Series {
             source,
         };
         let file = File::create_excl(&partial).map_err(err)?;
-        write_string_attr(&file, "scene", scene_toml).map_err(err)?;
+        write_string_attr(&file, "scene", info.scene_toml).map_err(err)?;
         write_string_attr(&file, "version", env!("CARGO_PKG_VERSION")).map_err(err)?;
+        write_string_attr(&file, "vectors", VECTORS).map_err(err)?;
+        write_strings_attr(&file, "fluids", info.fluids).map_err(err)?;
         file.create_group(SNAPSHOTS).map_err(err)?;
         file.flush().map_err(err)?;
-        Ok(Hdf5Series { partial, path, file })
+        Ok(Hdf5Series {
+            partial,
+            path,
+            file,
+            grids: Vec::new(),
+        })
     }
 
     /// Write group `snapshots/NNNNNN` (replacing a half-written one of the same index) and flush.
@@ -64,7 +89,11 @@ impl Hdf5Series {
             .map_err(|source| OutputError::Hdf5 {
                 path: self.partial.clone(),
                 source,
-            })
+            })?;
+        let file_name = self.path.file_name().expect("NAME.h5").to_string_lossy();
+        self.grids.truncate(index);
+        self.grids.push(xdmf_grid(&file_name, index, snapshot));
+        Ok(())
     }
 
     fn write_group(&self, index: usize, snapshot: &Snapshot) -> hdf5::Result<()> {
@@ -72,6 +101,12 @@ impl Hdf5Series {
         let name = index_tag(index);
         if snapshots.link_exists(&name) {
             snapshots.unlink(&name)?;
+        }
+        if !self.file.link_exists(TOPOLOGY) {
+            let count = u32::try_from(snapshot.position.len())
+                .map_err(|_| hdf5::Error::from("more than 2^32 points"))?;
+            let vertices: Vec<u32> = (0..count).collect();
+            write_1d(&self.file.create_group(TOPOLOGY)?, "vertices", "1", &vertices)?;
         }
         let group = snapshots.create_group(&name)?;
         group
@@ -82,13 +117,13 @@ impl Hdf5Series {
             .new_attr::<u64>()
             .create("step")?
             .write_scalar(&snapshot.step)?;
-        write_vectors(&group, "position", snapshot.position)?;
-        write_1d(&group, "kind", snapshot.kind)?;
-        write_1d(&group, "phase", snapshot.phase)?;
+        write_vectors(&group, "position", "m", snapshot.position)?;
+        write_1d(&group, "kind", "1", snapshot.kind)?;
+        write_1d(&group, "phase", "1", snapshot.phase)?;
         for field in snapshot.fields {
             match field.data {
-                FieldData::Scalar(values) => write_1d(&group, field.name, values)?,
-                FieldData::Vector(values) => write_vectors(&group, field.name, values)?,
+                FieldData::Scalar(values) => write_1d(&group, field.name, field.unit, values)?,
+                FieldData::Vector(values) => write_vectors(&group, field.name, field.unit, values)?,
             }
         }
         Ok(())
@@ -96,7 +131,12 @@ impl Hdf5Series {
 
     /// Close the file and give it its final name; returns that name.
     pub(super) fn finish(self) -> Result<PathBuf, OutputError> {
-        let Hdf5Series { partial, path, file } = self;
+        let Hdf5Series {
+            partial,
+            path,
+            file,
+            grids,
+        } = self;
         file.close().map_err(|source| OutputError::Hdf5 {
             path: partial.clone(),
             source,
@@ -105,8 +145,61 @@ impl Hdf5Series {
             path: path.clone(),
             source: std::io::Error::new(source.kind(), format!("renaming {}: {source}", partial.display())),
         })?;
+        let sidecar = path.with_extension("xdmf");
+        write_atomic(&sidecar, xdmf(&grids).as_bytes()).map_err(|e| OutputError::io(&sidecar, e))?;
         Ok(path)
     }
+}
+
+/// The XDMF 3 document of a temporal collection of `grids`.
+fn xdmf(grids: &[String]) -> String {
+    format!(
+        "<?xml version=\"1.0\"?>\n<Xdmf Version=\"3.0\">\n<Domain>\n\
+         <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n{}</Grid>\n\
+         </Domain>\n</Xdmf>\n",
+        grids.concat()
+    )
+}
+
+/// One snapshot's grid: its time, N vertices, the XY geometry and every array, read from
+/// `file` (relative to the sidecar).
+fn xdmf_grid(file: &str, index: usize, snapshot: &Snapshot) -> String {
+    let n = snapshot.position.len();
+    let group = format!("{file}:/{SNAPSHOTS}/{}", index_tag(index));
+    let item = |name: &str, dims: &str, number: &str, precision: u8| {
+        format!(
+            "<DataItem Dimensions=\"{dims}\" NumberType=\"{number}\" Precision=\"{precision}\" \
+             Format=\"HDF\">{group}/{name}</DataItem>"
+        )
+    };
+    let attribute = |name: &str, kind: &str, item: String| {
+        format!("<Attribute Name=\"{name}\" AttributeType=\"{kind}\" Center=\"Node\">{item}</Attribute>\n")
+    };
+    let mut text = format!(
+        "<Grid Name=\"{}\" GridType=\"Uniform\">\n<Time Value=\"{:e}\"/>\n\
+         <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" NodesPerElement=\"1\">\
+         <DataItem Dimensions=\"{n}\" NumberType=\"UInt\" Precision=\"4\" Format=\"HDF\">\
+         {file}:/{TOPOLOGY}/vertices</DataItem></Topology>\n\
+         <Geometry GeometryType=\"XY\">{}</Geometry>\n",
+        index_tag(index),
+        snapshot.time,
+        item("position", &format!("{n} 2"), "Float", 8)
+    );
+    text += &attribute("phase", "Scalar", item("phase", &n.to_string(), "UChar", 1));
+    text += &attribute("kind", "Scalar", item("kind", &n.to_string(), "UChar", 1));
+    for field in snapshot.fields {
+        text += &match field.data {
+            FieldData::Scalar(_) => {
+                attribute(field.name, "Scalar", item(field.name, &n.to_string(), "Float", 8))
+            }
+            FieldData::Vector(_) => attribute(
+                field.name,
+                "Vector",
+                item(field.name, &format!("{n} 2"), "Float", 8),
+            ),
+        };
+    }
+    text + "</Grid>\n"
 }
 
 fn write_string_attr(file: &File, name: &str, value: &str) -> hdf5::Result<()> {
@@ -118,16 +211,37 @@ fn write_string_attr(file: &File, name: &str, value: &str) -> hdf5::Result<()> {
         .write_scalar(&value)
 }
 
-fn write_1d<T: H5Type>(group: &Group, name: &str, values: &[T]) -> hdf5::Result<()> {
-    group
+fn write_strings_attr(file: &File, name: &str, values: &[&str]) -> hdf5::Result<()> {
+    let values = values
+        .iter()
+        .map(|v| VarLenUnicode::from_str(v))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| hdf5::Error::from(format!("attribute `{name}`: {e}")))?;
+    file.new_attr::<VarLenUnicode>()
+        .shape(values.len())
+        .create(name)?
+        .write(&values)
+}
+
+fn write_units(dataset: &hdf5::Dataset, unit: &str) -> hdf5::Result<()> {
+    let unit = VarLenUnicode::from_str(unit).map_err(|e| hdf5::Error::from(format!("units: {e}")))?;
+    dataset
+        .new_attr::<VarLenUnicode>()
+        .shape(())
+        .create("units")?
+        .write_scalar(&unit)
+}
+
+fn write_1d<T: H5Type>(group: &Group, name: &str, unit: &str, values: &[T]) -> hdf5::Result<()> {
+    let dataset = group
         .new_dataset_builder()
         .with_data(ArrayView1::from(values))
         .create(name)?;
-    Ok(())
+    write_units(&dataset, unit)
 }
 
-fn write_vectors(group: &Group, name: &str, values: &[Vec2]) -> hdf5::Result<()> {
+fn write_vectors(group: &Group, name: &str, unit: &str, values: &[Vec2]) -> hdf5::Result<()> {
     let array = Array2::from_shape_fn((values.len(), 2), |(i, j)| values[i][j]);
-    group.new_dataset_builder().with_data(&array).create(name)?;
-    Ok(())
+    let dataset = group.new_dataset_builder().with_data(&array).create(name)?;
+    write_units(&dataset, unit)
 }

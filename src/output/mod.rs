@@ -6,6 +6,7 @@
 //! DIR/NAME.pvd                 VTK collection, one <DataSet timestep="T" file="vtk/NAME_NNNNNN.vtu"/> per snapshot
 //! DIR/vtk/NAME_NNNNNN.vtu      one UnstructuredGrid per snapshot (NNNNNN = snapshot index, 6 digits)
 //! DIR/NAME.h5                  HDF5 file; `.NAME.h5.partial` while the run goes (see [`hdf5`])
+//! DIR/NAME.xdmf                XDMF sidecar: the HDF5 snapshots as a time series for ParaView
 //! ```
 //!
 //! Nothing is ever half-written: every `.vtu` and every version of the `.pvd` goes through a
@@ -14,7 +15,8 @@
 //! gets its final name only in [`OutputSet::finish`] (or, failing that, when the set is dropped).
 //!
 //! Every snapshot holds the point positions, `kind` (0 fluid, 1 wall), `phase` and the solver's
-//! fields, under the same names in both formats.
+//! fields, under the same names and with the same units in both formats; each file also names
+//! the fluids (`phase` indexes them) and the unit of every array.
 
 pub mod dir;
 mod hdf5;
@@ -48,7 +50,21 @@ impl FieldData<'_> {
 #[derive(Debug, Clone, Copy)]
 pub struct Field<'a> {
     pub name: &'a str,
+    /// SI unit, e.g. `kg/m^3` (`1` for a dimensionless field).
+    pub unit: &'a str,
     pub data: FieldData<'a>,
+}
+
+/// What every file of a series says about itself.
+#[derive(Debug, Clone, Copy)]
+pub struct SeriesInfo<'a> {
+    /// The run's name (file names `NAME.pvd`, `NAME.h5`, ...).
+    pub name: &'a str,
+    pub formats: &'a [OutputFormat],
+    /// The resolved scene, stored in the HDF5 file.
+    pub scene_toml: &'a str,
+    /// The fluids' names, in phase order.
+    pub fluids: &'a [&'a str],
 }
 
 /// The state of all points at one time.
@@ -111,13 +127,9 @@ pub struct OutputSet {
 }
 
 impl OutputSet {
-    /// Create DIR (and DIR/vtk) and start the series; `scene_toml` goes into the HDF5 root attribute.
-    pub fn create(
-        dir: &Path,
-        name: &str,
-        formats: &[OutputFormat],
-        scene_toml: &str,
-    ) -> Result<OutputSet, OutputError> {
+    /// Create DIR (and DIR/vtk) and start the series.
+    pub fn create(dir: &Path, info: &SeriesInfo) -> Result<OutputSet, OutputError> {
+        let name = info.name;
         if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
             return Err(OutputError::InvalidName {
                 dir: dir.to_path_buf(),
@@ -130,15 +142,15 @@ impl OutputSet {
             hdf5: None,
             written: 0,
         };
-        if formats.is_empty() {
+        if info.formats.is_empty() {
             return Ok(set);
         }
         fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
-        if formats.contains(&OutputFormat::Vtk) {
-            set.vtk = Some(vtk::VtkSeries::create(dir, name)?);
+        if info.formats.contains(&OutputFormat::Vtk) {
+            set.vtk = Some(vtk::VtkSeries::create(dir, info)?);
         }
-        if formats.contains(&OutputFormat::Hdf5) {
-            set.hdf5 = Some(hdf5::Hdf5Series::create(dir, name, scene_toml)?);
+        if info.formats.contains(&OutputFormat::Hdf5) {
+            set.hdf5 = Some(hdf5::Hdf5Series::create(dir, info)?);
         }
         Ok(set)
     }

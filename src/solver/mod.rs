@@ -123,31 +123,33 @@ impl Fields {
     pub fn output(&self) -> Vec<Field<'_>> {
         let mut fields = Vec::new();
         let scalars = [
-            ("temperature", &self.temperature),
-            ("density", &self.density),
-            ("pressure", &self.pressure),
-            ("curvature", &self.curvature),
+            ("temperature", "K", &self.temperature),
+            ("density", "kg/m^3", &self.density),
+            ("pressure", "Pa", &self.pressure),
+            ("curvature", "1/m", &self.curvature),
         ];
-        for (name, f) in scalars {
+        for (name, unit, f) in scalars {
             if let Some(v) = f {
                 fields.push(Field {
                     name,
+                    unit,
                     data: FieldData::Scalar(v),
                 });
             }
         }
-        for (name, f) in [
-            ("velocity", &self.velocity),
-            ("acceleration", &self.acceleration),
-            ("normal", &self.normal),
-            ("surface_force", &self.surface_force),
-            ("raw_normal", &self.raw_normal),
-            ("wall_normal", &self.wall_normal),
-            ("marangoni_force", &self.marangoni_force),
+        for (name, unit, f) in [
+            ("velocity", "m/s", &self.velocity),
+            ("acceleration", "m/s^2", &self.acceleration),
+            ("normal", "1", &self.normal),
+            ("surface_force", "N/m^3", &self.surface_force),
+            ("raw_normal", "1", &self.raw_normal),
+            ("wall_normal", "1", &self.wall_normal),
+            ("marangoni_force", "N/m^3", &self.marangoni_force),
         ] {
             if let Some(v) = f {
                 fields.push(Field {
                     name,
+                    unit,
                     data: FieldData::Vector(v),
                 });
             }

@@ -96,11 +96,19 @@ def test_vtu_structure(output_dir, pvd):
         assert [block.type for block in mesh.cells] == ["vertex"]
         assert np.array_equal(mesh.cells[0].data.ravel(), np.arange(n))
         data = mesh.point_data
-        assert list(data)[:2] == ["kind", "phase"]
+        # phase first: the active scalar ParaView colours by
+        assert list(data)[:2] == ["phase", "kind"]
         for key in ("kind", "phase"):
             assert data[key].shape in ((n,), (n, 1))
             assert np.issubdtype(data[key].dtype, np.integer)
         assert set(np.unique(data["kind"])) <= {0, 1}
+        wall = data["kind"].ravel() == 1
+        assert np.all(data["phase"].ravel()[wall] == -1), "walls carry no fluid's phase"
+        assert np.all(data["phase"].ravel()[~wall] >= 0)
+        assert mesh.field_data["TimeValue"].shape == (1,)
+        assert mesh.field_data["phase wall"][0] == -1
+        for key in names_with_units(data):
+            assert mesh.field_data[key][0] == 1.0, key
         for key, values in data.items():
             assert values.shape[0] == n, key
             assert np.all(np.isfinite(values)), key
@@ -110,6 +118,17 @@ def test_vtu_structure(output_dir, pvd):
         if field_names is None:
             field_names = names
         assert names == field_names, "every snapshot has the same arrays"
+
+
+UNITS = {"phase": "1", "kind": "1", "temperature": "K", "density": "kg/m^3", "pressure": "Pa",
+         "curvature": "1/m", "velocity": "m/s", "acceleration": "m/s^2", "normal": "1",
+         "surface_force": "N/m^3", "raw_normal": "1", "wall_normal": "1",
+         "marangoni_force": "N/m^3"}
+
+
+def names_with_units(point_data):
+    """The FieldData names `ARRAY [UNIT]` of the point arrays."""
+    return [f"{key} [{UNITS[key]}]" for key in point_data]
 
 
 def test_h5_matches_pvd(output_dir, pvd, name):
@@ -135,8 +154,11 @@ def test_h5_matches_pvd(output_dir, pvd, name):
             mesh = meshio.read(output_dir / file)
             assert np.array_equal(mesh.points[:, :2], position)
             assert set(g) - RESERVED == set(mesh.point_data) - {"kind", "phase"}
-            for key in ("kind", "phase"):
-                assert np.array_equal(mesh.point_data[key].ravel(), g[key][()])
+            assert np.array_equal(mesh.point_data["kind"].ravel(), g["kind"][()])
+            fluid = g["kind"][()] == 0
+            assert np.array_equal(mesh.point_data["phase"].ravel()[fluid], g["phase"][()][fluid])
+            for key in set(g):
+                assert g[key].attrs["units"], key
             for key in set(g) - RESERVED:
                 values = g[key][()]
                 assert values.dtype == np.float64

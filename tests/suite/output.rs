@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use hdf5::types::VarLenUnicode;
-use pddo::output::{write_atomic, Field, FieldData, OutputError, OutputSet, Snapshot};
+use pddo::output::{write_atomic, Field, FieldData, OutputError, OutputSet, SeriesInfo, Snapshot};
 use pddo::scene::OutputFormat;
 use pddo::Vec2;
 use rand::rngs::StdRng;
@@ -17,6 +17,16 @@ use vtkio::model::{Attribute, CellType, DataSet, Piece, UnstructuredGridPiece, V
 
 const NAME: &str = "drops";
 const SCENE: &str = "name = \"drops\"\n[domain]\nsize = [1.0, 0.5] # ünïcode\n";
+const FLUIDS: [&str; 3] = ["air", "wäter", "oil"];
+
+fn info<'a>(name: &'a str, formats: &'a [OutputFormat]) -> SeriesInfo<'a> {
+    SeriesInfo {
+        name,
+        formats,
+        scene_toml: SCENE,
+        fluids: &FLUIDS,
+    }
+}
 const TIMES: [f64; 3] = [0.0, 0.1, 1.0 / 3.0];
 const N: usize = 50;
 
@@ -49,10 +59,12 @@ impl Data {
         [
             Field {
                 name: "temperature",
+                unit: "K",
                 data: FieldData::Scalar(&self.temperature),
             },
             Field {
                 name: "velocity",
+                unit: "m/s",
                 data: FieldData::Vector(&self.velocity),
             },
         ]
@@ -72,7 +84,7 @@ impl Data {
 
 fn write_series(dir: &Path, data: &[Data]) -> Vec<PathBuf> {
     let mut set =
-        OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
+        OutputSet::create(dir, &info(NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5])).expect("create");
     for (i, d) in data.iter().enumerate() {
         let fields = d.fields();
         set.write(&d.snapshot(&fields)).expect("write");
@@ -153,12 +165,16 @@ fn check_vtu(path: &Path, d: &Data) {
     assert_eq!(offsets, &(1..=N as u64).collect::<Vec<_>>());
 
     let names: Vec<&str> = piece.data.point.iter().map(|a| a.name()).collect();
-    assert_eq!(names, ["kind", "phase", "temperature", "velocity"]);
-    for (name, values) in [("kind", &d.kind), ("phase", &d.phase)] {
-        let a = array(piece, name);
-        assert_eq!(a.elem.num_comp(), 1);
-        assert_eq!(a.data.clone().into_vec::<u8>().as_ref(), Some(values), "{name}");
-    }
+    assert_eq!(names, ["phase", "kind", "temperature", "velocity"]);
+    let kind = array(piece, "kind");
+    assert_eq!(kind.data.clone().into_vec::<u8>().as_ref(), Some(&d.kind));
+    let phase: Vec<i8> = d
+        .kind
+        .iter()
+        .zip(&d.phase)
+        .map(|(&k, &p)| if k == 1 { -1 } else { p as i8 })
+        .collect();
+    assert_eq!(array(piece, "phase").data.clone().into_vec::<i8>(), Some(phase));
     let t = array(piece, "temperature");
     assert_eq!(t.elem.num_comp(), 1);
     assert_eq!(t.data.clone().into_vec::<f64>(), Some(d.temperature.clone()));
@@ -166,6 +182,50 @@ fn check_vtu(path: &Path, d: &Data) {
     assert_eq!(v.elem.num_comp(), 3);
     let expected: Vec<f64> = d.velocity.iter().flat_map(|v| [v.x, v.y, 0.0]).collect();
     assert_eq!(v.data.clone().into_vec::<f64>(), Some(expected));
+
+    let text = fs::read_to_string(path).expect("read vtu");
+    assert!(text.contains("compressor=\"vtkZLibDataCompressor\""));
+    assert!(text.contains("<PointData Scalars=\"phase\""));
+    let time = field_array(&text, "TimeValue");
+    assert_eq!(time.trim().parse::<f64>().expect("TimeValue"), d.time);
+    for (phase, fluid) in FLUIDS.iter().enumerate() {
+        assert_eq!(field_array(&text, &format!("phase {fluid}")), phase.to_string());
+    }
+    assert_eq!(field_array(&text, "phase wall"), "-1");
+    for array in ["phase [1]", "kind [1]", "temperature [K]", "velocity [m/s]"] {
+        assert_eq!(field_array(&text, array), "1", "{array}");
+    }
+}
+
+/// The ASCII content of the FieldData array `name`.
+fn field_array(text: &str, name: &str) -> String {
+    let field_data =
+        &text[text.find("<FieldData>").expect("FieldData")..text.find("</FieldData>").expect("end")];
+    let start = field_data
+        .find(&format!("Name=\"{name}\""))
+        .unwrap_or_else(|| panic!("no `{name}`"));
+    let body = &field_data[start..];
+    body[body.find('>').expect(">") + 1..body.find("</DataArray>").expect("end")].to_string()
+}
+
+fn check_xdmf(path: &Path, data: &[Data]) {
+    let text = fs::read_to_string(path).expect("read xdmf");
+    assert!(text.contains("CollectionType=\"Temporal\""));
+    let times: Vec<f64> = text
+        .split("<Time Value=\"")
+        .skip(1)
+        .map(|t| t.split('"').next().expect("quote").parse().expect("time"))
+        .collect();
+    assert_eq!(times, data.iter().map(|d| d.time).collect::<Vec<_>>());
+    for (i, _) in data.iter().enumerate() {
+        for name in ["position", "phase", "kind", "temperature", "velocity"] {
+            assert!(
+                text.contains(&format!("drops.h5:/snapshots/{i:06}/{name}<")),
+                "{name} of {i}"
+            );
+        }
+    }
+    assert!(text.contains(&format!("Dimensions=\"{N} 2\" NumberType=\"Float\"")));
 }
 
 fn rows(values: &[Vec2]) -> ndarray::Array2<f64> {
@@ -184,6 +244,18 @@ fn check_h5(path: &Path, data: &[Data]) {
         version,
         VarLenUnicode::from_str(env!("CARGO_PKG_VERSION")).expect("str")
     );
+    let fluids: Vec<VarLenUnicode> = file.attr("fluids").and_then(|a| a.read_raw()).expect("fluids");
+    assert_eq!(fluids.iter().map(|f| f.as_str()).collect::<Vec<_>>(), FLUIDS);
+    let vectors: VarLenUnicode = file
+        .attr("vectors")
+        .and_then(|a| a.read_scalar())
+        .expect("vectors");
+    assert!(vectors.as_str().starts_with("N x 2"), "{vectors}");
+    let vertices = file
+        .dataset("topology/vertices")
+        .and_then(|v| v.read_raw::<u32>())
+        .expect("vertices");
+    assert_eq!(vertices, (0..N as u32).collect::<Vec<_>>());
     let snapshots = file.group("snapshots").expect("snapshots");
     assert_eq!(
         snapshots.member_names().expect("names"),
@@ -210,6 +282,20 @@ fn check_h5(path: &Path, data: &[Data]) {
         assert_eq!(temperature.shape(), [N]);
         assert_eq!(temperature.read_raw::<f64>().expect("temperature"), d.temperature);
         assert_eq!(read2("velocity"), rows(&d.velocity));
+        for (name, unit) in [
+            ("position", "m"),
+            ("kind", "1"),
+            ("phase", "1"),
+            ("temperature", "K"),
+            ("velocity", "m/s"),
+        ] {
+            let units: VarLenUnicode = g
+                .dataset(name)
+                .and_then(|ds| ds.attr("units"))
+                .and_then(|a| a.read_scalar())
+                .expect(name);
+            assert_eq!(units.as_str(), unit, "{name}");
+        }
     }
 }
 
@@ -230,6 +316,7 @@ fn series_reads_back() {
         [
             "drops.h5",
             "drops.pvd",
+            "drops.xdmf",
             "vtk/drops_000000.vtu",
             "vtk/drops_000001.vtu",
             "vtk/drops_000002.vtu"
@@ -248,6 +335,7 @@ fn series_reads_back() {
         check_vtu(&dir.join(file), d);
     }
     check_h5(&dir.join("drops.h5"), &data);
+    check_xdmf(&dir.join("drops.xdmf"), &data);
 }
 
 #[test]
@@ -258,7 +346,7 @@ fn pvd_is_valid_after_every_snapshot_and_drop_renames_h5() {
     let data: Vec<Data> = TIMES.iter().map(|&t| Data::random(&mut rng, t)).collect();
     {
         let mut set =
-            OutputSet::create(dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
+            OutputSet::create(dir, &info(NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5])).expect("create");
         assert!(set.is_empty());
         let pvd = fs::read_to_string(dir.join("drops.pvd")).expect("pvd");
         assert!(pvd_entries(&pvd).is_empty());
@@ -288,11 +376,12 @@ fn wrong_field_length_is_an_error() {
     let mut rng = StdRng::seed_from_u64(9);
     let d = Data::random(&mut rng, 0.5);
     let mut set =
-        OutputSet::create(&dir, NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5], SCENE).expect("create");
+        OutputSet::create(&dir, &info(NAME, &[OutputFormat::Vtk, OutputFormat::Hdf5])).expect("create");
 
     let short = &d.temperature[..N - 1];
     let fields = [Field {
         name: "temperature",
+        unit: "K",
         data: FieldData::Scalar(short),
     }];
     let err = set.write(&d.snapshot(&fields)).expect_err("short field");
@@ -305,6 +394,7 @@ fn wrong_field_length_is_an_error() {
     let long: Vec<Vec2> = d.velocity.iter().chain(&d.velocity).copied().collect();
     let fields = [Field {
         name: "velocity",
+        unit: "m/s",
         data: FieldData::Vector(&long),
     }];
     assert!(set.write(&d.snapshot(&fields)).is_err());
@@ -318,6 +408,7 @@ fn wrong_field_length_is_an_error() {
     assert!(set.write(&d.snapshot(&twice)).is_err());
     let reserved = [Field {
         name: "kind",
+        unit: "1",
         data: FieldData::Scalar(&d.temperature),
     }];
     assert!(set.write(&d.snapshot(&reserved)).is_err());
@@ -329,7 +420,7 @@ fn wrong_field_length_is_an_error() {
 
     assert_eq!(set.len(), 0);
     assert_eq!(set.finish().expect("finish").len(), 2);
-    assert_eq!(all_files(&dir), ["drops.h5", "drops.pvd"]);
+    assert_eq!(all_files(&dir), ["drops.h5", "drops.pvd", "drops.xdmf"]);
 }
 
 #[test]
@@ -338,7 +429,7 @@ fn no_formats_writes_nothing() {
     let dir = tmp.path().join("out");
     let mut rng = StdRng::seed_from_u64(10);
     let d = Data::random(&mut rng, 0.0);
-    let mut set = OutputSet::create(&dir, NAME, &[], SCENE).expect("create");
+    let mut set = OutputSet::create(&dir, &info(NAME, &[])).expect("create");
     let fields = d.fields();
     set.write(&d.snapshot(&fields)).expect("write");
     assert_eq!(set.len(), 1);
@@ -350,7 +441,7 @@ fn no_formats_writes_nothing() {
 fn invalid_name_is_an_error() {
     let tmp = tempfile::tempdir().expect("tempdir");
     for name in ["", "a/b", ".."] {
-        let err = OutputSet::create(tmp.path(), name, &[OutputFormat::Vtk], SCENE)
+        let err = OutputSet::create(tmp.path(), &info(name, &[OutputFormat::Vtk]))
             .err()
             .expect("error");
         assert!(matches!(err, OutputError::InvalidName { .. }), "{err}");
