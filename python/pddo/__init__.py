@@ -9,9 +9,12 @@ heat-conduction cross-checks: ``pddo.fipy.setup(scene)`` (finite volumes) and
 (interFoam cases from scenes) and ``pddo.foamcheck`` (``python -m pddo.crosscheck openfoam``;
 ``pddo.wettingcheck`` for the sessile drops).
 
-Errors in scenes raise ``SceneError`` with the message of the command line,
-``FILE: KEY: MESSAGE``; a NaN or blow-up during a run raises ``NumericalFailure``.
+Errors in scenes raise ``SceneError`` (a ``ValueError``) with the message of the command line,
+``FILE: KEY: MESSAGE``; a missing file raises ``FileNotFoundError``; a NaN or blow-up during a
+run raises ``NumericalFailure``. A ``Result`` is a sequence of its ``Snapshot`` objects.
 """
+
+import collections.abc as _abc
 
 from ._pddo import (
     NumericalFailure,
@@ -25,6 +28,9 @@ from ._pddo import (
     run,
 )
 from . import compare
+
+# a Result is a sequence of its snapshots (len, [i], [a:b], iteration, in, reversed)
+_abc.Sequence.register(Result)
 
 __all__ = [
     "NumericalFailure",

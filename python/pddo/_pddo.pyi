@@ -1,14 +1,30 @@
 """Type stubs of the native module pddo._pddo (python/src)."""
 
+from collections.abc import Iterator
 from os import PathLike
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Optional, Sequence, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
 
+from . import compare as compare
+
+__all__ = [
+    "SceneError",
+    "NumericalFailure",
+    "__version__",
+    "Scene",
+    "Snapshot",
+    "Result",
+    "SnapshotIter",
+    "run",
+    "open",
+    "equilibrium",
+    "compare",
+]
 __version__: str
 
-class SceneError(Exception):
+class SceneError(ValueError):
     """A problem in a scene or an override: ``FILE: KEY: MESSAGE``."""
 
     file: str
@@ -18,18 +34,21 @@ class SceneError(Exception):
 class NumericalFailure(RuntimeError):
     """A NaN or a blow-up during a run."""
 
+@final
 class Scene:
     """A validated pddo scene (the CLI's validation)."""
 
     @staticmethod
     def load(path: Union[str, PathLike[str]], overrides: Optional[Sequence[str]] = None) -> "Scene":
-        """Read and validate a scene file; ``overrides`` are "KEY=VALUE" strings as ``--set``."""
+        """Read and validate a scene file; ``overrides`` are "KEY=VALUE" strings as ``--set``.
+        FileNotFoundError when there is no such file."""
     @staticmethod
     def from_toml(text: str, source: str = "<string>") -> "Scene":
         """Parse and validate scene text; ``source`` names the file in errors."""
     def set(self, key: str, value: Any) -> None:
-        """Set a dotted key (``domain.spacing``, ``fluids.right.density``) and validate again;
-        raises SceneError (the scene is then unchanged)."""
+        """Set a dotted key (``domain.spacing``, ``fluids.right.density``) to a number, bool, str,
+        list, dict, numpy scalar or array, and validate again; raises SceneError (the scene is
+        then unchanged)."""
     def to_toml(self) -> str:
         """The resolved scene as TOML, defaults filled in."""
     def to_dict(self) -> dict[str, Any]:
@@ -57,8 +76,9 @@ class Scene:
     def numerics(self) -> dict[str, Any]: ...
     @property
     def run(self) -> dict[str, Any]: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
 
+@final
 class Snapshot:
     """All points at one output time."""
 
@@ -82,11 +102,19 @@ class Snapshot:
         """{name: (N,) or (N, 2)}."""
     @property
     def field_names(self) -> list[str]: ...
-    def __getitem__(self, name: str) -> npt.NDArray[Any]: ...
+    def __getitem__(self, name: str, /) -> npt.NDArray[Any]: ...
     def __len__(self) -> int: ...
 
+@final
+class SnapshotIter:
+    """Iterator over a Result's snapshots."""
+
+    def __iter__(self) -> "SnapshotIter": ...
+    def __next__(self) -> Snapshot: ...
+
+@final
 class Result:
-    """A finished run."""
+    """A finished run: a sequence of its snapshots."""
 
     out: Optional[str]
     @property
@@ -99,47 +127,22 @@ class Result:
     def snapshot(self, i: int) -> Snapshot:
         """Snapshot i (negative from the end); IndexError out of range."""
     def __len__(self) -> int: ...
+    @overload
+    def __getitem__(self, index: int, /) -> Snapshot: ...
+    @overload
+    def __getitem__(self, index: slice, /) -> list[Snapshot]: ...
+    def __iter__(self) -> Iterator[Snapshot]: ...
+    def __reversed__(self) -> Iterator[Snapshot]: ...
 
 def run(scene: Scene, out: Optional[Union[str, PathLike[str]]] = None, progress: bool = True) -> Result:
     """Run to the end time (GIL released); HDF5 is always written (a temporary directory without
     ``out``). Raises SceneError, NumericalFailure or OSError."""
 
-def open(out_dir: Union[str, PathLike[str]]) -> Result:
-    """Read a finished run's directory (NAME.h5, summary.json)."""
+def open(run: Union[str, PathLike[str]]) -> Result:
+    """Read a finished run: its directory (NAME.h5, summary.json) or its ``.h5`` file;
+    FileNotFoundError when there is no such path."""
 
 def equilibrium(times: npt.NDArray[np.float64], values: npt.NDArray[np.float64]) -> Optional[dict[str, Any]]:
     """The equilibrium of a decaying oscillation (a damped-sinusoid fit after t_end / 4, else the
     mean over whole periods or the last quarter): {"value", "method", "window", and for the fit
     "period", "decay", "amplitude", "rms"}; None when no late sample is finite."""
-
-class compare:
-    class Stencil:
-        fallbacks: int
-        def apply(self, values: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
-        def __len__(self) -> int: ...
-
-    class Interpolator:
-        spacing: float
-        def __init__(
-            self,
-            positions: npt.NDArray[np.float64],
-            phases: Optional[npt.NDArray[np.uint8]] = None,
-            spacing: Optional[float] = None,
-        ) -> None: ...
-        def weights(
-            self, points: npt.NDArray[np.float64], phases: Optional[npt.NDArray[np.uint8]] = None
-        ) -> "compare.Stencil": ...
-
-    @staticmethod
-    def interpolate(
-        snapshot: Snapshot,
-        points: npt.NDArray[np.float64],
-        field: Optional[str] = None,
-        phases: Optional[npt.NDArray[np.uint8]] = None,
-    ) -> Any:
-        """One field (M,) / (M, 2), or {name: array} of every field when ``field`` is None."""
-    @staticmethod
-    def norms(
-        a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], weights: Optional[npt.NDArray[np.float64]] = None
-    ) -> dict[str, float]:
-        """{"l1", "l2", "linf"} of a - b."""

@@ -1,23 +1,27 @@
-from typing import Any, Optional
+from typing import Any, Optional, final
 
 import numpy as np
 import numpy.typing as npt
 
 from ._pddo import Snapshot
 
+__all__ = ["Interpolator", "Stencil", "interpolate", "norms"]
+
+@final
 class Stencil:
     fallbacks: int
     def apply(self, values: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
     def __len__(self) -> int: ...
 
+@final
 class Interpolator:
     spacing: float
-    def __init__(
-        self,
+    def __new__(
+        cls,
         positions: npt.NDArray[np.float64],
         phases: Optional[npt.NDArray[np.uint8]] = None,
         spacing: Optional[float] = None,
-    ) -> None: ...
+    ) -> "Interpolator": ...
     def weights(self, points: npt.NDArray[np.float64], phases: Optional[npt.NDArray[np.uint8]] = None) -> Stencil: ...
 
 def interpolate(

@@ -17,13 +17,13 @@ mod results;
 mod scene;
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyRuntimeError};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 create_exception!(
     _pddo,
     SceneError,
-    PyException,
+    PyValueError,
     "A problem in a scene or an override: `FILE: KEY: MESSAGE` (attributes file, key, message)."
 );
 create_exception!(
@@ -42,6 +42,7 @@ fn _pddo(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<results::Snapshot>()?;
     m.add_class::<results::Result>()?;
+    m.add_class::<results::SnapshotIter>()?;
     m.add_function(wrap_pyfunction!(results::run, m)?)?;
     m.add_function(wrap_pyfunction!(results::open, m)?)?;
     m.add_function(wrap_pyfunction!(equilibrium::equilibrium, m)?)?;

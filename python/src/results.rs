@@ -1,7 +1,7 @@
 //! `pddo.run`, `pddo.open` and the `Result` / `Snapshot` classes: a run's snapshots as numpy
 //! arrays, read from its HDF5 file (`pddo::output::read`), and its `summary.json` as a dict.
 
-use crate::scene::{scene_error, Scene};
+use crate::scene::{not_found, scene_error, Scene};
 use crate::NumericalFailure;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
@@ -112,11 +112,12 @@ impl Snapshot {
     }
 
     fn __repr__(&self) -> String {
+        let fields: Vec<String> = self.field_names().iter().map(|f| format!("'{f}'")).collect();
         format!(
-            "Snapshot(time={:e}, points={}, fields={:?})",
+            "<pddo.Snapshot t={} s, {} points, fields [{}]>",
             self.data.time,
             self.data.position.len(),
-            self.field_names()
+            fields.join(", ")
         )
     }
 }
@@ -174,13 +175,77 @@ impl Result {
         self.snapshots.len()
     }
 
+    /// `result[i]` (negative from the end) or `result[a:b:c]` (a list).
+    fn __getitem__<'py>(&self, py: Python<'py>, index: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        if let Ok(slice) = index.cast::<pyo3::types::PySlice>() {
+            let range = slice.indices(self.snapshots.len() as isize)?;
+            let picked = (0..range.slicelength)
+                .map(|k| self.snapshot(range.start + k as isize * range.step))
+                .collect::<PyResult<Vec<Snapshot>>>()?;
+            return Ok(pyo3::types::PyList::new(py, picked)?.into_any());
+        }
+        let i: isize = index.extract().map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "Result indices must be integers or slices, not {}",
+                index
+                    .get_type()
+                    .name()
+                    .map_or_else(|_| "?".to_string(), |n| n.to_string())
+            ))
+        })?;
+        Ok(Bound::new(py, self.snapshot(i)?)?.into_any())
+    }
+
+    fn __iter__(slf: PyRef<'_, Self>) -> SnapshotIter {
+        SnapshotIter {
+            snapshots: slf.snapshots.clone(),
+            spacing: slf.scene.domain.spacing,
+            next: 0,
+        }
+    }
+
+    fn __reversed__(slf: PyRef<'_, Self>) -> SnapshotIter {
+        SnapshotIter {
+            snapshots: slf.snapshots.iter().rev().cloned().collect(),
+            spacing: slf.scene.domain.spacing,
+            next: 0,
+        }
+    }
+
     fn __repr__(&self) -> String {
+        let out = self.out.as_ref().map_or_else(
+            || "a temporary directory".to_string(),
+            |p| format!("'{}'", p.display()),
+        );
         format!(
-            "Result(scene={:?}, snapshots={}, out={:?})",
+            "<pddo.Result {}: {} snapshots from {out}>",
             self.scene.name,
-            self.snapshots.len(),
-            self.out.as_ref().map(|p| p.display().to_string())
+            self.snapshots.len()
         )
+    }
+}
+
+/// Iterator over a `Result`'s snapshots.
+#[pyclass(module = "pddo")]
+pub struct SnapshotIter {
+    snapshots: Vec<Arc<StoredSnapshot>>,
+    spacing: f64,
+    next: usize,
+}
+
+#[pymethods]
+impl SnapshotIter {
+    fn __iter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    fn __next__(&mut self) -> Option<Snapshot> {
+        let data = Arc::clone(self.snapshots.get(self.next)?);
+        self.next += 1;
+        Some(Snapshot {
+            data,
+            spacing: self.spacing,
+        })
     }
 }
 
@@ -208,13 +273,22 @@ fn read_summary(dir: &Path) -> PyResult<String> {
     }
 }
 
-/// Read a finished run's output directory (its NAME.h5 and summary.json).
+/// Read a finished run: its output directory (its NAME.h5 and summary.json) or its `.h5` file
+/// (and the summary.json beside it).
 #[pyfunction]
-pub fn open(py: Python<'_>, out_dir: PathBuf) -> PyResult<Result> {
-    let path = find_hdf5(&out_dir).map_err(os_error)?;
+pub fn open(py: Python<'_>, run: PathBuf) -> PyResult<Result> {
+    if !run.exists() {
+        return Err(not_found(&run));
+    }
+    let (path, dir) = if run.is_dir() {
+        (find_hdf5(&run).map_err(os_error)?, run.clone())
+    } else {
+        let dir = run.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+        (run.clone(), dir)
+    };
     let stored = py.detach(|| read_hdf5(&path)).map_err(os_error)?;
-    let summary = read_summary(&out_dir)?;
-    result_from(py, stored, summary, Some(out_dir))
+    let summary = read_summary(&dir)?;
+    result_from(py, stored, summary, Some(dir))
 }
 
 /// Run `work` on a new thread that is one of the workers of its own rayon pool (as the `pddo`

@@ -25,6 +25,17 @@ pub fn scene_error(py: Python<'_>, e: &SceneError) -> PyErr {
     err
 }
 
+/// Python's FileNotFoundError (errno ENOENT) for `path`.
+pub fn not_found(path: &Path) -> PyErr {
+    /// ENOENT on Linux.
+    const ENOENT: i32 = 2;
+    pyo3::exceptions::PyFileNotFoundError::new_err((
+        ENOENT,
+        "No such file or directory",
+        path.display().to_string(),
+    ))
+}
+
 /// The checks of `pddo run` after parsing: effects not implemented yet, and the plan.
 fn validated(scene: RustScene) -> Result<RustScene, SceneError> {
     scene.require_effects_implemented(pddo::IMPLEMENTED_EFFECTS)?;
@@ -45,6 +56,9 @@ impl Scene {
     #[staticmethod]
     #[pyo3(signature = (path, overrides = None))]
     fn load(py: Python<'_>, path: PathBuf, overrides: Option<Vec<String>>) -> PyResult<Scene> {
+        if !path.exists() {
+            return Err(not_found(&path));
+        }
         pddo::load_scene(&path, &overrides.unwrap_or_default())
             .map(|inner| Scene { inner })
             .map_err(|e| scene_error(py, &e))
@@ -64,12 +78,19 @@ impl Scene {
     /// `fluids.right.density`, `walls.top.temperature`) and validate the scene again; on an error
     /// the scene is unchanged.
     fn set(&mut self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let value = from_python(value)?;
+        let value = from_python(value)
+            .map_err(|message| scene_error(py, &SceneError::new(&self.inner.source, key, message)))?;
         let text = self.inner.to_toml();
         let arg = format!("{key}={value}");
         let scene = RustScene::from_toml_str(&text, &self.inner.source, &[arg])
             .and_then(validated)
-            .map_err(|e| scene_error(py, &e))?;
+            .map_err(|mut e| {
+                // the override's own errors name the CLI flag; here no flag was used
+                if let Some(k) = e.key.strip_prefix("--set ") {
+                    e.key = k.to_string();
+                }
+                scene_error(py, &e)
+            })?;
         self.inner = scene;
         Ok(())
     }
@@ -150,11 +171,18 @@ impl Scene {
     }
 
     fn __repr__(&self) -> String {
+        let effects: Vec<String> = self
+            .inner
+            .effects
+            .enabled()
+            .iter()
+            .map(|e| format!("'{e}'"))
+            .collect();
         format!(
-            "Scene(name={:?}, source={:?}, effects={:?})",
+            "<pddo.Scene {} from '{}', effects [{}]>",
             self.inner.name,
-            self.inner.source.display().to_string(),
-            self.inner.effects.enabled()
+            self.inner.source.display(),
+            effects.join(", ")
         )
     }
 

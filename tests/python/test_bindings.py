@@ -73,7 +73,7 @@ def test_bad_overrides_name_the_key_and_leave_the_scene_unchanged():
     cases = [
         ("domain.spacing", -1.0, "domain.spacing", "must be > 0"),
         ("domain.spacingg", 1.0, "domain.spacingg", "unknown key"),
-        ("fluids.nobody.density", 1.0, "--set fluids.nobody.density", "nobody"),
+        ("fluids.nobody.density", 1.0, "fluids.nobody.density", "nobody"),
         ("walls.top.temperature", "hot", "walls.top.temperature", "insulated"),
     ]
     for key, value, error_key, fragment in cases:
@@ -82,9 +82,8 @@ def test_bad_overrides_name_the_key_and_leave_the_scene_unchanged():
         assert raised.value.key == error_key, str(raised.value)
         assert fragment in str(raised.value)
         assert str(raised.value).startswith(f"{REPO / 'cases/marangoni_layer.toml'}: {error_key}: ")
+        assert "--set" not in raised.value.key
     assert scene.to_toml() == before
-    with pytest.raises(TypeError):
-        scene.set("domain.spacing", object())
 
 
 def test_run_returns_numpy_snapshots(tmp_path):

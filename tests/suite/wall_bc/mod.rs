@@ -8,6 +8,7 @@ use pddo::wall_bc::{truncated_gaussian, FlowWalls, WallStencil};
 use pddo::Vec2;
 
 mod contact_line;
+mod moving_contact_line;
 
 fn linear_scene(rule: &str, top: &str) -> String {
     format!(
