@@ -9,6 +9,7 @@ pub mod crosscheck;
 pub mod diagnostics;
 pub mod effects;
 pub mod equilibrium;
+pub mod footprint;
 pub mod heap;
 pub mod interrupt;
 pub mod mls;

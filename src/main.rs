@@ -22,7 +22,7 @@ static HEAP: pddo::heap::CountingAllocator = pddo::heap::CountingAllocator;
 #[derive(Parser)]
 #[command(name = "pddo", version, about = "PDDO multiphase flow solver")]
 struct Cli {
-    /// Worker threads (default: RAYON_NUM_THREADS, else all cores).
+    /// Worker threads, 1 to 4 x the cores (default: RAYON_NUM_THREADS, else all cores).
     #[arg(long, global = true)]
     threads: Option<usize>,
     #[command(subcommand)]
@@ -187,6 +187,14 @@ fn main() -> ExitCode {
     // thread and waited for.
     let mut pool = rayon::ThreadPoolBuilder::new().use_current_thread();
     if let Some(n) = cli.threads {
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        if n == 0 || n > 4 * cores {
+            eprintln!(
+                "error: --threads {n}: must be from 1 to 4 x the {cores} cores ({})",
+                4 * cores
+            );
+            return ExitCode::from(2);
+        }
         pool = pool.num_threads(n);
     }
     if let Err(e) = pool.build_global() {

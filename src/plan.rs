@@ -24,6 +24,8 @@ pub const IMPLEMENTED_EFFECTS: &[&str] = &[
 
 /// The most steps a run may take.
 pub const MAX_STEPS: f64 = 1e9;
+/// The most snapshots a run may write.
+pub const MAX_SNAPSHOTS: f64 = 1e5;
 
 /// The work a scene selects.
 #[derive(Debug, Clone)]
@@ -47,6 +49,7 @@ pub struct Plan {
 
 impl Plan {
     pub fn new(scene: &Scene) -> Result<Plan, SceneError> {
+        crate::footprint::require_memory(scene, None)?;
         let surface_tension = match SurfaceTensionLaw::of(scene) {
             Some(law) => Some((law, max_surface_tension(scene, &law)?)),
             None => None,
@@ -136,9 +139,21 @@ impl Plan {
         Ok(plan)
     }
 
-    /// Refuse a run of more than [`MAX_STEPS`] steps at the initial time step, naming the
-    /// binding limit.
+    /// Refuse a run of more than [`MAX_SNAPSHOTS`] snapshots, or of more than [`MAX_STEPS`]
+    /// steps at the initial time step (naming the binding limit).
     fn require_bounded_steps(&self, scene: &Scene) -> Result<(), SceneError> {
+        let snapshots = scene.run.end_time / scene.run.output_interval;
+        if snapshots > MAX_SNAPSHOTS {
+            return Err(SceneError::new(
+                &scene.source,
+                "run.output_interval",
+                format!(
+                    "{:e} s over end_time {:e} s is {snapshots:.3e} snapshots, more than \
+                     {MAX_SNAPSHOTS:.0e}: lengthen run.output_interval",
+                    scene.run.output_interval, scene.run.end_time
+                ),
+            ));
+        }
         let steps = scene.run.end_time / self.time_step;
         if steps <= MAX_STEPS {
             return Ok(());

@@ -10,6 +10,7 @@ mod crosscheck;
 mod diagnostics;
 mod effects;
 mod equilibrium;
+mod footprint;
 mod mls;
 mod neighbours;
 mod operators;

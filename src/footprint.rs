@@ -1,0 +1,88 @@
+//! The memory a scene needs, estimated from its keys before anything is allocated.
+//!
+//! Points: the fluid lattice round(Lx / dx) x round(Ly / dx) and `wall_layers` fictitious
+//! layers around it (none across a periodic direction). Each point holds its fields and its
+//! family: about pi h^2 members at a horizon of h spacings, each with its index, its weight
+//! and its PDDO function values. [`BYTES_PER_POINT`] and [`BYTES_PER_MEMBER`] bound what the
+//! shipped scenes measure (peak resident memory less the program's own, `summary.json`
+//! `peak_memory_bytes`), so the estimate errs on the large side. A scene whose estimate exceeds
+//! the memory the machine has available (Linux `MemAvailable`) is refused with the estimate
+//! and the keys that set it, before the lattice is painted.
+
+use crate::scene::{Scene, SceneError};
+use std::f64::consts::PI;
+
+/// The fields and bookkeeping of one point (bytes).
+pub const BYTES_PER_POINT: f64 = 1024.0;
+/// One family member: index, weight, bond and PDDO function values (bytes).
+pub const BYTES_PER_MEMBER: f64 = 96.0;
+
+/// (points, bytes) of a scene, in floating point so that no size overflows.
+pub fn estimate(scene: &Scene) -> (f64, f64) {
+    let d = &scene.domain;
+    let layers = d.wall_layers as f64;
+    let along = |axis: usize| {
+        let cells = (d.size[axis] / d.spacing).round();
+        if d.periodic[axis] {
+            cells
+        } else {
+            cells + 2.0 * layers
+        }
+    };
+    let points = along(0) * along(1);
+    let members = (PI * d.horizon * d.horizon).max(1.0);
+    (points, points * (BYTES_PER_POINT + BYTES_PER_MEMBER * members))
+}
+
+/// The memory available to a new process (bytes): `MemAvailable` of /proc/meminfo.
+pub fn available() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Refuse a scene whose estimate exceeds `limit` bytes (default: [`available`]).
+pub fn require_memory(scene: &Scene, limit: Option<f64>) -> Result<(), SceneError> {
+    let Some(limit) = limit.or_else(available) else {
+        return Ok(());
+    };
+    let (points, bytes) = estimate(scene);
+    if bytes <= limit {
+        return Ok(());
+    }
+    let d = &scene.domain;
+    let lattice = (d.size[0] / d.spacing).round() * (d.size[1] / d.spacing).round();
+    let key = if points > 2.0 * lattice {
+        "domain.wall_layers"
+    } else if PI * d.horizon * d.horizon > 8.0 * BYTES_PER_POINT / BYTES_PER_MEMBER {
+        "domain.horizon"
+    } else {
+        "domain.spacing"
+    };
+    Err(SceneError::new(
+        &scene.source,
+        key,
+        format!(
+            "{points:.3e} points (lattice {:.0} x {:.0} at dx = {:e} m, {} wall layers, horizon {}) \
+             need about {} of memory, more than the {} available: coarsen domain.spacing, or \
+             lower domain.wall_layers or domain.horizon",
+            (scene.domain.size[0] / scene.domain.spacing).round(),
+            (scene.domain.size[1] / scene.domain.spacing).round(),
+            scene.domain.spacing,
+            scene.domain.wall_layers,
+            scene.domain.horizon,
+            human(bytes),
+            human(limit)
+        ),
+    ))
+}
+
+/// Bytes as GB / MB text.
+fn human(bytes: f64) -> String {
+    if bytes >= 1e9 {
+        format!("{:.3e} GB", bytes / 1e9)
+    } else {
+        format!("{:.1} MB", bytes / 1e6)
+    }
+}
