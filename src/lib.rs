@@ -18,6 +18,7 @@ pub mod operators;
 pub mod output;
 pub mod periodic;
 pub mod plan;
+pub mod plot;
 pub mod points;
 pub mod resolution;
 pub mod restart;

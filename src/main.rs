@@ -61,6 +61,19 @@ enum Command {
         /// With --restart: the time of the snapshot to continue from (default the last).
         #[arg(long, value_name = "T", requires = "restart")]
         restart_time: Option<f64>,
+        /// At the end (also of a failed run), draw series.png and snapshot.png into the output
+        /// directory, as `pddo plot` does.
+        #[arg(long)]
+        plot: bool,
+    },
+    /// Draw a run's pictures: series.png (each summary.json series against time) and
+    /// snapshot.png (the last snapshot by phase, velocity arrows), with python -m pddo.plot.
+    Plot {
+        /// The run's output directory.
+        run: PathBuf,
+        /// Python interpreter with the pddo package (default as crosscheck).
+        #[arg(long)]
+        python: Option<PathBuf>,
     },
     /// Print the enabled terms, allocated fields, time-step limits and point counts.
     Check {
@@ -213,6 +226,7 @@ fn main() -> ExitCode {
             quiet,
             restart,
             restart_time,
+            plot,
         } => run(RunArgs {
             scene,
             out,
@@ -220,9 +234,14 @@ fn main() -> ExitCode {
             set,
             quiet,
             restart: restart.map(|r| (r, restart_time)),
+            plot,
             threads: cli.threads,
         }),
         Command::Check { scene, set } => check(scene, &set),
+        Command::Plot { run, python } => match draw(&run, python.as_deref()) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(code) => code,
+        },
         Command::Crosscheck {
             solvers,
             scene,
@@ -319,6 +338,30 @@ struct RunArgs {
     quiet: bool,
     restart: Option<(PathBuf, Option<f64>)>,
     threads: Option<usize>,
+    plot: bool,
+}
+
+/// `pddo plot`: the pictures of a run, or the exit code of why not (2 no run there, 1 Python).
+fn draw(run: &Path, python: Option<&Path>) -> Result<(), ExitCode> {
+    if !run.join("summary.json").is_file() {
+        eprintln!(
+            "error: {}: no summary.json: not the output directory of a pddo run",
+            run.display()
+        );
+        return Err(ExitCode::from(2));
+    }
+    match pddo::plot::plot(&pddo::crosscheck::python(python), run) {
+        Ok(paths) => {
+            for p in paths {
+                eprintln!("wrote {}", p.display());
+            }
+            Ok(())
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(1))
+        }
+    }
 }
 
 fn run(args: RunArgs) -> ExitCode {
@@ -399,7 +442,10 @@ fn run(args: RunArgs) -> ExitCode {
                     out.display()
                 );
             }
-            ExitCode::SUCCESS
+            match args.plot.then(|| draw(&out, None)) {
+                Some(Err(code)) => code,
+                _ => ExitCode::SUCCESS,
+            }
         }
         Err(RunError::Numerical(e)) => {
             eprintln!("error: {e}");
@@ -407,6 +453,9 @@ fn run(args: RunArgs) -> ExitCode {
                 "the snapshots written before the failure are kept in {}",
                 out.display()
             );
+            if args.plot {
+                let _ = draw(&out, None);
+            }
             ExitCode::from(3)
         }
         Err(e) => {
