@@ -65,7 +65,9 @@ case cannot remove: pddo is weakly compressible (sound speed c0), interFoam inco
 
 The files are plain text (``pddo.foamdicts`` writes each dictionary; no foamlib needed to
 generate): deterministic, so the committed cases of ``foam-cases/`` are checked by regenerating
-them (``python -m pddo.openfoam``). ``case_files`` and ``write_case`` are this module's.
+them (``python -m pddo.openfoam``). foamlib reads every one back; its writer is not used, as
+foamlib 1.7.10 (the last for Python 3.11) writes a 3-value scalar field as a uniform vector of
+class volVectorField and cannot write the banner that says how to regenerate a case. ``case_files`` and ``write_case`` are this module's.
 """
 
 from __future__ import annotations

@@ -247,3 +247,28 @@ def test_crosscheck_openfoam_static_drop_end_to_end(tmp_path):
     assert strict.returncode == 1, strict.stdout + strict.stderr
     report = json.loads((out / "report.json").read_text())
     assert not report["passed"] and report["resolutions"][0]["series"]["time"][-1] == 0.5
+
+
+def test_foamlib_reads_back_every_generated_dictionary(tmp_path):
+    """The templates of pddo.foamdicts are what foamlib (the field's parser) reads: every file of
+    a generated case, with the alpha field, the patches and the controls equal to the problem's.
+    (The case is written from templates, not by foamlib's writer: foamlib 1.7.10, the last for
+    Debian 12's Python 3.11, writes a 3-value scalar field as `uniform (a b c)` of class
+    volVectorField, and cannot write the banner that says how to regenerate a case.)"""
+    from foamlib import FoamCase, FoamFile
+
+    scene = pddo.Scene.load(REPO / "cases/static_drop.toml")
+    problem = FoamProblem.from_scene(scene, cells=32)
+    written = openfoam.write_case(problem, tmp_path / "case")
+    for path in written:
+        if path.name != "Allrun":
+            assert FoamFile(path).keys(), path
+    case = FoamCase(tmp_path / "case")
+    alpha = case[0][f"alpha.{problem.drop}"]
+    np.testing.assert_allclose(np.asarray(alpha.internal_field), problem.alpha(), rtol=0, atol=1e-12)
+    assert set(alpha.boundary_field) == {"left", "right", "bottom", "top", "frontAndBack"}
+    control = case.control_dict
+    assert control["application"] == problem.solver
+    assert float(control["endTime"]) == pytest.approx(problem.end_time)
+    transport = FoamFile(tmp_path / "case/constant/transportProperties")
+    assert float(transport["sigma"]) == pytest.approx(problem.sigma)
