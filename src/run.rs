@@ -119,6 +119,7 @@ pub fn run_in(
             formats: &scene.run.outputs,
             scene_toml: &scene.to_toml(),
             fluids: &fluids,
+            vtk_encoding: scene.run.vtk_encoding,
         },
     )?;
     let mut series = Series::default();

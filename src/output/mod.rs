@@ -27,7 +27,7 @@ use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use crate::scene::OutputFormat;
+use crate::scene::{OutputFormat, VtkEncoding};
 use crate::Vec2;
 
 /// Values of one field, one per point.
@@ -65,6 +65,8 @@ pub struct SeriesInfo<'a> {
     pub scene_toml: &'a str,
     /// The fluids' names, in phase order.
     pub fluids: &'a [&'a str],
+    /// How the `.vtu` arrays are stored.
+    pub vtk_encoding: VtkEncoding,
 }
 
 /// The state of all points at one time.

@@ -4,8 +4,9 @@
 //! VTK_VERTEX cell per point, so ParaView shows the points without a Glyph filter. Point data:
 //! `phase` first (Int8, the active scalar ParaView colours by: the fluid's index, -1 on wall
 //! points), `kind` (UInt8, 0 fluid, 1 wall), then each field under its own name: scalars with 1
-//! component, vectors with 3 (Float64, z = 0). Arrays are binary, zlib-compressed (vtkio's
-//! `vtkZLibDataCompressor` blocks, base64, UInt64 headers, little endian).
+//! component, vectors with 3 (Float64, z = 0). Arrays are inline binary (base64, UInt64 headers,
+//! little endian), zlib-compressed (vtkio's `vtkZLibDataCompressor` blocks) unless
+//! `run.vtk_encoding = "base64"`.
 //!
 //! FieldData (added to vtkio's XML, which has no dataset FieldData), numbers only so that
 //! meshio reads it too: `TimeValue` (the time, s; ParaView's time of the dataset), `phase NAME`
@@ -27,6 +28,7 @@ use vtkio::xml::Compressor;
 
 use super::{index_tag, write_atomic, FieldData, OutputError, SeriesInfo, Snapshot};
 use crate::points::KIND_WALL;
+use crate::scene::VtkEncoding;
 
 /// zlib level of the arrays (6: zlib's default balance of size and time).
 const ZLIB_LEVEL: u32 = 6;
@@ -41,6 +43,7 @@ pub(super) struct VtkSeries {
     dir: PathBuf,
     name: String,
     fluids: Vec<String>,
+    compressor: Compressor,
     /// (time, path relative to DIR) of each snapshot, by index.
     entries: Vec<(f64, String)>,
 }
@@ -54,6 +57,10 @@ impl VtkSeries {
             dir: dir.to_path_buf(),
             name: info.name.to_string(),
             fluids: info.fluids.iter().map(|f| f.to_string()).collect(),
+            compressor: match info.vtk_encoding {
+                VtkEncoding::Zlib => Compressor::ZLib,
+                VtkEncoding::Base64 => Compressor::None,
+            },
             entries: Vec::new(),
         };
         series.write_pvd()?;
@@ -70,7 +77,7 @@ impl VtkSeries {
         };
         let mut bytes = Vec::new();
         vtu_model(snapshot)
-            .try_into_xml_format(Compressor::ZLib, ZLIB_LEVEL)
+            .try_into_xml_format(self.compressor, ZLIB_LEVEL)
             .and_then(|file| file.write(&mut bytes))
             .map_err(|e| vtk_error(e.into()))?;
         let text = String::from_utf8(bytes).expect("vtkio writes UTF-8");

@@ -71,6 +71,7 @@
 //! end_time = 0.1               # required
 //! output_interval = 0.01       # default: end_time, or 1.0 when end_time = 0
 //! outputs = ["vtk", "hdf5"]    # default both; may be empty
+//! vtk_encoding = "zlib"        # "zlib" (default) | "base64" (uncompressed)
 //! ```
 
 use serde::Deserialize;
@@ -281,4 +282,5 @@ pub struct RawRun {
     pub end_time: f64,
     pub output_interval: Option<f64>,
     pub outputs: Option<Vec<String>>,
+    pub vtk_encoding: Option<String>,
 }

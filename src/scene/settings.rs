@@ -652,10 +652,19 @@ pub fn run(ctx: &Ctx, raw: &RawRun) -> Result<Run, SceneError> {
             outputs
         }
     };
+    let encodings = [("zlib", VtkEncoding::Zlib), ("base64", VtkEncoding::Base64)];
+    let vtk_encoding = ctx.choice(
+        "run.vtk_encoding",
+        "VTK encoding",
+        raw.vtk_encoding.as_deref(),
+        VtkEncoding::Zlib,
+        &encodings,
+    )?;
     Ok(Run {
         end_time,
         output_interval,
         outputs,
+        vtk_encoding,
     })
 }
 

@@ -528,4 +528,15 @@ pub struct Run {
     pub output_interval: f64,
     /// Default: both.
     pub outputs: Vec<OutputFormat>,
+    /// How the `.vtu` arrays are stored (default zlib-compressed).
+    pub vtk_encoding: VtkEncoding,
+}
+
+/// The binary encoding of the `.vtu` arrays (inline, base64).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VtkEncoding {
+    /// vtkZLibDataCompressor blocks (about 0.3 of the raw size).
+    Zlib,
+    /// Uncompressed.
+    Base64,
 }

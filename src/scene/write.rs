@@ -170,6 +170,13 @@ pub fn to_toml(scene: &Scene) -> String {
     out.kv("output_interval", float(scene.run.output_interval));
     let outputs: Vec<String> = scene.run.outputs.iter().map(|f| string(f.name())).collect();
     out.kv("outputs", format!("[{}]", outputs.join(", ")));
+    out.kv(
+        "vtk_encoding",
+        string(match scene.run.vtk_encoding {
+            VtkEncoding::Zlib => "zlib",
+            VtkEncoding::Base64 => "base64",
+        }),
+    );
     out.text
 }
 

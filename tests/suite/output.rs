@@ -9,7 +9,7 @@ use std::str::FromStr;
 
 use hdf5::types::VarLenUnicode;
 use pddo::output::{write_atomic, Field, FieldData, OutputError, OutputSet, SeriesInfo, Snapshot};
-use pddo::scene::OutputFormat;
+use pddo::scene::{OutputFormat, VtkEncoding};
 use pddo::Vec2;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -25,6 +25,7 @@ fn info<'a>(name: &'a str, formats: &'a [OutputFormat]) -> SeriesInfo<'a> {
         formats,
         scene_toml: SCENE,
         fluids: &FLUIDS,
+        vtk_encoding: VtkEncoding::Zlib,
     }
 }
 const TIMES: [f64; 3] = [0.0, 0.1, 1.0 / 3.0];
@@ -185,6 +186,12 @@ fn check_vtu(path: &Path, d: &Data) {
 
     let text = fs::read_to_string(path).expect("read vtu");
     assert!(text.contains("compressor=\"vtkZLibDataCompressor\""));
+    check_vtu_arrays(path, d);
+}
+
+/// The point data order and the FieldData of a `.vtu`, in either encoding.
+fn check_vtu_arrays(path: &Path, d: &Data) {
+    let text = fs::read_to_string(path).expect("read vtu");
     assert!(text.contains("<PointData Scalars=\"phase\""));
     let time = field_array(&text, "TimeValue");
     assert_eq!(time.trim().parse::<f64>().expect("TimeValue"), d.time);
@@ -460,4 +467,24 @@ fn write_atomic_leaves_no_temp_file() {
     let missing = tmp.path().join("no_such_dir").join("b.txt");
     assert!(write_atomic(&missing, b"x").is_err());
     assert_eq!(all_files(tmp.path()), ["a.txt"]);
+}
+
+#[test]
+fn base64_encoding_writes_uncompressed_arrays_that_read_back() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let dir = tmp.path().join("plain");
+    let mut rng = StdRng::seed_from_u64(11);
+    let d = Data::random(&mut rng, 0.25);
+    let info = SeriesInfo {
+        vtk_encoding: VtkEncoding::Base64,
+        ..info(NAME, &[OutputFormat::Vtk])
+    };
+    let mut set = OutputSet::create(&dir, &info).expect("create");
+    let fields = d.fields();
+    set.write(&d.snapshot(&fields)).expect("write");
+    set.finish().expect("finish");
+    let path = dir.join("vtk/drops_000000.vtu");
+    let text = fs::read_to_string(&path).expect("read");
+    assert!(!text.contains("compressor="), "uncompressed");
+    check_vtu_arrays(&path, &d);
 }

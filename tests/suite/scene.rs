@@ -163,7 +163,8 @@ fn defaults_are_filled_in() {
         Run {
             end_time: 0.0,
             output_interval: 1.0,
-            outputs: vec![OutputFormat::Vtk, OutputFormat::Hdf5]
+            outputs: vec![OutputFormat::Vtk, OutputFormat::Hdf5],
+            vtk_encoding: VtkEncoding::Zlib,
         }
     );
     assert_eq!(s.lattice_counts(), [2, 2]);
