@@ -219,7 +219,7 @@ fn ci_subset_runs_on_the_defaults() {
 /// `target/robustness.jsonl`), each scene file beside it (`robustness_NN.toml`, for `pddo run`);
 /// `$PDDO_ROBUSTNESS_SCENES` (e.g. `3,12`) runs only those. `scripts/robustness.sh` runs it.
 #[test]
-#[ignore = "long (the whole matrix, about an hour on 2 cores); scripts/robustness.sh runs it"]
+#[ignore = "long (the whole matrix, hours at one thread); scripts/robustness.sh runs it"]
 fn whole_matrix() {
     let out = std::env::var("PDDO_ROBUSTNESS_OUT").unwrap_or_else(|_| "target/robustness.jsonl".into());
     let only: Option<Vec<usize>> = std::env::var("PDDO_ROBUSTNESS_SCENES").ok().map(|list| {
