@@ -1,5 +1,5 @@
 //! Ending a run early on a signal: the flag that SIGINT and SIGTERM set, which the step loop of
-//! [`crate::run::run_in`] reads (the run ends after the current step with a final snapshot),
+//! [`pddo::solver::run::run_in`] reads (the run ends after the current step with a final snapshot),
 //! and the `pddo run` command that continues such a run by `--restart`.
 
 use std::path::Path;

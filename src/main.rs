@@ -8,8 +8,8 @@
 
 use clap::{Parser, Subcommand};
 use pddo::output::dir::{DirError, Existing, OutputDir};
-use pddo::restart::RestartState;
-use pddo::run::{Progress, RunError};
+use pddo::solver::restart::RestartState;
+use pddo::solver::run::{Progress, RunError};
 use pddo::solver::Simulation;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -17,7 +17,7 @@ use std::process::ExitCode;
 
 /// Counts the live heap bytes for the memory column of `pddo bench --scene`.
 #[global_allocator]
-static HEAP: pddo::heap::CountingAllocator = pddo::heap::CountingAllocator;
+static HEAP: pddo_cli::heap::CountingAllocator = pddo_cli::heap::CountingAllocator;
 
 #[derive(Parser)]
 #[command(name = "pddo", version, about = "PDDO multiphase flow solver")]
@@ -88,7 +88,7 @@ enum Command {
     Crosscheck {
         /// heat = FiPy and scikit-fem; openfoam = interFoam.
         #[arg(value_enum)]
-        solvers: pddo::crosscheck::Solvers,
+        solvers: pddo_cli::commands::crosscheck::Solvers,
         /// The scene file (TOML; keys in docs/scenes.md).
         scene: PathBuf,
         /// Report directory (default runs/crosscheck-NAME).
@@ -154,7 +154,7 @@ enum Command {
         metric: Option<String>,
         /// The analytic target, or the finest run.
         #[arg(long, value_enum, default_value = "analytic")]
-        reference: pddo::study::Reference,
+        reference: pddo_cli::commands::study::Reference,
         /// Override a scene key by its dotted path, value in TOML syntax (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
@@ -261,7 +261,7 @@ fn main() -> ExitCode {
             python,
             quiet,
         } => crosscheck(
-            pddo::crosscheck::Request {
+            pddo_cli::commands::crosscheck::Request {
                 solvers,
                 scene,
                 out,
@@ -313,8 +313,10 @@ fn main() -> ExitCode {
             repeats,
             threads,
         } => match match scene {
-            Some(path) => pddo::bench::scene(&path, &spacings, steps, &threads, ablate, repeats),
-            None => pddo::bench::heat(&points, repeats, &threads),
+            Some(path) => {
+                pddo_cli::commands::bench::scene(&path, &spacings, steps, &threads, ablate, repeats)
+            }
+            None => pddo_cli::commands::bench::heat(&points, repeats, &threads),
         } {
             Ok(table) => {
                 println!("{table}");
@@ -350,7 +352,7 @@ fn draw(run: &Path, python: Option<&Path>) -> Result<(), ExitCode> {
         );
         return Err(ExitCode::from(2));
     }
-    match pddo::plot::plot(&pddo::crosscheck::python(python), run) {
+    match pddo_cli::commands::plot::plot(&pddo_cli::commands::crosscheck::python(python), run) {
         Ok(paths) => {
             for p in paths {
                 eprintln!("wrote {}", p.display());
@@ -407,7 +409,7 @@ fn run(args: RunArgs) -> ExitCode {
             return ExitCode::from(if matches!(e, DirError::Io { .. }) { 1 } else { 2 });
         }
     };
-    let stop = match pddo::interrupt::stop_on_signals() {
+    let stop = match pddo_cli::interrupt::stop_on_signals() {
         Ok(stop) => stop,
         Err(e) => {
             eprintln!("error: cannot handle SIGINT and SIGTERM: {e}");
@@ -420,14 +422,14 @@ fn run(args: RunArgs) -> ExitCode {
             sim.operators.degenerate.len()
         );
     }
-    match pddo::run::run_in(&mut sim, &dir, progress, &stop) {
+    match pddo::solver::run::run_in(&mut sim, &dir, progress, &stop) {
         Ok(report) if report.interrupted => {
             eprintln!(
                 "interrupted at t = {} s: the last snapshot and summary.json are in {}; to \
                  continue the run:\n  {}",
                 sim.time,
                 out.display(),
-                pddo::interrupt::continue_command(args.threads, &args.scene, &args.set, args.quiet, &out)
+                pddo_cli::interrupt::continue_command(args.threads, &args.scene, &args.set, args.quiet, &out)
             );
             ExitCode::from(130)
         }
@@ -489,7 +491,7 @@ fn restart_simulation(
 fn check(path: PathBuf, set: &[String]) -> ExitCode {
     match pddo::load_scene(&path, set).and_then(Simulation::new) {
         Ok(sim) => {
-            print!("{}", pddo::check::report(&sim));
+            print!("{}", pddo_cli::commands::check::report(&sim));
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -499,7 +501,7 @@ fn check(path: PathBuf, set: &[String]) -> ExitCode {
     }
 }
 
-fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> ExitCode {
+fn crosscheck(request: pddo_cli::commands::crosscheck::Request, python: Option<PathBuf>) -> ExitCode {
     if let Err(e) = pddo::load_scene(&request.scene, &request.set) {
         eprintln!("error: {e}");
         return ExitCode::from(2);
@@ -524,8 +526,8 @@ fn crosscheck(request: pddo::crosscheck::Request, python: Option<PathBuf>) -> Ex
         eprintln!("error: --reference-cells: must be at least 4");
         return ExitCode::from(2);
     }
-    let python = pddo::crosscheck::python(python.as_deref());
-    match pddo::crosscheck::run(&request, &python) {
+    let python = pddo_cli::commands::crosscheck::python(python.as_deref());
+    match pddo_cli::commands::crosscheck::run(&request, &python) {
         Ok(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
         Err(e) => {
             eprintln!("error: {e}");
@@ -539,7 +541,7 @@ struct StudyArgs {
     /// The scene file (TOML; keys in docs/scenes.md).
     scene: PathBuf,
     metric: Option<String>,
-    reference: pddo::study::Reference,
+    reference: pddo_cli::commands::study::Reference,
     set: Vec<String>,
     out: Option<PathBuf>,
     python: Option<PathBuf>,
@@ -548,7 +550,10 @@ struct StudyArgs {
 }
 
 fn study(args: StudyArgs, param: &[String]) -> ExitCode {
-    let params: Result<Vec<_>, _> = param.iter().map(|p| pddo::study::parse_param(p)).collect();
+    let params: Result<Vec<_>, _> = param
+        .iter()
+        .map(|p| pddo_cli::commands::study::parse_param(p))
+        .collect();
     let params = match params {
         Ok(p) => p,
         Err(e) => {
@@ -563,7 +568,7 @@ fn study(args: StudyArgs, param: &[String]) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let request = pddo::study::Request {
+    let request = pddo_cli::commands::study::Request {
         out: args.out.unwrap_or_else(|| PathBuf::from("studies").join(name)),
         scene: args.scene,
         params,
@@ -580,9 +585,9 @@ fn study(args: StudyArgs, param: &[String]) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let study = match pddo::study::run(&request, &exe) {
+    let study = match pddo_cli::commands::study::run(&request, &exe) {
         Ok(s) => s,
-        Err(pddo::study::StudyError::Scene(e)) => {
+        Err(pddo_cli::commands::study::StudyError::Scene(e)) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }
@@ -592,9 +597,9 @@ fn study(args: StudyArgs, param: &[String]) -> ExitCode {
         }
     };
     if !request.quiet {
-        eprint!("{}", pddo::study::csv(&study));
+        eprint!("{}", pddo_cli::commands::study::csv(&study));
     }
-    let python = pddo::crosscheck::python(args.python.as_deref());
+    let python = pddo_cli::commands::crosscheck::python(args.python.as_deref());
     let json = request.out.join("study.json");
     match std::process::Command::new(&python)
         .args(["-m", "pddo.study"])

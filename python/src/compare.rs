@@ -1,12 +1,12 @@
 //! `pddo.compare`: the phase-aware MLS interpolator and the difference norms of
-//! `pddo::compare` on numpy arrays.
+//! `pddo_compare` on numpy arrays.
 
 use crate::results::Snapshot;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
-use pddo::compare::{norms as rust_norms, Interpolator as RustInterpolator, Stencil as RustStencil};
 use pddo::output::read::FieldValues;
 use pddo::Vec2;
+use pddo_compare::{norms as rust_norms, Interpolator as RustInterpolator, Stencil as RustStencil};
 use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -80,7 +80,7 @@ impl Stencil {
     }
 }
 
-/// Linear MLS interpolation from scattered particles, binned once (see `pddo::compare`).
+/// Linear MLS interpolation from scattered particles, binned once (see `pddo_compare`).
 #[pyclass(module = "pddo.compare", frozen)]
 pub struct Interpolator {
     inner: RustInterpolator,

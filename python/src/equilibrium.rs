@@ -1,9 +1,9 @@
-//! `equilibrium(times, values)`: `pddo::equilibrium::equilibrium` (the damped-sinusoid fit of an
+//! `equilibrium(times, values)`: `pddo::analysis::equilibrium::equilibrium` (the damped-sinusoid fit of an
 //! oscillating series, with its fallbacks) on numpy arrays, so that the cross-checks take the
 //! equilibrium of interFoam's series and pddo's the same way as `pddo study`.
 
 use numpy::PyReadonlyArray1;
-use pddo::equilibrium::{equilibrium as rust_equilibrium, Method};
+use pddo::analysis::equilibrium::{equilibrium as rust_equilibrium, Method};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -4,11 +4,11 @@
 //! - `Scene`: load, `set` (the `--set` overrides of the CLI), `to_toml`, the scene tables as
 //!   Python dicts; every validation error is raised as `SceneError` with the message of the CLI,
 //!   `FILE: KEY: MESSAGE`.
-//! - `run(scene, out=None, progress=True)`: `pddo::run::run` with the GIL released, then the run's
+//! - `run(scene, out=None, progress=True)`: `pddo::solver::run::run` with the GIL released, then the run's
 //!   HDF5 file read back into a `Result` (`open(out_dir)` reads the same from disk).
-//! - `equilibrium(times, values)`: the equilibrium of an oscillating series (`pddo::equilibrium`).
+//! - `equilibrium(times, values)`: the equilibrium of an oscillating series (`pddo::analysis::equilibrium`).
 //! - `compare`: the phase-aware linear MLS interpolator and the L1 / L2 / Linf norms of
-//!   `pddo::compare`, on numpy arrays.
+//!   `pddo_compare`, on numpy arrays.
 
 mod compare;
 mod convert;

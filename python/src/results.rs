@@ -6,8 +6,8 @@ use crate::NumericalFailure;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
 use pddo::output::read::{find_hdf5, read_hdf5, FieldValues, StoredRun, StoredSnapshot};
-use pddo::run::{Progress, RunError};
 use pddo::scene::{OutputFormat, Scene as RustScene};
+use pddo::solver::run::{Progress, RunError};
 use pddo::solver::Simulation;
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyOSError};
 use pyo3::prelude::*;
@@ -340,7 +340,7 @@ pub fn run(py: Python<'_>, scene: &Scene, out: Option<PathBuf>, progress: bool) 
     };
     let work = || -> std::result::Result<(String, StoredRun), PyErrState> {
         let mut sim = Simulation::new(rust_scene).map_err(PyErrState::Scene)?;
-        let report = pddo::run::run(&mut sim, &dir, progress).map_err(PyErrState::Run)?;
+        let report = pddo::solver::run::run(&mut sim, &dir, progress).map_err(PyErrState::Run)?;
         let stored = find_hdf5(&dir)
             .and_then(|path| read_hdf5(&path))
             .map_err(|e| PyErrState::Io(e.to_string()))?;

@@ -39,7 +39,7 @@ pub fn not_found(path: &Path) -> PyErr {
 /// The checks of `pddo run` after parsing: effects not implemented yet, and the plan.
 fn validated(scene: RustScene) -> Result<RustScene, SceneError> {
     scene.require_effects_implemented(pddo::IMPLEMENTED_EFFECTS)?;
-    pddo::plan::Plan::new(&scene)?;
+    pddo::solver::plan::Plan::new(&scene)?;
     Ok(scene)
 }
 
@@ -205,7 +205,7 @@ impl Scene {
     }
 }
 
-/// The schedule of `pddo::run::run`: 0, k * interval (k >= 1) below the end, and the end.
+/// The schedule of `pddo::solver::run::run`: 0, k * interval (k >= 1) below the end, and the end.
 pub fn output_times(end: f64, interval: f64) -> Vec<f64> {
     let mut times = vec![0.0];
     let mut k = 1u64;

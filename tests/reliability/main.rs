@@ -6,5 +6,4 @@
 #[allow(dead_code)]
 #[path = "../suite/common.rs"]
 mod common;
-#[path = "../suite/reliability.rs"]
 mod reliability;

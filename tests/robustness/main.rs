@@ -13,7 +13,7 @@ mod generator;
 
 use diagnostics::{diagnostics, number};
 use generator::{cap, matrix, Spec, GAMMA};
-use pddo::equilibrium::equilibrium;
+use pddo::analysis::equilibrium::equilibrium;
 use pddo::scene::Scene;
 use pddo::solver::Simulation;
 use std::io::Write;

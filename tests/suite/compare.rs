@@ -1,8 +1,8 @@
 //! The comparison interpolator: exact for linear fields, second order for smooth ones,
 //! phase-aware at a sharp jump; the norms.
 
-use pddo::compare::{norms, Interpolator, NormsError};
 use pddo::Vec2;
+use pddo_compare::{norms, Interpolator, NormsError};
 use rand::{Rng, SeedableRng};
 
 /// Cell centres of an n x n lattice on the unit square.

@@ -1,27 +1,15 @@
-//! One integration-test binary; its modules mirror `src/`.
+//! One integration-test binary; its modules mirror the crates: `kernels`, `physics`, `solver`,
+//! `analysis`, `scene` and `output` of the `pddo` library, `compare` of `pddo-compare`, and the
+//! `commands` of the `pddo` binary.
 
-mod bench;
-mod cli;
+mod analysis;
+mod commands;
 mod common;
 mod compare;
-mod contact_angle;
-mod crosscheck;
 #[path = "../shared/diagnostics.rs"]
 mod diagnostics;
-mod effects;
-mod equilibrium;
-mod footprint;
-mod mls;
-mod neighbours;
-mod operators;
+mod kernels;
 mod output;
-mod periodic;
-mod points;
-mod resolution;
-mod restart;
+mod physics;
 mod scene;
-mod scene_derive;
-mod shifting;
 mod solver;
-mod study;
-mod wall_bc;

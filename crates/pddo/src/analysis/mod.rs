@@ -1,0 +1,6 @@
+//! Measurements on a simulation's state or its series: flow diagnostics, the contact angle of
+//! a fitted circle, the equilibrium of a decaying oscillation.
+
+pub mod contact_angle;
+pub mod diagnostics;
+pub mod equilibrium;

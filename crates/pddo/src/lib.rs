@@ -1,0 +1,30 @@
+//! pddo: a Lagrangian peridynamic differential operator (PDDO) solver for 2D multiphase flow
+//! with surface tension, wetting and thermo-capillarity. See README.md and ARCHITECTURE.md.
+//!
+//! Layers, each depending only on those above it:
+//! - `scene`: TOML scenes parsed, validated and resolved (no physics);
+//! - `kernels`: material points, neighbour search, PDDO functions, wall values, shifting, MLS;
+//! - `physics`: one module per effect (its terms, fields, kernels and dt limits);
+//! - `solver`: the plan of a scene, the simulation and its step, the run loop and restarts;
+//! - `analysis`: diagnostics, contact angles and equilibria of the results;
+//! - `output`: VTK and HDF5 writers and the reader of a run's HDF5 file.
+
+pub mod analysis;
+pub mod kernels;
+pub mod output;
+pub mod physics;
+pub mod scene;
+pub mod solver;
+
+pub use solver::plan::IMPLEMENTED_EFFECTS;
+
+/// A 2D vector of the physics (positions, velocities, gradients).
+pub type Vec2 = nalgebra::Vector2<f64>;
+
+/// Load a scene, apply `--set` overrides and refuse effects the solver cannot simulate yet.
+pub fn load_scene(path: &std::path::Path, overrides: &[String]) -> Result<scene::Scene, scene::SceneError> {
+    let scene = scene::Scene::load_with(path, overrides)?;
+    scene.require_effects_implemented(IMPLEMENTED_EFFECTS)?;
+    solver::plan::Plan::new(&scene)?;
+    Ok(scene)
+}

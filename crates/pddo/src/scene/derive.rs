@@ -1,0 +1,135 @@
+//! The numerics a scene leaves out, derived from its physics; a key written in the scene wins.
+//!
+//! Each rule reads the scene's facts (fluids, effects, wetting) and returns its value with the
+//! reason `pddo check` prints beside it:
+//! - colour (`effects.surface_tension.colour`): density-weighted (Eq. 62, Adami et al. 2010)
+//!   from a density ratio of 30, the geometric middle of the spec's "ratio >~ 10-100" (§4.4);
+//!   the plain colour (Eq. 61) below, which balances the Laplace jump exactly (spec §5.5.1);
+//! - density diffusion: delta = 0.1 (Antuono et al. 2010's value) with wetting or the
+//!   density-weighted colour, against the point-to-point pressure noise at the contact line and
+//!   in the dense side's band; 0 with the plain colour (it balances the jump without) or one fluid;
+//! - shifting: C = 0.1 scaled by each family's speed with wetting (the contact line on a wall
+//!   needs the normal part of the shift to keep the phases apart at the foot, and the still
+//!   bulk must not be shifted by the contact line's speed); the spec's 0.01, global, otherwise;
+//! - the rest keep the spec's values (cfl 0.25 of Eq. 123, eta 0.01 of Eq. 34, MLS every 20
+//!   steps of §5.10) or follow from the choices above (the pressure sum from the colour).
+//!
+//! Why each: `docs/method/defaults.md`.
+
+use super::types::Fluid;
+use super::value_checks::num;
+
+/// One value the scene left out, as `pddo check` prints it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Derived {
+    /// The dotted scene key.
+    pub key: String,
+    /// The value, as the scene would write it.
+    pub value: String,
+    /// Why it takes that value here.
+    pub reason: String,
+}
+
+/// The physics the rules read.
+#[derive(Debug, Clone, Copy)]
+pub struct Facts {
+    /// Largest over smallest fluid density (1 with one fluid).
+    pub density_ratio: f64,
+    pub fluids: usize,
+    pub flow: bool,
+    pub wetting: bool,
+}
+
+impl Facts {
+    pub fn new(fluids: &[Fluid], flow: bool, wetting: bool) -> Facts {
+        let (low, high) = fluids.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), f| {
+            (l.min(f.density), h.max(f.density))
+        });
+        Facts {
+            density_ratio: if fluids.is_empty() { 1.0 } else { high / low },
+            fluids: fluids.len(),
+            flow,
+            wetting,
+        }
+    }
+}
+
+/// The density ratio from which the density-weighted colour is the default.
+pub const WEIGHTED_COLOUR_RATIO: f64 = 30.0;
+
+/// A derived value and its reason.
+pub struct Rule<T> {
+    pub value: T,
+    pub reason: String,
+}
+
+fn rule<T>(value: T, reason: impl Into<String>) -> Rule<T> {
+    Rule {
+        value,
+        reason: reason.into(),
+    }
+}
+
+/// Whether the colour difference is density-weighted.
+pub fn weighted_colour(facts: &Facts) -> Rule<bool> {
+    let ratio = num_short(facts.density_ratio);
+    if facts.density_ratio >= WEIGHTED_COLOUR_RATIO {
+        rule(
+            true,
+            format!("density ratio {ratio} >= {WEIGHTED_COLOUR_RATIO}: Eq. 62"),
+        )
+    } else {
+        rule(
+            false,
+            format!("density ratio {ratio} < {WEIGHTED_COLOUR_RATIO}: Eq. 61 balances the jump exactly"),
+        )
+    }
+}
+
+/// delta of the same-phase density diffusion, with `weighted` the colour the scene resolved.
+pub fn density_diffusion(facts: &Facts, weighted: bool) -> Rule<f64> {
+    match (facts.flow && facts.fluids > 1, facts.wetting, weighted) {
+        (false, ..) => rule(0.0, "one fluid"),
+        (true, true, _) => rule(0.1, "wetting: damps the pressure noise at the contact line"),
+        (true, false, true) => rule(
+            0.1,
+            "the density-weighted colour: damps the pressure noise of the dense side's band",
+        ),
+        (true, false, false) => rule(0.0, "the plain colour balances the jump without it"),
+    }
+}
+
+/// C of Eq. 129 and whether alpha takes each family's speed.
+pub fn shifting(facts: &Facts) -> Rule<(f64, bool)> {
+    if facts.wetting {
+        rule((0.1, true), "wetting: a contact line on a wall")
+    } else {
+        rule((0.01, false), "spec Eq. 129")
+    }
+}
+
+/// Records what a scene left out.
+#[derive(Default)]
+pub struct Record(pub Vec<Derived>);
+
+impl Record {
+    /// Note `key` = `value` (for `reason`) when the scene did not write it.
+    pub fn note(&mut self, written: bool, key: &str, value: impl Into<String>, reason: impl Into<String>) {
+        if !written {
+            self.0.push(Derived {
+                key: key.to_string(),
+                value: value.into(),
+                reason: reason.into(),
+            });
+        }
+    }
+
+    pub fn number(&mut self, written: bool, key: &str, value: f64, reason: impl Into<String>) {
+        self.note(written, key, num(value), reason);
+    }
+}
+
+/// A ratio in three significant digits.
+fn num_short(x: f64) -> String {
+    format!("{}", (x * 100.0).round() / 100.0)
+}

@@ -1,0 +1,78 @@
+//! Scene files: TOML parsing, `--set` overrides and validation, apart from the physics.
+//!
+//! A scene is read as TOML, the `--set KEY=VALUE` overrides are applied to the parsed table,
+//! the table is deserialised into the raw mirror of the format (`raw`), and `validate`
+//! checks every value and resolves names and defaults into the types of `types`. Every
+//! problem is a `SceneError` naming the file, the key and what is wrong.
+
+mod derive;
+pub mod error;
+mod load;
+mod overrides;
+mod raw;
+mod settings;
+pub mod types;
+mod validate;
+mod value_checks;
+mod write;
+
+use std::path::Path;
+
+pub use error::SceneError;
+pub use types::*;
+
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        Scene::load_with(path, &[])
+    }
+
+    /// Reads a scene file, applies the `KEY=VALUE` overrides in order, and validates.
+    pub fn load_with(path: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+        load::load_with(path, overrides)
+    }
+
+    /// Parses scene text; `source` is the file named in errors and stored in `Scene::source`.
+    pub fn from_toml_str(text: &str, source: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+        load::from_toml_str(text, source, overrides)
+    }
+
+    /// The resolved scene as TOML, defaults filled in; loading it gives an equal `Scene`.
+    pub fn to_toml(&self) -> String {
+        write::to_toml(self)
+    }
+
+    /// Index of the fluid called `name`.
+    pub fn fluid_index(&self, name: &str) -> Option<usize> {
+        self.fluids.iter().position(|f| f.name == name)
+    }
+
+    /// Refuses the first enabled effect (in the order of `Effects::enabled`) not in `implemented`.
+    pub fn require_effects_implemented(&self, implemented: &[&str]) -> Result<(), SceneError> {
+        match self
+            .effects
+            .enabled()
+            .into_iter()
+            .find(|e| !implemented.contains(e))
+        {
+            None => Ok(()),
+            Some(name) => {
+                let list = if implemented.is_empty() {
+                    "none".to_string()
+                } else {
+                    implemented.join(", ")
+                };
+                Err(SceneError::new(
+                    &self.source,
+                    format!("effects.{name}"),
+                    format!("effect `{name}` is not implemented yet in this version of pddo (implemented: {list})"),
+                ))
+            }
+        }
+    }
+
+    /// Fluid points per direction: round(L / dx).
+    pub fn lattice_counts(&self) -> [usize; 2] {
+        validate::lattice_counts(&self.domain)
+    }
+}

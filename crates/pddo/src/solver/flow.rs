@@ -1,0 +1,334 @@
+//! State of the flow inside the step: density, velocity, pressure, the one acceleration array
+//! all forces add into, wall values, MLS smoothing, blow-up checks.
+//!
+//! MLS smoothing (spec §5.12) leaves the density of the interface band (points with a nonzero
+//! colour gradient) as it is: there the density carries the pressure gradient that balances the
+//! surface force, and smoothing it every `mls_every` steps knocked that balance over. Measured on
+//! the spec §6.1 square droplet: smoothing the band's density made the run fail at t = 0.636 s
+//! (and at 0.737 s with the density alone smoothed), keeping it runs to 1.0 s with a maximum
+//! density deviation of 1.3 % (1.8 % without any smoothing).
+
+use super::{Fields, Timings};
+use crate::kernels::mls::MlsSmoother;
+use crate::kernels::neighbours::NeighbourList;
+use crate::kernels::operators::Operators;
+use crate::kernels::points::MaterialPoints;
+use crate::kernels::walls::FlowWalls;
+use crate::physics::flow::{AccelerationInput, FlowModel, WallJump};
+use crate::scene::Scene;
+use crate::Vec2;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// The interface forces F_s of the surface state (`solver/surface.rs`) as the wall pressure
+/// condition reads them: the force per unit volume of each fluid point and, with coloured
+/// walls, the Laplace jump the wall bonds carry.
+pub(super) struct InterfaceLoad<'a> {
+    pub force: &'a [Vec2],
+    pub wall_jump: Option<WallJump<'a>>,
+}
+
+pub(super) struct FlowState {
+    model: FlowModel,
+    pub(super) walls: FlowWalls,
+    body: Vec2,
+    density_rate: Vec<f64>,
+    /// Scratch: same-phase density gradients of the density diffusion.
+    density_gradient: Vec<Vec2>,
+    pub(super) acceleration: Vec<Vec2>,
+    mls: MlsSmoother,
+    pub(super) shift_scratch: Vec<Vec2>,
+    /// Densities of the interface band, kept through the MLS smoothing.
+    band_scratch: Vec<(usize, f64)>,
+    pub(super) initial_mass: f64,
+}
+
+/// Largest norm in a slice of vectors.
+pub(super) fn max_speed(v: &[Vec2]) -> f64 {
+    v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max)
+}
+
+impl FlowState {
+    /// Allocates density, pressure and velocity with the initial state: the scene's initial
+    /// velocity, and rest density, or with gravity along y the hydrostatic density of each
+    /// lattice column (integrated from the top down, so that the run starts in balance).
+    pub(super) fn new(
+        scene: &Scene,
+        model: FlowModel,
+        body: Vec2,
+        points: &MaterialPoints,
+        walls_nbrs: &NeighbourList,
+        fields: &mut Fields,
+    ) -> FlowState {
+        let n = points.n_fluid;
+        let mut rest: Vec<f64> = (0..points.len())
+            .map(|i| {
+                if i < n {
+                    model.rest_density[points.phase[i] as usize]
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        if body.x == 0.0 && body.y != 0.0 {
+            hydrostatic_density(scene, &model, points, body.y, &mut rest);
+        }
+        let v0 = Vec2::new(scene.initial.velocity[0], scene.initial.velocity[1]);
+        fields.velocity = Some(
+            (0..points.len())
+                .map(|i| if i < n { v0 } else { Vec2::zeros() })
+                .collect(),
+        );
+        fields.acceleration = Some(vec![Vec2::zeros(); points.len()]);
+        fields.pressure = Some(vec![model.background_pressure; points.len()]);
+        fields.density = Some(rest);
+        FlowState {
+            walls: FlowWalls::new(
+                points,
+                &scene.walls,
+                walls_nbrs,
+                scene.numerics.wall_extrapolation,
+                scene.fluids.len(),
+                scene.effects.wetting.as_ref(),
+            ),
+            initial_mass: points.mass[..n].iter().sum(),
+            model,
+            body,
+            density_rate: vec![0.0; n],
+            density_gradient: Vec::new(),
+            acceleration: vec![Vec2::zeros(); n],
+            mls: MlsSmoother::default(),
+            shift_scratch: Vec::new(),
+            band_scratch: Vec::new(),
+        }
+    }
+
+    /// Velocity, pressure and density of the fictitious points.
+    pub(super) fn boundary_values(
+        &mut self,
+        points: &MaterialPoints,
+        walls_nbrs: &NeighbourList,
+        fields: &mut Fields,
+    ) {
+        let n = points.n_fluid;
+        self.walls.locate_contact_lines(points);
+        let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
+        self.walls.apply_velocity(walls_nbrs, velocity, n);
+        let density = fields.density.as_mut().expect("flow allocates density");
+        self.walls.apply_zero_gradient(walls_nbrs, density, n);
+        let pressure = fields.pressure.as_mut().expect("flow allocates pressure");
+        self.walls
+            .apply_pressure(points, walls_nbrs, &density[..n], self.body, pressure);
+    }
+
+    /// drho/dt at step n (Eq. 95).
+    pub(super) fn continuity(
+        &mut self,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        operators: &Operators,
+        fields: &Fields,
+    ) {
+        let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
+        let density = fields.density.as_ref().expect("flow allocates density");
+        self.model.continuity(
+            points,
+            neighbours,
+            operators,
+            velocity,
+            density,
+            &mut self.density_gradient,
+            &mut self.density_rate,
+        );
+    }
+
+    /// v* = v + dt/2 a; x += dt v*.
+    pub(super) fn half_kick_and_drift(&self, dt: f64, points: &mut MaterialPoints, fields: &mut Fields) {
+        let n = points.n_fluid;
+        let periodicity = points.periodicity;
+        let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
+        velocity[..n]
+            .par_iter_mut()
+            .zip(points.position[..n].par_iter_mut())
+            .zip(self.acceleration.par_iter())
+            .for_each(|((v, x), a)| {
+                *v += 0.5 * dt * a;
+                *x = periodicity.wrap(*x + dt * *v);
+            });
+    }
+
+    /// V = m / rho of the fluid points.
+    pub(super) fn sync_volumes(&self, points: &mut MaterialPoints, fields: &Fields) {
+        let n = points.n_fluid;
+        let density = fields.density.as_ref().expect("flow allocates density");
+        for ((v, m), rho) in points.volume[..n]
+            .iter_mut()
+            .zip(&points.mass[..n])
+            .zip(&density[..n])
+        {
+            *v = m / rho;
+        }
+    }
+
+    /// rho += dt drho/dt; V = m / rho.
+    pub(super) fn update_density(&self, dt: f64, points: &mut MaterialPoints, fields: &mut Fields) {
+        let n = points.n_fluid;
+        let density = fields.density.as_mut().expect("flow allocates density");
+        density[..n]
+            .par_iter_mut()
+            .zip(points.volume[..n].par_iter_mut())
+            .zip(points.mass[..n].par_iter().zip(self.density_rate.par_iter()))
+            .for_each(|((rho, v), (m, rate))| {
+                *rho += dt * rate;
+                *v = m / *rho;
+            });
+    }
+
+    /// p from rho (Eq. 96).
+    pub(super) fn equation_of_state(&self, points: &MaterialPoints, fields: &mut Fields) {
+        let density = fields.density.as_ref().expect("flow allocates density");
+        let pressure = fields.pressure.as_mut().expect("flow allocates pressure");
+        self.model
+            .equation_of_state(points, &density[..points.n_fluid], pressure);
+    }
+
+    /// Pressure, viscous and body forces into the one acceleration array (the interface forces
+    /// are added after it, `solver/surface.rs`).
+    pub(super) fn forces(
+        &mut self,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        operators: &Operators,
+        fields: &Fields,
+        interface: Option<InterfaceLoad>,
+        timings: &mut Timings,
+    ) {
+        let start = Instant::now();
+        let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
+        let pressure = fields.pressure.as_ref().expect("flow allocates pressure");
+        let density = &fields.density.as_ref().expect("flow allocates density")[..points.n_fluid];
+        let input = AccelerationInput {
+            points,
+            neighbours,
+            operators,
+            velocity,
+            pressure,
+            wall_sides: self.walls.sides(),
+            density,
+            body: self.body,
+            interface_force: interface.as_ref().map(|load| load.force),
+            wall_jump: interface.and_then(|load| load.wall_jump),
+        };
+        self.model.acceleration(&input, &mut self.acceleration);
+        timings.flow += start.elapsed();
+    }
+
+    /// v = v* + dt/2 a, and the wall velocities for the next step.
+    pub(super) fn second_half_kick(
+        &self,
+        dt: f64,
+        points: &MaterialPoints,
+        walls_nbrs: &NeighbourList,
+        fields: &mut Fields,
+    ) {
+        let n = points.n_fluid;
+        let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
+        velocity[..n]
+            .par_iter_mut()
+            .zip(self.acceleration.par_iter())
+            .for_each(|(v, a)| *v += 0.5 * dt * a);
+        self.walls.apply_velocity(walls_nbrs, velocity, n);
+    }
+
+    /// Linear MLS smoothing of density (but for the interface band) and velocity, then p from the
+    /// EOS and the wall values.
+    pub(super) fn smooth(
+        &mut self,
+        points: &MaterialPoints,
+        neighbours: &NeighbourList,
+        walls_nbrs: &NeighbourList,
+        band: Option<&[f64]>,
+        fields: &mut Fields,
+    ) {
+        self.mls.rebuild(points, neighbours);
+        let density = fields.density.as_mut().expect("flow allocates density");
+        self.band_scratch.clear();
+        if let Some(band) = band {
+            let band = band.iter().enumerate().filter(|(_, d)| **d > 0.0);
+            self.band_scratch.extend(band.map(|(i, _)| (i, density[i])));
+        }
+        self.mls.smooth(neighbours, density);
+        for &(i, rho) in &self.band_scratch {
+            density[i] = rho;
+        }
+        self.mls.smooth(
+            neighbours,
+            fields.velocity.as_mut().expect("flow allocates velocity"),
+        );
+        self.equation_of_state(points, fields);
+        self.boundary_values(points, walls_nbrs, fields);
+    }
+
+    /// A non-finite value, a density off by more than 50 %, a speed above the largest sound
+    /// speed or a fluid point more than one spacing outside the box: (field, point, value).
+    pub(super) fn check(
+        &self,
+        points: &MaterialPoints,
+        fields: &Fields,
+    ) -> Option<(&'static str, usize, f64)> {
+        let n = points.n_fluid;
+        let density = fields.density.as_ref()?;
+        let velocity = fields.velocity.as_ref()?;
+        let c_max = self.model.max_sound_speed();
+        let [lx, ly] = points.size;
+        let margin = points.spacing;
+        (0..n).into_par_iter().find_map_any(|i| {
+            let rho0 = self.model.rest_density[points.phase[i] as usize];
+            let deviation = density[i] / rho0 - 1.0;
+            let speed = velocity[i].norm();
+            let x = points.position[i];
+            if !deviation.is_finite() || deviation.abs() > 0.5 {
+                Some(("density deviation", i, deviation))
+            } else if !speed.is_finite() || speed > c_max {
+                Some(("speed", i, speed))
+            } else if !(x.x >= -margin && x.x <= lx + margin && x.y >= -margin && x.y <= ly + margin) {
+                Some((
+                    "distance outside the box",
+                    i,
+                    (x.x.min(x.y)).min(lx - x.x).min(ly - x.y),
+                ))
+            } else {
+                None
+            }
+        })
+    }
+}
+
+/// rho = rho0 + (p - p0) / c0^2 with p the hydrostatic pressure of each lattice column (points
+/// still on their initial lattice, fluid points stored row by row), zero at the free end.
+fn hydrostatic_density(
+    scene: &Scene,
+    model: &FlowModel,
+    points: &MaterialPoints,
+    gy: f64,
+    density: &mut [f64],
+) {
+    let [nx, ny] = scene.lattice_counts();
+    let dx = points.spacing;
+    let rows: Vec<usize> = if gy < 0.0 {
+        (0..ny).rev().collect()
+    } else {
+        (0..ny).collect()
+    };
+    for i in 0..nx {
+        let mut above = 0.0;
+        for &j in &rows {
+            let k = j * nx + i;
+            let phase = points.phase[k] as usize;
+            let rho0 = model.rest_density[phase];
+            let p = gy.abs() * (above + 0.5 * rho0 * dx);
+            above += rho0 * dx;
+            density[k] = rho0 + p / model.sound_speed[phase].powi(2);
+        }
+    }
+}

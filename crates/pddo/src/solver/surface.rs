@@ -1,0 +1,327 @@
+//! State of the interface effects inside the step: surface tension (normal CSF force with
+//! gamma(T)), the triple-line correction of the normals (wetting) and the Marangoni force.
+//!
+//! With flow, every step: detect the interface (colour gradient, delta, normals), correct the
+//! normals at wetting walls, curvature and normal force gamma_i kappa_i n*_i delta_i with
+//! gamma_i = gamma(T_i) (Eq. 25; gamma_i kappa_i grad c_i beside walls), and with Marangoni the
+//! tangential force (Eq. 83); the sum F_s / rho goes into the one acceleration array of the
+//! flow, and the wall pressure condition reads the sum with the normal force of Eq. 79.
+//!
+//! Without flow (heat and Marangoni on fixed points, spec §6.4) the interface is detected once,
+//! with the fluids' rest densities in the colour difference, and only the Marangoni force is
+//! evaluated, from the current temperature, when outputs and diagnostics are taken: no
+//! curvature, no normal force, no velocity.
+
+use super::Fields;
+use crate::kernels::neighbours::NeighbourList;
+use crate::kernels::operators::Operators;
+use crate::kernels::points::MaterialPoints;
+use crate::physics::flow::WallJump;
+use crate::physics::marangoni::{self, MigrationScale, SurfaceTensionLaw};
+use crate::physics::surface_tension::{Colour, Interface, InterfaceInput, WallColours};
+use crate::physics::wetting::{LastCurvature, TripleLine};
+use crate::scene::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalEstimate, Scene};
+use crate::Vec2;
+use rayon::prelude::*;
+use serde_json::{json, Value};
+
+/// The Marangoni force and its input.
+struct MarangoniState {
+    /// grad T of every fluid point (Eq. 81).
+    temperature_gradient: Vec<Vec2>,
+    /// F_t per unit volume of every fluid point (Eq. 83).
+    force: Vec<Vec2>,
+    /// U_r and t_r, for one drop with flow.
+    migration: Option<MigrationScale>,
+}
+
+/// What the interface effects read at one evaluation.
+pub(super) struct SurfaceInput<'a> {
+    pub points: &'a MaterialPoints,
+    pub neighbours: &'a NeighbourList,
+    pub operators: &'a Operators,
+    /// Density of the fluid points (len `n_fluid`).
+    pub density: &'a [f64],
+    /// Temperature of all points, with heat.
+    pub temperature: Option<&'a [f64]>,
+}
+
+pub(super) struct SurfaceState {
+    pub(super) interface: Interface,
+    colour: Colour,
+    normal_estimate: NormalEstimate,
+    correction: CurvatureCorrection,
+    force_curvature: ForceCurvature,
+    law: SurfaceTensionLaw,
+    /// Whether the normal force is evaluated (with flow).
+    normal_force: bool,
+    /// gamma of every fluid point.
+    gamma: Vec<f64>,
+    /// The normals the curvature and the forces use.
+    normals: Vec<Vec2>,
+    /// Normal surface force per unit volume of every fluid point as applied (with flow): along
+    /// the colour gradient beside walls (`effects/surface_tension.rs`).
+    force: Vec<Vec2>,
+    /// The interface force the wall pressure condition reads (with flow): F_s,n in the form of
+    /// Eq. 79 plus F_s,t, see [`Self::sum_forces`].
+    reaction: Vec<Vec2>,
+    triple_line: Option<TripleLine>,
+    /// With `wall_colour = "contact-angle"`: the colour of each fictitious point, the rest
+    /// density of each fluid, and gamma_i kappa_i of each fluid point (the jump the wall bonds
+    /// carry, `effects/flow.rs`).
+    wall_colour: Vec<u8>,
+    rest_density: Vec<f64>,
+    jump: Vec<f64>,
+    marangoni: Option<MarangoniState>,
+}
+
+impl SurfaceState {
+    /// Allocates the interface buffers and output fields of the enabled interface effects.
+    pub(super) fn new(scene: &Scene, points: &MaterialPoints, fields: &mut Fields) -> Option<SurfaceState> {
+        let st = scene.effects.surface_tension.as_ref()?;
+        let (n_fluid, n_points) = (points.n_fluid, points.len());
+        let law = SurfaceTensionLaw::of(scene).expect("surface tension is on");
+        let normal_force = scene.effects.flow.is_some();
+        fields.normal = Some(vec![Vec2::zeros(); n_points]);
+        if normal_force {
+            fields.curvature = Some(vec![0.0; n_points]);
+            fields.surface_force = Some(vec![Vec2::zeros(); n_points]);
+        }
+        if scene.effects.wetting.is_some() {
+            fields.raw_normal = Some(vec![Vec2::zeros(); n_points]);
+            fields.wall_normal = Some(vec![Vec2::zeros(); n_points]);
+        }
+        let marangoni = scene.effects.marangoni.as_ref().map(|_| {
+            fields.marangoni_force = Some(vec![Vec2::zeros(); n_points]);
+            MarangoniState {
+                temperature_gradient: vec![Vec2::zeros(); n_fluid],
+                force: vec![Vec2::zeros(); n_fluid],
+                migration: MigrationScale::of(scene, points),
+            }
+        });
+        Some(SurfaceState {
+            interface: Interface::default(),
+            colour: match st.colour {
+                ColourDifference::Plain => Colour::Plain,
+                ColourDifference::DensityWeighted => Colour::DensityWeighted,
+            },
+            normal_estimate: st.normals,
+            correction: st.curvature,
+            force_curvature: st.force_curvature,
+            law,
+            normal_force,
+            gamma: vec![st.coefficient; n_fluid],
+            normals: vec![Vec2::zeros(); n_fluid],
+            force: if normal_force {
+                vec![Vec2::zeros(); n_fluid]
+            } else {
+                Vec::new()
+            },
+            reaction: if normal_force {
+                vec![Vec2::zeros(); n_fluid]
+            } else {
+                Vec::new()
+            },
+            triple_line: scene.effects.wetting.as_ref().map(TripleLine::new),
+            wall_colour: Vec::new(),
+            rest_density: scene.fluids.iter().map(|f| f.density).collect(),
+            jump: Vec::new(),
+            marangoni,
+        })
+    }
+
+    /// Interface, corrected normals, and the normal force with flow.
+    pub(super) fn detect(&mut self, input: &SurfaceInput) {
+        let n = input.points.n_fluid;
+        if let Some(triple_line) = self.triple_line.as_mut() {
+            triple_line.detect_walls(input.points, input.neighbours, input.operators);
+            if triple_line.colours_walls() {
+                // from the last evaluation's corrected normals and reliable flags; none at the
+                // first
+                let last = &self.interface.reliable;
+                let reliable = |i: usize| last.len() == n && last[i];
+                triple_line.colour_walls(
+                    input.points,
+                    input.neighbours,
+                    &self.normals,
+                    reliable,
+                    &mut self.wall_colour,
+                );
+            }
+        }
+        let interface_input = InterfaceInput {
+            points: input.points,
+            density: input.density,
+            neighbours: input.neighbours,
+            operators: input.operators,
+            colour: self.colour,
+            normals: self.normal_estimate,
+            correction: self.correction,
+            force_curvature: self.force_curvature,
+            wall_colour: (!self.wall_colour.is_empty()).then_some(WallColours {
+                colour: &self.wall_colour,
+                rest_density: &self.rest_density,
+            }),
+        };
+        self.interface.detect(&interface_input);
+        self.normals.copy_from_slice(&self.interface.normal);
+        if let Some(triple_line) = self.triple_line.as_mut() {
+            let interface = &self.interface;
+            let last = (interface.curvature.len() == n).then(|| LastCurvature {
+                curvature: &interface.curvature,
+                delta: &interface.delta,
+                offset: &interface.offset,
+                reliable: &interface.reliable,
+                beside_wall: &interface.beside_wall,
+            });
+            triple_line.correct(
+                input.points,
+                input.neighbours,
+                |i| interface.plain[i] != Vec2::zeros(),
+                last.as_ref(),
+                &mut self.normals,
+            );
+        }
+        if !self.normal_force {
+            return;
+        }
+        if self.law.varies() {
+            let temperature = input.temperature.expect("validated: gamma(T) needs heat");
+            let law = self.law;
+            self.gamma
+                .par_iter_mut()
+                .zip(temperature.par_iter())
+                .for_each(|(gamma, &t)| *gamma = law.at(t));
+        }
+        self.interface.curvature_from(&interface_input, &self.normals);
+        self.force.iter_mut().for_each(|f| *f = Vec2::zeros());
+        self.reaction.iter_mut().for_each(|f| *f = Vec2::zeros());
+        self.interface
+            .add_normal_force(&self.gamma, &self.normals, &mut self.force, &mut self.reaction);
+        if !self.wall_colour.is_empty() {
+            let interface = &self.interface;
+            self.jump.resize(n, 0.0);
+            self.jump
+                .par_iter_mut()
+                .zip(self.gamma.par_iter())
+                .enumerate()
+                .for_each(|(i, (jump, &gamma))| {
+                    *jump = if interface.delta[i] > 0.0 {
+                        gamma * interface.force_curvature[i]
+                    } else {
+                        0.0
+                    };
+                });
+        }
+    }
+
+    /// The jump the wall bonds carry, with coloured fictitious points (after [`Self::detect`]).
+    fn wall_jump(&self) -> Option<WallJump<'_>> {
+        (!self.wall_colour.is_empty() && self.jump.len() == self.gamma.len()).then_some(WallJump {
+            colour: &self.wall_colour,
+            jump: &self.jump,
+        })
+    }
+
+    /// Whether the Marangoni force is on.
+    pub(super) fn has_marangoni(&self) -> bool {
+        self.marangoni.is_some()
+    }
+
+    /// The Marangoni force from the current temperature (after [`Self::detect`]).
+    pub(super) fn marangoni(&mut self, input: &SurfaceInput) {
+        let Some(state) = self.marangoni.as_mut() else {
+            return;
+        };
+        let temperature = input.temperature.expect("validated: Marangoni needs heat");
+        marangoni::temperature_gradient(
+            input.neighbours,
+            input.operators,
+            temperature,
+            &mut state.temperature_gradient,
+        );
+        marangoni::tangential_force(
+            self.law.temperature_coefficient,
+            &state.temperature_gradient,
+            &self.normals,
+            &self.interface.delta,
+            &mut state.force,
+        );
+    }
+
+    /// Adds the Marangoni force of the last evaluation to the force the wall pressure condition
+    /// reads (with flow, `effects/flow.rs`) and returns that force, F_s,n of Eq. 79 plus F_s,t,
+    /// with the jump the wall bonds carry.
+    pub(super) fn sum_forces(&mut self) -> (&[Vec2], Option<WallJump<'_>>) {
+        if let Some(state) = &self.marangoni {
+            self.reaction
+                .par_iter_mut()
+                .zip(state.force.par_iter())
+                .for_each(|(t, f)| *t += f);
+        }
+        let this = &*self;
+        (&this.reaction, this.wall_jump())
+    }
+
+    /// a += (F_s,n + F_s,t) / rho, F_s,n as applied (balanced beside walls).
+    pub(super) fn add_acceleration(&self, density: &[f64], acceleration: &mut [Vec2]) {
+        let tangential = self.marangoni.as_ref().map(|state| &state.force[..]);
+        acceleration
+            .par_iter_mut()
+            .enumerate()
+            .zip(self.force.par_iter().zip(density.par_iter()))
+            .for_each(|((i, a), (f, rho))| {
+                let t = tangential.map_or(Vec2::zeros(), |t| t[i]);
+                *a += (f + t) / *rho;
+            });
+    }
+
+    /// Copy the interface quantities into the output fields.
+    pub(super) fn fill_outputs(&self, n: usize, fields: &mut Fields) {
+        if let Some(normal) = fields.normal.as_mut() {
+            normal[..n].copy_from_slice(&self.normals);
+        }
+        if self.normal_force {
+            if let Some(curvature) = fields.curvature.as_mut() {
+                curvature[..n].copy_from_slice(&self.interface.curvature);
+            }
+            if let Some(force) = fields.surface_force.as_mut() {
+                force[..n].copy_from_slice(&self.force);
+            }
+        }
+        if let Some(triple_line) = &self.triple_line {
+            if let Some(raw) = fields.raw_normal.as_mut() {
+                raw[..n].copy_from_slice(&self.interface.normal);
+            }
+            if let Some(wall) = fields.wall_normal.as_mut() {
+                wall[..n].copy_from_slice(&triple_line.wall_normal);
+            }
+        }
+        if let (Some(state), Some(force)) = (&self.marangoni, fields.marangoni_force.as_mut()) {
+            force[..n].copy_from_slice(&state.force);
+        }
+    }
+
+    /// `marangoni_traction` (vector) and `marangoni_traction_magnitude`, with Marangoni.
+    pub(super) fn diagnostics(&self, points: &MaterialPoints) -> Vec<(String, Value)> {
+        let Some(state) = &self.marangoni else {
+            return Vec::new();
+        };
+        let n = points.n_fluid;
+        let t = marangoni::traction(&state.force, &self.interface.delta, &points.volume[..n]);
+        vec![
+            ("marangoni_traction".into(), json!([t.x, t.y])),
+            ("marangoni_traction_magnitude".into(), json!(t.norm())),
+        ]
+    }
+
+    /// U_r and t_r of a migrating drop (with Marangoni, flow and one drop).
+    pub(super) fn migration(&self) -> Option<&MigrationScale> {
+        self.marangoni.as_ref()?.migration.as_ref()
+    }
+
+    /// The interface band (non-zero colour gradient) of the last detection.
+    pub(super) fn band(&self) -> &[f64] {
+        &self.interface.delta
+    }
+}

@@ -1,0 +1,8 @@
+//! One module per command of the `pddo` binary besides `run` (which `main.rs` drives through
+//! `pddo::solver::run`).
+
+pub mod bench;
+pub mod check;
+pub mod crosscheck;
+pub mod plot;
+pub mod study;

@@ -1,0 +1,2 @@
+mod contact_angle;
+mod equilibrium;

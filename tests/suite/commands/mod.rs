@@ -1,0 +1,4 @@
+mod bench;
+mod cli;
+mod crosscheck;
+mod study;

@@ -1,0 +1,7 @@
+mod mls;
+mod neighbours;
+mod operators;
+mod periodic;
+mod points;
+mod shifting;
+mod walls;
