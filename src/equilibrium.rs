@@ -1,6 +1,5 @@
 //! The equilibrium of a series that oscillates about it while it decays: a drop's contact
-//! angle, cap height or pressure jump (spec §6.3 warns that its drops slosh and 1 s may not
-//! settle them), as `pddo study` and the cross-checks take it.
+//! angle, cap height or pressure jump, as `pddo study` and the cross-checks take it.
 //!
 //! Damped-sinusoid fit (the linear response of an underdamped drop) over the samples with
 //! t >= t_end / 4:
@@ -8,24 +7,19 @@
 //!   y(t) = m + exp(-lambda (t - t_0)) (a cos(omega (t - t_0)) + b sin(omega (t - t_0))),
 //!
 //! omega = 2 pi / T, t_0 the first sample; linear in (m, a, b) for fixed (T, lambda): least
-//! squares (nalgebra) over a grid of T in [4 sample intervals, 3 L] (L the window's length: the
-//! sessile cross-check's 0.5 s runs hold 0.83 periods after t_end / 4) and lambda in [0, 4 / L], then over a finer grid
-//! around the best node. The aperiodic mode (an overdamped drop settling, T -> infinity),
-//! m + exp(-lambda (t - t_0)) (a + b (t - t_0)) with lambda up to one per sample interval, is
-//! taken instead where it fits better. The equilibrium is m: it
-//! does not depend on the phase at which the run ends, nor need the window hold whole periods.
-//! On the §6.3 drops of stop 21 (dx = 1e-3, 1 s, samples every 0.02 s) the fit leaves an RMS
-//! residual of 0.12° (90°, T 0.54 s) and 0.39° (60°, T 0.66 s).
+//! squares (nalgebra) over a grid of T in [4 sample intervals, 3 L] (L the window's length) and
+//! lambda in [0, 4 / L], then over a finer grid around the best node. The aperiodic mode (an
+//! overdamped drop), m + exp(-lambda (t - t_0)) (a + b (t - t_0)) with lambda up to one per
+//! sample interval, is taken instead where it fits better. The equilibrium is m: it does not
+//! depend on the phase at which the run ends, nor need the window hold whole periods.
 //!
-//! The fit is kept when m lies within the range of the fitted samples and the model describes
-//! the series: an RMS residual of at most a tenth of the amplitude at the window's start (0.007
-//! to 0.03 on the §6.3 drops of pddo).
-//! Otherwise (a monotone drift, or a series the model does not describe, where the fit
-//! extrapolates: interFoam's 90° drop at 50 cells over 0.125–0.5 s, 76–104°, fitted with
-//! m = 102.1°, an amplitude of 25° and an RMS residual of 3.4°) the value is the mean over whole periods: m' is the mean
-//! of the samples with t >= t_end / 2 and the window runs from the first to the last crossing
-//! of m' in the direction of the last one; with no such pair of crossings, the mean over the
-//! last quarter (t >= 3 t_end / 4). Non-finite samples (a failed measurement) are skipped.
+//! The fit is kept when m lies within the range of the fitted samples and the RMS residual is at
+//! most a tenth of the amplitude at the window's start. Otherwise (a monotone drift, or a series
+//! the model does not describe) the value is the mean over whole periods: m' is the mean of the
+//! samples with t >= t_end / 2 and the window runs from the first to the last crossing of m' in
+//! the direction of the last one; with no such pair of crossings, the mean over the last quarter
+//! (t >= 3 t_end / 4). Non-finite samples (a failed measurement) are skipped. Measured residuals
+//! and the cases behind the rule: `docs/method/equilibrium.md`.
 
 use nalgebra::{Matrix3, Vector3};
 

@@ -8,22 +8,12 @@
 //! clusters them). The shift is capped at 0.2 dx (spec's optional safety cap), and it never
 //! takes a point closer to a wall than the first lattice layer, d0 = dx / 2 (nor closer than it
 //! already is when it is inside that half cell): its wall-normal part is raised to
-//! min(0, d0 - d_i). There the wall-gap pressure of `effects::flow` (the equation of state of the
-//! half cell, rho0 c0^2 (d0 / d_i - 1)) pushes back, so a shift that holds a point inside the
-//! gap builds a velocity the point does not follow: measured on spec §6.3 at dx = 1e-3 (60°,
-//! sound speeds 2x), the liquid's bottom-row foot point carried v_y = +2 to +11 mm/s while the
-//! shift kept it at y = 0.49–0.50 mm, and the continuity equation turned that into an 80 Pa
-//! pressure split between the first two rows, 25x the cap's Laplace pressure.
+//! min(0, d0 - d_i), since the wall-gap pressure of `effects::flow` pushes back there.
 //!
 //! `numerics.shifting_speed = "family"` scales each point's shift by its own flow instead,
-//! alpha_i = dt max(|v_i|, max_{j fluid in H_i} |v_j|). With the global |v|max a point where
-//! the fluid is nearly at rest is still shifted as far as the fastest point of the box, so the
-//! shift holds it near its lattice-like place while its velocity says it moves: measured on
-//! spec §6.3 (`cases/wetting_90.toml`, dx = 2e-3, shifting 0.1, Navier-slip bottom), the
-//! contact line then does not move (base width 22.2–22.6 mm at 30°, 45° and 60° against
-//! 55.7, 37.1 mm of the caps; the measured angle 101° for all three), and at dx = 1e-3 the
-//! corner gas point kept 4–19 mm/s for 0.1 s without moving until it failed. With the
-//! family's speed the 60° drop spreads (base 32.4 mm, angle 72° at 0.5 s).
+//! alpha_i = dt max(|v_i|, max_{j fluid in H_i} |v_j|), so that a point where the fluid is
+//! nearly at rest is not shifted as far as the fastest point of the box. Why both matter at a
+//! contact line, with measurements: `docs/method/flow.md`, `docs/method/wetting.md`.
 
 use crate::neighbours::NeighbourList;
 use crate::points::MaterialPoints;

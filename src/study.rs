@@ -2,13 +2,10 @@
 //! accuracy costs in time. Runs the scene over the grid of parameter values (the cartesian
 //! product of every `--param`, one run after the other on the study's `--threads`, each as its
 //! own `pddo run` process so that its peak memory is its own), and for each run records the
-//! metric, its reference, the error, the wall time, the point count and the peak memory (the run's
-//! `peak_memory_bytes`, Linux VmHWM). Writes `study.csv` and `study.json`, then the plots
-//! (error vs spacing with the fitted order, error vs wall time with the Pareto front, memory vs
-//! points) by `python -m pddo.study` (matplotlib).
-//!
-//! Metrics (from each run's `summary.json`; the natural one of a scene is the first that
-//! applies, in this order):
+//! metric, its reference, the error, the wall time, the point count and the peak memory (the
+//! run's `peak_memory_bytes`, Linux VmHWM). Writes `study.csv` and `study.json`, then the plots
+//! by `python -m pddo.study` (matplotlib). Metrics (from each run's `summary.json`; a scene's
+//! natural one is the first that applies, in this order):
 //!
 //! | metric | value | analytic reference | error |
 //! |---|---|---|---|
@@ -19,14 +16,11 @@
 //! | `radius` (a drop) | final `fluids.NAME.radius` | the initial radius (area conserved) | relative |
 //!
 //! NAME is the wetting fluid, or the second fluid. `--reference finest` takes the value of the
-//! finest run (smallest `domain.spacing`) as the reference of every run instead; the migration
-//! plateau has only this one. The order is the least-squares slope of log(error) against
-//! log(spacing) over the runs with a positive error.
-//!
-//! Each run's `status` is `ok`, `failed` (the run stopped early; its metric is kept when it has
-//! one) or `no_metric` (the run finished but its summary has no value of the metric, e.g. a drop
-//! that left the wall has no contact angle; `note` says why). Only `ok` runs enter the reference,
-//! the order and the plots.
+//! finest run (smallest `domain.spacing`) as the reference of every run; the migration plateau
+//! has only this one. The order is the least-squares slope of log(error) against log(spacing)
+//! over the runs with a positive error. Each run's `status` is `ok`, `failed` (stopped early; a
+//! metric it has is kept) or `no_metric` (finished without a value of the metric; `note` says
+//! why); only `ok` runs enter the reference, the order and the plots. Usage: `docs/cli.md`.
 
 use crate::scene::{Scene, SceneError};
 use serde_json::{json, Value};

@@ -1,91 +1,27 @@
 //! Weakly compressible two-phase flow (spec §3.1–3.4, §4.1–4.3, §5.3–5.5, §5.10).
 //!
 //! Continuity (Eq. 95):   drho_i/dt = -rho_i sum_j (v_j - v_i) . g1(xi_ij) V_j
-//! Equation of state (Eq. 96, alpha = 1):   p_i = c0_i^2 (rho_i - rho0_i) + p0, with one background
-//! pressure p0 = 0.01 B for all fluids (Eq. 97 [R]) and the common scale B = rho0 c0^2 (Eq. 38).
+//! Equation of state (Eq. 96, alpha = 1):   p_i = c0_i^2 (rho_i - rho0_i) + p0, p0 = eta B for all
+//! fluids (Eq. 97 [R]), B = rho0 c0^2 the common scale (Eq. 38).
 //! Momentum (§5.5, force-balanced form):
 //!   a_i = -(1/rho_i) sum_j w_ij (p_j - p_i) g1 V_j + (1/rho_i) sum_j mu_ij (v_j - v_i) (g2^20 + g2^02) V_j
 //!         + F_s,i / rho_i + b,
-//! with mu_ij = 2 mu_i mu_j / (mu_i + mu_j) (mu_i for fictitious j) and the pressure-sum weight
-//! w_ij = 1 (own), 2 rho_i / (rho_i + rho_j) (arithmetic) or rho_i / rho_ij (harmonic rho_ij,
-//! the literal reading that cannot balance a Laplace jump, §5.5.1).
-//! Wall bonds (j fictitious, lying behind the wall with inward normal n; d the distance to the
-//! wall surface, d_j < 0 behind it):
-//! * pressure, one ghost value per bond from the point's own field, the wall's Neumann
-//!   condition dp/dn = (rho b + f) . n (walls at rest: the normal momentum balance at the wall,
-//!   with f the interface force per unit volume of the point, its normal part in the form of
-//!   Eq. 79 (`surface_tension.rs`: beside walls); Adami, Hu & Adams 2012 for the
-//!   body-force term, the per-bond form of Morris, Fox & Zhu 1997) and a wall-gap pressure:
+//! mu_ij = 2 mu_i mu_j / (mu_i + mu_j), w_ij = 1 (own), 2 rho_i / (rho_i + rho_j) (arithmetic) or
+//! rho_i / rho_ij (harmonic rho_ij, §5.5.1).
+//! Wall bonds (j fictitious, inward wall normal n, d_i the point's distance to the wall, d0 = dx/2):
 //!   p_ij - p_i = [(I - n n) G_i + ((rho_i b + f_i) . n) n] . xi_ij +
 //!   rho_i c0_i^2 max(0, d0 / max(d_i, d0 / 10) - 1),  rho_j = rho_i,
-//!   G_i the weighted least-squares gradient of p over i's fluid members of its own phase; with
-//!   coloured fictitious points (`wetting.rs`, `wall_colour = "contact-angle"`) a bond to one of
-//!   another colour k adds w_ik gamma_i kappa_i, the jump of the surface force at i. It is
-//!   exact for every pressure linear within the phase with that normal gradient (hydrostatic
-//!   columns, tangential gradients along walls); without wall colours a wall bond carries no
-//!   jump across an interface (the surface force balances the Laplace jump only over the
-//!   cross-phase pairs of the colour gradient, §5.5.1, and fictitious points carry no colour,
-//!   so none of them is such a pair); and since the
-//!   ghost takes p_i itself, a compressed point next to a wall (p_i above its neighbours) is
-//!   pushed away from it by its fluid neighbours. The fictitious values of `wall_bc::FlowWalls`
-//!   (a fit at the fixed mirror images, spec Eq. 116) lie below a compressed point that has come
-//!   closer to the wall than its lattice layer, so they pulled it further in: measured on spec
-//!   §6.3 (`cases/wetting_90.toml`, dx = 2e-3), a gas point at 0.44 mm from the wall with 14.8 Pa
-//!   read -236 to 47 Pa behind it and was accelerated into the wall at 3300 m/s^2.
-//!   The wall-gap term is the equation of state applied to the half cell between the point and
-//!   the wall: d_i its distance to the wall surface, d0 = dx / 2 that of the first lattice layer,
-//!   so a point at or beyond its layer feels nothing (every lattice state, hydrostatic columns
-//!   included, is unchanged) and a point squeezed towards the wall reads the pressure of a
-//!   cell compressed by d0 / d_i. The difference form (p_j - p_i) alone has no such term: a
-//!   constant pressure gives zero force however close the wall is, and the compression the
-//!   continuity equation builds from the ghost velocities is lost when the point slides along
-//!   the wall. Measured (`tests/stability/scenes/sessile_marangoni.toml`): without it the drop
-//!   point at the contact line sinks through the bottom wall at t = 0.018 s (the Marangoni and
-//!   normal forces at the foot, 0.02 m/s into the wall); with it no point leaves the box.
-//!
-//! Density diffusion within each phase (`numerics.density_diffusion` = delta, default 0;
-//! delta-SPH, Antuono et al. 2010 with the gradient correction that keeps a linear density, and
-//! per phase as Hammani et al. 2020 for multiphase flows):
+//! one ghost value per bond from the point's own pressure (G_i its same-phase least-squares
+//! gradient, f_i its interface force) with the wall's Neumann condition, plus the wall-gap
+//! pressure of the half cell; a bond to a coloured fictitious point of another colour k adds
+//! w_ik gamma_i kappa_i (`WallJump`). Density diffusion within each phase (delta-SPH, Antuono et
+//! al. 2010; per phase as Hammani et al. 2020), delta = `numerics.density_diffusion`:
 //!   drho_i/dt += delta c0_i (delta_h / 2) sum_{j same phase}
-//!                 2 [rho_j - rho_i - (G_i + G_j) . xi_ij / 2] (xi_ij . g1_ij) V_j / |xi_ij|^2,
-//! G the same-phase density gradients (the PDDO gradient on a family of one phase, exact for a
-//! linear density; a weighted least-squares fit over the same-phase fluid members elsewhere),
-//! delta_h the horizon (2 (xi . g1) / |xi|^2 is the PDDO form of the Brookshaw Laplacian); with
-//! the trapezoidal correction it vanishes on quadratic densities too, so in the bulk it acts as
-//! a fourth-order filter. It costs 6-7 ms of a 36 ms step of the square droplet at dx = 0.00625
-//! on 2 threads (10 ms with the least-squares fit everywhere). It damps the point-to-point
-//! pressure noise (spec §6.3: +-10 Pa between neighbours near the contact line) and leaves every
-//! density linear within a phase, hydrostatic profiles included, unchanged; it never mixes the
-//! phases, so the Laplace jump is kept.
-//!
-//! Why it is off by default: inside the interface band the density carries the pressure profile
-//! that balances the surface force, which is not linear, and diffusing it drives a steady flow
-//! whose speed ~ delta Delta p / (rho c0) does not fall with resolution. Measured on
-//! `cases/static_drop.toml` (R/dx 16): max speed at t = 1 s 0.92e-3 m/s without the diffusion,
-//! 2.0e-3 with delta = 0.1 (flat from 0.6 s on), and Ca at one capillary time 4.96e-3 at R/dx 8
-//! and 5.18e-3 at 16 (rising). Correcting the residual by the balance gradient (rho b + f) / c0^2
-//! did not change it (2.3e-3 at 1 s); leaving the band out of the diffusion does (0.97e-3), but
-//! then the density ratio 1000 drop of `tests/stability` fails at t = 23.7 s, as without the
-//! diffusion. So the scenes that need it say so: the §6.1 square droplet (its density deviation
-//! 1.17 % -> 0.62 %), the density ratio 1000 drop, the §6.3 wetting scenes.
-//! Measured on spec §6.3 at dx = 2e-3 (issue 4, `cases/wetting_90.toml` with delta = 0.1): the
-//! fitted fictitious pressures let a gas point through the bottom wall at t = 0.049 s; the ghost
-//! pressure alone fails at 0.055 s, the diffusion alone at 0.067 s (the liquid foot is compressed
-//! by 13 % and lifts off the wall, and the gas runs in under it); both together ran the whole
-//! second, with gas points dipping up to 0.74 mm behind the wall surface near the feet; with the
-//! wall-gap term as well every point stays in the box, but the run stops with a 50 % density
-//! deviation (at t = 0.33 s with a liquid film at the foot; on the current code at 0.20 s, the
-//! gas point next to each foot drawn in under the liquid along the wall).
-//!
-//! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense |v|max^2 / eta), eta =
-//! `numerics.density_variation` (default 0.01, the spec's; |v|max^2 / eta is Morris's c0 >= 10
-//! |v|max at 0.01), where
-//! Delta p is the largest of gamma / R (2D Young–Laplace of the largest drop, R its area-equivalent
-//! radius) and rho_dense |g| Ly; each fluid without `sound_speed` gets c0 = sqrt(B / rho0). When
-//! some fluids give `sound_speed`, B is the largest rho0 c0^2 among them. The background pressure
-//! is p0 = eta B (Eq. 97): with estimated speeds that is Delta p whatever eta.
-//! Time-step limits: acoustic cfl dx / (c_max + |v|max) (Eq. 123), viscous 0.125 dx^2 / nu_max
-//! (Eq. 124).
+//!                 2 [rho_j - rho_i - (G_i + G_j) . xi_ij / 2] (xi_ij . g1_ij) V_j / |xi_ij|^2.
+//! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense |v|max^2 / eta), Delta p the
+//! largest of gamma / R and rho_dense |g| Ly, c0 = sqrt(B / rho0) for fluids without
+//! `sound_speed`. Time-step limits: acoustic cfl dx / (c_max + |v|max) (Eq. 123), viscous
+//! 0.125 dx^2 / nu_max (Eq. 124). Derivations and measurements: `docs/method/flow.md`.
 
 use super::wetting::NO_COLOUR;
 use super::{DtLimit, Term};

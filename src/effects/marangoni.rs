@@ -7,32 +7,17 @@
 //!   F_t,i    = dgamma/dT [grad T_i - (n*_i . grad T_i) n*_i] delta_i         (Eq. 83)
 //!
 //! over the whole family of i, fictitious members included (they carry the wall temperatures of
-//! Eqs. 117/118). n* is the interface normal the normal force uses (smoothed, and at a wetting
-//! wall the triple-line corrected one of Eq. 70) and delta the surface delta of Eq. 64 with the
-//! scene's colour difference (61 or 62). F_t is invariant under n* -> -n*, so the per-phase
-//! orientation of the normals does not matter (spec §3.3). With dgamma/dT < 0 it pulls the
-//! interface towards the cold side, and a drop migrates towards the hot side (spec §7 item 7).
+//! Eqs. 117/118). n* is the normal the normal force uses (at a wetting wall the corrected one of
+//! Eq. 70) and delta the surface delta of Eq. 64 with the scene's colour difference. F_t is
+//! invariant under n* -> -n*; with dgamma/dT < 0 a drop migrates towards the hot side.
 //!
-//! Diagnostic: the interface-averaged tangential traction
+//! Diagnostics: the interface-averaged traction t_M = sum_i F_t,i V_i / sum_i delta_i V_i
+//! (N/m^2), dgamma/dT (grad T)_t on a flat interface whatever dx (spec §6.4); for one drop with
+//! flow, U_r = |dgamma/dT| G R / mu_outer, t_r = R / U_r (spec §6.5, Ma & Bothe 2011), U_star =
+//! (u_drop . e_G) / U_r and t_star = t / t_r, G the [`imposed_gradient`].
 //!
-//!   t_M = sum_i F_t,i V_i / sum_i delta_i V_i   (N/m^2),
-//!
-//! which is dgamma/dT (grad T)_t for a flat interface in a uniform gradient, independent of dx:
-//! on a lattice the band weights give sum_i delta_i dx = 1 across the interface (spec §6.4).
-//!
-//! Migration scales (spec §6.5, Ma & Bothe 2011), for a scene with flow and one drop (two
-//! fluids, the second given by one region): U_r = |dgamma/dT| G R / mu_outer and t_r = R / U_r,
-//! with G = |imposed gradient| (the Dirichlet wall pair, see [`imposed_gradient`]), R the
-//! area-equivalent radius of the drop's initial points and mu_outer the first fluid's viscosity.
-//! The diagnostics are U_star = (u_drop . e_G) / U_r, u_drop the drop's mass-weighted mean
-//! velocity and e_G the direction of the imposed gradient (so U_star > 0 is towards the hot
-//! side), and t_star = t / t_r.
-//!
-//! Time-step limit: the force-based bound dt <= 0.25 sqrt(dx / a_M) (Monaghan 1992, as Eq. 127)
-//! with the largest Marangoni acceleration a_M = |dgamma/dT| G dc_max / (rho_min dx): delta is
-//! at most dc_max / dx (dc_max = 1 for Eq. 61, 2 for Eq. 62) and G is the largest temperature
-//! gradient the scene imposes (see [`imposed_gradient`]). It is far from binding in the
-//! spec's cases; it guards scenes with a strong gradient and a light fluid.
+//! Time-step limit: dt <= 0.25 sqrt(dx / a_M) (Monaghan 1992, as Eq. 127), a_M = |dgamma/dT| G
+//! dc_max / (rho_min dx) the largest Marangoni acceleration. Details: `docs/method/marangoni.md`.
 
 use super::{DtLimit, Term};
 use crate::neighbours::NeighbourList;

@@ -1,102 +1,26 @@
 //! Non-local continuum-surface-force (CSF) surface tension (spec §3.3, §4.4, §4.6, §5.6;
 //! Brackbill, Kothe & Zemach 1992; Morris 2000; Adami, Hu & Adams 2010).
 //!
-//! Colour gradient (Eqs. 60–62), over the family members j of fluid point i that are fluid
-//! points of a *different* phase (spec §4.4 box: "different", not "same"):
+//! Colour gradient (Eqs. 60–62) over the members j of fluid point i of a *different* phase
+//! (dc_ij = 0 for same-phase and fictitious members), delta_i = |grad c_i| (Eq. 64):
 //!
-//!   grad c_i = sum_j dc_ij g1(xi_ij) V_j,   dc_ij = 1 (Eq. 61) or 2 rho_i / (rho_i + rho_j) (Eq. 62),
+//!   grad c_i = sum_j dc_ij g1(xi_ij) V_j,   dc_ij = 1 (Eq. 61) or 2 rho_i / (rho_i + rho_j) (Eq. 62).
 //!
-//! and dc_ij = 0 for same-phase and fictitious members. The surface delta is
-//! delta_i = |grad c_i| (Eq. 64); the unit normal n_i = G_i / |G_i| (Eq. 63) always uses the plain
-//! gradient G_i of Eq. 61 (spec [R] note: recommended for the light phase), so that it points
-//! from the point's own phase towards the other one (spec §0.2) and is zero where G_i = 0.
-//!
-//! Smoothed normals (`normals = "smoothed"`, the default): on the initial lattice a circle is a
-//! staircase, and Eq. 63 gives normals off the radial direction by 5° RMS at R/dx = 16, whose
-//! divergence flips the sign of kappa at a third of the band's points. As in CSF proper
-//! (Brackbill 1992 takes the normal of a smoothed colour field) the normal is taken from the
-//! kernel average of the family's plain colour gradients, each turned towards i's other phase:
-//!
-//!   n_i = S_i / |S_i|,   S_i = w(0) V_i G_i + sum_{j fluid} s_ij w_ij V_j G_j,   s_ij = +-1,
-//!
-//! which halves that error (test `smoothed_normals_halve_the_staircase_error`) and keeps a flat
-//! interface exact. `normals = "raw"` is Eq. 63 as printed.
-//!
-//! Reliable normals (Eq. 73, Morris 2000): N_i = 1 if |G_i| > eps, eps = 0.01 / dx, on the plain
-//! gradient G_i the normal comes from; fictitious points have N = 0. On a lattice this drops the
-//! outermost band layer of each side (|G| dx = 0.362, 0.130, 0.0076), as Morris intended. With
-//! the weighted colour (62) at 1000 : 1.2 the weighted delta of every light layer is below eps,
-//! so deciding N on it would leave the heavy side's curvature a one-sided divergence (the Laplace
-//! jump of a water drop in air 5 % higher at R/dx = 16). Curvature (Eqs. 74–78):
-//!
-//!   kappa_i = -(1 / C_i) sum_j min(N_i, N_j) (phi_ij n*_j - n*_i) . g1(xi_ij) V_j,
-//!   C_i = sum_j min(N_i, N_j) w_ij V_j / sum_j w_ij V_j,   w_ij = exp(-4 |xi_ij|^2 / delta^2),
-//!
-//! phi_ij = -1 if j is in the other phase and +1 in the same (Eq. 78), kappa_i = 0 if N_i = 0 or
-//! C_i = 0. The denominator of C_i runs over the whole family, fictitious members included: C_i
-//! is the fraction of the kernel mass carried by reliable normals, as in Morris's
-//! kernel-truncation correction, and a point next to a wall is not rescaled for the wall.
-//! With the normal convention of §0.2 a circular drop has kappa < 0 inside and > 0 outside.
-//!
-//! That scalar C (`curvature = "kernel-fraction"`) is not the default. The members it drops sit
-//! off the interface along the normal, so the partial sum loses the moments of the family
-//! anisotropically and dividing by one kernel-mass fraction biases kappa, and the bias does not
-//! fall with resolution: with the exact radial normals of a lattice circle the delta-weighted
-//! mean of kappa R is 1.038, 1.027, 1.024 at R/dx = 8, 16, 32 (test
-//! `reliable_family_divergence_removes_the_curvature_bias`); it is the excess of the Laplace jump
-//! measured with it (+4.6 % at R/dx = 16).
-//! The default (`"reliable-family"`) takes the divergence with the PDDO functions of the family
-//! restricted to the reliable members instead. For N = 1 those are g~ = B^-1 g1 with the moment
-//! matrix B = sum_j min(N_i, N_j) g1(xi_ij) V_j xi_ij^T of the kept members (B = I over a full
-//! family), so that
+//! The normal comes from the plain gradient G_i of Eq. 61 (Eq. 63), by default smoothed as the
+//! kernel average of the family's G_j turned towards i's other phase (`normals = "smoothed"`);
+//! reliable normals (Eq. 73): N_i = 1 if |G_i| > 0.01 / dx. Curvature (Eqs. 74–78) of the
+//! corrected normals n* (`wetting.rs`), phi_ij = -1 across the interface and +1 within a phase:
 //!
 //!   kappa_i = -tr(G_i B_i^-T),   G_i = sum_j min(N_i, N_j) (phi_ij n*_j - n*_i) (g1(xi_ij) V_j)^T,
 //!
-//! exact for linear normal fields on any kept subset; the same circles give 1.017, 1.004, 1.001
-//! (second order). Where B is near singular (det B <= 1e-3: the kept bonds lie close to one
-//! line) C is used.
-//!
-//! Normal force per unit volume (Eqs. 24, 79): F_i = gamma_i kappa_i n*_i delta_i, towards the
-//! centre of a drop on both sides of its interface; zero where delta_i = 0 or N_i = 0 (§5.6).
-//! The normals n* are the computed ones or, at a wall, the triple-line corrected ones (Eq. 70).
-//!
-//! Beside a wall (a family holding fictitious points) the force takes the direction of the
-//! colour gradient instead, F_i = gamma_i kappa_i grad c_i (Brackbill's sigma kappa grad c).
-//! The fictitious members carry no colour, so there grad c is one-sided: where an interface
-//! meets a wall at 90° the first layer's gradient turns about 20° away from the wall (§6.3 at
-//! dx = 2e-3), while n* is the prescribed normal. The pressure sum of the flow
-//! (`effects/flow.rs`) runs over the same cross-phase members with w_ij = dc_ij, so its
-//! Laplace jump pushes along grad c, and only a force along grad c balances it: with n*
-//! delta_i the residual at the wall rows of a 90° interface is 30 % of the force (test
-//! `a_laplace_jump_meeting_a_wall_is_balanced_by_the_surface_force`), and it lifts the
-//! liquid's foot off the wall. The contact angle acts through kappa, the divergence of n*.
-//! Eq. 79 itself stays the force the wall's normal pressure condition balances (`reaction` of
-//! `add_normal_force`): the wall carries the normal part of the prescribed-angle force, not
-//! that of the one-sided gradient, which the jump already balances.
-//!
-//! Interface curvature (`force_curvature = "interface"`, the default with the weighted colour):
-//! kappa** at a band point is the curvature of the level set through it, 1 / (R -+ d) for a
-//! circle of radius R at distance d inside or outside. The static jump is the delta-weighted
-//! mean of the band's curvature, so it is 1 / R only if the band is centred on the interface.
-//! The plain colour's band is, to second order; the weighted colour (62) puts the whole delta on the heavy side, whose delta-weighted
-//! centre is 0.79 dx inside (layers 0.724, 0.260, 0.015 at 0.5, 1.5, 2.5 dx), and the jump of a
-//! water drop in air is then R / (R - 0.79 dx) too high, 5 % at R/dx = 16. The force therefore
-//! carries the curvature of the parallel curve through the interface, the 2D relation
-//!
-//!   kappa_Gamma,i = kappa**_i / max(1 - kappa**_i d_i, 1/2),
-//!
-//! d_i the distance along n*_i from the point to the interface, placed halfway between the
-//! farthest member of i's phase and the nearest member of the other within 0.75 local spacings
-//! of the normal line (0.5 dx, 1.5 dx on a lattice; the floor 1/2 holds where the curvature
-//! radius is under 2 d, unresolved). `"point"` is Eq. 79 as printed, and the plain colour's
-//! default: its band is centred, the carrying changes the static kappa R by under 0.003 (test
-//! `interface_curvature_removes_the_offset_of_the_weighted_band`), but where a painted
-//! staircase relaxes through corners of curvature ~1/dx it raises their force (100x the
-//! surface tension at R/dx 8: a density deviation of 3.27 % instead of 2.60 %). The `curvature`
-//! output field is kappa**.
-//!
-//! Capillary time-step limit (Eq. 125, Brackbill 1992): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi
-//! gamma_max)), rho_bar the mean of the fluids' reference densities.
+//! B_i the moment matrix of the reliable members (`curvature = "reliable-family"`; Eq. 77's
+//! kernel-mass fraction C as `"kernel-fraction"` and where det B <= 1e-3). Normal force (Eqs. 24,
+//! 79): F_i = gamma_i kappa_i n*_i delta_i; beside a wall F_i = gamma_i kappa_i grad c_i, the
+//! direction the pressure sum's jump balances. With `force_curvature = "interface"` (the default
+//! with the weighted colour) the force carries the curvature of the parallel curve through the
+//! interface, kappa_Gamma = kappa** / max(1 - kappa** d, 1/2), d the distance to the interface.
+//! Capillary limit (Eq. 125): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi gamma_max)).
+//! Derivations and measurements: `docs/method/surface_tension.md`.
 
 use super::wetting::NO_COLOUR;
 use super::{DtLimit, Term};

@@ -15,15 +15,13 @@
 //! /topology/vertices     N u32, 0..N: the sidecar's one vertex cell per point
 //! ```
 //!
-//! Every dataset has a `units` attribute (SI, `1` when dimensionless). Vectors are N x 2 (x, y)
-//! here and N x 3 with z = 0 in the VTK files; the root attribute `vectors` says so.
-//!
-//! The sidecar is an XDMF 3 temporal collection: per snapshot a Polyvertex grid whose XY
-//! geometry, scalars and vectors point into `NAME.h5`, so that ParaView opens the HDF5 series
-//! (`paraview NAME.xdmf`) with h5py, `pddo.open` and `--restart` reading the same file.
-//!
-//! The file is flushed after each snapshot, so the `.partial` file holds every snapshot written
-//! so far even if the process is killed; [`Hdf5Series::finish`] closes it and renames it.
+//! Every dataset has a `units` attribute (SI, `1` when dimensionless); vectors are N x 2 (x, y)
+//! here and N x 3 with z = 0 in the VTK files. The sidecar is an XDMF 3 temporal collection: per
+//! snapshot a Polyvertex grid whose XY geometry, scalars and vectors point into `NAME.h5`, so
+//! that ParaView opens the HDF5 series (`paraview NAME.xdmf`) with h5py, `pddo.open` and
+//! `--restart` reading the same file. The file is flushed after each snapshot, so the `.partial`
+//! file holds every snapshot written so far even if the process is killed;
+//! [`Hdf5Series::finish`] closes it and renames it.
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -1,78 +1,8 @@
 //! Raw serde mirror of the scene file: exactly the accepted keys, nothing resolved yet.
 //!
 //! Every table denies unknown keys. Optional keys are `Option`s here; their defaults are
-//! filled in by `validate`, which also checks every value. The format:
-//!
-//! ```toml
-//! name = "marangoni_layer"     # output file stem (required; non-empty, no path separators)
-//! description = "..."          # optional
-//! [domain]
-//! size = [5.76e-3, 5.76e-3]    # fluid box [Lx, Ly] in m, lower-left corner at (0, 0) (required)
-//! spacing = 9.0e-5             # initial lattice spacing dx (required)
-//! horizon = 3.0                # delta/dx, default 3
-//! wall_layers = 3              # fictitious layers around the box, default 3
-//! periodic = ["x"]             # periodic directions ("x", "y"), default none; no walls there
-//! [walls.bottom]               # also top, left, right; every table and key optional
-//!                              # (left/right must be absent when periodic in x, bottom/top in y)
-//! velocity = "no-slip"         # "no-slip" (default) | "free-slip" | [u, v] (moving no-slip wall)
-//!                              # | { slip_length = 1e-3 } (Navier slip, m)
-//! temperature = 289.424        # number = Dirichlet (K) | "insulated" (default)
-//! [[fluids]]                   # at least one; the first fills the box
-//! name = "left"
-//! density = 250.0              # required
-//! viscosity = 0.012            # required when [effects.flow] is on
-//! sound_speed = 1.666          # optional
-//! conductivity = 1.2e-6        # required when [effects.heat] is on
-//! heat_capacity = 0.5e-4       # required when [effects.heat] is on
-//! [[regions]]                  # each repaints the points inside it, in order
-//! fluid = "right"
-//! rectangle = { min = [2.88e-3, 0.0], max = [5.76e-3, 5.76e-3] }
-//! # or circle = { center = [x, y], radius = r }
-//! [initial]
-//! velocity = [0.0, 0.0]        # default [0, 0]
-//! temperature = 290.0          # or { value = 290.0, at = [x, y], gradient = [gx, gy] }
-//! perturbation = { amplitude = 0.2, seed = 1 }  # optional: random displacement of every
-//!                              # fluid point, uniform in [-a, a] dx per coordinate, 0 < a < 0.5
-//! [effects.heat]               # present = on; no keys
-//! [effects.flow]               # no keys
-//! [effects.gravity]            # acceleration = [0.0, -9.81] (required)
-//! [effects.surface_tension]    # coefficient (required); colour = "plain" (default) |
-//!                              # "density-weighted"; normals = "smoothed" (default) |
-//!                              # "raw"; curvature = "reliable-family" (default) |
-//!                              # "kernel-fraction"; force_curvature = "interface"
-//!                              # | "point" (default "interface" with the density-
-//!                              # weighted colour, else "point"); temperature_coefficient and
-//!                              # reference_temperature (both or neither)
-//! [effects.marangoni]          # no keys
-//! [effects.wetting]            # contact_angle, fluid (required); walls (default all four);
-//!                              # wall_colour = "none" (default) | "contact-angle";
-//!                              # prescribed_normal = "own-height" (default) |
-//!                              # "continued-cap"; on no-slip walls Navier slip of
-//!                              # slip_length (m, default dx) within slip_band (m, default
-//!                              # the horizon; 0 = none) of each contact line
-//! [numerics]
-//! time_step = 1.0e-5           # optional fixed dt
-//! cfl = 0.25                   # default 0.25
-//! shifting = 0.01              # default 0.01
-//! shifting_speed = "global"    # "global" (Eq. 130, default) | "family"
-//! density_diffusion = 0.1      # delta of the same-phase density diffusion, default 0 (off)
-//! density_variation = 0.01     # eta of Eq. 34 for estimated sound speeds, default 0.01
-//! mls_every = 20               # default 20
-//! wall_extrapolation = "linear"  # velocity and pressure: "linear" (default) | "quadratic" | "mirror"
-//! temperature_extrapolation = "quadratic"  # default: wall_extrapolation if written, else
-//!                              # "quadratic" on fixed points, "linear" with flow
-//! bond_conductivity = "series"  # "series" (default on fixed points) | "harmonic" (with flow)
-//! heat_scheme = "implicit"     # fixed points: "implicit" (default) | "explicit"
-//! second_order_gradient = false  # default false
-//! pressure_sum = "own"         # "own" | "arithmetic" | "harmonic"; default "own", or
-//!                              # "arithmetic" with the density-weighted colour
-//! pddo_weight = "tapered"      # "gaussian" | "tapered"; default "tapered" with flow
-//! [run]
-//! end_time = 0.1               # required
-//! output_interval = 0.01       # default: end_time, or 1.0 when end_time = 0
-//! outputs = ["vtk", "hdf5"]    # default both; may be empty
-//! vtk_encoding = "zlib"        # "zlib" (default) | "base64" (uncompressed)
-//! ```
+//! filled in by `validate`, which also checks every value. The format, key by key with its
+//! default: `docs/scenes.md`.
 
 use serde::Deserialize;
 
