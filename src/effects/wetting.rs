@@ -1,124 +1,28 @@
 //! Wetting: the contact angle prescribed at the triple line (spec §4.5, Eqs. 65–71; Breinlinger
 //! et al. 2013; Meier, Fuchs, Hart & Wall 2021 and their 4C code for the two-phase handling).
 //!
-//! Solid–fluid colour gradient and wall normal (Eqs. 66–67), with c_sf = 1 in the fluid (any
-//! fluid) and 0 in the solid (the fictitious points), in the difference form of Eq. 67:
+//! Wall normal (Eqs. 66–67 in the difference form, c_sf = 1 in any fluid, 0 in the solid):
 //!
 //!   grad c_sf,i = -sum_{j fictitious} g1(xi_ij) V_j,   n_sf,i = grad c_sf,i / |grad c_sf,i|,
 //!
-//! which points from the solid into the fluid and vanishes in the bulk. Eq. 68 as printed sets
-//! c_sf(x_j) - c_sf(x_i) = 1 for two fluid points, giving sum_{j fluid} g1 V_j: the same on a
-//! lattice, where the complete family has sum_j g1 V_j = 0, but on moved points that sum is
-//! not zero, and for the third fluid layer, whose fictitious members sit near the horizon, it
-//! outweighs the wall's part: measured on spec §6.3 at dx = 1e-3 (t = 0.2 s), wall normals
-//! 60–160° off the bottom wall's at y = 2.1–2.4 mm, corrected normals turned by 80°, surface
-//! forces of 1.8e4 N/m^3 and the 90° drop lifted off the wall. Only fluid points whose
-//! family holds fictitious points of a wall the scene lists, and whose |grad c_sf| exceeds
-//! Morris's 0.01 / dx (Eq. 73's threshold), get a wall normal: with the tapered weight the
-//! fictitious members of the third layer sit at the horizon with zero weight, so their
-//! grad c_sf is round-off with a random direction (it gave n* 80° off on §6.2 before the cut).
+//! for fluid points whose family holds fictitious points of a listed wall and whose |grad c_sf|
+//! exceeds 0.01 / dx. Wall distance d_w,i = min_j (-xi_ij . n_sf,i) - dx over those members;
+//! transition f_w = clamp(1 - d_w / d_max, 0, 1), d_max = 2 dx (Eq. 71). With s = +1 in the
+//! wetting fluid and -1 elsewhere, n_t the normal s n_i projected on the wall plane (Eqs. 65–70):
 //!
-//! Wall distance (spec [R], Meier/4C): d_w,i = min_{j fictitious, listed wall} (-xi_ij . n_sf,i) -
-//! dx, the projected distance to the nearest fictitious point minus one spacing; on the lattice
-//! the first three fluid layers get d_w = 0, dx, 2 dx. Transition (Eq. 71, linear form):
-//! f_w = 1 - d_w / d_max clamped to [0, 1], d_max = 2 dx.
+//!   n_cor,i = s (n_sf cos theta_h + n_t sin theta_h),
+//!   n*_i = (f_w n_cor,i + (1 - f_w) n_i) / |f_w n_cor,i + (1 - f_w) n_i|,
 //!
-//! Prescribed normal (Eqs. 65, 69), with s = +1 for points of the wetting fluid (the phase the
-//! angle theta is measured in) and -1 for the others: the liquid-oriented normal n_l = s n_i is
-//! projected on the wall plane, n_t = (n_l - (n_l . n_sf) n_sf) / |...| (n_l is kept when the
-//! projection is shorter than 1e-12), and
-//!
-//!   n_cor,i = s (n_sf cos theta + n_t sin theta),
-//!   n*_i = (f_w n_cor,i + (1 - f_w) n_i) / |f_w n_cor,i + (1 - f_w) n_i|        (Eq. 70).
-//!
-//! Height correction (not in the paper): the points n_cor is given to sit above the wall, the
-//! first layer half a spacing, while theta is the angle at the wall plane. A circular cap of
-//! curvature kappa (positive when convex seen from the wetting fluid) meeting the wall at theta
-//! has, at height h, cos theta_h = cos theta + h kappa. Prescribing theta itself at the first
-//! layer puts the cap's base on that layer: the §6.3 drop at dx = 1e-3 settled at 92.5° (a
-//! damped-sinusoid fit of its angle, stop 21), its circle centred 0.6 mm above the wall, where a
-//! 90° cap meeting the first layer (R = 13.6 mm) is 92.1° at the wall. So theta_h replaces theta
-//! in n_cor, h being the point's height above the wall plane (half a spacing beyond the nearest
-//! fictitious point) and kappa the last evaluation's curvature averaged over the wetting fluid's
-//! band: the delta-weighted mean over its reliable points not beside a wall, per connected piece
-//! of the band (one per drop). The curvature of the points beside the wall is not used: on the
-//! §6.2 caps their family mean is about twice 1/R (the normals turn faster across the
-//! transition than along the cap). With it the corrected first-layer normal at the cap's
-//! crossing is the cap's own within 0.35° on §6.2's caps with a centred band (the plain
-//! colour; the jump's circle below for the weighted one), against 2.9° (90°) and 1.4° (30°)
-//! without (test `the_prescribed_angle_holds_at_the_wall_plane`). The first evaluation, which
-//! has no curvature yet, prescribes theta.
-//!
-//! The band's jump (not in the paper): the force-balanced pressure sum puts the Laplace jump
-//! where the force acts, and with the density-weighted colour (Eq. 62) at a large density
-//! ratio that is the heavy side's half of the band, whose delta-weighted centre lies d_b =
-//! 0.79 dx inside the interface on a lattice. The contact angle then holds on that parallel
-//! curve, not on the interface, and a parallel curve of a cap meets the wall at another angle:
-//! with the cap's centre fixed, cos theta_jump = cos theta R / (R - d_b), so a 150° cap of R/dx
-//! 9.7 whose jump curve meets the wall at 150° meets it itself at 142.7°. Measured on spec
-//! §6.3's 150° drop (dx 1e-3, liquid 0.5 Pa s, gas 10 kg/m^3, 1 s): prescribing 150° gives
-//! 142.5°, prescribing the 160.6° the relation asks for gives 149.3-150.0°; at equal densities,
-//! where the band is centred, 150° gives 148.6°; with the form below the drop settles at 149.7°
-//! (gas 10) and 151.6° (gas 1.2, 144.9° before). So the angle at height h is prescribed on the
-//! circle of the jump, concentric with the cap: with kappa the wetting fluid's band curvature
-//! (above), d_l the delta-weighted mean distance of its band points inside the interface and
-//! d_b that of the whole band (both fluids' points, signed, positive inside the wetting fluid;
-//! `Interface::offset`), per piece of the band, the cap's radius is R = 1 / kappa + d_l and
-//!
-//!   cos theta_h = (h kappa + (1 + kappa d_l) cos theta) / (1 + kappa (d_l - d_b)),
-//!
-//! which is cos theta + h / R for a centred band (d_b = 0, the plain colour) and cos theta
-//! itself for a flat interface; at 90° only the h term changes (h / (R - d_b) for h kappa).
-//! Test `the_weighted_band_takes_the_angle_on_its_jump`. The continued cap below prescribes
-//! the interface's own circle and does not use the offsets.
-//!
-//! The cap continued through the point (`prescribed_normal = "continued-cap"`, not in the
-//! paper; the default `"own-height"` is the form above): the angle at a point's own height
-//! is the cap's normal there only for a point on the interface. Band points sit up to two
-//! spacings off it, and beside a wall at 150° the liquid under the overhang (its interface a
-//! spacing or more below it) and at 30° the gas over the liquid wedge then took normals up to
-//! 23° and 11° off the cap's (stop 22's form, on §6.2's caps at dx = 1.25e-3). So the
-//! contact line is located first: a contact crossing is the midpoint m of a first-layer pair
-//! (height under one spacing) of a wetting point a and a point b of another fluid that are
-//! each other's nearest first-layer member of the other kind along the wall (|xi_ab . n_sf|
-//! under half a spacing), and the cap's liquid-oriented normal there is
-//! n_m = n_sf cos theta_m + t sin theta_m at m's height, t the wall tangent from a to b. A
-//! band point with a crossing in its family (its own or a member's; the nearest) takes the
-//! normal of the circle of curvature kappa through m with normal n_m, continued through the
-//! point itself,
-//!
-//!   n_cor,i = s (n_m + kappa (x_i - m)) / |n_m + kappa (x_i - m)|,
-//!
-//! the radial direction of that circle at x_i (exact for a circular cap, any sign of kappa,
-//! and the tangent line's normal for kappa = 0), with f_w = 1 wherever f_w > 0: it is the
-//! cap's own normal away from the wall too, so there is nothing to blend it out of. The first
-//! two layers of §6.2's caps then follow the cap within 3.2° (150°), 0.6° (30°) and 2.3° (90°)
-//! (test `the_cap_continued_from_the_crossing_holds_beside_the_wall`). A point with no crossing
-//! in reach (an interface near a wall it does not touch) keeps the angle at its own height,
-//! blended by Eq. 71. On the §6.3 rectangles at dx = 1e-3 it moves the 150° equilibrium from
-//! 139.5° to 146.3°, but the drops swing wider (60°: 41–78°, against 46–67°, with no fitted
-//! equilibrium in 1 s), so it is not the default (`docs/wetting_log.md`, stop 25).
-//!
-//! This is applied to interface points (non-zero colour gradient) with a wall normal; elsewhere
-//! n* = n. The curvature and the normal force then use n* (`surface_tension.rs`), which drives
-//! the contact line towards theta.
-//!
-//! Wall colour (`wall_colour = "contact-angle"`, not in the paper; the ghost-cell contact angle
-//! of VOF and level-set codes, e.g. Afkhami & Bussmann 2008, carried to the fictitious layers):
-//! the fictitious members of a family carry no colour, so beside a wall grad c is one-sided:
-//! at the foot of a 150° cap and of a 30° cap the reliable raw normals of the first three
-//! layers are up to 61° off the cap's (test `coloured_walls_turn_the_foot_normals_to_the_cap`).
-//! With this option each fictitious point of a listed wall beside a contact line takes the
-//! phase on its side of the interface continued into the wall: the reliable interface point
-//! beside it with the largest f_w (the nearest among equal ones) places the interface half a
-//! spacing from itself along its n* (the previous evaluation's), and the line through that
-//! place normal to n* is the continuation. Those members then complete the colour gradient of
-//! the interface points (`surface_tension.rs`; they make no other point an interface point),
-//! which brings the foot's raw normals within 6.0° (150°) and 4.7° (30°) of the cap's, and
-//! the wall bonds to a fictitious point of another colour carry the Laplace jump
-//! gamma_i kappa_i in the pressure sum (`flow.rs::WallJump`), which keeps the static jump
-//! balanced beside the wall (test `coloured_walls_carry_the_laplace_jump`). Fictitious points
-//! with no reliable interface point in reach carry none.
+//! on interface points with a wall normal (elsewhere n* = n); the curvature and the normal force
+//! use n* (`surface_tension.rs`). theta_h (not in the paper) is theta carried to the point's
+//! height h above the wall plane on the circle of the band's Laplace jump, per piece of the band
+//! (kappa its wetting fluid's curvature, d_l and d_b the offsets of that fluid's band and of the
+//! whole band from the interface, `Interface::offset`):
+//!   cos theta_h = (h kappa + (1 + kappa d_l) cos theta) / (1 + kappa (d_l - d_b)).
+//! Options: `prescribed_normal = "continued-cap"` (the cap continued from the first layer's
+//! contact crossing m through each band point) and `wall_colour = "contact-angle"` (fictitious
+//! points beside a contact line take the phase of the interface continued into the wall).
+//! Derivations, measurements and known limits: `docs/method/wetting.md`.
 
 use super::surface_tension::{MIN_OFFSET_FACTOR, RELIABLE_FRACTION};
 use super::Term;
