@@ -145,8 +145,8 @@ def sessile_90_at_50_cells(tmp_path_factory):
     this spacing (a Navier-slip bottom, L = dx, and the spec's eta = 1 % of Eq. 34: the scene's
     0.25 %, which the dx = 1e-3 runs need, gave 103.2 deg here, -8.0 deg against interFoam),
     through `pddo crosscheck openfoam`: (the completed process, report.json, the output
-    directory). 0.5 s held less than one of interFoam's periods, whose equilibrium then fell
-    back to its last quarter (95.25 deg, +5.15 deg against pddo, stop 22)."""
+    directory). 1 s, not 0.5 s: 0.5 s holds less than one of interFoam's periods, whose
+    equilibrium then falls back to its last quarter (95.25 deg, +5.15 deg against pddo)."""
     out = tmp_path_factory.mktemp("sessile") / "report"
     sets = [f"--set={s}" for s in SLIP + ["numerics.density_variation=0.01", "run.end_time=1.0"]]
     tolerances = ["--angle-tolerance=3", "--height-tolerance=0.05"]
@@ -194,7 +194,7 @@ def test_sessile_drop_90_at_50_cells_meets_the_issue_figures(sessile_90_at_50_ce
     solvers. Measured over 1 s: interFoam 89.67 deg (the mean over whole periods, 0.42-0.96 s:
     its series leaves an RMS residual above a tenth of its swing against the damped-sinusoid
     fit, so src/equilibrium.rs falls back), pddo 90.23 deg (the fit), -0.57 deg; cap height
-    -1.19 %. Over 0.5 s (stop 22) interFoam's last quarter gave 95.25 deg, +5.15 deg."""
+    -1.19 %. Over 0.5 s interFoam's last quarter gives 95.25 deg, +5.15 deg."""
     (res,) = sessile_90_at_50_cells[1]["resolutions"]
     assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res
 
@@ -208,8 +208,7 @@ def test_viscous_sessile_drop_60_of_both_solvers_at_50_cells(tmp_path):
     equilibrium to compare. Measured: interFoam 57.36 deg (the fit, an exponential approach,
     RMS 0.12 deg; 57.24 at 1.5 s), pddo 58.10 deg (the last quarter, 56.9-58.9 deg; 488 s at
     1 thread beside other runs); difference -0.74 deg, cap height -1.73 %, within the issue's
-    3 deg and 5 % (stop 29; before the angle was prescribed on the circle of the band's jump,
-    pddo 59.69 deg, -2.33 deg, -3.25 %)."""
+    3 deg and 5 %."""
     out = tmp_path / "report"
     sets = SLIP + ["numerics.density_variation=0.01", "run.end_time=1.5", "fluids.liquid.viscosity=0.5"]
     run = crosscheck(
@@ -230,13 +229,10 @@ def test_obtuse_drop_reaches_150_deg_when_the_phases_have_equal_densities(tmp_pa
     """The wetting prescription itself, apart from the density ratio: cases/wetting_150.toml at
     dx = 1e-3 with the gas as dense as the liquid (1000 kg/m^3) and both fluids at 0.5 Pa s (the
     drop creeps to its cap; spec §6.3's equilibrium shape depends on neither density nor
-    viscosity), 2 s. Measured (stop 27): 148.60 deg (the fit, an exponential approach), cap
-    height 17.91 mm against the cap's 18.07 (-0.87 %), base width 10.07 mm against 9.68
-    (+4.1 %, within half a spacing), 105-167 s at 1 thread. At the scene's 1000 : 1.2 the same
-    viscous drop settled at 144.9 deg before the angle was prescribed on the circle of the
-    band's jump, 151.6 deg since (docs/wetting_log.md, stops 27 and 29; stop 27: the exact
-    150 deg cap released at rest keeps 152.4 deg at equal densities, spreads to 138.5 deg at
-    1000 : 1.2)."""
+    viscosity), 2 s. Measured: 148.60 deg (the fit, an exponential approach), cap height
+    17.91 mm against the cap's 18.07 (-0.87 %), base width 10.07 mm against 9.68 (+4.1 %,
+    within half a spacing), 105-167 s at 1 thread. At the scene's 1000 : 1.2 the same viscous
+    drop holds 151.6 deg over 0.6-1.2 s (docs/method/wetting.md)."""
     out = tmp_path / "run"
     sets = ["fluids.gas.density=1000.0", "fluids.gas.viscosity=0.5", "fluids.liquid.viscosity=0.5", "run.end_time=2.0"]
     run = subprocess.run(
@@ -262,8 +258,8 @@ def test_interfoam_drop_of_the_spec_liquid_at_150_deg_jumps_off_the_wall(tmp_pat
     surface energy on its way to the 150 deg cap, 9 times the 6.1e-5 J/m that leaving the wall
     costs (a free circle of the same area), and its viscous time R^2 / nu is 3000 s. interFoam
     at the scene's spacing (100 x 50 cells) has the base shrink to nothing by 0.16 s and the
-    drop off the wall from 0.28 s on; over 1 s it never returns (its centroid rises at 14 mm/s,
-    stop 31). The equilibrium shape of spec §6.3 does not depend on the viscosity."""
+    drop off the wall from 0.28 s on; over 1 s it never returns (its centroid rises at
+    14 mm/s). The equilibrium shape of spec §6.3 does not depend on the viscosity."""
     scene = pddo.Scene.load(REPO / "cases/wetting_150.toml", ["run.end_time=0.4"])
     foam = wettingcheck.run_openfoam(scene, 100, tmp_path, False, 150.0)
     t, width = np.array(foam["series"]["time"]), np.array(foam["series"]["base_width"])

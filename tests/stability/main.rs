@@ -44,11 +44,11 @@ fn static_drop(label: &str, sets: &[&str], gamma: f64, rho_outer: f64, capillary
 /// `effects/flow.rs` (delta-SPH, at its usual delta = 0.1): without it the run fails at
 /// t = 41 s (10.4 t_c) with a 50 % density deviation, heavy points entering the drop along the
 /// lattice axes from t = 24 s after the largest speed has grown exponentially from t = 12 s.
-/// With it (measured by this test, 2026-12-19: 12 t_c = 47.4 s, 109 917 steps, sampled every
-/// t_c / 10): kinetic energy peak 1.92e-3 J/m, 1.78e-7 J/m over the last quarter, max
-/// |rho/rho0 - 1| 1.46 %, no point outside, mass error 0. 12 t_c, not 20 (the figure until
-/// stop 24), to keep the CI's stability binary short: the failure without the diffusion comes
-/// at 10.4 t_c, so the shorter run still tells the two apart.
+/// With it (measured by this test: 12 t_c = 47.4 s, 109 917 steps, sampled every t_c / 10):
+/// kinetic energy peak 1.92e-3 J/m, 1.78e-7 J/m over the last quarter, max |rho/rho0 - 1|
+/// 1.46 %, no point outside, mass error 0. The run is 12 t_c long, to keep the CI's stability
+/// binary short: the failure without the diffusion comes at 10.4 t_c, so 12 t_c still tell the
+/// two apart.
 #[test]
 fn density_ratio_1000_with_surface_tension() {
     static_drop(
@@ -157,8 +157,7 @@ fn hundred_thousand_steps_of_a_static_drop() {
 /// The scene's bottom wall is Navier-slip with L = dx: with a no-slip bottom the moving contact
 /// line reached max |rho/rho0 - 1| = 4.0 % at t = 0.048 s (0.8 t_r; 3.01 % at 0.072 s with
 /// density diffusion 0.5, 13 % at 0.032 s with both sound speeds 2x). Measured by this test:
-/// 4461 steps, max density deviation 1.72 % (1.74 % before the shift was kept out of the wall
-/// gap, `shifting.rs`), kinetic energy peak 3.5e-8 J/m.
+/// 4461 steps, max density deviation 1.72 %, kinetic energy peak 3.5e-8 J/m.
 #[test]
 fn sessile_drop_with_wetting_and_marangoni() {
     // U_r = |dgamma/dT| G R / mu_outer = 0.024 m/s (see the scene); the bound lets every point

@@ -32,7 +32,7 @@ fn noise(k: usize) -> f64 {
 /// a longer period (0.66 s, 1.1 periods after t_end / 4), to 1 s, and the 90° one to 0.5 s (the
 /// sessile cross-check's runs: 0.83 periods after t_end / 4): the fitted equilibrium is within
 /// 0.01° of the true one at every phase at which the run ends, and within `tolerance` with a
-/// noise of up to 0.3° on every sample (RMS 0.17°; the stop 21 fit of the 90° drop left 0.12°),
+/// noise of up to 0.3° on every sample (RMS 0.17°; the fit of the §6.3 90° drop at dx = 1e-3 leaves 0.13°),
 /// while the last-quarter mean is off by degrees.
 #[test]
 fn the_fit_does_not_depend_on_the_phase_at_which_the_run_ends() {

@@ -391,7 +391,7 @@ fn coloured_walls_turn_the_foot_normals_to_the_cap() {
 }
 
 /// A Laplace jump meeting the wall at 150° with coloured fictitious points: beside the wall the
-/// force gamma kappa grad c now holds the coloured members' part, and the pressure sum balances
+/// force gamma kappa grad c then holds the coloured members' part, and the pressure sum balances
 /// it only if the wall bonds to a fictitious point of the other colour carry the jump
 /// (`effects/flow.rs`, `WallJump`): to round-off with it, by more than a tenth of the force
 /// without.
