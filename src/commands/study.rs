@@ -9,7 +9,7 @@
 //!
 //! | metric | value | analytic reference | error |
 //! |---|---|---|---|
-//! | `contact_angle` (wetting) | `contact_angle_deg.NAME` at equilibrium: a damped-sinusoid fit after t_end / 4 (`equilibrium.rs`) | the prescribed angle | \|value − ref\| (degrees) |
+//! | `contact_angle` (wetting) | `contact_angle_deg.NAME` at equilibrium: a damped-sinusoid fit after t_end / 4 (`analysis/equilibrium.rs`) | the prescribed angle | \|value − ref\| (degrees) |
 //! | `marangoni_traction` (Marangoni without flow) | final `marangoni_traction_magnitude` | \|dgamma/dT\| \|G\| (G the imposed gradient) | relative |
 //! | `migration_plateau` (one migrating drop) | mean `U_star` over 1 <= t* <= 2 (the last half when t* < 2) | none | relative |
 //! | `pressure_jump` (a drop under surface tension) | `pressure_jump.NAME` at equilibrium the same way | gamma / R, R the final area-equivalent radius | relative |

@@ -9,7 +9,7 @@ or, to check an existing directory (for example one left by
 
     PDDO_OUTPUT_DIR=DIR pytest tests/python
 
-Layout checked (see src/output/mod.rs): DIR/NAME.pvd, DIR/vtk/NAME_NNNNNN.vtu, DIR/NAME.h5 with
+Layout checked (see crates/pddo/src/output/mod.rs): DIR/NAME.pvd, DIR/vtk/NAME_NNNNNN.vtu, DIR/NAME.h5 with
 root attributes `scene` and `version` and groups snapshots/NNNNNN.
 """
 

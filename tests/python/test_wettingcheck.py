@@ -1,5 +1,5 @@
 """The sessile-drop cross-check of pddo and interFoam (issue 6, spec §6.3; `pddo.wettingcheck`):
-the circle fit and the angle / height / width formulas of src/contact_angle.rs on exact arcs, the
+the circle fit and the angle / height / width formulas of crates/pddo/src/analysis/contact_angle.rs on exact arcs, the
 analytic cap of spec §6.3, the input errors, short runs of both solvers through
 `pddo crosscheck openfoam` (which routes wetting scenes to `pddo.wettingcheck`), and pddo's
 150 deg drop with equal densities."""
@@ -49,7 +49,7 @@ def cap_arc(angle_deg: float, radius: float, wall: str, n: int = 400) -> np.ndar
 def test_fit_gives_angle_height_and_width_of_an_exact_arc(angle, wall):
     radius = 0.03 if angle == 30.0 else 0.012
     points = cap_arc(angle, radius, wall)
-    # points within 2 dx of the wall, off the circle, are left out as in src/contact_angle.rs
+    # points within 2 dx of the wall, off the circle, are left out as in crates/pddo/src/analysis/contact_angle.rs
     stray = to_box(np.linspace(-0.02, 0.02, 30), np.full(30, 1.5 * DX), wall)
     got = measure(np.concatenate([points, stray]), wall, SIZE, DX)
     theta = math.radians(angle)
@@ -85,7 +85,7 @@ def test_resting_wall_range_and_lost_contact():
 
 def test_the_equilibrium_does_not_depend_on_the_end_phase():
     """A decaying oscillation about 90 deg with interFoam's period (0.45 s), sampled every 0.02 s
-    to 1 s: the fitted equilibrium (the Rust code through the bindings, as src/equilibrium.rs's
+    to 1 s: the fitted equilibrium (the Rust code through the bindings, as crates/pddo/src/analysis/equilibrium.rs's
     tests) is within 0.01 deg of 90 at every end phase, the last-quarter mean is not; no finite
     sample gives None and arrays of different lengths a ValueError."""
     times = np.linspace(0, 1, 51)
@@ -193,7 +193,7 @@ def test_sessile_drop_90_at_50_cells_meets_the_issue_figures(sessile_90_at_50_ce
     """The issue's 3 deg and 5 % between the equilibrium angles and cap heights of the two
     solvers. Measured over 1 s: interFoam 89.67 deg (the mean over whole periods, 0.42-0.96 s:
     its series leaves an RMS residual above a tenth of its swing against the damped-sinusoid
-    fit, so src/equilibrium.rs falls back), pddo 90.23 deg (the fit), -0.57 deg; cap height
+    fit, so crates/pddo/src/analysis/equilibrium.rs falls back), pddo 90.23 deg (the fit), -0.57 deg; cap height
     -1.19 %. Over 0.5 s interFoam's last quarter gives 95.25 deg, +5.15 deg."""
     (res,) = sessile_90_at_50_cells[1]["resolutions"]
     assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res

@@ -1,7 +1,7 @@
 //! Comparison of particle fields with grid or mesh solutions: moving-least-squares (MLS)
 //! interpolation of scattered particle values onto arbitrary points, and difference norms.
 //!
-//! Interpolation (linear MLS, Lancaster & Salkauskas 1981; the same kernel as `mls.rs`): the value
+//! Interpolation (linear MLS, Lancaster & Salkauskas 1981; the same kernel as `kernels/mls.rs`): the value
 //! at a query point x is
 //!
 //!   f(x) = sum_j w_j(x) f_j,   w_j(x) = W(|x_j - x| / h) p(x_j - x)^T M(x)^-1 e_1,

@@ -1,4 +1,4 @@
-//! The equilibrium of a decaying oscillation (`src/equilibrium.rs`) against series whose
+//! The equilibrium of a decaying oscillation (`crates/pddo/src/analysis/equilibrium.rs`) against series whose
 //! equilibrium is known.
 
 use pddo::analysis::equilibrium::{equilibrium, Method};

@@ -393,7 +393,7 @@ fn coloured_walls_turn_the_foot_normals_to_the_cap() {
 /// A Laplace jump meeting the wall at 150° with coloured fictitious points: beside the wall the
 /// force gamma kappa grad c then holds the coloured members' part, and the pressure sum balances
 /// it only if the wall bonds to a fictitious point of the other colour carry the jump
-/// (`effects/flow.rs`, `WallJump`): to round-off with it, by more than a tenth of the force
+/// (`physics/flow.rs`, `WallJump`): to round-off with it, by more than a tenth of the force
 /// without.
 #[test]
 fn coloured_walls_carry_the_laplace_jump() {
@@ -525,7 +525,7 @@ fn band_deviation_beside_the_wall((theta, radius): (f64, f64), mode: &str) -> f6
 
 /// With `prescribed_normal = "continued-cap"` every band point beside the wall near a contact
 /// line takes the normal of the cap continued from the first layer's crossing through the
-/// point (`effects/wetting.rs`), so the corrected normals of the first two layers follow the
+/// point (`physics/wetting.rs`), so the corrected normals of the first two layers follow the
 /// cap within 3.5°; with the default (the angle at each point's own height, blended into the
 /// second layer) the liquid under a 150° overhang and the gas over a 30° wedge take the
 /// contact line's normal a spacing or more from the interface beside them, more than 10° off.

@@ -1,4 +1,4 @@
-//! Numerics derived from the scene (`src/scene/derive.rs`): each rule against the physics that
+//! Numerics derived from the scene (`crates/pddo/src/scene/derive.rs`): each rule against the physics that
 //! selects it, a written key winning, and `pddo check` printing each value with its reason.
 
 use crate::common::{pddo_bin, scene};

@@ -1,4 +1,4 @@
-//! The memory estimate (`src/footprint.rs`) against the points a scene builds and the memory
+//! The memory estimate (`crates/pddo/src/solver/footprint.rs`) against the points a scene builds and the memory
 //! its run measures, and the refusal of a scene too large for the machine before it allocates.
 
 use crate::common::{case, pddo_bin, repo};

@@ -1,4 +1,4 @@
-//! What the method can resolve (`src/resolution.rs`): the bodies of the painted lattice against
+//! What the method can resolve (`crates/pddo/src/solver/resolution.rs`): the bodies of the painted lattice against
 //! their shapes, and the refusal of a drop under 6 points across.
 
 use crate::common::{case, pddo_bin, repo};

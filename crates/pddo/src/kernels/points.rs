@@ -4,7 +4,7 @@
 //! [0, Lx] x [0, Ly]; each carries a constant mass m_i = rho0_i dx^2 and a volume V_i = m_i / rho_i
 //! (Eq. 86). Regions repaint the phase of the points inside them, in order. `wall_layers` layers
 //! of fixed fictitious points, on the same lattice, wrap the box; they keep V = dx^2 and get their
-//! values from the boundary conditions (Eqs. 113–118, see `wall_bc`). With
+//! values from the boundary conditions (Eqs. 113–118, see `kernels::walls`). With
 //! `[initial] perturbation` every fluid point is then displaced by uniform draws in
 //! [-a, a] dx per coordinate (a < 0.5: it stays in its own cell, so inside the box); its phase,
 //! mass and volume are those of its lattice cell.

@@ -85,7 +85,7 @@ pub struct AccelerationInput<'a> {
     pub wall_jump: Option<WallJump<'a>>,
 }
 
-/// With coloured fictitious points (`effects/wetting.rs`, `wall_colour = "contact-angle"`): a
+/// With coloured fictitious points (`physics/wetting.rs`, `wall_colour = "contact-angle"`): a
 /// wall bond from fluid point i to a fictitious point of another colour k carries the jump
 /// p_k - p_i = gamma_i kappa_i of the surface force at i, with the pressure-sum weight of the
 /// pair (rho_j the rest density of k), as the cross-phase fluid pairs do.

@@ -99,7 +99,7 @@ pub struct InterfaceInput<'a> {
     pub correction: CurvatureCorrection,
     pub force_curvature: ForceCurvature,
     /// The phase each fictitious point stands for in the colour gradient, or none for all
-    /// (`effects/wetting.rs`: `NO_COLOUR` for none), with the fluids' rest densities for the
+    /// (`physics/wetting.rs`: `NO_COLOUR` for none), with the fluids' rest densities for the
     /// weighted colour difference of those members.
     pub wall_colour: Option<WallColours<'a>>,
 }
@@ -295,7 +295,7 @@ pub struct Interface {
     pub force_curvature: Vec<f64>,
     /// d: the distance along the point's normal to the interface (`band_offset`), where the
     /// curvature is non-zero; 0 elsewhere. The wetting correction places the band's jump with
-    /// it (`effects/wetting.rs`).
+    /// it (`physics/wetting.rs`).
     pub offset: Vec<f64>,
 }
 

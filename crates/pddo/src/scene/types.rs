@@ -325,7 +325,7 @@ pub enum ColourDifference {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NormalEstimate {
     /// Kernel average of the neighbours' colour gradients (default; see
-    /// `effects/surface_tension.rs`).
+    /// `physics/surface_tension.rs`).
     Smoothed,
     /// Eq. 63 as printed: the point's own colour gradient.
     Raw,
@@ -335,7 +335,7 @@ pub enum NormalEstimate {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CurvatureCorrection {
     /// PDDO functions of the family restricted to reliable members: exact for linear normal
-    /// fields (default; see `effects/surface_tension.rs`).
+    /// fields (default; see `physics/surface_tension.rs`).
     ReliableFamily,
     /// Eq. 77 as printed: divide by the kernel-mass fraction C of the reliable members (Morris 2000).
     KernelFraction,
@@ -392,7 +392,7 @@ pub struct Wetting {
     pub slip_band: f64,
 }
 
-/// The prescribed normal of the band points beside a wetting wall (`effects/wetting.rs`).
+/// The prescribed normal of the band points beside a wetting wall (`physics/wetting.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PrescribedNormal {
     /// The angle at the point's own height above the wall, blended out by Eq. 71 (default).
@@ -402,7 +402,7 @@ pub enum PrescribedNormal {
     ContinuedCap,
 }
 
-/// The colour of the fictitious points at wetting walls (`effects/wetting.rs`).
+/// The colour of the fictitious points at wetting walls (`physics/wetting.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WallColour {
     /// None (default): the colour gradient beside a wall is one-sided.
@@ -419,7 +419,7 @@ pub enum WallExtrapolation {
     Mirror,
     /// Weighted linear least-squares fit at the mirror image (spec §5.8 notes).
     Linear,
-    /// The member at the mirror image, else a weighted quadratic fit there (`wall_bc`).
+    /// The member at the mirror image, else a weighted quadratic fit there (`kernels::walls`).
     Quadratic,
 }
 
@@ -441,7 +441,7 @@ pub enum HeatScheme {
     Explicit,
 }
 
-/// The speed that scales the shift of each point (spec Eq. 130, `shifting.rs`).
+/// The speed that scales the shift of each point (spec Eq. 130, `kernels/shifting.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ShiftingSpeed {
     /// alpha = |v|max dt over all fluid points, Eq. 130 as printed.

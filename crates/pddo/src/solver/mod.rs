@@ -2,7 +2,7 @@
 //!
 //! Geometry (every step once points move; once at start while they are fixed): cell-list
 //! neighbour search of the fluid families (all points within delta(1 + 1e-9), §2.1) and of the
-//! fictitious families (fluid points within delta + dx, see `wall_bc`), volumes V = m / rho, PDDO
+//! fictitious families (fluid points within delta + dx, see `kernels::walls`), volumes V = m / rho, PDDO
 //! functions (Eqs. 87–94) and the wall stencils.
 //!
 //! Step with flow (velocity Verlet, §5.9/§5.13): rates at step n (continuity Eq. 95, heat
@@ -229,7 +229,7 @@ impl Simulation {
         Simulation::build(scene, None)
     }
 
-    /// Build the simulation of a validated scene at a stored state (`restart.rs`, which
+    /// Build the simulation of a validated scene at a stored state (`solver/restart.rs`, which
     /// checked that the state's points are the scene's): positions, density, velocity,
     /// acceleration and temperature of the fluid points, time and step count.
     pub fn restart(scene: Scene, state: &RestartState) -> Result<Simulation, SceneError> {
@@ -347,7 +347,7 @@ impl Simulation {
 
     /// Every force of the flow into its one acceleration array: the interface forces F_s
     /// (`surface.rs`) first, since the wall pressure condition reads them, then pressure,
-    /// viscosity and body (`effects/flow.rs`), then F_s / rho.
+    /// viscosity and body (`physics/flow.rs`), then F_s / rho.
     fn forces(&mut self) {
         let flow = self.flow.as_mut().expect("forces need flow");
         let density = &self.fields.density.as_ref().expect("flow allocates density")[..self.points.n_fluid];

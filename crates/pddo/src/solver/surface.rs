@@ -60,7 +60,7 @@ pub(super) struct SurfaceState {
     /// The normals the curvature and the forces use.
     normals: Vec<Vec2>,
     /// Normal surface force per unit volume of every fluid point as applied (with flow): along
-    /// the colour gradient beside walls (`effects/surface_tension.rs`).
+    /// the colour gradient beside walls (`physics/surface_tension.rs`).
     force: Vec<Vec2>,
     /// The interface force the wall pressure condition reads (with flow): F_s,n in the form of
     /// Eq. 79 plus F_s,t, see [`Self::sum_forces`].
@@ -68,7 +68,7 @@ pub(super) struct SurfaceState {
     triple_line: Option<TripleLine>,
     /// With `wall_colour = "contact-angle"`: the colour of each fictitious point, the rest
     /// density of each fluid, and gamma_i kappa_i of each fluid point (the jump the wall bonds
-    /// carry, `effects/flow.rs`).
+    /// carry, `physics/flow.rs`).
     wall_colour: Vec<u8>,
     rest_density: Vec<f64>,
     jump: Vec<f64>,
@@ -250,7 +250,7 @@ impl SurfaceState {
     }
 
     /// Adds the Marangoni force of the last evaluation to the force the wall pressure condition
-    /// reads (with flow, `effects/flow.rs`) and returns that force, F_s,n of Eq. 79 plus F_s,t,
+    /// reads (with flow, `physics/flow.rs`) and returns that force, F_s,n of Eq. 79 plus F_s,t,
     /// with the jump the wall bonds carry.
     pub(super) fn sum_forces(&mut self) -> (&[Vec2], Option<WallJump<'_>>) {
         if let Some(state) = &self.marangoni {

@@ -1,4 +1,4 @@
-//! Contact-line slip (`src/wall_bc/contact_line.rs`): the contact points found along a wall
+//! Contact-line slip (`crates/pddo/src/kernels/walls/contact_line.rs`): the contact points found along a wall
 //! against the painted feet, the rows of the band, and the velocity a slipping row takes.
 
 use crate::common::scene;

@@ -1,4 +1,4 @@
-//! Moving contact lines on a no-slip wall through the slip band (`src/wall_bc/contact_line.rs`):
+//! Moving contact lines on a no-slip wall through the slip band (`crates/pddo/src/kernels/walls/contact_line.rs`):
 //! a spreading drop (semicircle, 45° prescribed) and a retracting one (the 45° cap of the same
 //! area, 120° prescribed) on the defaults with the slip length and the band fixed in metres.
 //!

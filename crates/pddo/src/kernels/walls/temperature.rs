@@ -1,7 +1,7 @@
 //! Temperature of the fictitious points (spec §5.8, Eqs. 117–118).
 //!
 //! Each fictitious point i reads the temperature T^_i at its mirror image (the stencil of
-//! `wall_bc`) and takes T_i = s_i T^_i + c_i:
+//! `kernels::walls`) and takes T_i = s_i T^_i + c_i:
 //!
 //! * behind a Dirichlet wall at T_w: s = -1, c = 2 T_w (the odd reflection, Eq. 117);
 //! * behind an insulated wall: s = 1, c = 0 (the even reflection, Eq. 118).

@@ -4,7 +4,7 @@
 //!
 //! with the bond conductivity k_ij of `bond_conductivity` (harmonic, Eq. 112, or series), and
 //! integrated explicitly (Eq. 111) or, on fixed points, implicitly (`implicit`). Fictitious
-//! temperatures come from `wall_bc` (Eqs. 117/118). A fictitious point j takes the conductivity
+//! temperatures come from `kernels::walls` (Eqs. 117/118). A fictitious point j takes the conductivity
 //! of the phase at its mirror image (spec §5.7 suggests k_ij = k_i): where a material interface
 //! meets a wall, the bond i–j then has the conductivity of its mirror bond inside the box.
 //! Explicit stability: dt <= 0.125 dx^2 / max(k / (rho cp)) (Eq. 126).
