@@ -9,6 +9,7 @@
 //! of `repeats`, the thread counts alternating within each repeat.
 
 use pddo::scene::{Scene, SceneError};
+use pddo::solver::effect::{Stage, CORE};
 use pddo::solver::Simulation;
 use std::fmt::Write;
 use std::path::Path;
@@ -279,17 +280,19 @@ fn measure_scene(
             sim.step(sim.time_step())?;
         }
         let per = |d: Duration| secs(d) * 1e3 / steps.max(1) as f64;
+        // an effect's time but its wall stencils, which `build` counts
+        let own = |effect: &str| sim.timings.of_owner(effect) - sim.timings.of(Stage::Operators, effect);
         Ok(SceneRow {
             variant,
             spacing: sim.points.spacing,
             points: sim.points.n_fluid,
             threads,
             total: secs(start.elapsed()) * 1e3 / steps.max(1) as f64,
-            search: per(sim.timings.neighbour_search),
-            build: per(sim.timings.operators),
-            heat: per(sim.timings.heat),
-            tension: per(sim.timings.surface_tension),
-            marangoni: per(sim.timings.marangoni),
+            search: per(sim.timings.of(Stage::NeighbourSearch, CORE)),
+            build: per(sim.timings.of_stage(Stage::Operators)),
+            heat: per(own("heat")),
+            tension: per(own("surface_tension")),
+            marangoni: per(own("marangoni")),
             bytes_per_point: held,
         })
     });

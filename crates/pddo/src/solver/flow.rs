@@ -8,25 +8,19 @@
 //! (and at 0.737 s with the density alone smoothed), keeping it runs to 1.0 s with a maximum
 //! density deviation of 1.3 % (1.8 % without any smoothing).
 
-use super::{Fields, Timings};
+use super::effect::{Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Unhealthy};
+use super::restart::RestartState;
+use super::Fields;
 use crate::kernels::mls::MlsSmoother;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
+use crate::kernels::shifting::{shift, ShiftScale};
 use crate::kernels::walls::FlowWalls;
 use crate::physics::flow::{AccelerationInput, FlowModel, WallJump};
-use crate::scene::Scene;
+use crate::scene::{Scene, ShiftingSpeed};
 use crate::Vec2;
 use rayon::prelude::*;
-use std::time::Instant;
-
-/// The interface forces F_s of the surface state (`solver/surface.rs`) as the wall pressure
-/// condition reads them: the force per unit volume of each fluid point and, with coloured
-/// walls, the Laplace jump the wall bonds carry.
-pub(super) struct InterfaceLoad<'a> {
-    pub force: &'a [Vec2],
-    pub wall_jump: Option<WallJump<'a>>,
-}
 
 pub(super) struct FlowState {
     model: FlowModel,
@@ -35,12 +29,15 @@ pub(super) struct FlowState {
     density_rate: Vec<f64>,
     /// Scratch: same-phase density gradients of the density diffusion.
     density_gradient: Vec<Vec2>,
-    pub(super) acceleration: Vec<Vec2>,
     mls: MlsSmoother,
-    pub(super) shift_scratch: Vec<Vec2>,
+    shift_scratch: Vec<Vec2>,
+    /// Shifting (Eqs. 128–132) and its speed scale, and the MLS period in steps (0: never).
+    shifting: f64,
+    shifting_speed: ShiftingSpeed,
+    mls_every: u64,
     /// Densities of the interface band, kept through the MLS smoothing.
     band_scratch: Vec<(usize, f64)>,
-    pub(super) initial_mass: f64,
+    initial_mass: f64,
 }
 
 /// Largest norm in a slice of vectors.
@@ -59,6 +56,7 @@ impl FlowState {
         points: &MaterialPoints,
         walls_nbrs: &NeighbourList,
         fields: &mut Fields,
+        exchange: &mut Exchange,
     ) -> FlowState {
         let n = points.n_fluid;
         let mut rest: Vec<f64> = (0..points.len())
@@ -82,6 +80,7 @@ impl FlowState {
         fields.acceleration = Some(vec![Vec2::zeros(); points.len()]);
         fields.pressure = Some(vec![model.background_pressure; points.len()]);
         fields.density = Some(rest);
+        exchange.acceleration = vec![Vec2::zeros(); n];
         FlowState {
             walls: FlowWalls::new(
                 points,
@@ -96,20 +95,17 @@ impl FlowState {
             body,
             density_rate: vec![0.0; n],
             density_gradient: Vec::new(),
-            acceleration: vec![Vec2::zeros(); n],
             mls: MlsSmoother::default(),
             shift_scratch: Vec::new(),
+            shifting: scene.numerics.shifting,
+            shifting_speed: scene.numerics.shifting_speed,
+            mls_every: scene.numerics.mls_every as u64,
             band_scratch: Vec::new(),
         }
     }
 
     /// Velocity, pressure and density of the fictitious points.
-    pub(super) fn boundary_values(
-        &mut self,
-        points: &MaterialPoints,
-        walls_nbrs: &NeighbourList,
-        fields: &mut Fields,
-    ) {
+    fn wall_values(&mut self, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) {
         let n = points.n_fluid;
         self.walls.locate_contact_lines(points);
         let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
@@ -122,7 +118,7 @@ impl FlowState {
     }
 
     /// drho/dt at step n (Eq. 95).
-    pub(super) fn continuity(
+    fn continuity(
         &mut self,
         points: &MaterialPoints,
         neighbours: &NeighbourList,
@@ -143,14 +139,20 @@ impl FlowState {
     }
 
     /// v* = v + dt/2 a; x += dt v*.
-    pub(super) fn half_kick_and_drift(&self, dt: f64, points: &mut MaterialPoints, fields: &mut Fields) {
+    fn half_kick_and_drift(
+        &self,
+        dt: f64,
+        acceleration: &[Vec2],
+        points: &mut MaterialPoints,
+        fields: &mut Fields,
+    ) {
         let n = points.n_fluid;
         let periodicity = points.periodicity;
         let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
         velocity[..n]
             .par_iter_mut()
             .zip(points.position[..n].par_iter_mut())
-            .zip(self.acceleration.par_iter())
+            .zip(acceleration.par_iter())
             .for_each(|((v, x), a)| {
                 *v += 0.5 * dt * a;
                 *x = periodicity.wrap(*x + dt * *v);
@@ -158,7 +160,7 @@ impl FlowState {
     }
 
     /// V = m / rho of the fluid points.
-    pub(super) fn sync_volumes(&self, points: &mut MaterialPoints, fields: &Fields) {
+    fn sync_volumes(&self, points: &mut MaterialPoints, fields: &Fields) {
         let n = points.n_fluid;
         let density = fields.density.as_ref().expect("flow allocates density");
         for ((v, m), rho) in points.volume[..n]
@@ -171,7 +173,7 @@ impl FlowState {
     }
 
     /// rho += dt drho/dt; V = m / rho.
-    pub(super) fn update_density(&self, dt: f64, points: &mut MaterialPoints, fields: &mut Fields) {
+    fn update_density(&self, dt: f64, points: &mut MaterialPoints, fields: &mut Fields) {
         let n = points.n_fluid;
         let density = fields.density.as_mut().expect("flow allocates density");
         density[..n]
@@ -185,7 +187,7 @@ impl FlowState {
     }
 
     /// p from rho (Eq. 96).
-    pub(super) fn equation_of_state(&self, points: &MaterialPoints, fields: &mut Fields) {
+    fn equation_of_state(&self, points: &MaterialPoints, fields: &mut Fields) {
         let density = fields.density.as_ref().expect("flow allocates density");
         let pressure = fields.pressure.as_mut().expect("flow allocates pressure");
         self.model
@@ -193,40 +195,36 @@ impl FlowState {
     }
 
     /// Pressure, viscous and body forces into the one acceleration array (the interface forces
-    /// are added after it, `solver/surface.rs`).
-    pub(super) fn forces(
-        &mut self,
-        points: &MaterialPoints,
-        neighbours: &NeighbourList,
-        operators: &Operators,
-        fields: &Fields,
-        interface: Option<InterfaceLoad>,
-        timings: &mut Timings,
-    ) {
-        let start = Instant::now();
+    /// are added after it, `solver/surface.rs`), with the interface force the wall pressure
+    /// condition reads.
+    fn accelerations(&self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
+        let points = geometry.points;
         let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
         let pressure = fields.pressure.as_ref().expect("flow allocates pressure");
         let density = &fields.density.as_ref().expect("flow allocates density")[..points.n_fluid];
         let input = AccelerationInput {
             points,
-            neighbours,
-            operators,
+            neighbours: geometry.neighbours,
+            operators: geometry.operators,
             velocity,
             pressure,
             wall_sides: self.walls.sides(),
             density,
             body: self.body,
-            interface_force: interface.as_ref().map(|load| load.force),
-            wall_jump: interface.and_then(|load| load.wall_jump),
+            interface_force: (!exchange.interface_force.is_empty()).then_some(&exchange.interface_force[..]),
+            wall_jump: (!exchange.wall_colour.is_empty()).then_some(WallJump {
+                colour: &exchange.wall_colour,
+                jump: &exchange.wall_jump,
+            }),
         };
-        self.model.acceleration(&input, &mut self.acceleration);
-        timings.flow += start.elapsed();
+        self.model.acceleration(&input, &mut exchange.acceleration);
     }
 
     /// v = v* + dt/2 a, and the wall velocities for the next step.
-    pub(super) fn second_half_kick(
+    fn second_half_kick(
         &self,
         dt: f64,
+        acceleration: &[Vec2],
         points: &MaterialPoints,
         walls_nbrs: &NeighbourList,
         fields: &mut Fields,
@@ -235,14 +233,14 @@ impl FlowState {
         let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
         velocity[..n]
             .par_iter_mut()
-            .zip(self.acceleration.par_iter())
+            .zip(acceleration.par_iter())
             .for_each(|(v, a)| *v += 0.5 * dt * a);
         self.walls.apply_velocity(walls_nbrs, velocity, n);
     }
 
     /// Linear MLS smoothing of density (but for the interface band) and velocity, then p from the
     /// EOS and the wall values.
-    pub(super) fn smooth(
+    fn smooth_fields(
         &mut self,
         points: &MaterialPoints,
         neighbours: &NeighbourList,
@@ -266,16 +264,12 @@ impl FlowState {
             fields.velocity.as_mut().expect("flow allocates velocity"),
         );
         self.equation_of_state(points, fields);
-        self.boundary_values(points, walls_nbrs, fields);
+        self.wall_values(points, walls_nbrs, fields);
     }
 
     /// A non-finite value, a density off by more than 50 %, a speed above the largest sound
     /// speed or a fluid point more than one spacing outside the box: (field, point, value).
-    pub(super) fn check(
-        &self,
-        points: &MaterialPoints,
-        fields: &Fields,
-    ) -> Option<(&'static str, usize, f64)> {
+    fn check(&self, points: &MaterialPoints, fields: &Fields) -> Option<(&'static str, usize, f64)> {
         let n = points.n_fluid;
         let density = fields.density.as_ref()?;
         let velocity = fields.velocity.as_ref()?;
@@ -301,6 +295,142 @@ impl FlowState {
                 None
             }
         })
+    }
+}
+
+impl Effect for FlowState {
+    fn name(&self) -> &'static str {
+        "flow"
+    }
+
+    fn moves_points(&self) -> bool {
+        true
+    }
+
+    fn initial_state(
+        &mut self,
+        restart: Option<&RestartState>,
+        geometry: &mut MovingGeometry,
+        fields: &mut Fields,
+    ) -> bool {
+        let n = geometry.points.n_fluid;
+        if let Some(density) = restart.and_then(|s| s.density.as_ref()) {
+            fields.density.as_mut().expect("flow allocates density")[..n].copy_from_slice(density);
+        }
+        if let Some(velocity) = restart.and_then(|s| s.velocity.as_ref()) {
+            fields.velocity.as_mut().expect("flow allocates velocity")[..n].copy_from_slice(velocity);
+        }
+        self.sync_volumes(geometry.points, fields);
+        true
+    }
+
+    fn start(&mut self, geometry: Geometry, fields: &mut Fields, _: &mut Exchange) {
+        self.equation_of_state(geometry.points, fields);
+        self.wall_values(geometry.points, geometry.wall_neighbours, fields);
+    }
+
+    fn restore_acceleration(&mut self, state: &RestartState, exchange: &mut Exchange) {
+        // the stored one is the last step's (of v* and the state before its MLS smoothing),
+        // which the next half kick uses; the evaluation at the start gave the surface state its
+        // reliable flags and cap curvature
+        if let Some(acceleration) = state.acceleration.as_ref() {
+            exchange.acceleration.copy_from_slice(acceleration);
+        }
+    }
+
+    fn rates(&mut self, geometry: Geometry, fields: &Fields) {
+        self.continuity(geometry.points, geometry.neighbours, geometry.operators, fields);
+    }
+
+    /// v* = v + dt/2 a, x += dt v*, then the shifting of Eqs. 128–132.
+    fn drift(&mut self, dt: f64, geometry: &mut MovingGeometry, fields: &mut Fields, exchange: &Exchange) {
+        self.half_kick_and_drift(dt, &exchange.acceleration, geometry.points, fields);
+        if self.shifting > 0.0 {
+            let velocity = fields.velocity.as_deref().expect("flow allocates velocity");
+            let scale = match self.shifting_speed {
+                ShiftingSpeed::Global => {
+                    ShiftScale::Global(max_speed(&velocity[..geometry.points.n_fluid]) * dt)
+                }
+                ShiftingSpeed::Family => ShiftScale::Family { velocity, dt },
+            };
+            shift(
+                geometry.points,
+                geometry.neighbours,
+                self.shifting,
+                scale,
+                &mut self.shift_scratch,
+            );
+        }
+    }
+
+    fn update(&mut self, dt: f64, geometry: &mut MovingGeometry, fields: &mut Fields) {
+        self.update_density(dt, geometry.points, fields);
+    }
+
+    fn rebuild_walls(&mut self, points: &MaterialPoints, wall_neighbours: &NeighbourList) {
+        self.walls.rebuild(points, wall_neighbours);
+    }
+
+    /// p from the EOS, then the wall values.
+    fn boundary_values(&mut self, geometry: Geometry, fields: &mut Fields) {
+        self.equation_of_state(geometry.points, fields);
+        self.wall_values(geometry.points, geometry.wall_neighbours, fields);
+    }
+
+    fn forces(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
+        self.accelerations(geometry, fields, exchange);
+    }
+
+    fn kick(&mut self, dt: f64, geometry: Geometry, fields: &mut Fields, exchange: &Exchange) {
+        self.second_half_kick(
+            dt,
+            &exchange.acceleration,
+            geometry.points,
+            geometry.wall_neighbours,
+            fields,
+        );
+    }
+
+    /// Every `mls_every` steps.
+    fn smooth(&mut self, geometry: Geometry, fields: &mut Fields, exchange: &Exchange) {
+        if self.mls_every == 0 || !(geometry.steps + 1).is_multiple_of(self.mls_every) {
+            return;
+        }
+        let band = (!exchange.interface_delta.is_empty()).then_some(&exchange.interface_delta[..]);
+        self.smooth_fields(
+            geometry.points,
+            geometry.neighbours,
+            geometry.wall_neighbours,
+            band,
+            fields,
+        );
+    }
+
+    fn outputs(&mut self, geometry: Geometry, fields: &mut Fields, exchange: &mut Exchange) {
+        if let Some(acceleration) = fields.acceleration.as_mut() {
+            acceleration[..geometry.points.n_fluid].copy_from_slice(&exchange.acceleration);
+        }
+    }
+
+    fn health(&self, points: &MaterialPoints, fields: &Fields) -> Option<Unhealthy> {
+        self.check(points, fields)
+    }
+
+    fn diagnostics(
+        &self,
+        geometry: Geometry,
+        fields: &Fields,
+        exchange: &Exchange,
+        time: f64,
+    ) -> Diagnostics {
+        crate::analysis::diagnostics::flow(
+            geometry.scene,
+            geometry.points,
+            geometry.neighbours,
+            fields,
+            self.initial_mass,
+            exchange.migration.as_ref().map(|scale| (scale, time)),
+        )
     }
 }
 

@@ -2,7 +2,9 @@
 //! the coupled step; on fixed points the assembled operator stepped implicitly or explicitly
 //! (`effects::heat::implicit`); wall values (Eqs. 117/118), energy balance, blow-up bounds.
 
-use super::{Fields, Timings};
+use super::effect::{Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Unhealthy};
+use super::restart::RestartState;
+use super::Fields;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
@@ -13,7 +15,6 @@ use crate::physics::DtLimit;
 use crate::scene::{HeatScheme, InitialTemperature, Scene};
 use rayon::prelude::*;
 use serde_json::{json, Value};
-use std::time::Instant;
 
 pub(super) struct HeatState {
     model: HeatConduction,
@@ -121,15 +122,13 @@ impl HeatState {
     }
 
     /// dT/dt at the current state.
-    pub(super) fn rate(
+    fn temperature_rate(
         &mut self,
         points: &MaterialPoints,
         neighbours: &NeighbourList,
         operators: &Operators,
         fields: &Fields,
-        timings: &mut Timings,
     ) {
-        let start = Instant::now();
         let temperature = fields.temperature.as_ref().expect("heat allocates temperature");
         self.wall_heat_rate = self.model.rate(
             points,
@@ -139,16 +138,15 @@ impl HeatState {
             &self.dirichlet,
             &mut self.rate,
         );
-        timings.heat += start.elapsed();
     }
 
     /// The step of conduction on fixed points when the scene fixes none (None with flow).
-    pub(super) fn fixed_time_step(&self) -> Option<f64> {
+    fn fixed_time_step(&self) -> Option<f64> {
         self.fixed.as_ref().map(|f| f.time_step)
     }
 
     /// The stability limit of the explicit step on fixed points (None otherwise).
-    pub(super) fn stability_limit(&self) -> Option<DtLimit> {
+    fn explicit_stability_limit(&self) -> Option<DtLimit> {
         self.fixed_limit().filter(|_| {
             matches!(
                 self.fixed.as_ref().map(|f| &f.scheme),
@@ -158,7 +156,7 @@ impl HeatState {
     }
 
     /// That step as a limit (None with flow).
-    pub(super) fn fixed_limit(&self) -> Option<DtLimit> {
+    fn fixed_limit(&self) -> Option<DtLimit> {
         let fixed = self.fixed.as_ref()?;
         Some(fixed_points_limit(
             matches!(fixed.scheme, Scheme::Implicit(_)),
@@ -169,15 +167,7 @@ impl HeatState {
     /// One step on fixed points (`step`: the run's step count before it) and the wall heat by
     /// the scheme's own quadrature; the fictitious values, which the assembled operator does not
     /// read, are left to [`HeatState::boundary_values`]. Without flow only.
-    pub(super) fn fixed_step(
-        &mut self,
-        dt: f64,
-        step: u64,
-        points: &MaterialPoints,
-        fields: &mut Fields,
-        timings: &mut Timings,
-    ) {
-        let start = Instant::now();
+    fn fixed_step(&mut self, dt: f64, step: u64, points: &MaterialPoints, fields: &mut Fields) {
         let fixed = self.fixed.as_mut().expect("fixed_step on fixed points");
         let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
         let fluid = &mut temperature[..points.n_fluid];
@@ -195,48 +185,33 @@ impl HeatState {
                     .for_each(|(t, r)| *t += dt * r);
             }
         }
-        timings.heat += start.elapsed();
     }
 
     /// T += dt dT/dt, then the wall values.
-    pub(super) fn update(
+    fn coupled_update(
         &mut self,
         dt: f64,
         points: &MaterialPoints,
         walls_nbrs: &NeighbourList,
         fields: &mut Fields,
-        timings: &mut Timings,
     ) {
-        let start = Instant::now();
         self.wall_heat += self.wall_heat_rate * dt;
         let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
         temperature[..points.n_fluid]
             .par_iter_mut()
             .zip(&self.rate)
             .for_each(|(t, r)| *t += dt * r);
-        let updated = Instant::now();
-        timings.update += updated - start;
         self.walls.apply(walls_nbrs, temperature, points.n_fluid);
-        timings.boundary_conditions += updated.elapsed();
     }
 
     /// Wall values only (after the points moved).
-    pub(super) fn boundary_values(
-        &self,
-        points: &MaterialPoints,
-        walls_nbrs: &NeighbourList,
-        fields: &mut Fields,
-    ) {
+    fn wall_values(&self, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) {
         let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
         self.walls.apply(walls_nbrs, temperature, points.n_fluid);
     }
 
     /// The worst point outside the bounds, if any: (field, point, value).
-    pub(super) fn check(
-        &self,
-        points: &MaterialPoints,
-        fields: &Fields,
-    ) -> Option<(&'static str, usize, f64)> {
+    fn check(&self, points: &MaterialPoints, fields: &Fields) -> Option<(&'static str, usize, f64)> {
         let temperature = fields.temperature.as_ref()?;
         let (low, high) = self.bounds;
         temperature[..points.n_fluid]
@@ -248,7 +223,7 @@ impl HeatState {
             .map(|(i, t)| ("temperature", i, t))
     }
 
-    pub(super) fn diagnostics(&self, points: &MaterialPoints, fields: &Fields) -> Vec<(String, Value)> {
+    fn energy_diagnostics(&self, points: &MaterialPoints, fields: &Fields) -> Vec<(String, Value)> {
         let Some(temperature) = fields.temperature.as_ref() else {
             return Vec::new();
         };
@@ -272,6 +247,73 @@ impl HeatState {
                 json!((energy - self.initial_energy - self.wall_heat) / self.initial_energy.abs()),
             ),
         ]
+    }
+}
+
+impl Effect for HeatState {
+    fn name(&self) -> &'static str {
+        "heat"
+    }
+
+    fn initial_state(
+        &mut self,
+        restart: Option<&RestartState>,
+        geometry: &mut MovingGeometry,
+        fields: &mut Fields,
+    ) -> bool {
+        if let Some(stored) = restart.and_then(|s| s.temperature.as_ref()) {
+            let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
+            temperature[..geometry.points.n_fluid].copy_from_slice(stored);
+            self.wall_values(geometry.points, geometry.wall_neighbours, fields);
+        }
+        false
+    }
+
+    fn rates(&mut self, geometry: Geometry, fields: &Fields) {
+        self.temperature_rate(geometry.points, geometry.neighbours, geometry.operators, fields);
+    }
+
+    /// With flow T += dt dT/dt and the wall values; on fixed points one step of its scheme.
+    fn update(&mut self, dt: f64, geometry: &mut MovingGeometry, fields: &mut Fields) {
+        match self.fixed.is_some() {
+            true => self.fixed_step(dt, geometry.steps, geometry.points, fields),
+            false => self.coupled_update(dt, geometry.points, geometry.wall_neighbours, fields),
+        }
+    }
+
+    fn rebuild_walls(&mut self, points: &MaterialPoints, wall_neighbours: &NeighbourList) {
+        self.walls.rebuild(points, wall_neighbours);
+    }
+
+    fn boundary_values(&mut self, geometry: Geometry, fields: &mut Fields) {
+        self.wall_values(geometry.points, geometry.wall_neighbours, fields);
+    }
+
+    /// On fixed points the wall values, which the assembled operator does not read.
+    fn outputs(&mut self, geometry: Geometry, fields: &mut Fields, _: &mut Exchange) {
+        if self.fixed.is_some() {
+            self.wall_values(geometry.points, geometry.wall_neighbours, fields);
+        }
+    }
+
+    fn scheme_time_step(&self) -> Option<f64> {
+        self.fixed_time_step()
+    }
+
+    fn dt_limits(&self) -> Vec<DtLimit> {
+        self.fixed_limit().into_iter().collect()
+    }
+
+    fn stability_limit(&self) -> Option<DtLimit> {
+        self.explicit_stability_limit()
+    }
+
+    fn health(&self, points: &MaterialPoints, fields: &Fields) -> Option<Unhealthy> {
+        self.check(points, fields)
+    }
+
+    fn diagnostics(&self, geometry: Geometry, fields: &Fields, _: &Exchange, _: f64) -> Diagnostics {
+        self.energy_diagnostics(geometry.points, fields)
     }
 }
 

@@ -12,6 +12,7 @@
 //! `mls_every` steps (§5.12). Without flow only the heat update runs, on fixed points.
 //! See ARCHITECTURE.md for where a new effect goes.
 
+pub mod effect;
 pub mod footprint;
 pub mod plan;
 pub mod resolution;
@@ -20,22 +21,22 @@ pub mod run;
 
 mod flow;
 mod heat;
+mod marangoni;
+mod registry;
 mod surface;
 
 use crate::kernels::neighbours::{NeighbourList, Query, VerletLists};
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
-use crate::kernels::shifting::ShiftScale;
 use crate::kernels::walls::{image_reach, wall_family_radius};
 use crate::output::{Field, FieldData};
-use crate::scene::{Scene, SceneError, ShiftingSpeed, WallExtrapolation};
+use crate::scene::{Scene, SceneError, WallExtrapolation};
 use crate::solver::plan::Plan;
 use crate::solver::restart::RestartState;
 use crate::Vec2;
-use flow::{FlowState, InterfaceLoad};
-use heat::HeatState;
-use std::time::{Duration, Instant};
-use surface::{SurfaceInput, SurfaceState};
+pub use effect::Timings;
+use effect::{Effect, Exchange, Geometry, MovingGeometry, Stage, CORE};
+use std::time::Instant;
 
 /// Relative tolerance on the horizon so that lattice neighbours at exactly delta are members.
 pub const HORIZON_TOLERANCE: f64 = 1e-9;
@@ -43,39 +44,6 @@ pub const HORIZON_TOLERANCE: f64 = 1e-9;
 /// Default Verlet skin of the neighbour search, relative to the horizon (see
 /// [`Simulation::neighbour_skin`]).
 pub const NEIGHBOUR_SKIN: f64 = 0.1;
-
-/// Where the wall-clock time of the steps went.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Timings {
-    pub neighbour_search: Duration,
-    pub operators: Duration,
-    pub boundary_conditions: Duration,
-    pub heat: Duration,
-    pub flow: Duration,
-    pub surface_tension: Duration,
-    pub marangoni: Duration,
-    pub shifting: Duration,
-    pub smoothing: Duration,
-    pub update: Duration,
-}
-
-impl Timings {
-    /// (name, seconds) of every part.
-    pub fn parts(&self) -> [(&'static str, f64); 10] {
-        [
-            ("neighbour_search", self.neighbour_search.as_secs_f64()),
-            ("operators", self.operators.as_secs_f64()),
-            ("boundary_conditions", self.boundary_conditions.as_secs_f64()),
-            ("heat", self.heat.as_secs_f64()),
-            ("flow", self.flow.as_secs_f64()),
-            ("surface_tension", self.surface_tension.as_secs_f64()),
-            ("marangoni", self.marangoni.as_secs_f64()),
-            ("shifting", self.shifting.as_secs_f64()),
-            ("smoothing", self.smoothing.as_secs_f64()),
-            ("update", self.update.as_secs_f64()),
-        ]
-    }
-}
 
 /// A NaN or a blow-up detected after a step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -211,16 +179,54 @@ pub struct Simulation {
     /// Radius of the fictitious families: delta + dx, or with the temperature's `quadratic`
     /// walls on fixed points the distance that reaches every point's mirror image.
     pub wall_radius: f64,
-    heat: Option<HeatState>,
-    flow: Option<FlowState>,
-    surface: Option<SurfaceState>,
-    /// Rest density of every fluid point: the colour difference of the interface without flow.
-    rest_density: Vec<f64>,
+    /// The enabled effects, in the order every stage calls them (`registry.rs`).
+    effects: Vec<Box<dyn Effect>>,
+    /// What the effects hand each other between the stages.
+    exchange: Exchange,
+    /// Whether an effect moves the points (then the geometry is rebuilt every step).
+    moving: bool,
     pub time: f64,
     pub steps: u64,
     /// The HDF5 file the run restarted from (`Simulation::restart`).
     pub restarted_from: Option<std::path::PathBuf>,
     pub timings: Timings,
+}
+
+/// Calls one hook of every effect in order, each timed in its slot of the stage.
+macro_rules! stage {
+    ($sim:ident, $stage:expr, |$effect:ident, $geometry:ident| $call:expr) => {
+        for $effect in $sim.effects.iter_mut() {
+            let $geometry = Geometry {
+                scene: &$sim.scene,
+                points: &$sim.points,
+                neighbours: &$sim.neighbours,
+                wall_neighbours: &$sim.wall_neighbours,
+                operators: &$sim.operators,
+                steps: $sim.steps,
+            };
+            let start = Instant::now();
+            $call;
+            $sim.timings.add($stage, $effect.name(), start.elapsed());
+        }
+    };
+}
+
+/// The same for the stages that move the points or change their volumes.
+macro_rules! moving_stage {
+    ($sim:ident, $stage:expr, |$effect:ident, $geometry:ident| $call:expr) => {
+        for $effect in $sim.effects.iter_mut() {
+            let mut $geometry = MovingGeometry {
+                scene: &$sim.scene,
+                points: &mut $sim.points,
+                neighbours: &$sim.neighbours,
+                wall_neighbours: &$sim.wall_neighbours,
+                steps: $sim.steps,
+            };
+            let start = Instant::now();
+            $call;
+            $sim.timings.add($stage, $effect.name(), start.elapsed());
+        }
+    };
 }
 
 impl Simulation {
@@ -229,7 +235,7 @@ impl Simulation {
         Simulation::build(scene, None)
     }
 
-    /// Build the simulation of a validated scene at a stored state (`solver/restart.rs`, which
+    /// Build the simulation of a validated scene at a stored state (`restart.rs`, which
     /// checked that the state's points are the scene's): positions, density, velocity,
     /// acceleration and temperature of the fluid points, time and step count.
     pub fn restart(scene: Scene, state: &RestartState) -> Result<Simulation, SceneError> {
@@ -253,10 +259,9 @@ impl Simulation {
             neighbour_skin: NEIGHBOUR_SKIN,
             verlet: VerletLists::default(),
             wall_radius: 0.0,
-            heat: None,
-            flow: None,
-            surface: None,
-            rest_density: Vec::new(),
+            effects: Vec::new(),
+            exchange: Exchange::default(),
+            moving: false,
             time: 0.0,
             steps: 0,
             restarted_from: None,
@@ -265,79 +270,39 @@ impl Simulation {
         };
         sim.wall_radius = wall_radius(&sim.scene, &sim.points);
         sim.rebuild_geometry();
-        if sim.scene.effects.heat.is_some() {
-            let heat = HeatState::new(
-                &sim.scene,
-                &sim.points,
-                &sim.neighbours,
-                &sim.operators,
-                &sim.wall_neighbours,
-                &mut sim.fields,
-            );
-            if let Some(stored) = state.and_then(|s| s.temperature.as_ref()) {
-                let temperature = sim
-                    .fields
-                    .temperature
-                    .as_mut()
-                    .expect("heat allocates temperature");
-                temperature[..sim.points.n_fluid].copy_from_slice(stored);
-                heat.boundary_values(&sim.points, &sim.wall_neighbours, &mut sim.fields);
-            }
-            sim.heat = Some(heat);
-        }
-        sim.surface = SurfaceState::new(&sim.scene, &sim.points, &mut sim.fields);
-        if let Some(model) = sim.plan.flow.clone() {
-            let flow = FlowState::new(
-                &sim.scene,
-                model,
-                sim.plan.body,
-                &sim.points,
-                &sim.wall_neighbours,
-                &mut sim.fields,
-            );
-            let n = sim.points.n_fluid;
-            if let Some(density) = state.and_then(|s| s.density.as_ref()) {
-                sim.fields.density.as_mut().expect("flow allocates density")[..n].copy_from_slice(density);
-            }
-            if let Some(velocity) = state.and_then(|s| s.velocity.as_ref()) {
-                sim.fields.velocity.as_mut().expect("flow allocates velocity")[..n].copy_from_slice(velocity);
-            }
-            let stored_acceleration = state.and_then(|s| s.acceleration.as_ref());
-            flow.sync_volumes(&mut sim.points, &sim.fields);
-            sim.flow = Some(flow);
-            sim.build_operators();
-            let flow = sim.flow.as_mut().expect("just set");
-            flow.equation_of_state(&sim.points, &mut sim.fields);
-            flow.boundary_values(&sim.points, &sim.wall_neighbours, &mut sim.fields);
-            sim.forces();
-            if let Some(acceleration) = stored_acceleration {
-                // The stored one is the last step's (of v* and the state before its MLS
-                // smoothing), which the next half kick uses; the evaluation above gave the
-                // surface state its reliable flags and cap curvature.
-                sim.flow
-                    .as_mut()
-                    .expect("just set")
-                    .acceleration
-                    .copy_from_slice(acceleration);
-            }
-        } else if let Some(surface) = sim.surface.as_mut() {
-            let points = &sim.points;
-            sim.rest_density = points.phase[..points.n_fluid]
-                .iter()
-                .map(|&p| sim.scene.fluids[p as usize].density)
-                .collect();
-            let input = SurfaceInput {
-                points,
+        sim.effects = registry::build(&mut registry::Build {
+            plan: &sim.plan,
+            geometry: Geometry {
+                scene: &sim.scene,
+                points: &sim.points,
                 neighbours: &sim.neighbours,
+                wall_neighbours: &sim.wall_neighbours,
                 operators: &sim.operators,
-                density: &sim.rest_density,
-                temperature: sim.fields.temperature.as_deref(),
-            };
-            let start = Instant::now();
-            surface.detect(&input);
-            sim.timings.surface_tension += start.elapsed();
+                steps: 0,
+            },
+            fields: &mut sim.fields,
+            exchange: &mut sim.exchange,
+        });
+        sim.moving = sim.effects.iter().any(|e| e.moves_points());
+        let mut volumes_changed = false;
+        moving_stage!(sim, Stage::Start, |effect, geometry| {
+            volumes_changed |= effect.initial_state(state, &mut geometry, &mut sim.fields)
+        });
+        if volumes_changed {
+            sim.build_operators();
+        }
+        stage!(sim, Stage::Start, |effect, geometry| effect.start(
+            geometry,
+            &mut sim.fields,
+            &mut sim.exchange
+        ));
+        if sim.moving {
+            sim.forces();
         }
         if let Some(state) = state {
+            for effect in sim.effects.iter_mut() {
+                effect.restore_acceleration(state, &mut sim.exchange);
+            }
             sim.time = state.time;
             sim.steps = state.step;
             sim.restarted_from = Some(state.source.clone());
@@ -345,47 +310,19 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Every force of the flow into its one acceleration array: the interface forces F_s
-    /// (`surface.rs`) first, since the wall pressure condition reads them, then pressure,
-    /// viscosity and body (`physics/flow.rs`), then F_s / rho.
+    /// Every force into the one acceleration array: the interface and its forces first (the
+    /// wall pressure condition reads them), then the forces of each effect in order.
     fn forces(&mut self) {
-        let flow = self.flow.as_mut().expect("forces need flow");
-        let density = &self.fields.density.as_ref().expect("flow allocates density")[..self.points.n_fluid];
-        let interface = match self.surface.as_mut() {
-            None => None,
-            Some(surface) => {
-                let input = SurfaceInput {
-                    points: &self.points,
-                    neighbours: &self.neighbours,
-                    operators: &self.operators,
-                    density,
-                    temperature: self.fields.temperature.as_deref(),
-                };
-                let start = Instant::now();
-                surface.detect(&input);
-                self.timings.surface_tension += start.elapsed();
-                if surface.has_marangoni() {
-                    let start = Instant::now();
-                    surface.marangoni(&input);
-                    self.timings.marangoni += start.elapsed();
-                }
-                let (force, wall_jump) = surface.sum_forces();
-                Some(InterfaceLoad { force, wall_jump })
-            }
-        };
-        flow.forces(
-            &self.points,
-            &self.neighbours,
-            &self.operators,
+        stage!(self, Stage::Interface, |effect, geometry| effect.interface(
+            geometry,
             &self.fields,
-            interface,
-            &mut self.timings,
-        );
-        if let Some(surface) = self.surface.as_ref() {
-            let start = Instant::now();
-            surface.add_acceleration(density, &mut flow.acceleration);
-            self.timings.surface_tension += start.elapsed();
-        }
+            &mut self.exchange
+        ));
+        stage!(self, Stage::Forces, |effect, geometry| effect.forces(
+            geometry,
+            &self.fields,
+            &mut self.exchange
+        ));
     }
 
     /// Neighbour search, PDDO functions and wall stencils for the current positions.
@@ -418,7 +355,7 @@ impl Simulation {
             &queries,
             &mut [&mut self.neighbours, &mut self.wall_neighbours],
         );
-        self.timings.neighbour_search += start.elapsed();
+        self.timings.add(Stage::NeighbourSearch, CORE, start.elapsed());
     }
 
     /// PDDO functions of the fluid families and the boundary stencils of the fictitious ones.
@@ -434,13 +371,12 @@ impl Simulation {
             &self.plan.operators,
             points.periodicity,
         );
-        if let Some(heat) = self.heat.as_mut() {
-            heat.walls.rebuild(points, &self.wall_neighbours);
+        self.timings.add(Stage::Operators, CORE, start.elapsed());
+        for effect in self.effects.iter_mut() {
+            let start = Instant::now();
+            effect.rebuild_walls(&self.points, &self.wall_neighbours);
+            self.timings.add(Stage::Operators, effect.name(), start.elapsed());
         }
-        if let Some(flow) = self.flow.as_mut() {
-            flow.walls.rebuild(points, &self.wall_neighbours);
-        }
-        self.timings.operators += start.elapsed();
     }
 
     /// The time step for the next step: fixed, or the smallest current limit.
@@ -448,21 +384,21 @@ impl Simulation {
         if self.plan.fixed_time_step {
             return self.plan.time_step;
         }
-        if self.flow.is_none() {
+        if !self.moving {
             return self
-                .heat
-                .as_ref()
-                .and_then(HeatState::fixed_time_step)
+                .effects
+                .iter()
+                .find_map(|e| e.scheme_time_step())
                 .unwrap_or(self.plan.time_step);
         }
         let limits = self.plan.limits(&self.scene, self.max_speed());
         self.plan.adaptive(&limits).unwrap_or(self.plan.time_step)
     }
 
-    /// The time-step limits at the start: the plan's, and that of heat on fixed points.
+    /// The time-step limits at the start: the plan's and those of the effects' own schemes.
     pub fn dt_limits(&self) -> Vec<crate::physics::DtLimit> {
         let mut limits = self.plan.dt_limits.clone();
-        limits.extend(self.heat.as_ref().and_then(HeatState::fixed_limit));
+        limits.extend(self.effects.iter().flat_map(|e| e.dt_limits()));
         limits
     }
 
@@ -474,198 +410,106 @@ impl Simulation {
             .map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid]))
     }
 
-    /// Advance by `dt`.
+    /// Advance by `dt`: on moving points the velocity Verlet of spec §5.13, on fixed points the
+    /// update of each effect.
     pub fn step(&mut self, dt: f64) -> Result<(), NumericalFailure> {
-        match self.flow.is_some() {
-            true => self.flow_step(dt),
-            false => self.heat_step(dt),
+        if self.moving {
+            stage!(self, Stage::Rates, |effect, geometry| effect
+                .rates(geometry, &self.fields));
+            moving_stage!(self, Stage::Drift, |effect, geometry| effect.drift(
+                dt,
+                &mut geometry,
+                &mut self.fields,
+                &self.exchange
+            ));
+        }
+        moving_stage!(self, Stage::Update, |effect, geometry| effect.update(
+            dt,
+            &mut geometry,
+            &mut self.fields
+        ));
+        if self.moving {
+            self.rebuild_geometry();
+            stage!(self, Stage::BoundaryValues, |effect, geometry| effect
+                .boundary_values(geometry, &mut self.fields));
+            self.forces();
+            stage!(self, Stage::Kick, |effect, geometry| effect.kick(
+                dt,
+                geometry,
+                &mut self.fields,
+                &self.exchange
+            ));
+            stage!(self, Stage::Smooth, |effect, geometry| effect.smooth(
+                geometry,
+                &mut self.fields,
+                &self.exchange
+            ));
         }
         self.time += dt;
         self.steps += 1;
         self.check_health(dt)
     }
 
-    /// Heat on fixed points: one step of its scheme and the wall values.
-    fn heat_step(&mut self, dt: f64) {
-        if let Some(heat) = self.heat.as_mut() {
-            heat.fixed_step(dt, self.steps, &self.points, &mut self.fields, &mut self.timings);
-        }
-    }
-
-    /// One velocity-Verlet step (spec §5.13).
-    fn flow_step(&mut self, dt: f64) {
-        let flow = self.flow.as_mut().expect("flow step without flow");
-        let start = Instant::now();
-        flow.continuity(&self.points, &self.neighbours, &self.operators, &self.fields);
-        self.timings.flow += start.elapsed();
-        if let Some(heat) = self.heat.as_mut() {
-            heat.rate(
-                &self.points,
-                &self.neighbours,
-                &self.operators,
-                &self.fields,
-                &mut self.timings,
-            );
-        }
-        let start = Instant::now();
-        flow.half_kick_and_drift(dt, &mut self.points, &mut self.fields);
-        self.timings.update += start.elapsed();
-        let shifting = self.scene.numerics.shifting;
-        if shifting > 0.0 {
-            let start = Instant::now();
-            let velocity = self.fields.velocity.as_deref().expect("flow allocates velocity");
-            let scale = match self.scene.numerics.shifting_speed {
-                ShiftingSpeed::Global => {
-                    ShiftScale::Global(flow::max_speed(&velocity[..self.points.n_fluid]) * dt)
-                }
-                ShiftingSpeed::Family => ShiftScale::Family { velocity, dt },
-            };
-            crate::kernels::shifting::shift(
-                &mut self.points,
-                &self.neighbours,
-                shifting,
-                scale,
-                &mut flow.shift_scratch,
-            );
-            self.timings.shifting += start.elapsed();
-        }
-        let start = Instant::now();
-        flow.update_density(dt, &mut self.points, &mut self.fields);
-        self.timings.update += start.elapsed();
-        if let Some(heat) = self.heat.as_mut() {
-            heat.update(
-                dt,
-                &self.points,
-                &self.wall_neighbours,
-                &mut self.fields,
-                &mut self.timings,
-            );
-        }
-        self.rebuild_geometry();
-        let flow = self.flow.as_mut().expect("flow step without flow");
-        let start = Instant::now();
-        flow.equation_of_state(&self.points, &mut self.fields);
-        flow.boundary_values(&self.points, &self.wall_neighbours, &mut self.fields);
-        if let Some(heat) = self.heat.as_mut() {
-            heat.boundary_values(&self.points, &self.wall_neighbours, &mut self.fields);
-        }
-        self.timings.boundary_conditions += start.elapsed();
-        self.forces();
-        let flow = self.flow.as_mut().expect("flow step without flow");
-        let start = Instant::now();
-        flow.second_half_kick(dt, &self.points, &self.wall_neighbours, &mut self.fields);
-        self.timings.update += start.elapsed();
-        let every = self.scene.numerics.mls_every as u64;
-        if every > 0 && (self.steps + 1).is_multiple_of(every) {
-            let start = Instant::now();
-            flow.smooth(
-                &self.points,
-                &self.neighbours,
-                &self.wall_neighbours,
-                self.surface.as_ref().map(SurfaceState::band),
-                &mut self.fields,
-            );
-            self.timings.smoothing += start.elapsed();
-        }
-    }
-
-    /// Refresh the derived output fields (normals, curvature, surface and Marangoni forces);
-    /// without flow this is where the fictitious temperatures are filled and the Marangoni
-    /// force on the fixed points is evaluated.
+    /// Refresh the output fields of every effect (on fixed points this is where the fictitious
+    /// temperatures are filled and the Marangoni force is evaluated).
     pub fn refresh_outputs(&mut self) {
-        let n = self.points.n_fluid;
-        if let (Some(flow), Some(acceleration)) = (self.flow.as_ref(), self.fields.acceleration.as_mut()) {
-            acceleration[..n].copy_from_slice(&flow.acceleration);
-        }
-        if let (None, Some(heat)) = (self.flow.as_ref(), self.heat.as_ref()) {
-            let start = Instant::now();
-            heat.boundary_values(&self.points, &self.wall_neighbours, &mut self.fields);
-            self.timings.boundary_conditions += start.elapsed();
-        }
-        let Some(surface) = self.surface.as_mut() else {
-            return;
-        };
-        if self.flow.is_none() {
-            let input = SurfaceInput {
-                points: &self.points,
-                neighbours: &self.neighbours,
-                operators: &self.operators,
-                density: &self.rest_density,
-                temperature: self.fields.temperature.as_deref(),
-            };
-            let start = Instant::now();
-            surface.marangoni(&input);
-            self.timings.marangoni += start.elapsed();
-        }
-        surface.fill_outputs(n, &mut self.fields);
+        stage!(self, Stage::Outputs, |effect, geometry| effect.outputs(
+            geometry,
+            &mut self.fields,
+            &mut self.exchange
+        ));
     }
 
     /// Fail on a NaN or a blow-up (only a blow-up can get a field out of its bounds).
     fn check_health(&self, dt: f64) -> Result<(), NumericalFailure> {
-        let mut failure = None;
-        if let Some(heat) = &self.heat {
-            failure = heat.check(&self.points, &self.fields);
-        }
-        if failure.is_none() {
-            if let Some(flow) = &self.flow {
-                failure = flow.check(&self.points, &self.fields);
+        let failure = self
+            .effects
+            .iter()
+            .find_map(|e| e.health(&self.points, &self.fields));
+        let Some((field, point, value)) = failure else {
+            return Ok(());
+        };
+        let x = self.points.position[point];
+        // an adaptive dt was the smallest limit when the step began: no hint then
+        let adaptive = !self.plan.fixed_time_step && self.moving;
+        let limit = (!adaptive)
+            .then(|| {
+                let mut limits = self.plan.limits(&self.scene, self.max_speed());
+                limits.extend(self.effects.iter().filter_map(|e| e.stability_limit()));
+                self.plan.adaptive(&limits)
+            })
+            .flatten();
+        let hint = match limit {
+            Some(l) if dt > l * (1.0 + 1e-9) => {
+                format!("; dt = {dt:.3e} s exceeds the smallest time-step limit {l:.3e} s (pddo check lists them)")
             }
-        }
-        match failure {
-            None => Ok(()),
-            Some((field, point, value)) => {
-                let x = self.points.position[point];
-                // an adaptive dt was the smallest limit when the step began: no hint then
-                let adaptive = !self.plan.fixed_time_step && self.flow.is_some();
-                let limit = (!adaptive)
-                    .then(|| {
-                        let mut limits = self.plan.limits(&self.scene, self.max_speed());
-                        limits.extend(self.heat.as_ref().and_then(HeatState::stability_limit));
-                        self.plan.adaptive(&limits)
-                    })
-                    .flatten();
-                let hint = match limit {
-                    Some(l) if dt > l * (1.0 + 1e-9) => {
-                        format!("; dt = {dt:.3e} s exceeds the smallest time-step limit {l:.3e} s (pddo check lists them)")
-                    }
-                    _ => String::new(),
-                };
-                Err(NumericalFailure {
-                    step: self.steps,
-                    time: self.time,
-                    field,
-                    value,
-                    point,
-                    x: x.x,
-                    y: x.y,
-                    hint,
-                })
-            }
-        }
+            _ => String::new(),
+        };
+        Err(NumericalFailure {
+            step: self.steps,
+            time: self.time,
+            field,
+            value,
+            point,
+            x: x.x,
+            y: x.y,
+            hint,
+        })
     }
 
     /// Diagnostics of the enabled effects at the current time (dotted name, value).
     pub fn diagnostics(&self) -> Vec<(String, serde_json::Value)> {
-        let mut out = Vec::new();
-        if let Some(heat) = &self.heat {
-            out.extend(heat.diagnostics(&self.points, &self.fields));
-        }
-        if let Some(flow) = &self.flow {
-            out.extend(crate::analysis::diagnostics::flow(
-                &self.scene,
-                &self.points,
-                &self.neighbours,
-                &self.fields,
-                flow.initial_mass,
-                self.surface
-                    .as_ref()
-                    .and_then(SurfaceState::migration)
-                    .map(|scale| (scale, self.time)),
-            ));
-        }
-        if let Some(surface) = &self.surface {
-            out.extend(surface.diagnostics(&self.points));
-        }
-        out
+        let geometry = Geometry {
+            scene: &self.scene,
+            points: &self.points,
+            neighbours: &self.neighbours,
+            wall_neighbours: &self.wall_neighbours,
+            operators: &self.operators,
+            steps: self.steps,
+        };
+        self.effects
+            .iter()
+            .flat_map(|e| e.diagnostics(geometry, &self.fields, &self.exchange, self.time))
+            .collect()
     }
 }

@@ -1,42 +1,30 @@
-//! State of the interface effects inside the step: surface tension (normal CSF force with
-//! gamma(T)), the triple-line correction of the normals (wetting) and the Marangoni force.
+//! The interface effect inside the step: surface tension (normal CSF force with gamma(T)) and
+//! the triple-line correction of the normals (wetting).
 //!
-//! With flow, every step: detect the interface (colour gradient, delta, normals), correct the
-//! normals at wetting walls, curvature and normal force gamma_i kappa_i n*_i delta_i with
-//! gamma_i = gamma(T_i) (Eq. 25; gamma_i kappa_i grad c_i beside walls), and with Marangoni the
-//! tangential force (Eq. 83); the sum F_s / rho goes into the one acceleration array of the
-//! flow, and the wall pressure condition reads the sum with the normal force of Eq. 79.
+//! With flow, every step (`interface`): detect the interface (colour gradient, delta, normals),
+//! correct the normals at wetting walls, curvature and normal force gamma_i kappa_i n*_i delta_i
+//! with gamma_i = gamma(T_i) (Eq. 25; gamma_i kappa_i grad c_i beside walls). It hands the
+//! normals, the delta and the force the wall pressure condition reads (the normal force in the
+//! form of Eq. 79) to the other effects (`Exchange`), and adds (F_s,n + F_s,t) / rho to the
+//! acceleration after the flow's forces (`forces`), F_s,t from the Marangoni effect.
 //!
 //! Without flow (heat and Marangoni on fixed points, spec §6.4) the interface is detected once,
-//! with the fluids' rest densities in the colour difference, and only the Marangoni force is
-//! evaluated, from the current temperature, when outputs and diagnostics are taken: no
-//! curvature, no normal force, no velocity.
+//! with the fluids' rest densities in the colour difference: no curvature, no normal force.
 
+use super::effect::{Effect, Exchange, Geometry};
 use super::Fields;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
-use crate::physics::flow::WallJump;
-use crate::physics::marangoni::{self, MigrationScale, SurfaceTensionLaw};
+use crate::physics::marangoni::SurfaceTensionLaw;
 use crate::physics::surface_tension::{Colour, Interface, InterfaceInput, WallColours};
 use crate::physics::wetting::{LastCurvature, TripleLine};
 use crate::scene::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalEstimate, Scene};
 use crate::Vec2;
 use rayon::prelude::*;
-use serde_json::{json, Value};
-
-/// The Marangoni force and its input.
-struct MarangoniState {
-    /// grad T of every fluid point (Eq. 81).
-    temperature_gradient: Vec<Vec2>,
-    /// F_t per unit volume of every fluid point (Eq. 83).
-    force: Vec<Vec2>,
-    /// U_r and t_r, for one drop with flow.
-    migration: Option<MigrationScale>,
-}
 
 /// What the interface effects read at one evaluation.
-pub(super) struct SurfaceInput<'a> {
+struct SurfaceInput<'a> {
     pub points: &'a MaterialPoints,
     pub neighbours: &'a NeighbourList,
     pub operators: &'a Operators,
@@ -72,7 +60,6 @@ pub(super) struct SurfaceState {
     wall_colour: Vec<u8>,
     rest_density: Vec<f64>,
     jump: Vec<f64>,
-    marangoni: Option<MarangoniState>,
 }
 
 impl SurfaceState {
@@ -91,14 +78,6 @@ impl SurfaceState {
             fields.raw_normal = Some(vec![Vec2::zeros(); n_points]);
             fields.wall_normal = Some(vec![Vec2::zeros(); n_points]);
         }
-        let marangoni = scene.effects.marangoni.as_ref().map(|_| {
-            fields.marangoni_force = Some(vec![Vec2::zeros(); n_points]);
-            MarangoniState {
-                temperature_gradient: vec![Vec2::zeros(); n_fluid],
-                force: vec![Vec2::zeros(); n_fluid],
-                migration: MigrationScale::of(scene, points),
-            }
-        });
         Some(SurfaceState {
             interface: Interface::default(),
             colour: match st.colour {
@@ -126,12 +105,11 @@ impl SurfaceState {
             wall_colour: Vec::new(),
             rest_density: scene.fluids.iter().map(|f| f.density).collect(),
             jump: Vec::new(),
-            marangoni,
         })
     }
 
     /// Interface, corrected normals, and the normal force with flow.
-    pub(super) fn detect(&mut self, input: &SurfaceInput) {
+    fn detect(&mut self, input: &SurfaceInput) {
         let n = input.points.n_fluid;
         if let Some(triple_line) = self.triple_line.as_mut() {
             triple_line.detect_walls(input.points, input.neighbours, input.operators);
@@ -215,57 +193,23 @@ impl SurfaceState {
         }
     }
 
-    /// The jump the wall bonds carry, with coloured fictitious points (after [`Self::detect`]).
-    fn wall_jump(&self) -> Option<WallJump<'_>> {
-        (!self.wall_colour.is_empty() && self.jump.len() == self.gamma.len()).then_some(WallJump {
-            colour: &self.wall_colour,
-            jump: &self.jump,
-        })
-    }
-
-    /// Whether the Marangoni force is on.
-    pub(super) fn has_marangoni(&self) -> bool {
-        self.marangoni.is_some()
-    }
-
-    /// The Marangoni force from the current temperature (after [`Self::detect`]).
-    pub(super) fn marangoni(&mut self, input: &SurfaceInput) {
-        let Some(state) = self.marangoni.as_mut() else {
-            return;
-        };
-        let temperature = input.temperature.expect("validated: Marangoni needs heat");
-        marangoni::temperature_gradient(
-            input.neighbours,
-            input.operators,
-            temperature,
-            &mut state.temperature_gradient,
-        );
-        marangoni::tangential_force(
-            self.law.temperature_coefficient,
-            &state.temperature_gradient,
-            &self.normals,
-            &self.interface.delta,
-            &mut state.force,
-        );
-    }
-
-    /// Adds the Marangoni force of the last evaluation to the force the wall pressure condition
-    /// reads (with flow, `physics/flow.rs`) and returns that force, F_s,n of Eq. 79 plus F_s,t,
-    /// with the jump the wall bonds carry.
-    pub(super) fn sum_forces(&mut self) -> (&[Vec2], Option<WallJump<'_>>) {
-        if let Some(state) = &self.marangoni {
-            self.reaction
-                .par_iter_mut()
-                .zip(state.force.par_iter())
-                .for_each(|(t, f)| *t += f);
+    /// Hands the interface, the force the wall pressure condition reads and, with coloured
+    /// walls, the jump the wall bonds carry to the other effects (after [`Self::detect`]).
+    fn publish(&self, exchange: &mut Exchange) {
+        exchange.interface_normal.clone_from(&self.normals);
+        exchange.interface_delta.clone_from(&self.interface.delta);
+        exchange.interface_force.clone_from(&self.reaction);
+        if !self.wall_colour.is_empty() && self.jump.len() == self.gamma.len() {
+            exchange.wall_colour.clone_from(&self.wall_colour);
+            exchange.wall_jump.clone_from(&self.jump);
+        } else {
+            exchange.wall_colour.clear();
+            exchange.wall_jump.clear();
         }
-        let this = &*self;
-        (&this.reaction, this.wall_jump())
     }
 
     /// a += (F_s,n + F_s,t) / rho, F_s,n as applied (balanced beside walls).
-    pub(super) fn add_acceleration(&self, density: &[f64], acceleration: &mut [Vec2]) {
-        let tangential = self.marangoni.as_ref().map(|state| &state.force[..]);
+    fn add_acceleration(&self, density: &[f64], tangential: Option<&[Vec2]>, acceleration: &mut [Vec2]) {
         acceleration
             .par_iter_mut()
             .enumerate()
@@ -277,7 +221,7 @@ impl SurfaceState {
     }
 
     /// Copy the interface quantities into the output fields.
-    pub(super) fn fill_outputs(&self, n: usize, fields: &mut Fields) {
+    fn fill_outputs(&self, n: usize, fields: &mut Fields) {
         if let Some(normal) = fields.normal.as_mut() {
             normal[..n].copy_from_slice(&self.normals);
         }
@@ -297,31 +241,59 @@ impl SurfaceState {
                 wall[..n].copy_from_slice(&triple_line.wall_normal);
             }
         }
-        if let (Some(state), Some(force)) = (&self.marangoni, fields.marangoni_force.as_mut()) {
-            force[..n].copy_from_slice(&state.force);
+    }
+}
+
+impl Effect for SurfaceState {
+    fn name(&self) -> &'static str {
+        "surface_tension"
+    }
+
+    /// Without flow the interface of the fixed points, detected once with the rest densities.
+    fn start(&mut self, geometry: Geometry, fields: &mut Fields, exchange: &mut Exchange) {
+        if self.normal_force {
+            return;
         }
-    }
-
-    /// `marangoni_traction` (vector) and `marangoni_traction_magnitude`, with Marangoni.
-    pub(super) fn diagnostics(&self, points: &MaterialPoints) -> Vec<(String, Value)> {
-        let Some(state) = &self.marangoni else {
-            return Vec::new();
+        let points = geometry.points;
+        let rest_density: Vec<f64> = points.phase[..points.n_fluid]
+            .iter()
+            .map(|&p| geometry.scene.fluids[p as usize].density)
+            .collect();
+        let input = SurfaceInput {
+            points,
+            neighbours: geometry.neighbours,
+            operators: geometry.operators,
+            density: &rest_density,
+            temperature: fields.temperature.as_deref(),
         };
-        let n = points.n_fluid;
-        let t = marangoni::traction(&state.force, &self.interface.delta, &points.volume[..n]);
-        vec![
-            ("marangoni_traction".into(), json!([t.x, t.y])),
-            ("marangoni_traction_magnitude".into(), json!(t.norm())),
-        ]
+        self.detect(&input);
+        self.publish(exchange);
     }
 
-    /// U_r and t_r of a migrating drop (with Marangoni, flow and one drop).
-    pub(super) fn migration(&self) -> Option<&MigrationScale> {
-        self.marangoni.as_ref()?.migration.as_ref()
+    fn interface(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
+        let density = fields.density.as_ref().expect("the interface moves with flow");
+        let input = SurfaceInput {
+            points: geometry.points,
+            neighbours: geometry.neighbours,
+            operators: geometry.operators,
+            density: &density[..geometry.points.n_fluid],
+            temperature: fields.temperature.as_deref(),
+        };
+        self.detect(&input);
+        self.publish(exchange);
     }
 
-    /// The interface band (non-zero colour gradient) of the last detection.
-    pub(super) fn band(&self) -> &[f64] {
-        &self.interface.delta
+    fn forces(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
+        let density = fields.density.as_ref().expect("forces need flow");
+        let tangential = (!exchange.tangential_force.is_empty()).then_some(&exchange.tangential_force[..]);
+        self.add_acceleration(
+            &density[..geometry.points.n_fluid],
+            tangential,
+            &mut exchange.acceleration,
+        );
+    }
+
+    fn outputs(&mut self, geometry: Geometry, fields: &mut Fields, _: &mut Exchange) {
+        self.fill_outputs(geometry.points.n_fluid, fields);
     }
 }

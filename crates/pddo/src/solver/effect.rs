@@ -1,0 +1,272 @@
+//! The seam between the core step and the effects: the [`Effect`] trait, whose hooks are the
+//! stages of the step, what an effect sees at a stage ([`Geometry`]), what effects hand each
+//! other between stages ([`Exchange`]), and the wall-clock time of each stage and effect
+//! ([`Timings`]).
+//!
+//! The core (`solver/mod.rs`) owns the points, the families and the PDDO functions. At each
+//! stage it calls the hook of every enabled effect in the fixed order of `solver/registry.rs`
+//! and times it in the slot of that stage and effect; it names no effect. Every hook does
+//! nothing by default, so an effect implements only the stages it takes part in. The stages
+//! and the order of a step are in ARCHITECTURE.md.
+
+use crate::kernels::neighbours::NeighbourList;
+use crate::kernels::operators::Operators;
+use crate::kernels::points::MaterialPoints;
+use crate::physics::marangoni::MigrationScale;
+use crate::physics::DtLimit;
+use crate::scene::Scene;
+use crate::solver::restart::RestartState;
+use crate::Vec2;
+use std::time::Duration;
+
+pub use super::Fields;
+
+/// The geometry of the current positions, read-only, as every effect sees it at a stage.
+#[derive(Clone, Copy)]
+pub struct Geometry<'a> {
+    pub scene: &'a Scene,
+    pub points: &'a MaterialPoints,
+    /// Fluid families: row i = fluid point i, members among all points.
+    pub neighbours: &'a NeighbourList,
+    /// Fictitious families: row r = point n_fluid + r, fluid members only.
+    pub wall_neighbours: &'a NeighbourList,
+    pub operators: &'a Operators,
+    /// Steps taken before the current one.
+    pub steps: u64,
+}
+
+/// What effects hand each other between the stages, owned by the simulation. Each entry names
+/// the stage that writes it and the stages that read it.
+#[derive(Debug, Default)]
+pub struct Exchange {
+    /// All forces per unit mass of every fluid point: zeroed and filled by the effect that
+    /// integrates the motion (`forces`), added to by the others after it, read by `drift` and
+    /// `kick`. Empty while nothing moves the points.
+    pub acceleration: Vec<Vec2>,
+    /// The interface as detected in `interface`: the normals the curvature and the forces use
+    /// and the delta of every fluid point (non-zero on the interface band), or empty.
+    pub interface_normal: Vec<Vec2>,
+    pub interface_delta: Vec<f64>,
+    /// The interface force per unit volume that the wall pressure condition reads (F_s,n in the
+    /// form of Eq. 79 plus F_s,t), written in `interface`, read in `forces`; empty without one.
+    pub interface_force: Vec<Vec2>,
+    /// The tangential (Marangoni) force per unit volume of every fluid point, written in
+    /// `interface`; empty without one.
+    pub tangential_force: Vec<Vec2>,
+    /// With coloured fictitious points: the colour of each and gamma kappa of each fluid point,
+    /// the Laplace jump the wall bonds carry in the pressure sum (`interface` -> `forces`).
+    pub wall_colour: Vec<u8>,
+    pub wall_jump: Vec<f64>,
+    /// The scales of a migrating drop (written when the effects are built).
+    pub migration: Option<MigrationScale>,
+}
+
+/// A NaN or a value beyond an effect's bounds: (field, point, value).
+pub type Unhealthy = (&'static str, usize, f64);
+
+/// Diagnostics at one time: (dotted name, value).
+pub type Diagnostics = Vec<(String, serde_json::Value)>;
+
+/// One enabled physical effect. Every hook is a stage of the step (ARCHITECTURE.md); the core
+/// calls the hooks of all enabled effects in their fixed order at each stage.
+#[allow(unused_variables)]
+pub trait Effect: Send {
+    /// The effect's name: its scene section, its timing slots.
+    fn name(&self) -> &'static str;
+
+    /// Whether it moves the points (then the geometry is rebuilt every step).
+    fn moves_points(&self) -> bool {
+        false
+    }
+
+    /// The initial state: the fields a restart stored over the initial ones, and the volumes
+    /// of the points. Returns whether it changed the volumes (then the PDDO functions are
+    /// rebuilt before `start`).
+    fn initial_state(
+        &mut self,
+        restart: Option<&RestartState>,
+        geometry: &mut MovingGeometry,
+        fields: &mut Fields,
+    ) -> bool {
+        false
+    }
+
+    /// The first evaluation at the initial (or restored) state, after the PDDO functions were
+    /// rebuilt for the restored volumes.
+    fn start(&mut self, geometry: Geometry, fields: &mut Fields, exchange: &mut Exchange) {}
+
+    /// The stored acceleration of a restart over the one `start` evaluated.
+    fn restore_acceleration(&mut self, state: &RestartState, exchange: &mut Exchange) {}
+
+    /// Rates at step n, before the points move.
+    fn rates(&mut self, geometry: Geometry, fields: &Fields) {}
+
+    /// The motion of the points over dt (the first half kick, the drift and the shifting).
+    fn drift(&mut self, dt: f64, geometry: &mut MovingGeometry, fields: &mut Fields, exchange: &Exchange) {}
+
+    /// The update of the evolved fields over dt, after the drift (on fixed points: the whole
+    /// step of the effect).
+    fn update(&mut self, dt: f64, geometry: &mut MovingGeometry, fields: &mut Fields) {}
+
+    /// The wall stencils for the current families.
+    fn rebuild_walls(&mut self, points: &MaterialPoints, wall_neighbours: &NeighbourList) {}
+
+    /// Values of the fictitious points (and the fields derived from the evolved ones).
+    fn boundary_values(&mut self, geometry: Geometry, fields: &mut Fields) {}
+
+    /// The interface and its forces, before the other forces.
+    fn interface(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {}
+
+    /// Forces into `exchange.acceleration`.
+    fn forces(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {}
+
+    /// The second half kick.
+    fn kick(&mut self, dt: f64, geometry: Geometry, fields: &mut Fields, exchange: &Exchange) {}
+
+    /// Smoothing after the step (every few steps).
+    fn smooth(&mut self, geometry: Geometry, fields: &mut Fields, exchange: &Exchange) {}
+
+    /// The output fields for a snapshot.
+    fn outputs(&mut self, geometry: Geometry, fields: &mut Fields, exchange: &mut Exchange) {}
+
+    /// The step of its own scheme when the scene fixes none.
+    fn scheme_time_step(&self) -> Option<f64> {
+        None
+    }
+
+    /// The time-step limits it adds to the plan's at the start.
+    fn dt_limits(&self) -> Vec<DtLimit> {
+        Vec::new()
+    }
+
+    /// The limit a fixed step must not exceed for its scheme to stay stable.
+    fn stability_limit(&self) -> Option<DtLimit> {
+        None
+    }
+
+    /// A NaN or a blow-up after a step.
+    fn health(&self, points: &MaterialPoints, fields: &Fields) -> Option<Unhealthy> {
+        None
+    }
+
+    /// Its diagnostics at the current time (dotted name, value).
+    fn diagnostics(
+        &self,
+        geometry: Geometry,
+        fields: &Fields,
+        exchange: &Exchange,
+        time: f64,
+    ) -> Diagnostics {
+        Vec::new()
+    }
+}
+
+/// The points, mutable, with their families, for the stages that move points or update the
+/// volumes.
+pub struct MovingGeometry<'a> {
+    pub scene: &'a Scene,
+    pub points: &'a mut MaterialPoints,
+    pub neighbours: &'a NeighbourList,
+    pub wall_neighbours: &'a NeighbourList,
+    pub steps: u64,
+}
+
+/// The stages of the step, each with one timing slot per effect (and one for the core's).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Stage {
+    NeighbourSearch,
+    Operators,
+    Start,
+    Rates,
+    Drift,
+    Update,
+    BoundaryValues,
+    Interface,
+    Forces,
+    Kick,
+    Smooth,
+    Outputs,
+}
+
+impl Stage {
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::NeighbourSearch => "neighbour_search",
+            Stage::Operators => "operators",
+            Stage::Start => "start",
+            Stage::Rates => "rates",
+            Stage::Drift => "drift",
+            Stage::Update => "update",
+            Stage::BoundaryValues => "boundary_values",
+            Stage::Interface => "interface",
+            Stage::Forces => "forces",
+            Stage::Kick => "kick",
+            Stage::Smooth => "smooth",
+            Stage::Outputs => "outputs",
+        }
+    }
+}
+
+/// The owner of the core's slots (neighbour search, PDDO functions).
+pub const CORE: &str = "core";
+
+/// Where the wall-clock time of the steps went: one slot per stage and effect.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Timings {
+    slots: Vec<(Stage, &'static str, Duration)>,
+}
+
+impl Timings {
+    /// Adds `elapsed` to the slot of `stage` and `owner`.
+    pub fn add(&mut self, stage: Stage, owner: &'static str, elapsed: Duration) {
+        match self.slots.iter_mut().find(|(s, o, _)| *s == stage && *o == owner) {
+            Some(slot) => slot.2 += elapsed,
+            None => self.slots.push((stage, owner, elapsed)),
+        }
+    }
+
+    /// Runs `f` and adds its time to the slot of `stage` and `owner`.
+    pub fn time<T>(&mut self, stage: Stage, owner: &'static str, f: impl FnOnce() -> T) -> T {
+        let start = std::time::Instant::now();
+        let out = f();
+        self.add(stage, owner, start.elapsed());
+        out
+    }
+
+    /// The time of one stage and owner.
+    pub fn of(&self, stage: Stage, owner: &str) -> Duration {
+        self.slots
+            .iter()
+            .filter(|(s, o, _)| *s == stage && *o == owner)
+            .map(|slot| slot.2)
+            .sum()
+    }
+
+    /// The time of one stage over all owners.
+    pub fn of_stage(&self, stage: Stage) -> Duration {
+        self.slots
+            .iter()
+            .filter(|(s, _, _)| *s == stage)
+            .map(|slot| slot.2)
+            .sum()
+    }
+
+    /// The time of one owner over all stages.
+    pub fn of_owner(&self, owner: &str) -> Duration {
+        self.slots
+            .iter()
+            .filter(|(_, o, _)| *o == owner)
+            .map(|slot| slot.2)
+            .sum()
+    }
+
+    /// ("stage.owner", seconds) of every slot, in stage order.
+    pub fn parts(&self) -> Vec<(String, f64)> {
+        let mut slots = self.slots.clone();
+        slots.sort_by_key(|(s, o, _)| (*s, *o));
+        slots
+            .into_iter()
+            .map(|(s, o, d)| (format!("{}.{o}", s.name()), d.as_secs_f64()))
+            .collect()
+    }
+}

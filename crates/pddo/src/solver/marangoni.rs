@@ -1,0 +1,98 @@
+//! The Marangoni effect inside the step: grad T (Eq. 81) and the tangential force
+//! F_t = dgamma/dT (I - n n) grad T delta (Eq. 83) on the interface the surface-tension effect
+//! hands over (its corrected normals and delta, `Exchange`).
+//!
+//! With flow, every step (`interface`, after the surface tension): F_t is added to the force the
+//! wall pressure condition reads and handed to the surface-tension effect, which adds
+//! (F_s,n + F_s,t) / rho to the acceleration. On fixed points (spec §6.4) F_t is evaluated from
+//! the current temperature when outputs and diagnostics are taken. Diagnostics: the traction
+//! (`marangoni_traction`, its magnitude); with flow and one drop the migration scales U_r and
+//! t_r go to the flow's diagnostics.
+
+use super::effect::{Diagnostics, Effect, Exchange, Geometry};
+use super::Fields;
+use crate::physics::marangoni::{self, SurfaceTensionLaw};
+use crate::Vec2;
+use rayon::prelude::*;
+use serde_json::json;
+
+pub(super) struct MarangoniState {
+    /// dgamma/dT (N/(m K)).
+    temperature_coefficient: f64,
+    /// grad T of every fluid point (Eq. 81).
+    temperature_gradient: Vec<Vec2>,
+    /// F_t per unit volume of every fluid point (Eq. 83).
+    force: Vec<Vec2>,
+    /// Without flow: evaluated when outputs are taken.
+    fixed_points: bool,
+}
+
+impl MarangoniState {
+    pub(super) fn new(law: SurfaceTensionLaw, n_fluid: usize, fixed_points: bool) -> MarangoniState {
+        MarangoniState {
+            fixed_points,
+            temperature_coefficient: law.temperature_coefficient,
+            temperature_gradient: vec![Vec2::zeros(); n_fluid],
+            force: vec![Vec2::zeros(); n_fluid],
+        }
+    }
+
+    /// F_t from the current temperature on the handed-over interface.
+    fn evaluate(&mut self, geometry: Geometry, fields: &Fields, exchange: &Exchange) {
+        let temperature = fields
+            .temperature
+            .as_ref()
+            .expect("validated: Marangoni needs heat");
+        marangoni::temperature_gradient(
+            geometry.neighbours,
+            geometry.operators,
+            temperature,
+            &mut self.temperature_gradient,
+        );
+        marangoni::tangential_force(
+            self.temperature_coefficient,
+            &self.temperature_gradient,
+            &exchange.interface_normal,
+            &exchange.interface_delta,
+            &mut self.force,
+        );
+    }
+}
+
+impl Effect for MarangoniState {
+    fn name(&self) -> &'static str {
+        "marangoni"
+    }
+
+    fn interface(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
+        self.evaluate(geometry, fields, exchange);
+        exchange
+            .interface_force
+            .par_iter_mut()
+            .zip(self.force.par_iter())
+            .for_each(|(t, f)| *t += f);
+        exchange.tangential_force.clone_from(&self.force);
+    }
+
+    fn outputs(&mut self, geometry: Geometry, fields: &mut Fields, exchange: &mut Exchange) {
+        if self.fixed_points {
+            self.evaluate(geometry, fields, exchange);
+        }
+        if let Some(force) = fields.marangoni_force.as_mut() {
+            force[..geometry.points.n_fluid].copy_from_slice(&self.force);
+        }
+    }
+
+    fn diagnostics(&self, geometry: Geometry, _: &Fields, exchange: &Exchange, _: f64) -> Diagnostics {
+        let n = geometry.points.n_fluid;
+        let t = marangoni::traction(
+            &self.force,
+            &exchange.interface_delta,
+            &geometry.points.volume[..n],
+        );
+        vec![
+            ("marangoni_traction".into(), json!([t.x, t.y])),
+            ("marangoni_traction_magnitude".into(), json!(t.norm())),
+        ]
+    }
+}
