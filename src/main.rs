@@ -8,7 +8,7 @@
 
 use clap::{Parser, Subcommand};
 use pddo::output::dir::{DirError, Existing, OutputDir};
-use pddo::solver::restart::RestartState;
+use pddo::output::restart::RestartState;
 use pddo::solver::run::{Progress, RunError};
 use pddo::solver::Simulation;
 use std::io::IsTerminal;

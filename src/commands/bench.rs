@@ -8,8 +8,8 @@
 //! heat step is timed over 20 steps per repeat. A scene row is the run of median total time
 //! of `repeats`, the thread counts alternating within each repeat.
 
+use pddo::physics::effect::{Stage, CORE};
 use pddo::scene::{Scene, SceneError};
-use pddo::solver::effect::{Stage, CORE};
 use pddo::solver::Simulation;
 use std::fmt::Write;
 use std::path::Path;

@@ -1,13 +1,14 @@
 //! pddo: a Lagrangian peridynamic differential operator (PDDO) solver for 2D multiphase flow
 //! with surface tension, wetting and thermo-capillarity. See README.md and ARCHITECTURE.md.
 //!
-//! Layers, each depending only on those above it:
+//! Layers, each depending only on those before it (no import circles):
 //! - `scene`: TOML scenes parsed, validated and resolved (no physics);
 //! - `kernels`: material points, neighbour search, PDDO functions, wall values, shifting, MLS;
-//! - `physics`: one module per effect (its terms, fields, kernels and dt limits);
-//! - `solver`: the plan of a scene, the simulation and its step, the run loop and restarts;
-//! - `analysis`: diagnostics, contact angles and equilibria of the results;
-//! - `output`: VTK and HDF5 writers and the reader of a run's HDF5 file.
+//! - `analysis`: contact angles and equilibria of a state or a series;
+//! - `output`: VTK and HDF5 writers, the reader of a run's HDF5 file and restart states;
+//! - `physics`: one folder per effect (its kernels, its state in the step, its diagnostics),
+//!   the `Effect` trait whose hooks are the stages of the step, and the registry of effects;
+//! - `solver`: the plan of a scene, the simulation and its step, the run loop.
 
 pub mod analysis;
 pub mod kernels;

@@ -4,6 +4,7 @@
 use crate::common::case;
 use approx::assert_relative_eq;
 use pddo::analysis::contact_angle::{fit_circle, measure};
+use pddo::physics::wetting::TRANSITION_SPACINGS;
 use pddo::solver::Simulation;
 use pddo::Vec2;
 
@@ -34,7 +35,13 @@ fn painted_caps_measure_their_angle() {
     for (name, angle, height, width) in caps {
         let sim = Simulation::new(case(name, &[])).unwrap();
         let wetting = sim.scene.effects.wetting.as_ref().unwrap();
-        let contact = measure(&sim.points, &sim.neighbours, wetting).unwrap();
+        let contact = measure(
+            &sim.points,
+            &sim.neighbours,
+            wetting,
+            TRANSITION_SPACINGS * sim.points.spacing,
+        )
+        .unwrap();
         let dx = sim.points.spacing;
         println!(
             "{name} at t = 0: angle {:.2} deg (painted {angle}), cap height {:.3} mm ({:.3}), \
@@ -71,7 +78,13 @@ fn painted_150_deg_cap_errors(dx: f64) -> (f64, f64) {
         ))
         .unwrap();
         let wetting = sim.scene.effects.wetting.as_ref().unwrap();
-        let contact = measure(&sim.points, &sim.neighbours, wetting).unwrap();
+        let contact = measure(
+            &sim.points,
+            &sim.neighbours,
+            wetting,
+            TRANSITION_SPACINGS * sim.points.spacing,
+        )
+        .unwrap();
         let exact = (-centre / radius).acos().to_degrees();
         angle = angle.max((contact.angle_deg - exact).abs());
         width = width.max((contact.base_width / (2.0 * half_base) - 1.0).abs());

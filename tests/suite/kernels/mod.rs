@@ -5,3 +5,4 @@ mod periodic;
 mod points;
 mod shifting;
 mod walls;
+mod weights;

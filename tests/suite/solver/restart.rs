@@ -3,8 +3,8 @@
 
 use crate::common::{case, pddo_bin, repo};
 use pddo::output::read::{find_hdf5, read_hdf5, StoredSnapshot};
+use pddo::output::restart::RestartState;
 use pddo::scene::Scene;
-use pddo::solver::restart::RestartState;
 use pddo::solver::run::{run, Progress};
 use pddo::solver::Simulation;
 use std::path::Path;

@@ -19,7 +19,6 @@
 
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::points::MaterialPoints;
-use crate::physics::wetting::TRANSITION_SPACINGS;
 use crate::scene::{WallSide, Wetting};
 use crate::Vec2;
 use nalgebra::{Matrix3, Vector3};
@@ -79,14 +78,19 @@ fn resting_wall(points: &MaterialPoints, phase: u8, walls: &[WallSide]) -> Optio
         .map(|(_, side)| side)
 }
 
-/// Measures the contact of the wetting fluid; None when it touches no listed wall or the fit
+/// Measures the contact of the wetting fluid, leaving out the interface within `clearance` (m)
+/// of the wall (the wetting's transition band); None when it touches no listed wall or the fit
 /// has too few points.
-pub fn measure(points: &MaterialPoints, neighbours: &NeighbourList, wetting: &Wetting) -> Option<Contact> {
+pub fn measure(
+    points: &MaterialPoints,
+    neighbours: &NeighbourList,
+    wetting: &Wetting,
+    clearance: f64,
+) -> Option<Contact> {
     let phase = wetting.fluid as u8;
     let wall = resting_wall(points, phase, &wetting.walls)?;
     let n = points.n_fluid;
     let reach = 1.5 * points.spacing;
-    let clearance = TRANSITION_SPACINGS * points.spacing;
     let mut interface = Vec::new();
     for i in (0..n).filter(|&i| points.phase[i] == phase) {
         let xi = points.position[i];

@@ -2,5 +2,4 @@
 //! a fitted circle, the equilibrium of a decaying oscillation.
 
 pub mod contact_angle;
-pub mod diagnostics;
 pub mod equilibrium;

@@ -22,7 +22,7 @@
 
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::points::MaterialPoints;
-use crate::kernels::walls::truncated_gaussian;
+use crate::kernels::weights::truncated_gaussian;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use std::ops::{Add, Mul, Range};

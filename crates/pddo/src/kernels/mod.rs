@@ -1,6 +1,6 @@
 //! The numerical kernels every effect shares: material points and their periodic bonds, the
 //! neighbour search, the PDDO functions, the fictitious-point values of the walls, point
-//! shifting and MLS smoothing.
+//! shifting and MLS smoothing, and the weight functions they share.
 
 pub mod mls;
 pub mod neighbours;
@@ -9,3 +9,4 @@ pub mod periodic;
 pub mod points;
 pub mod shifting;
 pub mod walls;
+pub mod weights;

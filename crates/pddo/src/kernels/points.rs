@@ -204,3 +204,13 @@ impl MaterialPoints {
         }
     }
 }
+
+/// Inward unit normal of wall `side`.
+pub fn inward_normal(side: WallSide) -> Vec2 {
+    match side {
+        WallSide::Bottom => Vec2::new(0.0, 1.0),
+        WallSide::Top => Vec2::new(0.0, -1.0),
+        WallSide::Left => Vec2::new(1.0, 0.0),
+        WallSide::Right => Vec2::new(-1.0, 0.0),
+    }
+}

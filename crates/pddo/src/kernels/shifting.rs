@@ -16,8 +16,8 @@
 //! contact line, with measurements: `docs/method/flow.md`, `docs/method/wetting.md`.
 
 use crate::kernels::neighbours::NeighbourList;
+use crate::kernels::points::inward_normal;
 use crate::kernels::points::MaterialPoints;
-use crate::kernels::walls::inward_normal;
 use crate::scene::WallSide;
 use crate::Vec2;
 use rayon::prelude::*;

@@ -21,6 +21,7 @@
 pub mod dir;
 mod hdf5;
 pub mod read;
+pub mod restart;
 mod vtk;
 
 use std::fs;

@@ -4,12 +4,17 @@
 //! only the effects a scene enables (see `plan`), so a scene without heat has no temperature array,
 //! no temperature output and no thermal dt limit.
 
+pub mod effect;
+pub mod fields;
 pub mod flow;
 pub mod gravity;
 pub mod heat;
 pub mod marangoni;
+pub mod registry;
 pub mod surface_tension;
 pub mod wetting;
+
+pub use fields::Fields;
 
 /// A time-step restriction of one effect.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

@@ -29,6 +29,7 @@ use super::Term;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::{MaterialPoints, WallPlacement};
+use crate::kernels::walls::NO_COLOUR;
 use crate::scene::{PrescribedNormal, WallColour, WallSide, Wetting};
 use crate::Vec2;
 use rayon::prelude::*;
@@ -57,10 +58,6 @@ pub const TERMS: &[Term] = &[
         equation: "Eqs. 65, 69-71",
     },
 ];
-
-/// The wall colour of a fictitious point that carries none (it takes the phase of every fluid
-/// point that reads it).
-pub const NO_COLOUR: u8 = u8::MAX;
 
 /// Whether a fictitious point belongs to one of `walls` (corner points to both of theirs).
 fn listed(walls: &[WallSide], placement: &WallPlacement) -> bool {

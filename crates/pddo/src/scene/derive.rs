@@ -16,19 +16,8 @@
 //!
 //! Why each: `docs/method/defaults.md`.
 
-use super::types::Fluid;
+use super::types::{Derived, Fluid};
 use super::value_checks::num;
-
-/// One value the scene left out, as `pddo check` prints it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Derived {
-    /// The dotted scene key.
-    pub key: String,
-    /// The value, as the scene would write it.
-    pub value: String,
-    /// Why it takes that value here.
-    pub reason: String,
-}
 
 /// The physics the rules read.
 #[derive(Debug, Clone, Copy)]

@@ -4,7 +4,7 @@ use super::derive::{self, Facts, Record};
 use super::error::SceneError;
 use super::raw::*;
 use super::types::*;
-use super::validate::fluid_ref;
+use super::value_checks::fluid_ref;
 use super::value_checks::{num, pair, quoted, Ctx};
 
 pub fn initial(

@@ -5,7 +5,16 @@
 
 use std::path::PathBuf;
 
-pub use super::derive::Derived;
+/// One value the scene left out, as `pddo check` prints it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Derived {
+    /// The dotted scene key.
+    pub key: String,
+    /// The value, as the scene would write it.
+    pub value: String,
+    /// Why it takes that value here.
+    pub reason: String,
+}
 
 /// A fully parsed and validated scene. Two scenes are equal when they resolve to the same
 /// values, whichever of them were derived (`derived` is provenance).

@@ -10,7 +10,7 @@ use super::error::SceneError;
 use super::raw::*;
 use super::settings::{effects, initial, numerics, run};
 use super::types::*;
-use super::value_checks::{num, pair, quoted, Ctx};
+use super::value_checks::{fluid_ref, num, pair, quoted, Ctx};
 
 /// Relative tolerance for `size / spacing` to count as a whole number.
 const WHOLE_TOLERANCE: f64 = 1e-6;
@@ -318,17 +318,6 @@ fn fluids(ctx: &Ctx, raw: &[RawFluid], effects: &RawEffects) -> Result<Vec<Fluid
         });
     }
     Ok(fluids)
-}
-
-/// Index of the fluid called `name`, or an error listing the fluids.
-pub fn fluid_ref(ctx: &Ctx, key: &str, name: &str, fluids: &[Fluid]) -> Result<usize, SceneError> {
-    fluids.iter().position(|f| f.name == name).ok_or_else(|| {
-        let names: Vec<&str> = fluids.iter().map(|f| f.name.as_str()).collect();
-        ctx.err(
-            key,
-            format!("unknown fluid {}; fluids are: {}", quoted(name), names.join(", ")),
-        )
-    })
 }
 
 fn regions(

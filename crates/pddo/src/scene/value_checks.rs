@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use super::error::SceneError;
+use super::types::Fluid;
 
 /// Formats a number for a message: TOML spelling of non-finite values, shortest round-trip
 /// form otherwise (`9e-5`, `0.25`, `3.0`).
@@ -124,4 +125,15 @@ impl Ctx<'_> {
             format!("unknown {what} {}; expected {expected}", quoted(value)),
         ))
     }
+}
+
+/// Index of the fluid called `name`, or an error listing the fluids.
+pub fn fluid_ref(ctx: &Ctx, key: &str, name: &str, fluids: &[Fluid]) -> Result<usize, SceneError> {
+    fluids.iter().position(|f| f.name == name).ok_or_else(|| {
+        let names: Vec<&str> = fluids.iter().map(|f| f.name.as_str()).collect();
+        ctx.err(
+            key,
+            format!("unknown fluid {}; fluids are: {}", quoted(name), names.join(", ")),
+        )
+    })
 }

@@ -12,31 +12,23 @@
 //! `mls_every` steps (§5.12). Without flow only the heat update runs, on fixed points.
 //! See ARCHITECTURE.md for where a new effect goes.
 
-pub mod effect;
 pub mod footprint;
 pub mod plan;
 pub mod resolution;
-pub mod restart;
 pub mod run;
-
-mod flow;
-mod heat;
-mod marangoni;
-mod registry;
-mod surface;
 
 use crate::kernels::neighbours::{NeighbourList, Query, VerletLists};
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::walls::{image_reach, wall_family_radius};
-use crate::output::{Field, FieldData};
+use crate::output::restart::RestartState;
+pub use crate::physics::effect::Timings;
+use crate::physics::effect::{Effect, Exchange, Geometry, MovingGeometry, Stage, CORE};
+use crate::physics::{registry, Fields};
 use crate::scene::{Scene, SceneError, WallExtrapolation};
 use crate::solver::plan::Plan;
-use crate::solver::restart::RestartState;
 use crate::Vec2;
-pub use effect::Timings;
-use effect::{Effect, Exchange, Geometry, MovingGeometry, Stage, CORE};
-use std::time::Instant;
+use rayon::prelude::*;
 
 /// Relative tolerance on the horizon so that lattice neighbours at exactly delta are members.
 pub const HORIZON_TOLERANCE: f64 = 1e-9;
@@ -62,79 +54,9 @@ pub struct NumericalFailure {
     pub hint: String,
 }
 
-/// Fields allocated for the enabled effects only; every array has one entry per point.
-#[derive(Debug, Clone, Default)]
-pub struct Fields {
-    /// Temperature (K), with heat.
-    pub temperature: Option<Vec<f64>>,
-    /// Density (kg/m^3), with flow.
-    pub density: Option<Vec<f64>>,
-    /// Pressure (Pa), with flow.
-    pub pressure: Option<Vec<f64>>,
-    /// Velocity (m/s), with flow.
-    pub velocity: Option<Vec<Vec2>>,
-    /// Acceleration (m/s^2): all forces per unit mass, the one array of the flow's last
-    /// evaluation, with flow (filled for the outputs; the first half kick of a restart uses it).
-    pub acceleration: Option<Vec<Vec2>>,
-    /// Interface normal the curvature and force use (with wetting the corrected n* of Eq. 70),
-    /// with surface tension (filled for the outputs).
-    pub normal: Option<Vec<Vec2>>,
-    /// Interface curvature (1/m), with surface tension (filled for the outputs).
-    pub curvature: Option<Vec<f64>>,
-    /// Surface force per unit volume (N/m^3), with surface tension (filled for the outputs).
-    pub surface_force: Option<Vec<Vec2>>,
-    /// Interface normal before the triple-line correction (Eq. 63), with wetting.
-    pub raw_normal: Option<Vec<Vec2>>,
-    /// Wall normal n_sf (Eq. 66; zero away from the wetting walls), with wetting.
-    pub wall_normal: Option<Vec<Vec2>>,
-    /// Tangential (Marangoni) force per unit volume (N/m^3, Eq. 83), with Marangoni (filled for
-    /// the outputs).
-    pub marangoni_force: Option<Vec<Vec2>>,
-}
-
-impl Fields {
-    /// Output view of the allocated fields, in a fixed order.
-    pub fn output(&self) -> Vec<Field<'_>> {
-        let mut fields = Vec::new();
-        let scalars = [
-            ("temperature", "K", &self.temperature),
-            ("density", "kg/m^3", &self.density),
-            ("pressure", "Pa", &self.pressure),
-            ("curvature", "1/m", &self.curvature),
-        ];
-        for (name, unit, f) in scalars {
-            if let Some(v) = f {
-                fields.push(Field {
-                    name,
-                    unit,
-                    data: FieldData::Scalar(v),
-                });
-            }
-        }
-        for (name, unit, f) in [
-            ("velocity", "m/s", &self.velocity),
-            ("acceleration", "m/s^2", &self.acceleration),
-            ("normal", "1", &self.normal),
-            ("surface_force", "N/m^3", &self.surface_force),
-            ("raw_normal", "1", &self.raw_normal),
-            ("wall_normal", "1", &self.wall_normal),
-            ("marangoni_force", "N/m^3", &self.marangoni_force),
-        ] {
-            if let Some(v) = f {
-                fields.push(Field {
-                    name,
-                    unit,
-                    data: FieldData::Vector(v),
-                });
-            }
-        }
-        fields
-    }
-
-    /// Names of the allocated fields.
-    pub fn names(&self) -> Vec<&str> {
-        self.output().into_iter().map(|f| f.name).collect()
-    }
+/// Largest norm in a slice of vectors.
+fn max_norm(v: &[Vec2]) -> f64 {
+    v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max)
 }
 
 /// The fictitious families' radius (see [`Simulation::wall_radius`]); the images stay out of
@@ -204,9 +126,8 @@ macro_rules! stage {
                 operators: &$sim.operators,
                 steps: $sim.steps,
             };
-            let start = Instant::now();
+            let _timer = $sim.timings.guard($stage, $effect.name());
             $call;
-            $sim.timings.add($stage, $effect.name(), start.elapsed());
         }
     };
 }
@@ -222,9 +143,8 @@ macro_rules! moving_stage {
                 wall_neighbours: &$sim.wall_neighbours,
                 steps: $sim.steps,
             };
-            let start = Instant::now();
+            let _timer = $sim.timings.guard($stage, $effect.name());
             $call;
-            $sim.timings.add($stage, $effect.name(), start.elapsed());
         }
     };
 }
@@ -271,7 +191,8 @@ impl Simulation {
         sim.wall_radius = wall_radius(&sim.scene, &sim.points);
         sim.rebuild_geometry();
         sim.effects = registry::build(&mut registry::Build {
-            plan: &sim.plan,
+            flow: sim.plan.flow.as_ref(),
+            body: sim.plan.body,
             geometry: Geometry {
                 scene: &sim.scene,
                 points: &sim.points,
@@ -333,7 +254,7 @@ impl Simulation {
 
     /// Fluid and fictitious families (cell lists with a Verlet skin).
     pub fn search_neighbours(&mut self) {
-        let start = Instant::now();
+        let _timer = self.timings.guard(Stage::NeighbourSearch, CORE);
         let points = &self.points;
         let n_fluid = points.n_fluid;
         let queries = [
@@ -355,12 +276,11 @@ impl Simulation {
             &queries,
             &mut [&mut self.neighbours, &mut self.wall_neighbours],
         );
-        self.timings.add(Stage::NeighbourSearch, CORE, start.elapsed());
     }
 
     /// PDDO functions of the fluid families and the boundary stencils of the fictitious ones.
     pub fn build_operators(&mut self) {
-        let start = Instant::now();
+        let timer = self.timings.guard(Stage::Operators, CORE);
         let points = &self.points;
         self.operators.rebuild(
             &points.position,
@@ -371,11 +291,10 @@ impl Simulation {
             &self.plan.operators,
             points.periodicity,
         );
-        self.timings.add(Stage::Operators, CORE, start.elapsed());
+        drop(timer);
         for effect in self.effects.iter_mut() {
-            let start = Instant::now();
+            let _timer = self.timings.guard(Stage::Operators, effect.name());
             effect.rebuild_walls(&self.points, &self.wall_neighbours);
-            self.timings.add(Stage::Operators, effect.name(), start.elapsed());
         }
     }
 
@@ -407,7 +326,7 @@ impl Simulation {
         self.fields
             .velocity
             .as_ref()
-            .map_or(0.0, |v| flow::max_speed(&v[..self.points.n_fluid]))
+            .map_or(0.0, |v| max_norm(&v[..self.points.n_fluid]))
     }
 
     /// Advance by `dt`: on moving points the velocity Verlet of spec §5.13, on fixed points the

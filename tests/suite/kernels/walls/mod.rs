@@ -2,7 +2,7 @@
 //! insulated walls, and the truncated Gaussian.
 
 use crate::common::scene;
-use pddo::kernels::walls::{truncated_gaussian, FlowWalls, WallStencil};
+use pddo::kernels::walls::{FlowWalls, WallStencil};
 use pddo::scene::WallExtrapolation;
 use pddo::solver::Simulation;
 use pddo::Vec2;
@@ -36,14 +36,6 @@ end_time = 0.0
 outputs = []
 "#
     )
-}
-
-#[test]
-fn truncated_gaussian_is_cut_where_asked() {
-    assert_eq!(truncated_gaussian(3.0001, 1.0, 3.0), 0.0);
-    assert!(truncated_gaussian(2.9999, 1.0, 3.0) > 0.0);
-    approx::assert_relative_eq!(truncated_gaussian(0.0, 2.0, 6.0), 1.0 - (-9.0f64).exp());
-    assert!(truncated_gaussian(3.0, 1.0, 4.0) > 1e-4);
 }
 
 /// Fictitious points that belong to some fluid family (the others are never read).

@@ -16,6 +16,7 @@
 use super::contact_line::ContactLineSlip;
 use super::{choose_side, Mirror, WallStencil};
 use crate::kernels::neighbours::NeighbourList;
+use crate::kernels::points::inward_normal;
 use crate::kernels::points::MaterialPoints;
 use crate::scene::{WallExtrapolation, WallSide, WallVelocity, Walls, Wetting};
 use crate::Vec2;
@@ -52,16 +53,6 @@ impl VelocityRule {
             VelocityRule::NoSlip(wall) => wall,
             VelocityRule::FreeSlip(_) | VelocityRule::Navier(..) => Vec2::zeros(),
         }
-    }
-}
-
-/// Inward unit normal of wall `side`.
-pub fn inward_normal(side: WallSide) -> Vec2 {
-    match side {
-        WallSide::Bottom => Vec2::new(0.0, 1.0),
-        WallSide::Top => Vec2::new(0.0, -1.0),
-        WallSide::Left => Vec2::new(1.0, 0.0),
-        WallSide::Right => Vec2::new(-1.0, 0.0),
     }
 }
 

@@ -25,25 +25,20 @@ pub mod contact_line;
 mod flow;
 mod temperature;
 
-pub use flow::{inward_normal, FlowWalls};
+pub use flow::FlowWalls;
 pub use temperature::TemperatureWalls;
 
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::points::MaterialPoints;
+use crate::kernels::weights::truncated_gaussian;
 use crate::scene::{WallExtrapolation, WallSide};
 use crate::Vec2;
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 
-/// Truncated Gaussian of Eq. 115 without its normalisation constant (it cancels), cut at
-/// `cut` (Eq. 115: cut = 3h).
-pub fn truncated_gaussian(r: f64, h: f64, cut: f64) -> f64 {
-    if r > cut {
-        0.0
-    } else {
-        (-(r / h).powi(2)).exp() - (-(cut / h).powi(2)).exp()
-    }
-}
+/// The wall colour of a fictitious point that carries none (it takes the phase of every fluid
+/// point that reads it).
+pub const NO_COLOUR: u8 = u8::MAX;
 
 /// Radius of the fictitious points' families: delta + dx (see the module notes).
 pub fn wall_family_radius(points: &MaterialPoints) -> f64 {

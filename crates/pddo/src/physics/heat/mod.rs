@@ -15,6 +15,7 @@
 
 pub mod bond_conductivity;
 pub mod implicit;
+pub(crate) mod state;
 
 use super::{DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;

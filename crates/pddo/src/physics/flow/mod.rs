@@ -23,12 +23,15 @@
 //! `sound_speed`. Time-step limits: acoustic cfl dx / (c_max + |v|max) (Eq. 123), viscous
 //! 0.125 dx^2 / nu_max (Eq. 124). Derivations and measurements: `docs/method/flow.md`.
 
-use super::wetting::NO_COLOUR;
+pub mod diagnostics;
+pub(crate) mod state;
+
 use super::{DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
+use crate::kernels::points::inward_normal;
 use crate::kernels::points::{painted_counts, MaterialPoints};
-use crate::kernels::walls::inward_normal;
+use crate::kernels::walls::NO_COLOUR;
 use crate::scene::{PressureSum, Scene, SceneError, WallSide, WallVelocity};
 use crate::Vec2;
 use rayon::prelude::*;

@@ -22,11 +22,13 @@
 //! Capillary limit (Eq. 125): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi gamma_max)).
 //! Derivations and measurements: `docs/method/surface_tension.md`.
 
-use super::wetting::NO_COLOUR;
+pub(crate) mod state;
+
 use super::{DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
+use crate::kernels::walls::NO_COLOUR;
 use crate::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use crate::Vec2;
 use nalgebra::Matrix2;

@@ -8,23 +8,23 @@
 //! (and at 0.737 s with the density alone smoothed), keeping it runs to 1.0 s with a maximum
 //! density deviation of 1.3 % (1.8 % without any smoothing).
 
-use super::effect::{Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Unhealthy};
-use super::restart::RestartState;
-use super::Fields;
 use crate::kernels::mls::MlsSmoother;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::shifting::{shift, ShiftScale};
 use crate::kernels::walls::FlowWalls;
+use crate::output::restart::RestartState;
+use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Unhealthy};
 use crate::physics::flow::{AccelerationInput, FlowModel, WallJump};
+use crate::physics::Fields;
 use crate::scene::{Scene, ShiftingSpeed};
 use crate::Vec2;
 use rayon::prelude::*;
 
-pub(super) struct FlowState {
+pub(crate) struct FlowState {
     model: FlowModel,
-    pub(super) walls: FlowWalls,
+    pub(crate) walls: FlowWalls,
     body: Vec2,
     density_rate: Vec<f64>,
     /// Scratch: same-phase density gradients of the density diffusion.
@@ -41,7 +41,7 @@ pub(super) struct FlowState {
 }
 
 /// Largest norm in a slice of vectors.
-pub(super) fn max_speed(v: &[Vec2]) -> f64 {
+pub(crate) fn max_speed(v: &[Vec2]) -> f64 {
     v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max)
 }
 
@@ -49,7 +49,7 @@ impl FlowState {
     /// Allocates density, pressure and velocity with the initial state: the scene's initial
     /// velocity, and rest density, or with gravity along y the hydrostatic density of each
     /// lattice column (integrated from the top down, so that the run starts in balance).
-    pub(super) fn new(
+    pub(crate) fn new(
         scene: &Scene,
         model: FlowModel,
         body: Vec2,
@@ -423,7 +423,7 @@ impl Effect for FlowState {
         exchange: &Exchange,
         time: f64,
     ) -> Diagnostics {
-        crate::analysis::diagnostics::flow(
+        crate::physics::flow::diagnostics::flow(
             geometry.scene,
             geometry.points,
             geometry.neighbours,

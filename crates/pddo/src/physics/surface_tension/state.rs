@@ -11,14 +11,14 @@
 //! Without flow (heat and Marangoni on fixed points, spec §6.4) the interface is detected once,
 //! with the fluids' rest densities in the colour difference: no curvature, no normal force.
 
-use super::effect::{Effect, Exchange, Geometry};
-use super::Fields;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
+use crate::physics::effect::{Effect, Exchange, Geometry};
 use crate::physics::marangoni::SurfaceTensionLaw;
 use crate::physics::surface_tension::{Colour, Interface, InterfaceInput, WallColours};
 use crate::physics::wetting::{LastCurvature, TripleLine};
+use crate::physics::Fields;
 use crate::scene::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalEstimate, Scene};
 use crate::Vec2;
 use rayon::prelude::*;
@@ -34,8 +34,8 @@ struct SurfaceInput<'a> {
     pub temperature: Option<&'a [f64]>,
 }
 
-pub(super) struct SurfaceState {
-    pub(super) interface: Interface,
+pub(crate) struct SurfaceState {
+    pub(crate) interface: Interface,
     colour: Colour,
     normal_estimate: NormalEstimate,
     correction: CurvatureCorrection,
@@ -64,7 +64,7 @@ pub(super) struct SurfaceState {
 
 impl SurfaceState {
     /// Allocates the interface buffers and output fields of the enabled interface effects.
-    pub(super) fn new(scene: &Scene, points: &MaterialPoints, fields: &mut Fields) -> Option<SurfaceState> {
+    pub(crate) fn new(scene: &Scene, points: &MaterialPoints, fields: &mut Fields) -> Option<SurfaceState> {
         let st = scene.effects.surface_tension.as_ref()?;
         let (n_fluid, n_points) = (points.n_fluid, points.len());
         let law = SurfaceTensionLaw::of(scene).expect("surface tension is on");

@@ -9,14 +9,14 @@
 //! (`marangoni_traction`, its magnitude); with flow and one drop the migration scales U_r and
 //! t_r go to the flow's diagnostics.
 
-use super::effect::{Diagnostics, Effect, Exchange, Geometry};
-use super::Fields;
+use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry};
 use crate::physics::marangoni::{self, SurfaceTensionLaw};
+use crate::physics::Fields;
 use crate::Vec2;
 use rayon::prelude::*;
 use serde_json::json;
 
-pub(super) struct MarangoniState {
+pub(crate) struct MarangoniState {
     /// dgamma/dT (N/(m K)).
     temperature_coefficient: f64,
     /// grad T of every fluid point (Eq. 81).
@@ -28,7 +28,7 @@ pub(super) struct MarangoniState {
 }
 
 impl MarangoniState {
-    pub(super) fn new(law: SurfaceTensionLaw, n_fluid: usize, fixed_points: bool) -> MarangoniState {
+    pub(crate) fn new(law: SurfaceTensionLaw, n_fluid: usize, fixed_points: bool) -> MarangoniState {
         MarangoniState {
             fixed_points,
             temperature_coefficient: law.temperature_coefficient,

@@ -2,23 +2,23 @@
 //! the coupled step; on fixed points the assembled operator stepped implicitly or explicitly
 //! (`effects::heat::implicit`); wall values (Eqs. 117/118), energy balance, blow-up bounds.
 
-use super::effect::{Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Unhealthy};
-use super::restart::RestartState;
-use super::Fields;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::walls::TemperatureWalls;
+use crate::output::restart::RestartState;
+use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Unhealthy};
 use crate::physics::heat::implicit::{accuracy_time_step, ConductionOperator, ThetaStepper};
 use crate::physics::heat::{fixed_points_limit, max_diffusivity, HeatConduction};
 use crate::physics::DtLimit;
+use crate::physics::Fields;
 use crate::scene::{HeatScheme, InitialTemperature, Scene};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 
-pub(super) struct HeatState {
+pub(crate) struct HeatState {
     model: HeatConduction,
-    pub(super) walls: TemperatureWalls,
+    pub(crate) walls: TemperatureWalls,
     /// Whether each fictitious row is a Dirichlet point (for the energy balance).
     dirichlet: Vec<bool>,
     rate: Vec<f64>,
@@ -51,7 +51,7 @@ enum Scheme {
 
 impl HeatState {
     /// Allocates the temperature field and fills it with the initial and wall values.
-    pub(super) fn new(
+    pub(crate) fn new(
         scene: &Scene,
         points: &MaterialPoints,
         neighbours: &NeighbourList,

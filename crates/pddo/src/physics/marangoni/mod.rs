@@ -19,6 +19,8 @@
 //! Time-step limit: dt <= 0.25 sqrt(dx / a_M) (Monaghan 1992, as Eq. 127), a_M = |dgamma/dT| G
 //! dc_max / (rho_min dx) the largest Marangoni acceleration. Details: `docs/method/marangoni.md`.
 
+pub(crate) mod state;
+
 use super::{DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;

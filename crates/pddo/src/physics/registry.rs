@@ -3,18 +3,20 @@
 //! Adding an effect adds one line here.
 
 use super::effect::{Effect, Exchange, Geometry};
-use super::flow::FlowState;
-use super::heat::HeatState;
-use super::marangoni::MarangoniState;
-use super::plan::Plan;
-use super::surface::SurfaceState;
+use super::flow::state::FlowState;
+use super::flow::FlowModel;
+use super::heat::state::HeatState;
+use super::marangoni::state::MarangoniState;
+use super::marangoni::{MigrationScale, SurfaceTensionLaw};
+use super::surface_tension::state::SurfaceState;
 use super::Fields;
-use crate::physics::marangoni::{MigrationScale, SurfaceTensionLaw};
+use crate::Vec2;
 
-/// What an effect is built from: the scene's plan, the initial geometry, and the fields and
-/// exchange it allocates its entries in.
-pub(super) struct Build<'a> {
-    pub plan: &'a Plan,
+/// What an effect is built from: the flow model and body force of the scene's plan, the
+/// initial geometry, and the fields and exchange it allocates its entries in.
+pub struct Build<'a> {
+    pub flow: Option<&'a FlowModel>,
+    pub body: Vec2,
     pub geometry: Geometry<'a>,
     pub fields: &'a mut Fields,
     pub exchange: &'a mut Exchange,
@@ -25,7 +27,7 @@ type Builder = fn(&mut Build) -> Option<Box<dyn Effect>>;
 const EFFECTS: [Builder; 4] = [heat, flow, surface_tension, marangoni];
 
 /// The enabled effects in their fixed order.
-pub(super) fn build(build: &mut Build) -> Vec<Box<dyn Effect>> {
+pub fn build(build: &mut Build) -> Vec<Box<dyn Effect>> {
     EFFECTS.iter().filter_map(|effect| effect(build)).collect()
 }
 
@@ -43,12 +45,12 @@ fn heat(b: &mut Build) -> Option<Box<dyn Effect>> {
 }
 
 fn flow(b: &mut Build) -> Option<Box<dyn Effect>> {
-    let model = b.plan.flow.clone()?;
+    let model = b.flow?.clone();
     let g = b.geometry;
     Some(Box::new(FlowState::new(
         g.scene,
         model,
-        b.plan.body,
+        b.body,
         g.points,
         g.wall_neighbours,
         b.fields,
@@ -65,7 +67,7 @@ fn marangoni(b: &mut Build) -> Option<Box<dyn Effect>> {
     let g = b.geometry;
     g.scene.effects.marangoni.as_ref()?;
     let law = SurfaceTensionLaw::of(g.scene).expect("validated: Marangoni needs surface tension");
-    b.fields.marangoni_force = Some(vec![crate::Vec2::zeros(); g.points.len()]);
+    b.fields.marangoni_force = Some(vec![Vec2::zeros(); g.points.len()]);
     b.exchange.migration = MigrationScale::of(g.scene, g.points);
     let fixed_points = g.scene.effects.flow.is_none();
     Some(Box::new(MarangoniState::new(law, g.points.n_fluid, fixed_points)))

@@ -12,14 +12,14 @@
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
+use crate::output::restart::RestartState;
 use crate::physics::marangoni::MigrationScale;
 use crate::physics::DtLimit;
 use crate::scene::Scene;
-use crate::solver::restart::RestartState;
 use crate::Vec2;
 use std::time::Duration;
 
-pub use super::Fields;
+use super::Fields;
 
 /// The geometry of the current positions, read-only, as every effect sees it at a stage.
 #[derive(Clone, Copy)]
@@ -225,12 +225,14 @@ impl Timings {
         }
     }
 
-    /// Runs `f` and adds its time to the slot of `stage` and `owner`.
-    pub fn time<T>(&mut self, stage: Stage, owner: &'static str, f: impl FnOnce() -> T) -> T {
-        let start = std::time::Instant::now();
-        let out = f();
-        self.add(stage, owner, start.elapsed());
-        out
+    /// A guard that adds the time until it is dropped to the slot of `stage` and `owner`.
+    pub fn guard(&mut self, stage: Stage, owner: &'static str) -> TimingGuard<'_> {
+        TimingGuard {
+            timings: self,
+            stage,
+            owner,
+            start: std::time::Instant::now(),
+        }
     }
 
     /// The time of one stage and owner.
@@ -268,5 +270,19 @@ impl Timings {
             .into_iter()
             .map(|(s, o, d)| (format!("{}.{o}", s.name()), d.as_secs_f64()))
             .collect()
+    }
+}
+
+/// Adds its lifetime to one slot of the timings when dropped ([`Timings::guard`]).
+pub struct TimingGuard<'a> {
+    timings: &'a mut Timings,
+    stage: Stage,
+    owner: &'static str,
+    start: std::time::Instant,
+}
+
+impl Drop for TimingGuard<'_> {
+    fn drop(&mut self) {
+        self.timings.add(self.stage, self.owner, self.start.elapsed());
     }
 }

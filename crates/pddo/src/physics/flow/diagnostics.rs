@@ -18,8 +18,9 @@ use crate::analysis::contact_angle;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::points::MaterialPoints;
 use crate::physics::marangoni::MigrationScale;
+use crate::physics::wetting::TRANSITION_SPACINGS;
+use crate::physics::Fields;
 use crate::scene::Scene;
-use crate::solver::Fields;
 use crate::Vec2;
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -134,7 +135,8 @@ pub fn flow(
         out.push((format!("pressure_jump.{}", fluid.name), json!(bulk(s) - outer)));
     }
     if let Some(wetting) = &scene.effects.wetting {
-        let contact = contact_angle::measure(points, neighbours, wetting);
+        let clearance = TRANSITION_SPACINGS * points.spacing;
+        let contact = contact_angle::measure(points, neighbours, wetting, clearance);
         let name = &scene.fluids[wetting.fluid].name;
         let value = |f: fn(&contact_angle::Contact) -> f64| json!(contact.as_ref().map_or(f64::NAN, f));
         out.push((format!("contact_angle_deg.{name}"), value(|c| c.angle_deg)));
