@@ -41,7 +41,7 @@ fn static_drop(label: &str, sets: &[&str], gamma: f64, rho_outer: f64, capillary
 }
 
 /// The light drop in the heavy fluid needs the same-phase density diffusion of
-/// `physics/flow.rs` (delta-SPH, at its usual delta = 0.1): without it the run fails at
+/// `physics/flow/mod.rs` (delta-SPH, at its usual delta = 0.1): without it the run fails at
 /// t = 41 s (10.4 t_c) with a 50 % density deviation, heavy points entering the drop along the
 /// lattice axes from t = 24 s after the largest speed has grown exponentially from t = 12 s.
 /// With it (measured by this test: 12 t_c = 47.4 s, 109 917 steps, sampled every t_c / 10):

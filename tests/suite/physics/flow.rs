@@ -120,7 +120,7 @@ fn heavy_drop_jump(force_curvature: &str) -> f64 {
 
 /// The density-weighted colour puts the whole delta on the heavy side, 0.79 dx inside the
 /// interface on average: the force carries the curvature of that level set unless it is
-/// carried to the interface (`physics/surface_tension.rs`). Measured at R/dx = 16 after 4 s:
+/// carried to the interface (`physics/surface_tension/mod.rs`). Measured at R/dx = 16 after 4 s:
 /// Delta p R / gamma 1.170 with N decided on the weighted delta and the point curvature, 1.050
 /// with N on the plain gradient, 1.006 with the interface curvature. At R/dx = 8 over 3
 /// capillary times this test and `heavy_drop_point_curvature_overshoots_the_jump` (two tests,
@@ -248,7 +248,7 @@ fn couette_flow_reaches_the_linear_profile() {
 }
 
 /// The hydrostatic column at rest (cases/hydrostatic.toml, 40 x 40 points) with the pressure
-/// `pressure(x)` on the fluid points: the accelerations of the flow terms (physics/flow.rs).
+/// `pressure(x)` on the fluid points: the accelerations of the flow terms (physics/flow/mod.rs).
 fn column_accelerations(
     positions: impl Fn(&mut pddo::kernels::points::MaterialPoints),
     pressure: impl Fn(pddo::Vec2) -> f64,

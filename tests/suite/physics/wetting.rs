@@ -393,7 +393,7 @@ fn coloured_walls_turn_the_foot_normals_to_the_cap() {
 /// A Laplace jump meeting the wall at 150° with coloured fictitious points: beside the wall the
 /// force gamma kappa grad c then holds the coloured members' part, and the pressure sum balances
 /// it only if the wall bonds to a fictitious point of the other colour carry the jump
-/// (`physics/flow.rs`, `WallJump`): to round-off with it, by more than a tenth of the force
+/// (`physics/flow/mod.rs`, `WallJump`): to round-off with it, by more than a tenth of the force
 /// without.
 #[test]
 fn coloured_walls_carry_the_laplace_jump() {

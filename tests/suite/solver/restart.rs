@@ -1,4 +1,4 @@
-//! Restart (`crates/pddo/src/solver/restart.rs`): a run continued from its last snapshot against the run that was
+//! Restart (`crates/pddo/src/output/restart.rs`): a run continued from its last snapshot against the run that was
 //! not interrupted, and the refusals, each with the message it must give.
 
 use crate::common::{case, pddo_bin, repo};

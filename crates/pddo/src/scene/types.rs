@@ -334,7 +334,7 @@ pub enum ColourDifference {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NormalEstimate {
     /// Kernel average of the neighbours' colour gradients (default; see
-    /// `physics/surface_tension.rs`).
+    /// `physics/surface_tension/mod.rs`).
     Smoothed,
     /// Eq. 63 as printed: the point's own colour gradient.
     Raw,
@@ -344,7 +344,7 @@ pub enum NormalEstimate {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CurvatureCorrection {
     /// PDDO functions of the family restricted to reliable members: exact for linear normal
-    /// fields (default; see `physics/surface_tension.rs`).
+    /// fields (default; see `physics/surface_tension/mod.rs`).
     ReliableFamily,
     /// Eq. 77 as printed: divide by the kernel-mass fraction C of the reliable members (Morris 2000).
     KernelFraction,

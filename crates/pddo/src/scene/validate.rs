@@ -139,7 +139,7 @@ fn domain(ctx: &Ctx, raw: &RawDomain) -> Result<Domain, SceneError> {
 }
 
 /// The periodic directions. A period must exceed twice the wall family radius delta + dx
-/// (`wall_bc::wall_family_radius`), so that no point meets two images of another.
+/// (`kernels::walls::wall_family_radius`), so that no point meets two images of another.
 fn periodic(
     ctx: &Ctx,
     raw: &RawDomain,

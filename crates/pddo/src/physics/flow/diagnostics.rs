@@ -9,7 +9,7 @@
 //!   another phase or a wall within the horizon), `roundness` = RMS / mean of the distances from
 //!   the centroid of its interface points (those with a member of another phase closer than
 //!   1.5 dx); and `pressure_jump.NAME` = its bulk pressure minus that of the first fluid.
-//! * For a migrating drop (see `physics/marangoni.rs`): `U_star` = its velocity along the imposed
+//! * For a migrating drop (see `physics/marangoni/mod.rs`): `U_star` = its velocity along the imposed
 //!   gradient over U_r, and `t_star` = t / t_r.
 //! * With wetting, for the wetting fluid: `contact_angle_deg.NAME`, `cap_height.NAME`,
 //!   `base_width.NAME` from a circle fitted to its interface (see `analysis/contact_angle.rs`).

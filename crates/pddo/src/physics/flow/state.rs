@@ -195,7 +195,7 @@ impl FlowState {
     }
 
     /// Pressure, viscous and body forces into the one acceleration array (the interface forces
-    /// are added after it, `solver/surface.rs`), with the interface force the wall pressure
+    /// are added after it, `physics/surface_tension/state.rs`), with the interface force the wall pressure
     /// condition reads.
     fn accelerations(&self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
         let points = geometry.points;

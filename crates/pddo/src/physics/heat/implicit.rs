@@ -2,7 +2,7 @@
 //!
 //! Row i of A collects w_i k_ij L_ij (T_j - T_i), w_i = V_i / (m_i cp_i), over the fluid family
 //! (Eqs. 111–112), with every fictitious T_j replaced by its affine wall rule
-//! T_j = s_j sum_m a_jm T_m + c_j (`wall_bc::TemperatureWalls`), whose constants go to b.
+//! T_j = s_j sum_m a_jm T_m + c_j (`kernels::walls::TemperatureWalls`), whose constants go to b.
 //! The heat the Dirichlet walls give, Q(T) = q . T + q0, is assembled the same way.
 //!
 //! Steps (Crank 1947; the startup of Rannacher 1984, as the FiPy and scikit-fem adapters):

@@ -48,7 +48,7 @@ pub(crate) struct SurfaceState {
     /// The normals the curvature and the forces use.
     normals: Vec<Vec2>,
     /// Normal surface force per unit volume of every fluid point as applied (with flow): along
-    /// the colour gradient beside walls (`physics/surface_tension.rs`).
+    /// the colour gradient beside walls (`physics/surface_tension/mod.rs`).
     force: Vec<Vec2>,
     /// The interface force the wall pressure condition reads (with flow): F_s,n in the form of
     /// Eq. 79 plus F_s,t, see [`Self::sum_forces`].
@@ -56,7 +56,7 @@ pub(crate) struct SurfaceState {
     triple_line: Option<TripleLine>,
     /// With `wall_colour = "contact-angle"`: the colour of each fictitious point, the rest
     /// density of each fluid, and gamma_i kappa_i of each fluid point (the jump the wall bonds
-    /// carry, `physics/flow.rs`).
+    /// carry, `physics/flow/mod.rs`).
     wall_colour: Vec<u8>,
     rest_density: Vec<f64>,
     jump: Vec<f64>,
