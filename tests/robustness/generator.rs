@@ -186,11 +186,7 @@ impl Spec {
             }
         }
         if self.bond > 0.0 && !self.free() {
-            // Bo = (rho_l - rho_g) g R^2 / gamma; at equal densities there is no buoyancy and
-            // the hydrostatic Bond number rho_l g R^2 / gamma sets g
-            let buoyancy = LIQUID - gas;
-            let density = if buoyancy > 0.0 { buoyancy } else { LIQUID };
-            let g = self.bond * GAMMA / (density * RADIUS * RADIUS);
+            let g = self.bond * GAMMA / ((LIQUID - gas).max(1e-3 * LIQUID) * RADIUS * RADIUS);
             text += &format!("[effects.gravity]\nacceleration = [0.0, {:e}]\n", -g);
         }
         text += &format!(
