@@ -24,6 +24,7 @@ from ._pddo import (
     Snapshot,
     __version__,
     equilibrium,
+    fit_circle,
     open,
     run,
 )
@@ -41,6 +42,7 @@ __all__ = [
     "__version__",
     "compare",
     "equilibrium",
+    "fit_circle",
     "open",
     "run",
 ]

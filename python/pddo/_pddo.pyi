@@ -20,6 +20,7 @@ __all__ = [
     "run",
     "open",
     "equilibrium",
+    "fit_circle",
     "compare",
 ]
 __version__: str
@@ -146,3 +147,9 @@ def equilibrium(times: npt.NDArray[np.float64], values: npt.NDArray[np.float64])
     """The equilibrium of a decaying oscillation (a damped-sinusoid fit after t_end / 4, else the
     mean over whole periods or the last quarter): {"value", "method", "window", and for the fit
     "period", "decay", "amplitude", "rms"}; None when no late sample is finite."""
+
+def fit_circle(points: npt.ArrayLike) -> Optional[tuple[npt.NDArray[np.float64], float]]:
+    """Kasa's algebraic least-squares circle through (K, 2) points (``src/contact_angle.rs``, the
+    fit behind ``summary.json``'s contact angle): (centre (2,), radius); None for fewer than 3
+    points, collinear points or no real circle. ValueError for another shape or a non-finite
+    coordinate."""

@@ -11,7 +11,7 @@ use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-fn points_of(array: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Vec2>> {
+pub(crate) fn points_of(array: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<Vec2>> {
     let view = array.as_array();
     if view.ncols() != 2 {
         return Err(PyValueError::new_err(format!(

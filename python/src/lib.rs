@@ -7,10 +7,13 @@
 //! - `run(scene, out=None, progress=True)`: `pddo::run::run` with the GIL released, then the run's
 //!   HDF5 file read back into a `Result` (`open(out_dir)` reads the same from disk).
 //! - `equilibrium(times, values)`: the equilibrium of an oscillating series (`pddo::equilibrium`).
+//! - `fit_circle(points)`: the least-squares circle of the contact-angle measurement
+//!   (`pddo::contact_angle`).
 //! - `compare`: the phase-aware linear MLS interpolator and the L1 / L2 / Linf norms of
 //!   `pddo::compare`, on numpy arrays.
 
 mod compare;
+mod contact_angle;
 mod convert;
 mod equilibrium;
 mod results;
@@ -46,6 +49,7 @@ fn _pddo(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(results::run, m)?)?;
     m.add_function(wrap_pyfunction!(results::open, m)?)?;
     m.add_function(wrap_pyfunction!(equilibrium::equilibrium, m)?)?;
+    m.add_function(wrap_pyfunction!(contact_angle::fit_circle, m)?)?;
     let sub = PyModule::new(py, "compare")?;
     compare::register(&sub)?;
     m.add_submodule(&sub)?;
