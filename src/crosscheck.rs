@@ -2,8 +2,8 @@
 //! (finite volumes) and scikit-fem (finite elements), and `pddo crosscheck openfoam SCENE`: the
 //! two-fluid flow cross-check against OpenFOAM's interFoam (VOF; generated case, serial run,
 //! interface metrics, field differences), both run by the Python package of `python/`
-//! (`python -m pddo.crosscheck`, which drives pddo through its bindings, the external solvers,
-//! the phase-aware MLS comparison of `compare` and the plots; `pddo.foamcheck` for OpenFOAM).
+//! (`python -m pddo.checks`, which drives pddo through its bindings, the external solvers,
+//! the phase-aware MLS comparison of `compare` and the plots; `pddo.checks.openfoam` for OpenFOAM).
 //!
 //! This module validates the scene first (the same errors and exit code 2 as `pddo run`), then
 //! finds the interpreter and runs the module as a subprocess with the arguments of the chosen
@@ -79,7 +79,7 @@ pub struct Request {
 pub enum CrosscheckError {
     #[error("cannot start {python}: {source} (run scripts/setup.sh to create .venv with the pddo package, or pass --python)")]
     Spawn { python: PathBuf, source: std::io::Error },
-    #[error("{python} -m pddo.crosscheck was stopped by a signal")]
+    #[error("{python} -m pddo.checks was stopped by a signal")]
     Signal { python: PathBuf },
 }
 
@@ -99,11 +99,11 @@ pub fn python(explicit: Option<&Path>) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("python3"))
 }
 
-/// The arguments of `python -m pddo.crosscheck` for a request.
+/// The arguments of `python -m pddo.checks` for a request.
 pub fn arguments(request: &Request) -> Vec<String> {
     let mut args = vec![
         "-m".to_string(),
-        "pddo.crosscheck".to_string(),
+        "pddo.checks".to_string(),
         request.solvers.name().to_string(),
         request.scene.display().to_string(),
     ];

@@ -60,7 +60,7 @@ Scenes the solvers cannot represent are refused with ``ValueError("FILE: KEY: ME
 than two fluids, fluid names that are not OpenFOAM words, heat without a surface tension, a
 sigma(T) without ``[effects.marangoni]`` (the solver always applies the tangential force of its
 sigma(T)), a temperature-dependent surface tension without heat; ``from_scene(..., thermal=False)``
-(the drop cross-check of ``pddo.foamcheck``) refuses heat and Marangoni as interFoam cannot run them. The solvers differ in one more way the
+(the drop cross-check of ``pddo.checks.openfoam``) refuses heat and Marangoni as interFoam cannot run them. The solvers differ in one more way the
 case cannot remove: pddo is weakly compressible (sound speed c0), interFoam incompressible.
 
 The files are plain text (``pddo.foamdicts`` writes each dictionary; no foamlib needed to
@@ -127,7 +127,7 @@ class FoamProblem:
 
         With ``thermal`` (the default) a scene with ``[effects.heat]`` (and ``[effects.marangoni]``)
         is written for interThermocapillaryFoam; without it such a scene is refused (the drop
-        cross-check of ``pddo.foamcheck`` compares interFoam runs only)."""
+        cross-check of ``pddo.checks.openfoam`` compares interFoam runs only)."""
         source = str(scene.source)
         effects = scene.effects
         supported = SUPPORTED_EFFECTS + (THERMAL_EFFECTS if thermal else ())

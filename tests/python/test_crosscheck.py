@@ -1,5 +1,5 @@
 """`pddo crosscheck heat` end to end on the §6.4 layer at L/16: the binary validates the scene,
-runs `python -m pddo.crosscheck` in the venv, which runs pddo, FiPy and scikit-fem and writes
+runs `python -m pddo.checks` in the venv, which runs pddo, FiPy and scikit-fem and writes
 the reports and plots; the exit status follows the tolerance. Time to accuracy: the errors
 against the analytic series (conduction bar) or a finer scikit-fem run (the inclusion), the
 equal-error wall-time ratios, and on the bar at 30, 60 and 120 cells pddo's agreement with the
@@ -104,7 +104,7 @@ def test_time_to_accuracy_against_the_analytic_solution(tmp_path):
 def test_time_to_accuracy_against_a_finer_skfem_run(tmp_path):
     """The inclusion has no analytic solution: the reference is scikit-fem at --reference-cells
     (steps per output scaled by ceil(24 / 16) = 2), or at twice the finest by default."""
-    from pddo.crosscheck import main
+    from pddo.checks.heat import main
 
     out = tmp_path / "inclusion"
     common = [str(REPO / "cases/conduction_inclusion.toml"), "--cells=8,16", "--set=run.end_time=0.02", "--steps-per-output=10", "--quiet"]

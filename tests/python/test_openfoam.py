@@ -154,7 +154,7 @@ def test_generated_cases_run_in_openfoam(tmp_path):
 def test_allrun_parallel_matches_the_serial_run(tmp_path):
     """``Allrun -parallel 2`` (decomposePar into two slabs, mpirun, reconstructPar) gives the
     serial run's fields up to the linear solvers' tolerances: the static drop at 32 cells, 0.1 s."""
-    from pddo.foamcheck import read_case, run_case
+    from pddo.foamrun import read_case, run_case
 
     problem = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/static_drop.toml", ["run.end_time=0.1", "run.output_interval=0.05"]), 32)
     results = {}
@@ -174,11 +174,11 @@ def test_allrun_parallel_matches_the_serial_run(tmp_path):
     assert bad.returncode == 2 and "N must be a whole number >= 1, got 'two'" in bad.stderr
 
 
-@pytest.mark.parametrize("module", ["foamcheck", "wettingcheck", "migrationcheck"])
+@pytest.mark.parametrize("module", ["openfoam", "wetting", "migration"])
 def test_processes_below_one_are_refused(module, capsys):
     import importlib
 
-    main = importlib.import_module(f"pddo.{module}").main
+    main = importlib.import_module(f"pddo.checks.{module}").main
     for bad in ("0", "-2", "two"):
         with pytest.raises(SystemExit) as exit_:
             main([str(REPO / "cases/wetting_90.toml"), f"--processes={bad}"])

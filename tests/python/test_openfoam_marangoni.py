@@ -16,7 +16,8 @@ import numpy as np
 import pytest
 
 import pddo
-from pddo import migrationcheck, openfoam, thermocheck
+from pddo import openfoam
+from pddo.checks import migration, thermo
 from pddo.openfoam import FoamProblem
 
 REPO = Path(__file__).resolve().parents[2]
@@ -69,13 +70,13 @@ def solver_available():
         pytest.fail(f"{SOLVER} is not built: scripts/build_openfoam_solver.sh (called by scripts/setup.sh)")
 
 
-def run(problem: FoamProblem, case: Path) -> thermocheck.ThermoResult:
+def run(problem: FoamProblem, case: Path) -> thermo.ThermoResult:
     solver_available()
     openfoam.write_case(problem, case)
     done = subprocess.run(["sh", str(case / "Allrun")], capture_output=True, text=True, env=FOAM_ENV, timeout=900)
     assert done.returncode == 0, done.stdout + done.stderr
     assert "\nEnd\n" in (case / f"log.{SOLVER}").read_text()
-    return thermocheck.read_thermocapillary(case, problem)
+    return thermo.read_thermocapillary(case, problem)
 
 
 def test_build_script_is_idempotent_and_the_solver_runs():
@@ -164,7 +165,7 @@ def test_marangoni_layer_traction_matches_the_surface_gradient(tmp_path):
     within 2 %, horizontal part zero; the temperature follows the conduction series."""
     problem = FoamProblem.from_scene(pddo.Scene.load(REPO / "cases/marangoni_layer.toml"), 32)
     result = run(problem, tmp_path / "layer")
-    traction = thermocheck.marangoni_traction(result, problem)
+    traction = thermo.marangoni_traction(result, problem)
     assert traction["time"] == pytest.approx(0.1) and traction["reference"] == pytest.approx(0.4)
     assert abs(traction["error"]) < 0.02, traction
     assert traction["traction"][1] < 0 and abs(traction["traction"][0]) < 1e-6 * 0.4
@@ -180,13 +181,13 @@ def test_marangoni_layer_traction_matches_the_surface_gradient(tmp_path):
 
 def test_migration_of_both_solvers_at_r_over_dx_8(tmp_path):
     """Spec §6.5 (L = 4R) at 32 x 32 cells and R/dx 8, 0.12 s = 2 t_r, through
-    ``python -m pddo.migrationcheck``: the drop migrates towards the hot top and U* = u / U_r
+    ``python -m pddo.checks.migration``: the drop migrates towards the hot top and U* = u / U_r
     levels off over t* in [1, 2]. Figures of this run: plateau interFoam 0.134, pddo 0.126
     (+6.0 %; App. C of the spec, quasi-steady Stokes in the confined box: 0.153); the bracket
     0.12..0.16 holds the coarse figures and the Stokes estimate; the issue's 10 % between the
     solvers is the command's own tolerance; MULES keeps the drop area within 1e-4."""
     out = tmp_path / "report"
-    status = migrationcheck.main(
+    status = migration.main(
         [str(REPO / "cases/thermocapillary_migration.toml"), "--cells", "32", "--out", str(out), "--quiet"]
     )
     report = json.loads((out / "report.json").read_text())

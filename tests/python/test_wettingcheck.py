@@ -1,20 +1,23 @@
-"""The sessile-drop cross-check of pddo and interFoam (issue 6, spec §6.3; `pddo.wettingcheck`):
-the circle fit and the angle / height / width formulas of src/contact_angle.rs on exact arcs, the
-analytic cap of spec §6.3, the input errors, short runs of both solvers through
-`pddo crosscheck openfoam` (which routes wetting scenes to `pddo.wettingcheck`), and pddo's
-150 deg drop with equal densities."""
+"""The sessile-drop cross-check of pddo and interFoam (issue 6, spec §6.3; `pddo.checks.wetting`):
+the circle fit of src/contact_angle.rs through the bindings (`pddo.fit_circle`) and the angle /
+height / width formulas on exact arcs, the analytic cap of spec §6.3, the input errors, short runs
+of both solvers through `pddo crosscheck openfoam` (which routes wetting scenes to
+`pddo.checks.wetting`), and pddo's 150 deg drop with equal densities."""
 
 import json
 import math
 import subprocess
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 from test_openfoam import PDDO_BIN, REPO, crosscheck
 
 import pddo
-from pddo import wettingcheck
-from pddo.wettingcheck import circular_cap, fit_circle, measure, resting_wall
+from pddo import fit_circle
+from pddo.checks import wetting
+from pddo.checks.wetting import circular_cap, measure, resting_wall
+from pddo.foamrun import contour, pddo_interface
 
 # the settings under which pddo runs the spec §6.3 drops at dx = 2e-3 (Navier slip on the bottom)
 SLIP = ["numerics.shifting=0.1", "walls.bottom.velocity={ slip_length = 2e-3 }", 'numerics.shifting_speed="family"']
@@ -53,7 +56,7 @@ def test_fit_gives_angle_height_and_width_of_an_exact_arc(angle, wall):
     stray = to_box(np.linspace(-0.02, 0.02, 30), np.full(30, 1.5 * DX), wall)
     got = measure(np.concatenate([points, stray]), wall, SIZE, DX)
     theta = math.radians(angle)
-    assert got["points"] == int((wettingcheck.inside(wall, points, SIZE) > 2 * DX).sum())
+    assert got["points"] == int((wetting.inside(wall, points, SIZE) > 2 * DX).sum())
     assert abs(got["angle_deg"] - angle) < 1e-9
     assert abs(got["radius"] - radius) < 1e-9 * radius
     assert abs(got["cap_height"] - radius * (1 - math.cos(theta))) < 1e-9 * radius
@@ -70,6 +73,75 @@ def test_degenerate_input_gives_no_fit():
     assert math.isnan(measure(cap_arc(90.0, 0.01, "bottom"), None, SIZE, DX)["angle_deg"])
 
 
+
+def former_fit_circle(points):
+    """The numpy copy of src/contact_angle.rs::fit_circle that the check carried until it took
+    the Rust fit through the bindings, kept here as the oracle of the change."""
+    points = np.asarray(points, dtype=float)
+    if len(points) < 3:
+        return None
+    mean = points.mean(axis=0)
+    d = points - mean
+    rows = np.column_stack([d, np.ones(len(d))])
+    normal = rows.T @ rows
+    eigenvalues = np.linalg.eigvalsh(normal)
+    if eigenvalues.min() <= 1e-12 * eigenvalues.max():
+        return None
+    a, b, c = np.linalg.solve(normal, -rows.T @ (d**2).sum(axis=1))
+    centre = np.array([-0.5 * a, -0.5 * b])
+    r2 = centre @ centre - c
+    return (mean + centre, math.sqrt(r2)) if r2 > 0 else None
+
+
+def interface_point_sets():
+    """(points, resting wall): exact and noisy cap arcs on every wall, a lattice drop's interface
+    midpoints (pddo's initial drop of wetting_90 at 2 dx) and the vertices of an alpha = 0.5
+    contour of a cap."""
+    rng = np.random.default_rng(6)
+    sets = []
+    for angle, radius in ((30.0, 0.03), (60.0, 0.02), (90.0, 0.012), (150.0, 0.012)):
+        for wall in ("bottom", "top", "left", "right"):
+            arc = cap_arc(angle, radius, wall)
+            sets += [(arc, wall), (arc + rng.normal(0.0, 0.3 * DX, arc.shape), wall)]
+    scene = pddo.Scene.load(REPO / "cases/wetting_90.toml", ["domain.spacing=2e-3", "run.end_time=0.02"])
+    sets.append((pddo_interface(pddo.run(scene, progress=False).snapshot(0), 2e-3), "bottom"))
+    x, y = np.meshgrid((np.arange(100) + 0.5) * DX, (np.arange(50) + 0.5) * DX)
+    alpha = np.clip(0.5 + (0.0134 - np.hypot(x - 0.05, y + 0.004)) / (2 * DX), 0.0, 1.0)
+    cells = SimpleNamespace(cells=(100, 50), spacing=DX)
+    sets.append((wetting.contour_points(contour(cells, alpha.ravel())), "bottom"))
+    return sets
+
+
+def test_the_rust_fit_gives_the_figures_of_the_former_numpy_fit(monkeypatch):
+    """pddo.fit_circle (src/contact_angle.rs through the bindings) against the numpy copy it
+    replaced, on the same points: centres and radii within 1e-12 of the radius, and measure's
+    angle, height and width (the figures of the reports) within 1e-12 relative; the same None for
+    degenerate input."""
+    sets = interface_point_sets()
+    assert len(sets[-2][0]) > 20 and len(sets[-1][0]) > 20
+    for points, _ in sets:
+        (centre, radius), (centre0, radius0) = fit_circle(points), former_fit_circle(points)
+        assert isinstance(centre, np.ndarray) and centre.shape == (2,) and isinstance(radius, float)
+        assert np.abs(centre - centre0).max() <= 1e-12 * radius0 and abs(radius - radius0) <= 1e-12 * radius0
+    ours = [measure(points, wall, SIZE, DX) for points, wall in sets]
+    monkeypatch.setattr(pddo, "fit_circle", former_fit_circle)
+    theirs = [measure(points, wall, SIZE, DX) for points, wall in sets]
+    for a, b in zip(ours, theirs):
+        assert a["points"] == b["points"] >= 5
+        for key in ("angle_deg", "cap_height", "base_width", "radius"):
+            assert abs(a[key] - b[key]) <= 1e-12 * abs(b[key]), (key, a[key], b[key])
+    for degenerate in ([[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.0, 3.0]], [[0.0, 0.0], [1.0, 1.0]], np.zeros((0, 2))):
+        assert fit_circle(degenerate) is None and former_fit_circle(degenerate) is None
+
+
+def test_fit_circle_refuses_what_is_no_list_of_points():
+    with pytest.raises(ValueError, match=r"points must have shape \(N, 2\), got \[4, 3\]"):
+        fit_circle(np.zeros((4, 3)))
+    with pytest.raises(ValueError, match="points holds a non-finite coordinate"):
+        fit_circle([[0.0, 0.0], [1.0, math.nan], [2.0, 1.0]])
+    centre, radius = fit_circle([(1, 0), (0, 1), (-1, 0), (0, -1)])  # integers and tuples are converted
+    assert np.allclose(centre, [0.0, 0.0], atol=1e-15) and radius == pytest.approx(1.0, abs=1e-15)
+
 def test_resting_wall_range_and_lost_contact():
     wet = np.array([[0.05, 0.5 * DX], [0.051, 0.5 * DX], [0.5 * DX, 0.02]])
     assert resting_wall(wet, ["bottom", "left"], SIZE, DX) == "bottom"
@@ -77,10 +149,10 @@ def test_resting_wall_range_and_lost_contact():
     times = np.linspace(0, 1, 51)
     values = np.where(times >= 0.75, 2.0, 1.0)
     values[-1] = np.nan  # a failed fit is skipped
-    assert wettingcheck.window_range(times, values, (0.75, 1.0)) == [2.0, 2.0]
+    assert wetting.window_range(times, values, (0.75, 1.0)) == [2.0, 2.0]
     angles = [90.0, math.nan, 95.0, math.nan, math.nan]
-    assert wettingcheck.contact_lost_at([0.0, 0.1, 0.2, 0.3, 0.4], angles) == 0.3
-    assert wettingcheck.contact_lost_at([0.0, 0.1], [90.0, 91.0]) is None
+    assert wetting.contact_lost_at([0.0, 0.1, 0.2, 0.3, 0.4], angles) == 0.3
+    assert wetting.contact_lost_at([0.0, 0.1], [90.0, 91.0]) is None
 
 
 def test_the_equilibrium_does_not_depend_on_the_end_phase():
@@ -115,20 +187,20 @@ def test_circular_cap_matches_the_table_of_spec_6_3():
 
 
 def test_bad_input_names_the_key(capsys):
-    assert wettingcheck.main([str(REPO / "cases/static_drop.toml")]) == 2
+    assert wetting.main([str(REPO / "cases/static_drop.toml")]) == 2
     assert "static_drop.toml: effects.wetting: the sessile-drop check needs [effects.wetting]" in capsys.readouterr().err
-    assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--set", 'effects.wetting.fluid="gas"']) == 2
+    assert wetting.main([str(REPO / "cases/wetting_90.toml"), "--set", 'effects.wetting.fluid="gas"']) == 2
     assert "wetting_90.toml: effects.wetting.fluid: the check measures the cap of the second fluid" in capsys.readouterr().err
-    assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--angle-tolerance=-1"]) == 2
+    assert wetting.main([str(REPO / "cases/wetting_90.toml"), "--angle-tolerance=-1"]) == 2
     assert "--angle-tolerance: must be a positive number" in capsys.readouterr().err
-    assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--cells=3"]) == 2
+    assert wetting.main([str(REPO / "cases/wetting_90.toml"), "--cells=3"]) == 2
     assert "--cells: at least 4 cells across Lx" in capsys.readouterr().err
-    assert wettingcheck.main([str(REPO / "cases/wetting_90.toml"), "--cells=33"]) == 2
+    assert wetting.main([str(REPO / "cases/wetting_90.toml"), "--cells=33"]) == 2
     assert "domain.size: Ly = 0.05 m is not a whole number of cells" in capsys.readouterr().err
 
 
 def test_crosscheck_openfoam_routes_wetting_scenes_here(tmp_path):
-    """`pddo crosscheck openfoam` sends a wetting scene to pddo.wettingcheck (its own input
+    """`pddo crosscheck openfoam` sends a wetting scene to pddo.checks.wetting (its own input
     checks answer) and keeps the drop cross-check's errors for the others."""
     run = crosscheck("openfoam", str(REPO / "cases/wetting_90.toml"), '--set=effects.wetting.fluid="gas"', f"--out={tmp_path}")
     assert run.returncode == 2 and "effects.wetting.fluid: the check measures the cap of the second fluid" in run.stderr
@@ -265,7 +337,7 @@ def test_interfoam_drop_of_the_spec_liquid_at_150_deg_jumps_off_the_wall(tmp_pat
     drop off the wall from 0.28 s on; over 1 s it never returns (its centroid rises at 14 mm/s,
     stop 31). The equilibrium shape of spec §6.3 does not depend on the viscosity."""
     scene = pddo.Scene.load(REPO / "cases/wetting_150.toml", ["run.end_time=0.4"])
-    foam = wettingcheck.run_openfoam(scene, 100, tmp_path, False, 150.0)
+    foam = wetting.run_openfoam(scene, 100, tmp_path, False, 150.0)
     t, width = np.array(foam["series"]["time"]), np.array(foam["series"]["base_width"])
     lost = foam["contact_lost_at"]
     assert lost is not None and lost <= 0.3, foam["series"]["angle_deg"]

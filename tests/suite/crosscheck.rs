@@ -46,7 +46,7 @@ fn threads_reach_the_python_side_as_the_rayon_pool_size() {
     let text = recorded(&["--threads", "1"], &[]);
     assert!(text.starts_with("threads=1\n"), "{text}");
     assert!(
-        text.contains("-m pddo.crosscheck openfoam cases/wetting_90.toml"),
+        text.contains("-m pddo.checks openfoam cases/wetting_90.toml"),
         "{text}"
     );
     assert!(text.contains("--cells=50"), "{text}");

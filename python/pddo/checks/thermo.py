@@ -1,7 +1,7 @@
 """interThermocapillaryFoam runs of heat + Marangoni scenes (the solver of ``foam-cases/README.md``):
 read its fields, the interface-averaged Marangoni traction (spec §6.4) and the migration velocity
-U* against t* (spec §6.5). ``python -m pddo.thermocheck SCENE`` runs one case and writes its
-``report.json``; ``pddo.migrationcheck`` compares the migration with pddo's.
+U* against t* (spec §6.5). ``python -m pddo.checks.thermo SCENE`` runs one case and writes its
+``report.json``; ``pddo.checks.migration`` compares the migration with pddo's.
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ import numpy as np
 
 import pddo
 
-from .foamcheck import SolverFailure, cells_of, write_and_run
-from .openfoam import FoamProblem
+from ..foamrun import SolverFailure, cells_of, write_and_run
+from ..openfoam import FoamProblem
 
 
 @dataclass
@@ -132,10 +132,10 @@ def migration(result: ThermoResult, problem: FoamProblem) -> dict:
 
 
 def main(argv=None) -> int:
-    """``python -m pddo.thermocheck SCENE [--cells N] [--out DIR] [--set K=V]``: run a heat +
+    """``python -m pddo.checks.thermo SCENE [--cells N] [--out DIR] [--set K=V]``: run a heat +
     Marangoni scene with interThermocapillaryFoam and write OUT/report.json with the traction
     (fixed interface, no [effects.flow]) or the migration velocity (with flow)."""
-    parser = argparse.ArgumentParser(prog="python -m pddo.thermocheck")
+    parser = argparse.ArgumentParser(prog="python -m pddo.checks.thermo")
     parser.add_argument("scene", type=Path)
     parser.add_argument("--out", type=Path, help="case and report directory (default runs/foam-NAME-N)")
     parser.add_argument("--cells", type=int, help="cells across Lx (default Lx / the scene's spacing)")

@@ -1,11 +1,11 @@
 """Sessile drops by pddo and interFoam (issue 6, spec §6.3): contact angle, cap height and base
 width of both solvers, measured the same way.
 
-    python -m pddo.wettingcheck SCENE [--cells 50,100] [--out DIR] [--angle-tolerance 3]
-                                [--height-tolerance 0.05] [--set KEY=VALUE]... [--quiet]
+    python -m pddo.checks.wetting SCENE [--cells 50,100] [--out DIR] [--angle-tolerance 3]
+                                  [--height-tolerance 0.05] [--set KEY=VALUE]... [--quiet]
 
 ``pddo crosscheck openfoam SCENE`` comes here for a scene with ``[effects.wetting]``
-(``pddo.foamcheck.main`` routes it, with ``--out``, ``--cells``, ``--set``, the two tolerances,
+(``pddo.checks.openfoam.main`` routes it, with ``--out``, ``--cells``, ``--set``, the two tolerances,
 ``--processes`` and ``--quiet``). The wetting fluid must be the scene's second fluid, the drop the regions paint
 (alpha1). At each ``--cells`` N (default Lx / the scene's spacing) the
 scene, with the ``--set`` overrides, is written as an interFoam case (``pddo.openfoam``: the
@@ -18,9 +18,10 @@ point of the other fluid (pddo's own ``summary.json`` series), and the vertices 
 alpha = 0.5 contour of the wetting phase (linear between cell centres; every written time). The
 points closer than 2 dx (the triple-line blend, Eq. 71) to any side of the box are left out, and
 a circle is fitted to the rest by algebraic least squares (Kasa 1976: x^2 + y^2 + D x + E y + F
-= 0 in coordinates centred on the points' mean; ``fit_circle``). The resting wall is the listed
-wetting wall with the most wetting-fluid points (cells with alpha >= 0.5) closer than dx to it.
-With d_c the signed distance of the centre from that wall (positive on the fluid side):
+= 0 in coordinates centred on the points' mean; ``pddo.fit_circle``: the Rust fit itself, through
+the bindings). The resting wall is the listed wetting wall with the most wetting-fluid points
+(cells with alpha >= 0.5) closer than dx to it. With d_c the signed distance of the centre from
+that wall (positive on the fluid side):
 
     cos theta = -d_c / R,   h = R + d_c,   w = 2 sqrt(R^2 - d_c^2),
 
@@ -68,32 +69,13 @@ import numpy as np
 
 import pddo
 
-from .crosscheck import write_report
-from .foamcheck import SolverFailure, add_processes_argument, contour, pddo_interface, read_case, run_mode, write_and_run
-from .openfoam import FoamProblem
+from ..foamrun import SolverFailure, add_processes_argument, contour, pddo_interface, read_case, run_mode, write_and_run
+from ..openfoam import FoamProblem
+from .report import write_report
 
 CLEARANCE = 2.0  # interface points closer than CLEARANCE dx to a side are left out (Eq. 71's d_max)
 MIN_FIT_POINTS = 5
 SIDES = ("bottom", "top", "left", "right")
-
-
-def fit_circle(points) -> tuple[np.ndarray, float] | None:
-    """Kasa's algebraic least-squares circle through (K, 2) points: (centre, radius), or None for
-    fewer than 3 or collinear points (``src/contact_angle.rs::fit_circle``)."""
-    points = np.asarray(points, dtype=float)
-    if len(points) < 3:
-        return None
-    mean = points.mean(axis=0)
-    d = points - mean
-    rows = np.column_stack([d, np.ones(len(d))])
-    normal = rows.T @ rows
-    eigenvalues = np.linalg.eigvalsh(normal)
-    if eigenvalues.min() <= 1e-12 * eigenvalues.max():
-        return None
-    a, b, c = np.linalg.solve(normal, -rows.T @ (d**2).sum(axis=1))
-    centre = np.array([-0.5 * a, -0.5 * b])
-    r2 = centre @ centre - c
-    return (mean + centre, math.sqrt(r2)) if r2 > 0 else None
 
 
 def inside(side: str, xy, size) -> np.ndarray:
@@ -130,7 +112,7 @@ def measure(points, wall: str | None, size, spacing: float) -> dict:
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     away = np.all([inside(side, points, size) > CLEARANCE * spacing for side in SIDES], axis=0)
     kept = points[away]
-    fit = fit_circle(kept) if wall is not None and len(kept) >= MIN_FIT_POINTS else None
+    fit = pddo.fit_circle(kept) if wall is not None and len(kept) >= MIN_FIT_POINTS else None
     if fit is None:
         return {**NO_CONTACT, "points": int(len(kept))}
     centre, radius = fit
@@ -414,7 +396,7 @@ def validate(args) -> tuple[object, list[int]]:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pddo.wettingcheck", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m pddo.checks.wetting", description=__doc__.split("\n\n")[0])
     parser.add_argument("scene", type=Path)
     parser.add_argument("--cells", default="", help="comma-separated cells across Lx (default Lx / spacing)")
     parser.add_argument("--out", type=Path, help="report directory (default runs/wettingcheck-NAME)")

@@ -1,8 +1,8 @@
 """The heat-conduction cross-check: pddo against FiPy and scikit-fem (and the analytic series
-where one exists). ``pddo crosscheck heat|fipy|skfem SCENE`` runs this module as
-``python -m pddo.crosscheck``; ``python -m pddo.crosscheck openfoam SCENE ...`` is the interFoam
-cross-check of two-fluid flow scenes (``pddo.foamcheck``; sessile drops, scenes with
-``[effects.wetting]``: ``pddo.wettingcheck``).
+where one exists). ``pddo crosscheck heat|fipy|skfem SCENE`` runs this module through
+``python -m pddo.checks heat|fipy|skfem``; ``python -m pddo.checks openfoam SCENE ...`` is the
+interFoam cross-check of two-fluid flow scenes (``pddo.checks.openfoam``; sessile drops, scenes
+with ``[effects.wetting]``: ``pddo.checks.wetting``).
 
 For each resolution (``--cells N``: dx = Lx / N; default the scene's spacing) the scene is run by
 pddo (``pddo.run``), by the FiPy model and by the scikit-fem model (``pddo.fipy``,
@@ -34,7 +34,6 @@ time is within ``--tolerance`` (K) in ``--metric``; 1 when it is not; 2 for inva
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
@@ -44,18 +43,19 @@ import numpy as np
 
 import pddo
 
-from . import accuracy, compare
-from .analytic import solution as analytic_solution
-from .heat import HeatProblem
+from .. import accuracy, compare
+from ..analytic import solution as analytic_solution
+from ..heat import HeatProblem
+from .report import write_report
 
 SOLVERS = {"heat": ("fipy", "skfem"), "fipy": ("fipy",), "skfem": ("skfem",)}
 
 
 def _external(name: str):
     if name == "fipy":
-        from . import fipy as module
+        from .. import fipy as module
     else:
-        from . import skfem as module
+        from .. import skfem as module
     return module
 
 
@@ -137,7 +137,7 @@ def reference(scene_path: Path, overrides: list[str], runs: list[dict], cells: i
     if exact is not None:
         entry = {"kind": "analytic", "description": exact.description, "cells": None, "steps_per_output": None, "seconds": None}
         return entry, lambda points: exact(points, end)
-    from . import skfem
+    from .. import skfem
 
     n = cells or 2 * finest["cells"][0]
     steps = steps_per_output * max(1, math.ceil(n / finest["cells"][0]))
@@ -274,11 +274,6 @@ def markdown(report: dict) -> str:
 
 
 def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else list(argv)
-    if argv[:1] == ["openfoam"]:
-        from . import foamcheck
-
-        return foamcheck.main(argv[1:])
     parser = argparse.ArgumentParser(prog="pddo crosscheck", description=__doc__.split("\n\n")[0])
     parser.add_argument("solvers", choices=sorted(SOLVERS), help="heat = FiPy and scikit-fem")
     parser.add_argument("scene", type=Path)
@@ -360,16 +355,6 @@ def main(argv=None) -> int:
     }
     report["plots"] = [*plots(finest, out), accuracy.plot(report["time_to_accuracy"], reference_entry, out)]
     return write_report(out, report, markdown(report), args.quiet)
-
-
-def write_report(out: Path, report: dict, text: str, quiet: bool) -> int:
-    """Write report.json and report.md (``text``), print the tables; the exit status."""
-    (out / "report.json").write_text(json.dumps(report, indent=2))
-    (out / "report.md").write_text(text)
-    if not quiet:
-        print(text.split("![")[0], file=sys.stderr)
-        print(f"crosscheck: report in {out}", file=sys.stderr)
-    return 0 if report["passed"] else 1
 
 
 if __name__ == "__main__":

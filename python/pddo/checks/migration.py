@@ -1,18 +1,18 @@
 """Thermo-capillary migration by both solvers (issue 6, spec §6.5):
 
-    python -m pddo.migrationcheck SCENE [--cells 32,64] [--spacings 1.2e-4] [--out DIR]
-                                  [--tolerance 0.10] [--set KEY=VALUE]... [--quiet]
+    python -m pddo.checks.migration SCENE [--cells 32,64] [--spacings 1.2e-4] [--out DIR]
+                                    [--tolerance 0.10] [--set KEY=VALUE]... [--quiet]
 
 runs, at each ``--cells`` N, interThermocapillaryFoam on N cells across Lx (``pddo.openfoam``'s
-case writer, ``foamcheck``'s runner, ``thermocheck``'s reader) and pddo at the matched spacing
-Lx / N, and pddo alone at each extra ``--spacings`` value (the resolution study). Every run gives U*(t*) = (u_drop . e_G) / U_r over
-t / t_r (spec §6.5; pddo's ``U_star`` / ``t_star`` series, OpenFOAM's alpha-weighted velocity by
-``thermocheck.migration``) and the plateau, the mean U* over 1 <= t* <= 2 (the definition of
-``pddo study``'s ``migration_plateau``). Writes into DIR (default runs/migrationcheck-NAME)
-``report.json``, ``report.md`` (plateau, run time and steps of every run; the relative
-difference of the two solvers at each matched resolution) and ``migration.png`` (all the U*
-curves on one plot). Exit status 1 when a matched pair's plateaus differ by more than
-``--tolerance`` (relative to pddo's), 2 for a bad scene, 3 when a solver fails.
+case writer, ``pddo.foamrun``'s runner, ``pddo.checks.thermo``'s reader) and pddo at the matched
+spacing Lx / N, and pddo alone at each extra ``--spacings`` value (the resolution study). Every
+run gives U*(t*) = (u_drop . e_G) / U_r over t / t_r (spec §6.5; pddo's ``U_star`` / ``t_star``
+series, OpenFOAM's alpha-weighted velocity by ``pddo.checks.thermo.migration``) and the plateau,
+the mean U* over 1 <= t* <= 2 (the definition of ``pddo study``'s ``migration_plateau``). Writes
+into DIR (default runs/migrationcheck-NAME) ``report.json``, ``report.md`` (plateau, run time and
+steps of every run; the relative difference of the two solvers at each matched resolution) and
+``migration.png`` (all the U* curves on one plot). Exit status 1 when a matched pair's plateaus
+differ by more than ``--tolerance`` (relative to pddo's), 2 for a bad scene, 3 when a solver fails.
 """
 
 from __future__ import annotations
@@ -27,10 +27,10 @@ import numpy as np
 
 import pddo
 
-from .crosscheck import write_report
-from .foamcheck import SolverFailure, add_processes_argument, write_and_run
-from .thermocheck import migration, plateau, read_thermocapillary
-from .openfoam import FoamProblem
+from ..foamrun import SolverFailure, add_processes_argument, write_and_run
+from ..openfoam import FoamProblem
+from .report import write_report
+from .thermo import migration, plateau, read_thermocapillary
 
 
 def number(kind, option: str, text: str):
@@ -128,7 +128,7 @@ def markdown(report: dict) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pddo.migrationcheck")
+    parser = argparse.ArgumentParser(prog="python -m pddo.checks.migration")
     parser.add_argument("scene", type=Path)
     parser.add_argument("--cells", default="32", help="comma-separated cells across Lx, run by both solvers")
     parser.add_argument("--spacings", default="", help="comma-separated extra pddo spacings (m)")
