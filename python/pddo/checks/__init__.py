@@ -14,5 +14,5 @@ input, 3 a solver failed):
 
 They build on the models and writers of ``pddo`` (``pddo.heat``, ``pddo.fipy``, ``pddo.skfem``,
 ``pddo.openfoam``, ``pddo.foamrun``, ...) and the bindings; nothing outside this package imports
-it.
+it. ``scripts/import_cycles.py`` checks that there are no import circles.
 """
