@@ -84,7 +84,7 @@ enum Command {
         set: Vec<String>,
     },
     /// Cross-check a heat-only scene against FiPy and/or scikit-fem, or a two-fluid flow scene
-    /// against OpenFOAM interFoam (runs python -m pddo.crosscheck).
+    /// against OpenFOAM interFoam (runs python -m pddo.checks).
     Crosscheck {
         /// heat = FiPy and scikit-fem; openfoam = interFoam.
         #[arg(value_enum)]
