@@ -2,7 +2,7 @@
 //!
 //! Each factor's levels are dealt to the scenes from a seeded shuffle, so every level appears
 //! and the matrix is the same on every machine; a draw whose time step at the defaults would
-//! need more than `MAX_STEPS` steps to its end time is drawn again.
+//! need more than `MAX_STEPS` steps to its end time is drawn again, from a stream of its own.
 //! Physical scale: gamma = 0.05 N/m, liquid 1000 kg/m^3, R = 4 mm (the radius of the disc of
 //! the drop's area, or of its half-disc on a wall); mu_l = Oh sqrt(rho_l gamma R),
 //! t_c = sqrt(rho_l R^3 / gamma), the viscous time t_v = rho_l R^2 / mu_l = t_c / Oh. A run
@@ -186,7 +186,11 @@ impl Spec {
             }
         }
         if self.bond > 0.0 && !self.free() {
-            let g = self.bond * GAMMA / ((LIQUID - gas).max(1e-3 * LIQUID) * RADIUS * RADIUS);
+            // Bo = (rho_l - rho_g) g R^2 / gamma; at equal densities there is no buoyancy and
+            // the hydrostatic Bond number rho_l g R^2 / gamma sets g
+            let buoyancy = LIQUID - gas;
+            let density = if buoyancy > 0.0 { buoyancy } else { LIQUID };
+            let g = self.bond * GAMMA / (density * RADIUS * RADIUS);
             text += &format!("[effects.gravity]\nacceleration = [0.0, {:e}]\n", -g);
         }
         text += &format!(
@@ -295,16 +299,18 @@ pub fn matrix(seed: u64, walled: usize, free: usize, accept: impl Fn(&Spec) -> b
             wall: columns.6[index],
             bond: columns.7[index],
         };
-        // a draw that is refused keeps its shape and takes other levels until one is kept
+        // a draw that is refused keeps its shape and takes other levels until one is kept, from
+        // a stream of its own, so that no other scene's draw depends on it
+        let mut redraw = Seeded::new(seed ^ (index as u64 + 1).wrapping_mul(0xD1B5_4A32_D192_ED03));
         for _ in 0..1000 {
             if accept(&spec) {
                 break;
             }
-            spec.density_ratio = DENSITY_RATIOS[rng.below(4)];
-            spec.viscosity_ratio = VISCOSITY_RATIOS[rng.below(3)];
-            spec.ohnesorge = OHNESORGE[rng.below(OHNESORGE.len())];
-            spec.r_over_dx = R_OVER_DX[rng.below(4)];
-            spec.aspect = ASPECTS[rng.below(3)];
+            spec.density_ratio = DENSITY_RATIOS[redraw.below(4)];
+            spec.viscosity_ratio = VISCOSITY_RATIOS[redraw.below(3)];
+            spec.ohnesorge = OHNESORGE[redraw.below(OHNESORGE.len())];
+            spec.r_over_dx = R_OVER_DX[redraw.below(4)];
+            spec.aspect = ASPECTS[redraw.below(3)];
         }
         assert!(accept(&spec), "no acceptable draw for scene {index}: {spec:?}");
         specs.push(spec);

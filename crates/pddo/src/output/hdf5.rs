@@ -200,10 +200,12 @@ fn xdmf_grid(file: &str, index: usize, snapshot: &Snapshot) -> String {
     text + "</Grid>\n"
 }
 
-fn write_string_attr(file: &File, name: &str, value: &str) -> hdf5::Result<()> {
+/// A scalar string attribute of a file, group or dataset.
+fn write_string_attr(location: &hdf5::Location, name: &str, value: &str) -> hdf5::Result<()> {
     let value =
         VarLenUnicode::from_str(value).map_err(|e| hdf5::Error::from(format!("attribute `{name}`: {e}")))?;
-    file.new_attr::<VarLenUnicode>()
+    location
+        .new_attr::<VarLenUnicode>()
         .shape(())
         .create(name)?
         .write_scalar(&value)
@@ -221,25 +223,16 @@ fn write_strings_attr(file: &File, name: &str, values: &[&str]) -> hdf5::Result<
         .write(&values)
 }
 
-fn write_units(dataset: &hdf5::Dataset, unit: &str) -> hdf5::Result<()> {
-    let unit = VarLenUnicode::from_str(unit).map_err(|e| hdf5::Error::from(format!("units: {e}")))?;
-    dataset
-        .new_attr::<VarLenUnicode>()
-        .shape(())
-        .create("units")?
-        .write_scalar(&unit)
-}
-
 fn write_1d<T: H5Type>(group: &Group, name: &str, unit: &str, values: &[T]) -> hdf5::Result<()> {
     let dataset = group
         .new_dataset_builder()
         .with_data(ArrayView1::from(values))
         .create(name)?;
-    write_units(&dataset, unit)
+    write_string_attr(&dataset, "units", unit)
 }
 
 fn write_vectors(group: &Group, name: &str, unit: &str, values: &[Vec2]) -> hdf5::Result<()> {
     let array = Array2::from_shape_fn((values.len(), 2), |(i, j)| values[i][j]);
     let dataset = group.new_dataset_builder().with_data(&array).create(name)?;
-    write_units(&dataset, unit)
+    write_string_attr(&dataset, "units", unit)
 }

@@ -17,17 +17,20 @@ pub const BYTES_PER_POINT: f64 = 1024.0;
 /// One family member: index, weight, bond and PDDO function values (bytes).
 pub const BYTES_PER_MEMBER: f64 = 96.0;
 
+/// The lattice cells along x and y, in floating point so that no size overflows.
+fn lattice_cells(scene: &Scene) -> [f64; 2] {
+    let d = &scene.domain;
+    [0, 1].map(|axis| (d.size[axis] / d.spacing).round())
+}
+
 /// (points, bytes) of a scene, in floating point so that no size overflows.
 pub fn estimate(scene: &Scene) -> (f64, f64) {
     let d = &scene.domain;
     let layers = d.wall_layers as f64;
-    let along = |axis: usize| {
-        let cells = (d.size[axis] / d.spacing).round();
-        if d.periodic[axis] {
-            cells
-        } else {
-            cells + 2.0 * layers
-        }
+    let cells = lattice_cells(scene);
+    let along = |axis: usize| match d.periodic[axis] {
+        true => cells[axis],
+        false => cells[axis] + 2.0 * layers,
     };
     let points = along(0) * along(1);
     let members = (PI * d.horizon * d.horizon).max(1.0);
@@ -52,8 +55,8 @@ pub fn require_memory(scene: &Scene, limit: Option<f64>) -> Result<(), SceneErro
         return Ok(());
     }
     let d = &scene.domain;
-    let lattice = (d.size[0] / d.spacing).round() * (d.size[1] / d.spacing).round();
-    let key = if points > 2.0 * lattice {
+    let [nx, ny] = lattice_cells(scene);
+    let key = if points > 2.0 * nx * ny {
         "domain.wall_layers"
     } else if PI * d.horizon * d.horizon > 8.0 * BYTES_PER_POINT / BYTES_PER_MEMBER {
         "domain.horizon"
@@ -67,11 +70,11 @@ pub fn require_memory(scene: &Scene, limit: Option<f64>) -> Result<(), SceneErro
             "{points:.3e} points (lattice {:.0} x {:.0} at dx = {:e} m, {} wall layers, horizon {}) \
              need about {} of memory, more than the {} available: coarsen domain.spacing, or \
              lower domain.wall_layers or domain.horizon",
-            (scene.domain.size[0] / scene.domain.spacing).round(),
-            (scene.domain.size[1] / scene.domain.spacing).round(),
-            scene.domain.spacing,
-            scene.domain.wall_layers,
-            scene.domain.horizon,
+            nx,
+            ny,
+            d.spacing,
+            d.wall_layers,
+            d.horizon,
             human(bytes),
             human(limit)
         ),
