@@ -114,3 +114,52 @@ fn without_surface_tension_a_thin_body_is_not_refused() {
     assert!(points.phase.contains(&1));
     pddo::solver::resolution::require_resolved_bodies(&thin, &points).expect("no curvature to resolve");
 }
+
+#[test]
+fn a_wetting_body_that_settles_under_five_points_high_is_refused_with_its_cap_height() {
+    // the liquid of wetting_90 at dx = 2 mm goes to a 30° cap of its painted area A:
+    // r = sqrt(A / (theta - sin theta cos theta)), height r (1 - cos theta)
+    let scene = case(
+        "wetting_90.toml",
+        &["domain.spacing=2e-3", "effects.wetting.contact_angle=30.0"],
+    );
+    let points = MaterialPoints::from_scene(&scene);
+    let dx = scene.domain.spacing;
+    let area = points.phase[..points.n_fluid].iter().filter(|&&p| p == 1).count() as f64 * dx * dx;
+    let theta = 30f64.to_radians();
+    let height = (area / (theta - theta.sin() * theta.cos())).sqrt() * (1.0 - theta.cos());
+    let e = Simulation::new(scene).err().expect("refused");
+    assert_eq!(e.key, "domain.spacing");
+    let expected = format!(
+        "settles at the contact angle 30° {} points high ({height:.3e} m)",
+        (height / dx * 10.0).round() / 10.0
+    );
+    assert!(e.message.contains(&expected), "{} / {expected}", e.message);
+    assert!(
+        e.message
+            .contains(&format!("set domain.spacing <= {:.3e} m", height / 5.0)),
+        "{}",
+        e.message
+    );
+    Simulation::new(case(
+        "wetting_90.toml",
+        &["domain.spacing=1e-3", "effects.wetting.contact_angle=30.0"],
+    ))
+    .expect("the same cap at 1 mm is resolved");
+}
+
+#[test]
+fn a_wetting_body_flattened_by_gravity_below_five_points_is_refused() {
+    // the puddle height 2 l_c sin(theta / 2), l_c = sqrt(gamma / (Delta rho g))
+    let scene = case("wetting_90.toml", &["effects.gravity.acceleration=[0.0, -500.0]"]);
+    let gamma = scene.effects.surface_tension.as_ref().unwrap().coefficient;
+    let delta_rho = scene.fluids[1].density - scene.fluids[0].density;
+    let puddle = 2.0 * (gamma / (delta_rho * 500.0)).sqrt() * 45f64.to_radians().sin();
+    let e = Simulation::new(scene).err().expect("refused");
+    assert!(e.message.contains("flattened by gravity"), "{}", e.message);
+    assert!(
+        e.message.contains(&format!("({puddle:.3e} m")),
+        "{} / {puddle:.3e}",
+        e.message
+    );
+}

@@ -166,6 +166,7 @@ impl Simulation {
         let plan = Plan::new(&scene)?;
         let mut points = MaterialPoints::from_scene(&scene);
         crate::solver::resolution::require_resolved_bodies(&scene, &points)?;
+        crate::solver::resolution::require_resolved_equilibrium(&scene, &points)?;
         if let Some(state) = state {
             points.position[..points.n_fluid].copy_from_slice(&state.position);
         }

@@ -8,12 +8,21 @@
 //! of points along a row and along a column (a disc of diameter D: D; a half disc of radius R
 //! on a wall: R; a film: its thickness). Connected means sharing a lattice edge, across the
 //! period in a periodic direction.
+//!
+//! With wetting the same holds for the equilibrium a body on a wetting wall goes to: the cap of
+//! its area A at the prescribed angle theta, of radius r = sqrt(A / (theta - sin theta cos
+//! theta)) and height r (1 - cos theta), no higher than the puddle of gravity,
+//! 2 l_c sin(theta / 2) with the capillary length l_c = sqrt(gamma / (Delta rho g)).
 
 use crate::kernels::points::MaterialPoints;
-use crate::scene::{Scene, SceneError, Shape};
+use crate::scene::{Scene, SceneError, Shape, WallSide};
 
 /// The fewest points across a body of one fluid that surface tension resolves.
 pub const MIN_POINTS_ACROSS: usize = 6;
+/// The fewest points high a wetting body may settle at: the 30° cap of
+/// `cases/triple_line_30.toml` (5.6 points) holds its figures, the 30° caps of 4.1 points of
+/// the robustness matrix (scenes 13 and 19) exceed its 3 % density deviation.
+pub const MIN_EQUILIBRIUM_POINTS: f64 = 5.0;
 
 /// One connected body of one fluid on the painted lattice.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +37,11 @@ pub struct Body {
 /// The bodies of the fluid lattice of `counts` points per direction, `phase` in row-major
 /// order (y outer), as `MaterialPoints` stores its fluid points.
 pub fn bodies(phase: &[u8], counts: [usize; 2], periodic: [bool; 2]) -> Vec<Body> {
+    labelled(phase, counts, periodic).1
+}
+
+/// Each lattice point's body index, and the bodies.
+fn labelled(phase: &[u8], counts: [usize; 2], periodic: [bool; 2]) -> (Vec<usize>, Vec<Body>) {
     let [nx, ny] = counts;
     let mut label = vec![usize::MAX; nx * ny];
     let mut bodies = Vec::new();
@@ -85,7 +99,7 @@ pub fn bodies(phase: &[u8], counts: [usize; 2], periodic: [bool; 2]) -> Vec<Body
     for (id, body) in bodies.iter_mut().enumerate() {
         body.points_across = rows[id].min(columns[id]);
     }
-    bodies
+    (label, bodies)
 }
 
 /// Refuse a scene with surface tension that paints a body under [`MIN_POINTS_ACROSS`] points
@@ -134,4 +148,84 @@ fn describe(shape: &Shape) -> String {
         Shape::Rectangle { min, max } => format!("rectangle {min:?} to {max:?}"),
         Shape::Circle { center, radius } => format!("circle at {center:?} of radius {radius}"),
     }
+}
+
+/// The equilibrium height (m) of a body of area `area` on a wall at contact angle `theta_deg`:
+/// the circular cap, or the gravity puddle when that is lower (`capillary_length` None without
+/// gravity).
+pub fn equilibrium_height(area: f64, theta_deg: f64, capillary_length: Option<f64>) -> f64 {
+    let theta = theta_deg.to_radians();
+    let radius = (area / (theta - theta.sin() * theta.cos())).sqrt();
+    let cap = radius * (1.0 - theta.cos());
+    capillary_length.map_or(cap, |l| cap.min(2.0 * l * (0.5 * theta).sin()))
+}
+
+/// Refuse a wetting scene whose wetting fluid, on a wetting wall, would settle under
+/// [`MIN_EQUILIBRIUM_POINTS`] points high.
+pub fn require_resolved_equilibrium(scene: &Scene, points: &MaterialPoints) -> Result<(), SceneError> {
+    let (Some(wetting), Some(st)) = (&scene.effects.wetting, &scene.effects.surface_tension) else {
+        return Ok(());
+    };
+    let dx = scene.domain.spacing;
+    let [nx, ny] = scene.lattice_counts();
+    let phase = &points.phase[..points.n_fluid];
+    let liquid = wetting.fluid as u8;
+    let gravity = scene
+        .effects
+        .gravity
+        .as_ref()
+        .map_or(0.0, |g| g.acceleration[0].hypot(g.acceleration[1]));
+    let contrast = scene
+        .fluids
+        .iter()
+        .map(|f| (f.density - scene.fluids[wetting.fluid].density).abs())
+        .fold(0.0, f64::max);
+    let capillary_length =
+        (gravity > 0.0 && contrast > 0.0).then(|| (st.coefficient / (contrast * gravity)).sqrt());
+    let on_wall = |i: usize, j: usize| {
+        wetting.walls.iter().any(|side| match side {
+            WallSide::Bottom => j == 0,
+            WallSide::Top => j + 1 == ny,
+            WallSide::Left => i == 0,
+            WallSide::Right => i + 1 == nx,
+        })
+    };
+    let (label, bodies) = labelled(phase, [nx, ny], scene.domain.periodic);
+    for (id, body) in bodies.iter().enumerate().filter(|(_, b)| b.phase == liquid) {
+        let cells: Vec<usize> = (0..nx * ny).filter(|&k| label[k] == id).collect();
+        if !cells.iter().any(|&k| on_wall(k % nx, k / nx)) {
+            continue;
+        }
+        let area = cells.len() as f64 * dx * dx;
+        let height = equilibrium_height(area, wetting.contact_angle, capillary_length);
+        if height < MIN_EQUILIBRIUM_POINTS * dx {
+            let [i, j] = body.seed;
+            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
+            let painter = scene.regions.iter().rposition(|r| r.shape.contains(x));
+            let what =
+                painter.map_or_else(|| "the background fluid".to_string(), |k| format!("regions[{k}]"));
+            return Err(SceneError::new(
+                &scene.source,
+                "domain.spacing",
+                format!(
+                    "{what} ({}) settles at the contact angle {}° {} points high ({height:.3e} m{}); \
+                     a wetting body resolves its equilibrium from {MIN_EQUILIBRIUM_POINTS} points \
+                     high: set domain.spacing <= {:.3e} m",
+                    scene.fluids[wetting.fluid].name,
+                    wetting.contact_angle,
+                    (height / dx * 10.0).round() / 10.0,
+                    if capillary_length.is_some_and(|l| height
+                        < equilibrium_height(area, wetting.contact_angle, None)
+                        && l > 0.0)
+                    {
+                        ", flattened by gravity"
+                    } else {
+                        ""
+                    },
+                    height / MIN_EQUILIBRIUM_POINTS
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
