@@ -19,6 +19,9 @@ import re
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from import_cycles import circles  # noqa: E402  (the same Tarjan search as the Python check)
+
 REPO = Path(__file__).resolve().parents[1]
 PATH = r"((?:[a-z_0-9]+::)*[a-z_0-9]+)"
 
@@ -56,50 +59,14 @@ def graph(root: Path) -> dict[tuple[str, ...], set[tuple[str, ...]]]:
     return edges
 
 
-def circles(edges: dict[tuple[str, ...], set[tuple[str, ...]]]) -> list[list[tuple[str, ...]]]:
-    index: dict = {}
-    low: dict = {}
-    stack: list = []
-    on_stack: set = set()
-    found = []
-
-    def strong(v):
-        index[v] = low[v] = len(index)
-        stack.append(v)
-        on_stack.add(v)
-        for w in edges.get(v, ()):
-            if w not in index:
-                strong(w)
-                low[v] = min(low[v], low[w])
-            elif w in on_stack:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            component = []
-            while True:
-                w = stack.pop()
-                on_stack.discard(w)
-                component.append(w)
-                if w == v:
-                    break
-            if len(component) > 1:
-                found.append(sorted(component))
-
-    sys.setrecursionlimit(10_000)
-    for v in list(edges):
-        if v not in index:
-            strong(v)
-    return found
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("src", type=Path, nargs="?", default=REPO / "crates/pddo/src")
     parser.add_argument("--layers", default="", help="top-level modules, lowest first")
     args = parser.parse_args()
     edges = graph(args.src)
-    problems = [
-        "circle: " + " <-> ".join("::".join(m) for m in component) for component in circles(edges)
-    ]
+    named = {"::".join(m): {"::".join(t) for t in targets} for m, targets in edges.items()}
+    problems = ["circle: " + " <-> ".join(component) for component in circles(named)]
     layers = [name for name in args.layers.split(",") if name]
     rank = {name: i for i, name in enumerate(layers)}
     for module, targets in sorted(edges.items()):

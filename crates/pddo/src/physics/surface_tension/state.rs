@@ -50,9 +50,6 @@ pub(crate) struct SurfaceState {
     /// Normal surface force per unit volume of every fluid point as applied (with flow): along
     /// the colour gradient beside walls (`physics/surface_tension/mod.rs`).
     force: Vec<Vec2>,
-    /// The interface force the wall pressure condition reads (with flow): F_s,n in the form of
-    /// Eq. 79 plus F_s,t, see [`Self::sum_forces`].
-    reaction: Vec<Vec2>,
     triple_line: Option<TripleLine>,
     /// With `wall_colour = "contact-angle"`: the colour of each fictitious point, the rest
     /// density of each fluid, and gamma_i kappa_i of each fluid point (the jump the wall bonds
@@ -96,11 +93,6 @@ impl SurfaceState {
             } else {
                 Vec::new()
             },
-            reaction: if normal_force {
-                vec![Vec2::zeros(); n_fluid]
-            } else {
-                Vec::new()
-            },
             triple_line: scene.effects.wetting.as_ref().map(TripleLine::new),
             wall_colour: Vec::new(),
             rest_density: scene.fluids.iter().map(|f| f.density).collect(),
@@ -109,7 +101,9 @@ impl SurfaceState {
     }
 
     /// Interface, corrected normals, and the normal force with flow.
-    fn detect(&mut self, input: &SurfaceInput) {
+    /// With flow, F_s,n in the form of Eq. 79 goes into `reaction`, the force the wall pressure
+    /// condition reads (`Exchange::interface_force`).
+    fn detect(&mut self, input: &SurfaceInput, reaction: &mut Vec<Vec2>) {
         let n = input.points.n_fluid;
         if let Some(triple_line) = self.triple_line.as_mut() {
             triple_line.detect_walls(input.points, input.neighbours, input.operators);
@@ -173,9 +167,10 @@ impl SurfaceState {
         }
         self.interface.curvature_from(&interface_input, &self.normals);
         self.force.iter_mut().for_each(|f| *f = Vec2::zeros());
-        self.reaction.iter_mut().for_each(|f| *f = Vec2::zeros());
+        reaction.clear();
+        reaction.resize(n, Vec2::zeros());
         self.interface
-            .add_normal_force(&self.gamma, &self.normals, &mut self.force, &mut self.reaction);
+            .add_normal_force(&self.gamma, &self.normals, &mut self.force, reaction);
         if !self.wall_colour.is_empty() {
             let interface = &self.interface;
             self.jump.resize(n, 0.0);
@@ -193,12 +188,11 @@ impl SurfaceState {
         }
     }
 
-    /// Hands the interface, the force the wall pressure condition reads and, with coloured
+    /// Hands the interface (normals, delta) and, with coloured
     /// walls, the jump the wall bonds carry to the other effects (after [`Self::detect`]).
     fn publish(&self, exchange: &mut Exchange) {
         exchange.interface_normal.clone_from(&self.normals);
         exchange.interface_delta.clone_from(&self.interface.delta);
-        exchange.interface_force.clone_from(&self.reaction);
         if !self.wall_colour.is_empty() && self.jump.len() == self.gamma.len() {
             exchange.wall_colour.clone_from(&self.wall_colour);
             exchange.wall_jump.clone_from(&self.jump);
@@ -266,7 +260,7 @@ impl Effect for SurfaceState {
             density: &rest_density,
             temperature: fields.temperature.as_deref(),
         };
-        self.detect(&input);
+        self.detect(&input, &mut exchange.interface_force);
         self.publish(exchange);
     }
 
@@ -279,7 +273,7 @@ impl Effect for SurfaceState {
             density: &density[..geometry.points.n_fluid],
             temperature: fields.temperature.as_deref(),
         };
-        self.detect(&input);
+        self.detect(&input, &mut exchange.interface_force);
         self.publish(exchange);
     }
 
