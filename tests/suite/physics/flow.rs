@@ -289,6 +289,7 @@ fn column_accelerations(
         wall_sides: walls.sides(),
         density: &density,
         body: sim.plan.body,
+        body_acceleration: None,
         interface_force: None,
         wall_jump: None,
     };
@@ -549,6 +550,7 @@ outputs = []
             wall_sides: walls.sides(),
             density: &density,
             body: sim.plan.body,
+            body_acceleration: None,
             interface_force: None,
             wall_jump: None,
         },

@@ -457,6 +457,7 @@ fn coloured_walls_carry_the_laplace_jump() {
                 wall_sides: walls.sides(),
                 density: &density,
                 body: Vec2::zeros(),
+                body_acceleration: None,
                 interface_force: None,
                 wall_jump,
             },

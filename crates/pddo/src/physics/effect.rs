@@ -1,7 +1,7 @@
 //! The seam between the core step and the effects: the [`Effect`] trait, whose hooks are the
 //! stages of the step, what an effect sees at a stage ([`Geometry`]), what effects hand each
 //! other between stages ([`Exchange`]), and the wall-clock time of each stage and effect
-//! ([`Timings`]).
+//! ([`Timings`]), and what the core knows of an effect before it is built ([`Registration`]).
 //!
 //! The core (`solver/mod.rs`) owns the points, the families and the PDDO functions. At each
 //! stage it calls the hook of every enabled effect in the fixed order of `solver/registry.rs`
@@ -13,13 +13,45 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::output::restart::RestartState;
-use crate::physics::marangoni::MigrationScale;
-use crate::physics::DtLimit;
-use crate::scene::Scene;
+use crate::physics::flow::FlowModel;
+use crate::physics::marangoni::{MigrationScale, SurfaceTensionLaw};
+use crate::physics::{DtLimit, Term};
+use crate::scene::{Scene, SectionKind};
 use crate::Vec2;
 use std::time::Duration;
 
 use super::Fields;
+
+/// One effect as the registry lists it: its name, the scene section it reads itself (none for
+/// the sections of `scene::types`), the terms and time-step limits it adds to the plan, and how
+/// it is built (`None` when the scene does not enable it).
+#[derive(Clone, Copy)]
+pub struct Registration {
+    pub name: &'static str,
+    pub section: Option<SectionKind>,
+    pub terms: fn(&Scene) -> Vec<Term>,
+    pub dt_limits: fn(&LimitInput) -> Vec<DtLimit>,
+    pub build: fn(&mut Build) -> Option<Box<dyn Effect>>,
+}
+
+/// What the time-step limits read: the scene, the plan's flow constants and surface tension
+/// law (with the largest gamma the scene reaches), and the largest fluid speed.
+pub struct LimitInput<'a> {
+    pub scene: &'a Scene,
+    pub flow: Option<&'a FlowModel>,
+    pub surface_tension: Option<(SurfaceTensionLaw, f64)>,
+    pub max_speed: f64,
+}
+
+/// What an effect is built from: the flow model and body force of the scene's plan, the
+/// initial geometry, and the fields and exchange it allocates its entries in.
+pub struct Build<'a> {
+    pub flow: Option<&'a FlowModel>,
+    pub body: Vec2,
+    pub geometry: Geometry<'a>,
+    pub fields: &'a mut Fields,
+    pub exchange: &'a mut Exchange,
+}
 
 /// The geometry of the current positions, read-only, as every effect sees it at a stage.
 #[derive(Clone, Copy)]
@@ -59,6 +91,11 @@ pub struct Exchange {
     pub wall_jump: Vec<f64>,
     /// The scales of a migrating drop (written when the effects are built).
     pub migration: Option<MigrationScale>,
+    /// A body acceleration that varies from point to point, on top of the uniform one the flow
+    /// owns (per fluid point, m/s^2): written whole at `interface` by the one effect that owns
+    /// it, read in `forces` by the momentum equation and the wall pressure condition; empty
+    /// without one.
+    pub body_acceleration: Vec<Vec2>,
 }
 
 /// A NaN or a value beyond an effect's bounds: (field, point, value).

@@ -2,9 +2,25 @@
 //! hydrostatic term of the wall pressure (Eq. 116, Adami et al. 2012) and the body-force limit
 //! dt <= 0.25 sqrt(dx / |b|) (Eq. 127).
 
+use super::effect::Registration;
 use super::{DtLimit, Term};
 use crate::scene::Scene;
 use crate::Vec2;
+
+/// Gravity in the registry: its terms and limit; the flow integrates its force (`Build::body`).
+pub const REGISTRATION: Registration = Registration {
+    name: "gravity",
+    section: None,
+    terms: |scene| match scene.effects.gravity {
+        Some(_) => TERMS.to_vec(),
+        None => Vec::new(),
+    },
+    dt_limits: |input| match input.scene.effects.gravity {
+        Some(_) => vec![limit(input.scene.domain.spacing, body(input.scene))],
+        None => Vec::new(),
+    },
+    build: |_| None,
+};
 
 pub const TERMS: &[Term] = &[Term {
     effect: "gravity",

@@ -1,74 +1,63 @@
-//! The effects a scene enables, built in the fixed order in which every stage calls them:
-//! heat, flow (with gravity as its body force), surface tension (with wetting), Marangoni.
-//! Adding an effect adds one line here.
+//! The effects pddo simulates, in the fixed order in which every stage calls them, and the
+//! catalogue of the scene sections they read themselves. Adding an effect adds one line to
+//! [`EFFECTS`] (ARCHITECTURE.md, "Adding an effect").
 
-use super::effect::{Effect, Exchange, Geometry};
-use super::flow::state::FlowState;
-use super::flow::FlowModel;
-use super::heat::state::HeatState;
-use super::marangoni::state::MarangoniState;
-use super::marangoni::{MigrationScale, SurfaceTensionLaw};
-use super::surface_tension::state::SurfaceState;
-use super::Fields;
-use crate::Vec2;
+use std::path::Path;
 
-/// What an effect is built from: the flow model and body force of the scene's plan, the
-/// initial geometry, and the fields and exchange it allocates its entries in.
-pub struct Build<'a> {
-    pub flow: Option<&'a FlowModel>,
-    pub body: Vec2,
-    pub geometry: Geometry<'a>,
-    pub fields: &'a mut Fields,
-    pub exchange: &'a mut Exchange,
-}
+use super::effect::{Build, Effect, LimitInput, Registration};
+use super::{DtLimit, Term};
+use crate::scene::{Scene, SceneError, SectionKind};
 
-type Builder = fn(&mut Build) -> Option<Box<dyn Effect>>;
+/// Every effect, in stage order.
+pub const EFFECTS: &[Registration] = &[
+    super::heat::state::REGISTRATION,
+    super::flow::state::REGISTRATION,
+    super::surface_tension::state::REGISTRATION,
+    super::marangoni::state::REGISTRATION,
+    super::gravity::REGISTRATION,
+    super::wetting::REGISTRATION,
+];
 
-const EFFECTS: [Builder; 4] = [heat, flow, surface_tension, marangoni];
-
-/// The enabled effects in their fixed order.
+/// The enabled effects, built in their fixed order.
 pub fn build(build: &mut Build) -> Vec<Box<dyn Effect>> {
-    EFFECTS.iter().filter_map(|effect| effect(build)).collect()
+    EFFECTS
+        .iter()
+        .filter_map(|effect| (effect.build)(build))
+        .collect()
 }
 
-fn heat(b: &mut Build) -> Option<Box<dyn Effect>> {
-    let g = b.geometry;
-    g.scene.effects.heat.as_ref()?;
-    Some(Box::new(HeatState::new(
-        g.scene,
-        g.points,
-        g.neighbours,
-        g.operators,
-        g.wall_neighbours,
-        b.fields,
-    )))
+/// The terms of the enabled effects, in order.
+pub fn terms(scene: &Scene) -> Vec<Term> {
+    EFFECTS.iter().flat_map(|effect| (effect.terms)(scene)).collect()
 }
 
-fn flow(b: &mut Build) -> Option<Box<dyn Effect>> {
-    let model = b.flow?.clone();
-    let g = b.geometry;
-    Some(Box::new(FlowState::new(
-        g.scene,
-        model,
-        b.body,
-        g.points,
-        g.wall_neighbours,
-        b.fields,
-        b.exchange,
-    )))
+/// The time-step limits of the enabled effects, in order.
+pub fn dt_limits(input: &LimitInput) -> Vec<DtLimit> {
+    EFFECTS
+        .iter()
+        .flat_map(|effect| (effect.dt_limits)(input))
+        .collect()
 }
 
-fn surface_tension(b: &mut Build) -> Option<Box<dyn Effect>> {
-    let g = b.geometry;
-    SurfaceState::new(g.scene, g.points, b.fields).map(|s| Box::new(s) as Box<dyn Effect>)
+/// The sections the effects read themselves.
+pub fn catalogue() -> Vec<SectionKind> {
+    EFFECTS.iter().filter_map(|effect| effect.section).collect()
 }
 
-fn marangoni(b: &mut Build) -> Option<Box<dyn Effect>> {
-    let g = b.geometry;
-    g.scene.effects.marangoni.as_ref()?;
-    let law = SurfaceTensionLaw::of(g.scene).expect("validated: Marangoni needs surface tension");
-    b.fields.marangoni_force = Some(vec![Vec2::zeros(); g.points.len()]);
-    b.exchange.migration = MigrationScale::of(g.scene, g.points);
-    let fixed_points = g.scene.effects.flow.is_none();
-    Some(Box::new(MarangoniState::new(law, g.points.n_fluid, fixed_points)))
+/// Loading a scene with the sections of every registered effect.
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        Scene::load_with(path, &[])
+    }
+
+    /// Reads a scene file, applies the `KEY=VALUE` overrides in order, and validates.
+    pub fn load_with(path: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+        Scene::load_with_catalogue(path, overrides, &catalogue())
+    }
+
+    /// Parses scene text; `source` is the file named in errors and stored in `Scene::source`.
+    pub fn from_toml_str(text: &str, source: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+        Scene::parse_with_catalogue(text, source, overrides, &catalogue())
+    }
 }

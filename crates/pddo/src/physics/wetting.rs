@@ -24,6 +24,7 @@
 //! points beside a contact line take the phase of the interface continued into the wall).
 //! Derivations, measurements and known limits: `docs/method/wetting.md`.
 
+use super::effect::Registration;
 use super::surface_tension::{MIN_OFFSET_FACTOR, RELIABLE_FRACTION};
 use super::Term;
 use crate::kernels::neighbours::NeighbourList;
@@ -39,6 +40,18 @@ pub const EFFECT: &str = "wetting";
 
 /// d_max of Eq. 71 in spacings.
 pub const TRANSITION_SPACINGS: f64 = 2.0;
+
+/// Wetting in the registry: its terms; surface tension evaluates it (`TripleLine`).
+pub const REGISTRATION: Registration = Registration {
+    name: EFFECT,
+    section: None,
+    terms: |scene| match scene.effects.wetting {
+        Some(_) => TERMS.to_vec(),
+        None => Vec::new(),
+    },
+    dt_limits: |_| Vec::new(),
+    build: |_| None,
+};
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[

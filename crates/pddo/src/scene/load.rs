@@ -1,4 +1,5 @@
-//! Reading a scene: TOML syntax, `--set` overrides, deserialisation with key paths, validation.
+//! Reading a scene: TOML syntax, `--set` overrides, deserialisation with key paths, validation,
+//! then the sections the effects of the catalogue read themselves (`section`).
 
 use std::path::Path;
 
@@ -6,25 +7,77 @@ use toml::{Table, Value};
 
 use super::error::SceneError;
 use super::raw::RawScene;
+use super::section::SectionKind;
 use super::types::Scene;
 use super::{overrides, validate};
 
-pub fn load_with(path: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+pub fn load_with(path: &Path, overrides: &[String], catalogue: &[SectionKind]) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| SceneError::new(path, "(file)", format!("cannot read the scene file: {e}")))?;
-    from_toml_str(&text, path, overrides)
+    from_toml_str(&text, path, overrides, catalogue)
 }
 
-pub fn from_toml_str(text: &str, source: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+pub fn from_toml_str(
+    text: &str,
+    source: &Path,
+    overrides: &[String],
+    catalogue: &[SectionKind],
+) -> Result<Scene, SceneError> {
     let mut table: Table = text
         .parse()
         .map_err(|e: toml::de::Error| syntax_error(source, text, &e))?;
     for arg in overrides {
         overrides::apply(&mut table, arg).map_err(|(key, message)| SceneError::new(source, key, message))?;
     }
-    let raw: RawScene =
-        serde_path_to_error::deserialize(Value::Table(table)).map_err(|e| serde_error(source, &e))?;
-    validate::resolve(raw, source)
+    let sections = take_sections(&mut table, source, catalogue)?;
+    let raw: RawScene = serde_path_to_error::deserialize(Value::Table(table))
+        .map_err(|e| with_catalogue(serde_error(source, &e, ""), catalogue))?;
+    let mut scene = validate::resolve(raw, source)?;
+    for (kind, table) in sections {
+        let value = (kind.resolve)(&table, &scene)?;
+        scene.effects.sections.push(kind.name, value);
+    }
+    Ok(scene)
+}
+
+/// Removes the tables of the catalogue's sections from `effects`, in catalogue order.
+fn take_sections(
+    table: &mut Table,
+    source: &Path,
+    catalogue: &[SectionKind],
+) -> Result<Vec<(SectionKind, Table)>, SceneError> {
+    let Some(Value::Table(effects)) = table.get_mut("effects") else {
+        return Ok(Vec::new());
+    };
+    let mut sections = Vec::new();
+    for kind in catalogue {
+        match effects.remove(kind.name) {
+            None => {}
+            Some(Value::Table(t)) => sections.push((*kind, t)),
+            Some(other) => {
+                return Err(SceneError::new(
+                    source,
+                    format!("effects.{}", kind.name),
+                    format!("expected a table, got {}", other.type_str()),
+                ))
+            }
+        }
+    }
+    Ok(sections)
+}
+
+/// Adds the catalogue's sections to the effects an unknown `effects` key could have been.
+fn with_catalogue(mut error: SceneError, catalogue: &[SectionKind]) -> SceneError {
+    let is_effect = error
+        .key
+        .strip_prefix("effects.")
+        .is_some_and(|k| !k.contains('.'));
+    if is_effect && error.message.starts_with("unknown key; expected one of: ") {
+        for kind in catalogue {
+            error.message.push_str(&format!(", {}", kind.name));
+        }
+    }
+    error
 }
 
 fn syntax_error(source: &Path, text: &str, error: &toml::de::Error) -> SceneError {
@@ -41,12 +94,18 @@ fn syntax_error(source: &Path, text: &str, error: &toml::de::Error) -> SceneErro
     SceneError::new(source, "(syntax)", message)
 }
 
-/// Rewrites a serde error into the scene conventions: the full key path, and a message in
-/// the vocabulary of the scene format rather than of Rust types.
-fn serde_error(source: &Path, error: &serde_path_to_error::Error<toml::de::Error>) -> SceneError {
-    let path = match error.path().to_string() {
-        p if p == "." => String::new(),
-        p => p,
+/// Rewrites a serde error into the scene conventions: the full key path (below `prefix`, the
+/// table deserialised), and a message in the vocabulary of the scene format rather than of
+/// Rust types.
+pub fn serde_error(
+    source: &Path,
+    error: &serde_path_to_error::Error<toml::de::Error>,
+    prefix: &str,
+) -> SceneError {
+    let path = match (error.path().to_string(), prefix) {
+        (p, prefix) if p == "." => prefix.to_string(),
+        (p, "") => p,
+        (p, prefix) => format!("{prefix}.{p}"),
     };
     let join = |key: &str| {
         if path.is_empty() {

@@ -2,39 +2,48 @@
 //!
 //! A scene is read as TOML, the `--set KEY=VALUE` overrides are applied to the parsed table,
 //! the table is deserialised into the raw mirror of the format (`raw`), and `validate`
-//! checks every value and resolves names and defaults into the types of `types`. Every
-//! problem is a `SceneError` naming the file, the key and what is wrong.
+//! checks every value and resolves names and defaults into the types of `types`; the sections
+//! effects declare themselves are resolved by their owners (`section`). Every problem is a
+//! `SceneError` naming the file, the key and what is wrong. `Scene::load` with the catalogue
+//! of the enabled effects is in `physics::registry`.
 
 mod derive;
 pub mod error;
 mod load;
 mod overrides;
 mod raw;
+pub mod section;
 mod settings;
 pub mod types;
 mod validate;
-mod value_checks;
+pub mod value_checks;
 mod write;
 
 use std::path::Path;
 
 pub use error::SceneError;
+pub use section::{SectionKind, SectionValue, Sections};
 pub use types::*;
 
 impl Scene {
-    /// Reads and validates a scene file.
-    pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        Scene::load_with(path, &[])
-    }
-
-    /// Reads a scene file, applies the `KEY=VALUE` overrides in order, and validates.
-    pub fn load_with(path: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
-        load::load_with(path, overrides)
+    /// Reads a scene file, applies the `KEY=VALUE` overrides in order, and validates it, with
+    /// the sections of `catalogue` resolved by their effects.
+    pub fn load_with_catalogue(
+        path: &Path,
+        overrides: &[String],
+        catalogue: &[SectionKind],
+    ) -> Result<Scene, SceneError> {
+        load::load_with(path, overrides, catalogue)
     }
 
     /// Parses scene text; `source` is the file named in errors and stored in `Scene::source`.
-    pub fn from_toml_str(text: &str, source: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
-        load::from_toml_str(text, source, overrides)
+    pub fn parse_with_catalogue(
+        text: &str,
+        source: &Path,
+        overrides: &[String],
+        catalogue: &[SectionKind],
+    ) -> Result<Scene, SceneError> {
+        load::from_toml_str(text, source, overrides, catalogue)
     }
 
     /// The resolved scene as TOML, defaults filled in; loading it gives an equal `Scene`.
@@ -53,7 +62,7 @@ impl Scene {
             .effects
             .enabled()
             .into_iter()
-            .find(|e| !implemented.contains(e))
+            .find(|e| !implemented.contains(e) && !self.effects.sections.names().any(|s| s == *e))
         {
             None => Ok(()),
             Some(name) => {

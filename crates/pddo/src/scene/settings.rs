@@ -125,6 +125,7 @@ pub fn effects(
         surface_tension,
         marangoni: raw.marangoni.as_ref().map(|_| Marangoni {}),
         wetting,
+        sections: Default::default(),
     })
 }
 

@@ -281,6 +281,8 @@ pub struct Effects {
     pub surface_tension: Option<SurfaceTension>,
     pub marangoni: Option<Marangoni>,
     pub wetting: Option<Wetting>,
+    /// The sections the effects that declare their own resolved (`scene::section`).
+    pub sections: super::section::Sections,
 }
 
 impl Effects {
@@ -305,6 +307,7 @@ impl Effects {
         if self.wetting.is_some() {
             names.push("wetting");
         }
+        names.extend(self.sections.names());
         names
     }
 }

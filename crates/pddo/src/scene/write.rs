@@ -256,6 +256,12 @@ fn effects(out: &mut Out, scene: &Scene) {
         out.kv("slip_length", float(wetting.slip_length));
         out.kv("slip_band", float(wetting.slip_band));
     }
+    for (name, table) in effects.sections.tables() {
+        out.header(&format!("[effects.{name}]"));
+        for (key, value) in table {
+            out.kv(&key, value.to_string());
+        }
+    }
 }
 
 /// The TOML text being built.

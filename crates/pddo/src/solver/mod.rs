@@ -191,7 +191,7 @@ impl Simulation {
         };
         sim.wall_radius = wall_radius(&sim.scene, &sim.points);
         sim.rebuild_geometry();
-        sim.effects = registry::build(&mut registry::Build {
+        sim.effects = registry::build(&mut crate::physics::effect::Build {
             flow: sim.plan.flow.as_ref(),
             body: sim.plan.body,
             geometry: Geometry {

@@ -6,10 +6,12 @@
 //! assembled operator (`effects::heat::implicit`). `pddo check` prints this plan.
 
 use crate::kernels::operators::{GradientOrder, OperatorRequest, Weight};
+use crate::physics::effect::LimitInput;
 use crate::physics::flow::FlowModel;
-use crate::physics::marangoni::{self, SurfaceTensionLaw};
-use crate::physics::{flow, gravity, heat, surface_tension, wetting, DtLimit, Term};
-use crate::scene::{ColourDifference, InitialTemperature, PddoWeight, Scene, SceneError};
+use crate::physics::heat::temperature_bounds;
+use crate::physics::marangoni::SurfaceTensionLaw;
+use crate::physics::{gravity, registry, DtLimit, Term};
+use crate::scene::{PddoWeight, Scene, SceneError};
 use crate::Vec2;
 
 /// Effects the solver can simulate in this version.
@@ -73,7 +75,7 @@ impl Plan {
             ));
         }
         let effects = scene.effects.enabled();
-        let mut terms = Vec::new();
+        let terms = registry::terms(scene);
         let mut operators = OperatorRequest {
             gradient: None,
             laplacian: false,
@@ -88,11 +90,9 @@ impl Plan {
             None => None,
         };
         if scene.effects.heat.is_some() {
-            terms.extend_from_slice(heat::TERMS);
             operators.laplacian = true;
         }
         if flow.is_some() {
-            terms.extend_from_slice(flow::TERMS);
             operators.laplacian = true;
             operators.gradient = Some(if scene.numerics.second_order_gradient {
                 GradientOrder::Second
@@ -100,20 +100,8 @@ impl Plan {
                 GradientOrder::First
             });
         }
-        if scene.effects.gravity.is_some() {
-            terms.extend_from_slice(gravity::TERMS);
-        }
-        if scene.effects.surface_tension.is_some() && flow.is_some() {
-            terms.extend_from_slice(surface_tension::TERMS);
-        } else if scene.effects.surface_tension.is_some() {
-            terms.push(surface_tension::TERMS[0].clone());
-        }
         if scene.effects.marangoni.is_some() {
-            terms.extend_from_slice(marangoni::TERMS);
             operators.gradient.get_or_insert(GradientOrder::First);
-        }
-        if scene.effects.wetting.is_some() {
-            terms.extend_from_slice(wetting::TERMS);
         }
         let body = gravity::body(scene);
         let initial_speed = crate::physics::flow::max_prescribed_speed(scene);
@@ -176,37 +164,12 @@ impl Plan {
 
     /// Every limit of the enabled effects for the largest speed `max_speed`.
     pub fn limits(&self, scene: &Scene, max_speed: f64) -> Vec<DtLimit> {
-        let dx = scene.domain.spacing;
-        let mut limits = Vec::new();
-        if scene.effects.heat.is_some() && self.flow.is_some() {
-            limits.push(heat::thermal_limit(dx, heat::max_diffusivity(scene)));
-        }
-        if let Some(model) = &self.flow {
-            limits.extend(model.dt_limits(dx, scene.numerics.cfl, max_speed));
-        }
-        if let (Some((law, max_gamma)), Some(_)) = (&self.surface_tension, &self.flow) {
-            let mean = scene.fluids.iter().map(|f| f.density).sum::<f64>() / scene.fluids.len() as f64;
-            limits.push(surface_tension::capillary_limit(dx, mean, *max_gamma));
-            if scene.effects.marangoni.is_some() {
-                let min_density = scene
-                    .fluids
-                    .iter()
-                    .map(|f| f.density)
-                    .fold(f64::INFINITY, f64::min);
-                let max_colour = match scene.effects.surface_tension.as_ref().map(|st| st.colour) {
-                    Some(ColourDifference::DensityWeighted) => 2.0,
-                    _ => 1.0,
-                };
-                let gradient = marangoni::imposed_gradient(scene)
-                    .norm()
-                    .max(initial_gradient(scene));
-                limits.push(marangoni::limit(dx, law, gradient, max_colour, min_density));
-            }
-        }
-        if scene.effects.gravity.is_some() {
-            limits.push(gravity::limit(dx, self.body));
-        }
-        limits
+        registry::dt_limits(&LimitInput {
+            scene,
+            flow: self.flow.as_ref(),
+            surface_tension: self.surface_tension,
+            max_speed,
+        })
     }
 
     /// The smallest finite limit.
@@ -221,30 +184,13 @@ impl Plan {
     }
 }
 
-/// The norm of the gradient of a linear initial temperature (0 for a uniform one).
-fn initial_gradient(scene: &Scene) -> f64 {
-    match scene.initial.temperature {
-        Some(InitialTemperature::Linear { gradient, .. }) => gradient[0].hypot(gradient[1]),
-        _ => 0.0,
-    }
-}
-
 /// The largest gamma(T) over the temperatures the scene can reach (the maximum principle bounds
 /// them by the initial field in the box and the Dirichlet wall values); an error if gamma falls
 /// to zero or below in that range.
 fn max_surface_tension(scene: &Scene, law: &SurfaceTensionLaw) -> Result<f64, SceneError> {
-    let Some(initial) = scene.initial.temperature.filter(|_| law.varies()) else {
+    let Some((low, high)) = temperature_bounds(scene).filter(|_| law.varies()) else {
         return Ok(law.coefficient);
     };
-    let [lx, ly] = scene.domain.size;
-    let corners = [[0.0, 0.0], [lx, 0.0], [0.0, ly], [lx, ly]].map(|c| initial.at(c));
-    let walls = scene.walls.dirichlet_temperatures();
-    let (low, high) = corners
-        .into_iter()
-        .chain(walls)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
-            (lo.min(t), hi.max(t))
-        });
     let (min_gamma, at) = [low, high]
         .map(|t| (law.at(t), t))
         .into_iter()

@@ -82,6 +82,8 @@ pub struct AccelerationInput<'a> {
     pub density: &'a [f64],
     /// Body acceleration b (gravity).
     pub body: Vec2,
+    /// A body acceleration of each fluid point on top of b (`Exchange::body_acceleration`).
+    pub body_acceleration: Option<&'a [Vec2]>,
     /// The interface forces per unit volume of the fluid points, for the wall condition.
     pub interface_force: Option<&'a [Vec2]>,
     /// The Laplace jump the wall bonds carry where the fictitious points have a colour.
@@ -276,6 +278,7 @@ impl FlowModel {
             wall_sides,
             density,
             body,
+            body_acceleration,
             interface_force,
             wall_jump,
         } = *input;
@@ -295,6 +298,10 @@ impl FlowModel {
                 same_phase_gradient(points, members, pressure, i)
             } else {
                 Vec2::zeros()
+            };
+            let body = match body_acceleration {
+                Some(extra) => body + extra[i],
+                None => body,
             };
             // the force per unit volume the wall's normal pressure gradient balances
             let normal_force = rho_i * body + interface_force.map_or(Vec2::zeros(), |f| f[i]);

@@ -15,12 +15,46 @@ use crate::kernels::points::MaterialPoints;
 use crate::kernels::shifting::{shift, ShiftScale};
 use crate::kernels::walls::FlowWalls;
 use crate::output::restart::RestartState;
-use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Unhealthy};
-use crate::physics::flow::{AccelerationInput, FlowModel, WallJump};
+use crate::physics::effect::{
+    Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Registration, Unhealthy,
+};
+use crate::physics::flow::{AccelerationInput, FlowModel, WallJump, TERMS};
 use crate::physics::Fields;
 use crate::scene::{Scene, ShiftingSpeed};
 use crate::Vec2;
 use rayon::prelude::*;
+
+/// Flow in the registry: on with `[effects.flow]`; the acoustic and viscous limits of
+/// Eqs. 123–124 at the current largest speed.
+pub const REGISTRATION: Registration = Registration {
+    name: "flow",
+    section: None,
+    terms: |scene| match scene.effects.flow {
+        Some(_) => TERMS.to_vec(),
+        None => Vec::new(),
+    },
+    dt_limits: |input| {
+        input.flow.map_or(Vec::new(), |model| {
+            let (scene, speed) = (input.scene, input.max_speed);
+            model
+                .dt_limits(scene.domain.spacing, scene.numerics.cfl, speed)
+                .to_vec()
+        })
+    },
+    build: |b| {
+        let model = b.flow?.clone();
+        let g = b.geometry;
+        Some(Box::new(FlowState::new(
+            g.scene,
+            model,
+            b.body,
+            g.points,
+            g.wall_neighbours,
+            b.fields,
+            b.exchange,
+        )))
+    },
+};
 
 pub(crate) struct FlowState {
     model: FlowModel,
@@ -211,6 +245,8 @@ impl FlowState {
             wall_sides: self.walls.sides(),
             density,
             body: self.body,
+            body_acceleration: (!exchange.body_acceleration.is_empty())
+                .then_some(&exchange.body_acceleration[..]),
             interface_force: (!exchange.interface_force.is_empty()).then_some(&exchange.interface_force[..]),
             wall_jump: (!exchange.wall_colour.is_empty()).then_some(WallJump {
                 colour: &exchange.wall_colour,

@@ -172,3 +172,21 @@ pub fn thermal_limit(spacing: f64, max_diffusivity: f64) -> DtLimit {
         value: 0.125 * spacing * spacing / max_diffusivity,
     }
 }
+
+/// The lowest and highest temperature the scene can reach: by the maximum principle, those of
+/// its initial field over the box (a linear field takes them at the corners) and of its
+/// Dirichlet walls; `None` without an initial temperature.
+pub fn temperature_bounds(scene: &Scene) -> Option<(f64, f64)> {
+    let initial = scene.initial.temperature?;
+    let [lx, ly] = scene.domain.size;
+    let corners = [[0.0, 0.0], [lx, 0.0], [0.0, ly], [lx, ly]].map(|c| initial.at(c));
+    let walls = scene.walls.dirichlet_temperatures();
+    Some(
+        corners
+            .into_iter()
+            .chain(walls)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| {
+                (lo.min(t), hi.max(t))
+            }),
+    )
+}

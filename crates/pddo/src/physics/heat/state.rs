@@ -7,14 +7,46 @@ use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::walls::TemperatureWalls;
 use crate::output::restart::RestartState;
-use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Unhealthy};
+use crate::physics::effect::{
+    Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Registration, Unhealthy,
+};
 use crate::physics::heat::implicit::{accuracy_time_step, ConductionOperator, ThetaStepper};
-use crate::physics::heat::{fixed_points_limit, max_diffusivity, HeatConduction};
+use crate::physics::heat::{fixed_points_limit, max_diffusivity, thermal_limit, HeatConduction, TERMS};
 use crate::physics::DtLimit;
 use crate::physics::Fields;
 use crate::scene::{HeatScheme, InitialTemperature, Scene};
 use rayon::prelude::*;
 use serde_json::{json, Value};
+
+/// Heat in the registry: on with `[effects.heat]`; on moving points the explicit limit of
+/// Eq. 126 (on fixed points its own scheme sets the step, `Effect::scheme_time_step`).
+pub const REGISTRATION: Registration = Registration {
+    name: "heat",
+    section: None,
+    terms: |scene| match scene.effects.heat {
+        Some(_) => TERMS.to_vec(),
+        None => Vec::new(),
+    },
+    dt_limits: |input| match (&input.scene.effects.heat, input.flow) {
+        (Some(_), Some(_)) => vec![thermal_limit(
+            input.scene.domain.spacing,
+            max_diffusivity(input.scene),
+        )],
+        _ => Vec::new(),
+    },
+    build: |b| {
+        let g = b.geometry;
+        g.scene.effects.heat.as_ref()?;
+        Some(Box::new(HeatState::new(
+            g.scene,
+            g.points,
+            g.neighbours,
+            g.operators,
+            g.wall_neighbours,
+            b.fields,
+        )))
+    },
+};
 
 pub(crate) struct HeatState {
     model: HeatConduction,

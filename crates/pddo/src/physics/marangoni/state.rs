@@ -9,12 +9,63 @@
 //! (`marangoni_traction`, its magnitude); with flow and one drop the migration scales U_r and
 //! t_r go to the flow's diagnostics.
 
-use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry};
-use crate::physics::marangoni::{self, SurfaceTensionLaw};
+use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, Registration};
+use crate::physics::marangoni::{self, MigrationScale, SurfaceTensionLaw, TERMS};
 use crate::physics::Fields;
+use crate::scene::{ColourDifference, InitialTemperature, Scene};
 use crate::Vec2;
 use rayon::prelude::*;
 use serde_json::json;
+
+/// Marangoni in the registry: on with `[effects.marangoni]`; with flow the force-based limit of
+/// the largest temperature gradient the scene imposes or starts from.
+pub const REGISTRATION: Registration = Registration {
+    name: "marangoni",
+    section: None,
+    terms: |scene| match scene.effects.marangoni {
+        Some(_) => TERMS.to_vec(),
+        None => Vec::new(),
+    },
+    dt_limits: |input| {
+        let scene = input.scene;
+        match (&scene.effects.marangoni, input.surface_tension, input.flow) {
+            (Some(_), Some((law, _)), Some(_)) => {
+                let min_density = scene
+                    .fluids
+                    .iter()
+                    .map(|f| f.density)
+                    .fold(f64::INFINITY, f64::min);
+                let max_colour = match scene.effects.surface_tension.as_ref().map(|st| st.colour) {
+                    Some(ColourDifference::DensityWeighted) => 2.0,
+                    _ => 1.0,
+                };
+                let gradient = marangoni::imposed_gradient(scene)
+                    .norm()
+                    .max(initial_gradient(scene));
+                let dx = scene.domain.spacing;
+                vec![marangoni::limit(dx, &law, gradient, max_colour, min_density)]
+            }
+            _ => Vec::new(),
+        }
+    },
+    build: |b| {
+        let g = b.geometry;
+        g.scene.effects.marangoni.as_ref()?;
+        let law = SurfaceTensionLaw::of(g.scene).expect("validated: Marangoni needs surface tension");
+        b.fields.marangoni_force = Some(vec![Vec2::zeros(); g.points.len()]);
+        b.exchange.migration = MigrationScale::of(g.scene, g.points);
+        let fixed_points = g.scene.effects.flow.is_none();
+        Some(Box::new(MarangoniState::new(law, g.points.n_fluid, fixed_points)))
+    },
+};
+
+/// The norm of the gradient of a linear initial temperature (0 for a uniform one).
+fn initial_gradient(scene: &Scene) -> f64 {
+    match scene.initial.temperature {
+        Some(InitialTemperature::Linear { gradient, .. }) => gradient[0].hypot(gradient[1]),
+        _ => 0.0,
+    }
+}
 
 pub(crate) struct MarangoniState {
     /// dgamma/dT (N/(m K)).

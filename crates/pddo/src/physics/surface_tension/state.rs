@@ -14,9 +14,11 @@
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
-use crate::physics::effect::{Effect, Exchange, Geometry};
+use crate::physics::effect::{Effect, Exchange, Geometry, Registration};
 use crate::physics::marangoni::SurfaceTensionLaw;
-use crate::physics::surface_tension::{Colour, Interface, InterfaceInput, WallColours};
+use crate::physics::surface_tension::{
+    capillary_limit, Colour, Interface, InterfaceInput, WallColours, TERMS,
+};
 use crate::physics::wetting::{LastCurvature, TripleLine};
 use crate::physics::Fields;
 use crate::scene::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalEstimate, Scene};
@@ -33,6 +35,30 @@ struct SurfaceInput<'a> {
     /// Temperature of all points, with heat.
     pub temperature: Option<&'a [f64]>,
 }
+
+/// Surface tension in the registry: on with `[effects.surface_tension]` (without flow only the
+/// interface, for Marangoni on fixed points); with flow the capillary limit of Eq. 125.
+pub const REGISTRATION: Registration = Registration {
+    name: "surface_tension",
+    section: None,
+    terms: |scene| match (&scene.effects.surface_tension, &scene.effects.flow) {
+        (Some(_), Some(_)) => TERMS.to_vec(),
+        (Some(_), None) => TERMS[..1].to_vec(),
+        (None, _) => Vec::new(),
+    },
+    dt_limits: |input| match (input.surface_tension, input.flow) {
+        (Some((_, max_gamma)), Some(_)) => {
+            let fluids = &input.scene.fluids;
+            let mean = fluids.iter().map(|f| f.density).sum::<f64>() / fluids.len() as f64;
+            vec![capillary_limit(input.scene.domain.spacing, mean, max_gamma)]
+        }
+        _ => Vec::new(),
+    },
+    build: |b| {
+        let g = b.geometry;
+        SurfaceState::new(g.scene, g.points, b.fields).map(|s| Box::new(s) as Box<dyn Effect>)
+    },
+};
 
 pub(crate) struct SurfaceState {
     pub(crate) interface: Interface,
