@@ -4,6 +4,7 @@
 //! only the effects a scene enables (see `plan`), so a scene without heat has no temperature array,
 //! no temperature output and no thermal dt limit.
 
+pub mod buoyancy;
 pub mod effect;
 pub mod fields;
 pub mod flow;

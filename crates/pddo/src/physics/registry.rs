@@ -16,6 +16,7 @@ pub const EFFECTS: &[Registration] = &[
     super::marangoni::state::REGISTRATION,
     super::gravity::REGISTRATION,
     super::wetting::REGISTRATION,
+    super::buoyancy::REGISTRATION,
 ];
 
 /// The enabled effects, built in their fixed order.
