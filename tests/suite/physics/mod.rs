@@ -1,3 +1,4 @@
+mod buoyancy;
 mod flow;
 pub(crate) mod heat;
 mod marangoni;

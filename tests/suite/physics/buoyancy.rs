@@ -1,0 +1,103 @@
+//! Boussinesq buoyancy (`crates/pddo/src/physics/buoyancy`): the body force each point feels,
+//! the heat its flow carries, and its scene section.
+
+use crate::common::{repo, scene};
+use approx::assert_relative_eq;
+use pddo::physics::buoyancy::Buoyancy;
+use pddo::scene::{Scene, WallSide};
+use pddo::solver::Simulation;
+use pddo::Vec2;
+
+const EXPANSION: f64 = 3.3e-3;
+const T0: f64 = 300.0;
+const GRADIENT: f64 = 1.0e4;
+
+/// The good buoyancy scene with a linear temperature across x (290 to 310 K) and `expansion`.
+fn cavity(expansion: f64) -> Scene {
+    let text = std::fs::read_to_string(repo().join("tests/scenes/good/buoyancy.toml")).unwrap();
+    let text = text
+        .replace("expansion = 3.3e-3", &format!("expansion = {expansion:e}"))
+        .replace(
+            "temperature = 300.0\n\n[effects",
+            &format!("temperature = {{ value = {T0}, at = [5.0e-4, 5.0e-4], gradient = [{GRADIENT}, 0.0] }}\n\n[effects"),
+        );
+    scene(&text)
+}
+
+fn acceleration(sim: &mut Simulation) -> Vec<Vec2> {
+    sim.refresh_outputs();
+    sim.fields.acceleration.clone().unwrap()
+}
+
+#[test]
+fn each_point_feels_minus_beta_t_minus_t0_times_g_on_top_of_the_rest() {
+    let mut with = Simulation::new(cavity(EXPANSION)).unwrap();
+    let mut without = Simulation::new(cavity(0.0)).unwrap();
+    let (a_with, a_without) = (acceleration(&mut with), acceleration(&mut without));
+    let points = &with.points;
+    let temperature = with.fields.temperature.as_ref().unwrap();
+    let g = Vec2::new(0.0, -9.81);
+    let mut interior = 0;
+    for i in 0..points.n_fluid {
+        let inside = WallSide::ALL
+            .iter()
+            .all(|&side| points.distance_inside(side, points.position[i]) > points.horizon);
+        if !inside {
+            continue;
+        }
+        interior += 1;
+        let expected = -EXPANSION * (temperature[i] - T0) * g;
+        let added = a_with[i] - a_without[i];
+        assert!(
+            (added - expected).norm() <= 1e-9 * expected.norm().max(1e-3),
+            "point {i}: added {added}, expected {expected}"
+        );
+    }
+    assert!(interior >= 16, "{interior} interior points");
+    // the hot side rises: T - T0 reaches +5 K
+    let hottest = (0..points.n_fluid)
+        .max_by(|&a, &b| temperature[a].total_cmp(&temperature[b]))
+        .unwrap();
+    assert!(a_with[hottest].y > a_without[hottest].y);
+}
+
+#[test]
+fn heat_transport_is_the_sum_of_rho_cp_v_t_minus_the_mean() {
+    let mut sim = Simulation::new(cavity(EXPANSION)).unwrap();
+    let n = sim.points.n_fluid;
+    let centre = 5.0e-4;
+    let velocity = sim.fields.velocity.as_mut().unwrap();
+    for (v, x) in velocity.iter_mut().zip(&sim.points.position[..n]) {
+        *v = Vec2::new(x.x - centre, 0.0);
+    }
+    let h = sim
+        .diagnostics()
+        .into_iter()
+        .find(|(name, _)| name == "buoyancy_heat_transport")
+        .expect("a diagnostic of buoyancy")
+        .1;
+    // rho cp G sum_i V_i (x_i - x_mean)^2 over the 10 x 10 lattice of dx = 1e-4 m: with
+    // sum_k (x_k - x_mean)^2 = dx^2 N (N^2 - 1) / 12 per row, times N rows of volume dx^2
+    let (dx, cells) = (1.0e-4_f64, 10.0_f64);
+    let density: f64 = sim.fields.density.as_ref().unwrap()[..n].iter().sum::<f64>() / n as f64;
+    let expected = density * 1000.0 * GRADIENT * dx.powi(4) * cells * cells * (cells * cells - 1.0) / 12.0;
+    assert_relative_eq!(h[0].as_f64().unwrap(), expected, max_relative = 0.01);
+    assert!(h[1].as_f64().unwrap().abs() < 1e-12 * expected);
+}
+
+#[test]
+fn the_section_round_trips_and_reads_back_as_written() {
+    let cavity = cavity(EXPANSION);
+    let section = Buoyancy::of(&cavity).expect("buoyancy on");
+    assert_eq!(section.expansion, EXPANSION);
+    assert_eq!(section.reference_temperature, T0);
+    assert_eq!(cavity.effects.enabled(), ["heat", "flow", "gravity", "buoyancy"]);
+    let again = scene(&cavity.to_toml());
+    assert_eq!(again, cavity);
+    let other = scene(
+        &cavity
+            .to_toml()
+            .replace("expansion = 0.0033", "expansion = 0.0034"),
+    );
+    assert_ne!(other, cavity);
+}
