@@ -19,12 +19,13 @@ pub fn stop_on_signals() -> std::io::Result<Arc<AtomicBool>> {
 
 /// The `pddo run` command that continues the interrupted run in `out` to the scene's end time,
 /// into `OUT-continued` beside it (a restart never writes into its source's directory): this
-/// program, `--threads`, the scene, its `--set` overrides and `--quiet` as given.
+/// program, `--threads`, the scene, its `--set` overrides and the run's other `flags` (`--quiet`,
+/// `--force`, `--max-memory BYTES`) as given.
 pub fn continue_command(
     threads: Option<usize>,
     scene: &Path,
     set: &[String],
-    quiet: bool,
+    flags: &[String],
     out: &Path,
 ) -> String {
     let exe = std::env::args().next().unwrap_or_else(|| "pddo".to_string());
@@ -44,9 +45,7 @@ pub fn continue_command(
     for s in set {
         words.extend(["--set".to_string(), s.clone()]);
     }
-    if quiet {
-        words.push("--quiet".to_string());
-    }
+    words.extend(flags.iter().cloned());
     words.extend([
         "--out".to_string(),
         continued.display().to_string(),

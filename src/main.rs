@@ -4,11 +4,13 @@
 //! Exit codes: 0 ok; 2 invalid input or a refused output directory (the message names the file,
 //! the key and the problem); 3 numerical failure (NaN or blow-up; the outputs written before it
 //! are kept); 130 interrupted (SIGINT or SIGTERM: a final snapshot, and the command that
-//! continues the run); 1 other errors (I/O).
+//! continues the run); 1 an I/O error (a write error during a run: summary.json
+//! `"status": "io_error"`, the HDF5 file left `.partial`) and other errors.
 
 use clap::{Parser, Subcommand};
 use pddo::output::dir::{DirError, Existing, OutputDir};
 use pddo::output::restart::RestartState;
+use pddo::solver::plan::Caps;
 use pddo::solver::run::{Progress, RunError};
 use pddo::solver::Simulation;
 use std::io::IsTerminal;
@@ -65,6 +67,14 @@ enum Command {
         /// directory, as `pddo plot` does.
         #[arg(long)]
         plot: bool,
+        /// Refuse the scene when its memory estimate exceeds BYTES (suffixes K, M, G, T:
+        /// powers of 1024, e.g. 500M, 2G).
+        #[arg(long, value_name = "BYTES", value_parser = bytes)]
+        max_memory: Option<f64>,
+        /// Run a fixed numerics.time_step above the smallest stability limit, and more than 1e9
+        /// steps or 1e5 snapshots, which are refused without it.
+        #[arg(long)]
+        force: bool,
     },
     /// Draw a run's pictures: series.png (each summary.json series against time) and
     /// snapshot.png (the last snapshot by phase, velocity arrows), with python -m pddo.plot.
@@ -82,6 +92,9 @@ enum Command {
         /// Override a scene key by its dotted path, value in TOML syntax (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Refuse the scene when its memory estimate exceeds BYTES (as for run).
+        #[arg(long, value_name = "BYTES", value_parser = bytes)]
+        max_memory: Option<f64>,
     },
     /// Cross-check a heat-only scene against FiPy and/or scikit-fem, or a two-fluid flow scene
     /// against OpenFOAM interFoam (runs python -m pddo.checks).
@@ -227,6 +240,8 @@ fn main() -> ExitCode {
             restart,
             restart_time,
             plot,
+            max_memory,
+            force,
         } => run(RunArgs {
             scene,
             out,
@@ -236,8 +251,14 @@ fn main() -> ExitCode {
             restart: restart.map(|r| (r, restart_time)),
             plot,
             threads: cli.threads,
+            max_memory,
+            force,
         }),
-        Command::Check { scene, set } => check(scene, &set),
+        Command::Check {
+            scene,
+            set,
+            max_memory,
+        } => check(scene, &set, max_memory),
         Command::Plot { run, python } => match draw(&run, python.as_deref()) {
             Ok(()) => ExitCode::SUCCESS,
             Err(code) => code,
@@ -341,6 +362,56 @@ struct RunArgs {
     restart: Option<(PathBuf, Option<f64>)>,
     threads: Option<usize>,
     plot: bool,
+    max_memory: Option<f64>,
+    force: bool,
+}
+
+impl RunArgs {
+    fn caps(&self) -> Caps {
+        Caps {
+            max_memory: self.max_memory,
+            bounded_steps: !self.force,
+        }
+    }
+
+    /// The flags a continued run repeats besides --threads and --set.
+    fn flags(&self) -> Vec<String> {
+        let mut flags = Vec::new();
+        if self.quiet {
+            flags.push("--quiet".to_string());
+        }
+        if self.force {
+            flags.push("--force".to_string());
+        }
+        if let Some(bytes) = self.max_memory {
+            flags.extend(["--max-memory".to_string(), format!("{bytes:.0}")]);
+        }
+        flags
+    }
+}
+
+/// A byte count with an optional suffix K, M, G or T (powers of 1024; a trailing B or iB is
+/// allowed): `500M`, `2G`, `1.5GiB`, `4096`.
+fn bytes(text: &str) -> Result<f64, String> {
+    let lower = text.trim().to_ascii_lowercase();
+    let digits = lower
+        .strip_suffix("ib")
+        .or_else(|| lower.strip_suffix('b'))
+        .unwrap_or(&lower);
+    let (number, scale) = match digits.char_indices().last() {
+        Some((i, unit @ ('k' | 'm' | 'g' | 't'))) => {
+            let power = "kmgt".find(unit).expect("a unit") as i32 + 1;
+            (&digits[..i], 1024f64.powi(power))
+        }
+        _ => (digits, 1.0),
+    };
+    match number.parse::<f64>() {
+        Ok(n) if n > 0.0 && (n * scale).is_finite() => Ok(n * scale),
+        _ => Err(format!(
+            "{text:?} is not a positive size in bytes (a number with an optional suffix K, M, G \
+             or T, e.g. 500M, 2G)"
+        )),
+    }
 }
 
 /// `pddo plot`: the pictures of a run, or the exit code of why not (2 no run there, 1 Python).
@@ -367,7 +438,8 @@ fn draw(run: &Path, python: Option<&Path>) -> Result<(), ExitCode> {
 }
 
 fn run(args: RunArgs) -> ExitCode {
-    let scene = match pddo::load_scene(&args.scene, &args.set) {
+    let caps = args.caps();
+    let scene = match pddo::load_scene_within(&args.scene, &args.set, &caps) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
@@ -387,9 +459,16 @@ fn run(args: RunArgs) -> ExitCode {
         Progress::Lines
     };
     let built = match &args.restart {
-        None => Simulation::new(scene).map_err(|e| e.to_string()),
-        Some((source, time)) => restart_simulation(source, *time, &out, scene),
-    };
+        None => Simulation::within(scene, None, &caps).map_err(|e| e.to_string()),
+        Some((source, time)) => restart_simulation(source, *time, &out, scene, &caps),
+    }
+    .and_then(|sim| match args.force {
+        true => Ok(sim),
+        false => sim
+            .require_stable_time_step()
+            .map(|()| sim)
+            .map_err(|e| e.to_string()),
+    });
     let mut sim = match built {
         Ok(sim) => sim,
         Err(e) => {
@@ -429,7 +508,13 @@ fn run(args: RunArgs) -> ExitCode {
                  continue the run:\n  {}",
                 sim.time,
                 out.display(),
-                pddo_cli::interrupt::continue_command(args.threads, &args.scene, &args.set, args.quiet, &out)
+                pddo_cli::interrupt::continue_command(
+                    args.threads,
+                    &args.scene,
+                    &args.set,
+                    &args.flags(),
+                    &out
+                )
             );
             ExitCode::from(130)
         }
@@ -460,6 +545,15 @@ fn run(args: RunArgs) -> ExitCode {
             }
             ExitCode::from(3)
         }
+        Err(e @ RunError::Output(_)) => {
+            eprintln!("error: {e}");
+            eprintln!(
+                "the run stopped at this write error; the snapshots written whole are kept in {} \
+                 (the HDF5 file as .{name}.h5.partial), summary.json says \"status\": \"io_error\"",
+                out.display()
+            );
+            ExitCode::from(1)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(1)
@@ -474,6 +568,7 @@ fn restart_simulation(
     time: Option<f64>,
     out: &Path,
     scene: pddo::scene::Scene,
+    caps: &Caps,
 ) -> Result<Simulation, String> {
     let state = RestartState::load(source, time, &scene).map_err(|e| e.to_string())?;
     let source_dir = state.source.parent().and_then(|d| d.canonicalize().ok());
@@ -485,11 +580,16 @@ fn restart_simulation(
             state.source.display()
         ));
     }
-    Simulation::restart(scene, &state).map_err(|e| e.to_string())
+    Simulation::within(scene, Some(&state), caps).map_err(|e| e.to_string())
 }
 
-fn check(path: PathBuf, set: &[String]) -> ExitCode {
-    match pddo::load_scene(&path, set).and_then(Simulation::new) {
+fn check(path: PathBuf, set: &[String], max_memory: Option<f64>) -> ExitCode {
+    let caps = Caps {
+        max_memory,
+        ..Caps::default()
+    };
+    match pddo::load_scene_within(&path, set, &caps).and_then(|scene| Simulation::within(scene, None, &caps))
+    {
         Ok(sim) => {
             print!("{}", pddo_cli::commands::check::report(&sim));
             ExitCode::SUCCESS

@@ -86,13 +86,12 @@ pub fn report(sim: &Simulation) -> String {
     };
     let time_step = sim.time_step();
     let _ = writeln!(w, "time step: {time_step:.4e} s ({kind})");
-    let implicit = sim.scene.effects.flow.is_none()
-        && sim.scene.numerics.heat_scheme == pddo::scene::HeatScheme::Implicit;
-    if let Some(l) = binding.filter(|_| !implicit) {
+    if let Some(l) = sim.stability_limit() {
         if plan.fixed_time_step && time_step > l.value {
             let _ = writeln!(
                 w,
-                "warning: the fixed time step exceeds the {} limit ({:.4e} s): expect a blow-up",
+                "warning: the fixed time step exceeds the {} limit ({:.4e} s): expect a blow-up \
+                 (pddo run refuses it without --force)",
                 l.effect, l.value
             );
         }

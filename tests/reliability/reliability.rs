@@ -373,3 +373,235 @@ fn sigterm_ends_a_run_that_its_printed_command_continues() {
         "the continued run ends where the uninterrupted one does"
     );
 }
+
+/// A tmpfs of `size` mounted at `dir` for the length of a test (unmounted when dropped).
+struct Tmpfs(PathBuf);
+
+impl Tmpfs {
+    /// None, with the reason printed, where mounting is not permitted (not root).
+    fn mount(dir: &Path, size: &str) -> Option<Tmpfs> {
+        fs::create_dir_all(dir).unwrap();
+        let o = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(dir)
+            .output()
+            .expect("mount starts");
+        if o.status.success() {
+            Some(Tmpfs(dir.to_path_buf()))
+        } else {
+            eprintln!("skipped: mount -t tmpfs is not permitted here: {}", stderr(&o));
+            None
+        }
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+/// A run that fills its disk exits 1 naming the write error; the HDF5 file stays `.partial`
+/// (no `NAME.h5` or sidecar that would look finished), holding only snapshots written whole,
+/// summary.json says `"status": "io_error"` with the message, and no temporary file is left.
+#[test]
+fn a_full_disk_ends_the_run_with_exit_1_and_a_partial_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let Some(_disk) = Tmpfs::mount(&tmp.path().join("disk"), "1m") else {
+        return;
+    };
+    let out = tmp.path().join("disk/out");
+    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=1000"]);
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{message}");
+    assert!(message.contains(&out.display().to_string()), "{message}");
+    assert!(message.contains("io_error"), "{message}");
+    let partial = out.join(format!(".{NAME}.h5.partial"));
+    assert!(partial.is_file(), "{message}");
+    for finished in [format!("{NAME}.h5"), format!("{NAME}.xdmf")] {
+        assert!(!out.join(&finished).exists(), "{finished} after: {message}");
+    }
+    let summary = read_summary(&out);
+    assert_eq!(summary["status"], "io_error");
+    let failure = summary["failure"].as_str().expect("the message");
+    assert!(message.contains(failure), "{failure} not in: {message}");
+    let listed = pvd_entries(&out);
+    assert!((1..1000).contains(&listed), "{listed} snapshots listed");
+    for file in contents(&out) {
+        let name = file.0.display().to_string();
+        assert!(
+            !name.ends_with(".tmp") && !name.ends_with(".reserve"),
+            "{name} left"
+        );
+    }
+    if let Ok(stored) = read_hdf5(&partial) {
+        let fields = stored.snapshots[0].fields.len();
+        assert!(stored.snapshots.iter().all(|s| s.fields.len() == fields));
+        assert!(stored.snapshots.len() <= listed + 1);
+    }
+}
+
+/// A snapshot group without its `time` attribute (half-written when a write failed) is
+/// skipped: the file reads back with the whole snapshots, and a restart continues from the
+/// last of them.
+#[test]
+fn a_half_written_snapshot_is_skipped_by_readers_and_restarts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let first = tmp.path().join("first");
+    let o = run(&first, &["--set", COARSE, "--set", "run.end_time=0.03"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stopped = tmp.path().join("stopped");
+    fs::create_dir(&stopped).unwrap();
+    let partial = stopped.join(format!(".{NAME}.h5.partial"));
+    fs::copy(first.join(format!("{NAME}.h5")), &partial).unwrap();
+    {
+        let file = hdf5::File::open_rw(&partial).unwrap();
+        let half = file.create_group("snapshots/000004").unwrap();
+        let position = file.dataset("snapshots/000003/position").unwrap();
+        half.new_dataset_builder()
+            .with_data(&position.read_2d::<f64>().unwrap())
+            .create("position")
+            .unwrap();
+    }
+    let stored = read_hdf5(&partial).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(stored.snapshots.len(), 4);
+    assert_eq!(stored.snapshots.last().unwrap().time, 0.03);
+
+    let continued = tmp.path().join("continued");
+    let source = stopped.to_str().unwrap();
+    let o = run(
+        &continued,
+        &["--set", COARSE, "--set", "run.end_time=0.04", "--restart", source],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(read_summary(&continued)["restart"]["time"], 0.03);
+}
+
+/// `pddo check` with the same arguments, its output.
+fn check(args: &[&str]) -> Output {
+    Command::new(pddo_bin())
+        .args(["check", "cases/marangoni_layer.toml"])
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("pddo starts")
+}
+
+/// `--max-memory` refuses a scene whose estimate exceeds it (exit 2, `FILE: KEY:` naming the
+/// estimate and the flag's limit) in `check` and `run`, before the output directory is made; a
+/// limit above the estimate runs; a malformed size is refused naming the flag.
+#[test]
+fn max_memory_refuses_a_scene_whose_estimate_exceeds_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let sets = ["--set", COARSE, "--set", "run.end_time=0.02"];
+    let o = check(&[&sets[..], &["--max-memory", "1M"]].concat());
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    for part in [
+        "cases/marangoni_layer.toml: domain.spacing:",
+        "points",
+        "need about",
+        "--max-memory 1.0 MB",
+    ] {
+        assert!(message.contains(part), "{part} not in: {message}");
+    }
+    assert!(check(&[&sets[..], &["--max-memory", "2G"]].concat())
+        .status
+        .success());
+
+    let o = run(&out, &[&sets[..], &["--max-memory", "1048576"]].concat());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--max-memory 1.0 MB"), "{}", stderr(&o));
+    assert!(!out.exists(), "a refused run made its output directory");
+    let o = run(&out, &[&sets[..], &["--max-memory", "1.5GiB"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    for bad in ["12X", "0", "-5M", "G", ""] {
+        let o = check(&[&format!("--max-memory={bad}")]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--max-memory"), "{bad}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    }
+}
+
+/// A fixed `numerics.time_step` above the smallest stability limit is refused without `--force`
+/// (exit 2 naming the key, its value and the limit `pddo check` warns of), before the output
+/// directory is made; one below it runs; with `--force` the refused step is run.
+#[test]
+fn an_unstable_fixed_time_step_is_refused_without_force() {
+    let tmp = tempfile::tempdir().unwrap();
+    let explicit = "numerics.heat_scheme=\"explicit\"";
+    let sets = |dt: &str| {
+        [
+            "--set",
+            COARSE,
+            "--set",
+            explicit,
+            "--set",
+            "run.end_time=0.02",
+            "--set",
+        ]
+        .into_iter()
+        .map(String::from)
+        .chain([format!("numerics.time_step={dt}")])
+        .collect::<Vec<String>>()
+    };
+    fn words(v: &[String]) -> Vec<&str> {
+        v.iter().map(String::as_str).collect()
+    }
+    let unstable = sets("1e-2");
+    let report = String::from_utf8_lossy(&check(&words(&unstable)).stdout).into_owned();
+    let warning = report
+        .lines()
+        .find(|l| l.starts_with("warning: the fixed time step exceeds"))
+        .unwrap_or_else(|| panic!("no warning in: {report}"));
+    let limit = &warning[warning.find('(').unwrap() + 1..warning.find(" s)").unwrap()];
+
+    let out = tmp.path().join("out");
+    let o = run(&out, &words(&unstable));
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    for part in ["numerics.time_step:", "1e-2 s", limit, "--force"] {
+        assert!(message.contains(part), "{part} not in: {message}");
+    }
+    assert!(!out.exists(), "a refused run made its output directory");
+
+    let stable = sets(&format!("{:e}", 0.5 * limit.parse::<f64>().unwrap()));
+    let o = run(&out, &words(&stable));
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let forced = tmp.path().join("forced");
+    let o = run(&forced, &[&words(&unstable)[..], &["--force"]].concat());
+    assert!(matches!(o.status.code(), Some(0 | 3)), "{}", stderr(&o));
+    assert!(read_summary(&forced)["steps"].as_u64().unwrap() >= 2);
+}
+
+/// More than 1e9 steps is refused naming the key; `--force` lifts the cap (the run starts and
+/// writes its first snapshots).
+#[test]
+fn force_lifts_the_step_cap() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let sets = [
+        "--set",
+        COARSE,
+        "--set",
+        "numerics.time_step=1e-10",
+        "--set",
+        "run.end_time=1",
+    ];
+    let o = run(&out, &sets);
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert!(message.contains("numerics.time_step:"), "{message}");
+    assert!(message.contains("--force"), "{message}");
+
+    let child = command(&out, &[&sets[..], &["--force"]].concat())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for_snapshots(&out, 1);
+    kill(child);
+}

@@ -181,7 +181,7 @@ fn unstable_time_step_stops_with_exit_code_3() {
     // 20 times the acoustic limit of the R/dx = 8 drop (3.9e-4 s)
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new(pddo_bin())
-        .args(["run", "cases/static_drop.toml", "--quiet", "--out"])
+        .args(["run", "cases/static_drop.toml", "--quiet", "--force", "--out"])
         .arg(dir.path().join("run"))
         .args([
             "--set",

@@ -24,8 +24,17 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 
 /// Load a scene, apply `--set` overrides and refuse effects the solver cannot simulate yet.
 pub fn load_scene(path: &std::path::Path, overrides: &[String]) -> Result<scene::Scene, scene::SceneError> {
+    load_scene_within(path, overrides, &solver::plan::Caps::default())
+}
+
+/// [`load_scene`], its plan within `caps`.
+pub fn load_scene_within(
+    path: &std::path::Path,
+    overrides: &[String],
+    caps: &solver::plan::Caps,
+) -> Result<scene::Scene, scene::SceneError> {
     let scene = scene::Scene::load_with(path, overrides)?;
     scene.require_effects_implemented(IMPLEMENTED_EFFECTS)?;
-    solver::plan::Plan::new(&scene)?;
+    solver::plan::Plan::with_caps(&scene, caps)?;
     Ok(scene)
 }

@@ -142,16 +142,24 @@ fn missing_file_exits_2() {
 fn blow_up_exits_3_and_keeps_the_good_snapshots() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("blow");
-    let o = run_layer(
-        &out,
-        &[
-            "domain.spacing=3.6e-4",
-            "numerics.heat_scheme=\"explicit\"",
-            "numerics.time_step=1.0e-2",
-            "run.end_time=1.0",
-            "run.output_interval=0.02",
-        ],
-    );
+    let o = pddo(&[
+        "run",
+        "cases/marangoni_layer.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--force",
+        "--set",
+        "domain.spacing=3.6e-4",
+        "--set",
+        "numerics.heat_scheme=\"explicit\"",
+        "--set",
+        "numerics.time_step=1.0e-2",
+        "--set",
+        "run.end_time=1.0",
+        "--set",
+        "run.output_interval=0.02",
+    ]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(

@@ -8,7 +8,8 @@
 //!                        `version` (the pddo version), `fluids` (their names, in phase order)
 //!                        and `vectors` (how vectors are stored)
 //! /snapshots/NNNNNN      one group per snapshot (6-digit index), attributes `time` (f64, s) and
-//!                        `step` (u64, steps taken to reach it), datasets
+//!                        `step` (u64, steps taken to reach it), written after its datasets:
+//!                        a group without `time` is half-written and readers skip it; datasets
 //!     position           N x 2 f64
 //!     kind, phase        N u8 (phase: index into `fluids`, as the solver holds it on walls too)
 //!     <field>            N f64 (scalar) or N x 2 f64 (vector), named as in the VTK files
@@ -21,7 +22,8 @@
 //! that ParaView opens the HDF5 series (`paraview NAME.xdmf`) with h5py, `pddo.open` and
 //! `--restart` reading the same file. The file is flushed after each snapshot, so the `.partial`
 //! file holds every snapshot written so far even if the process is killed;
-//! [`Hdf5Series::finish`] closes it and renames it.
+//! [`Hdf5Series::finish`] closes it and renames it, [`Hdf5Series::abandon`] (after a write
+//! error) closes it and leaves it `.partial`.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -81,12 +83,21 @@ impl Hdf5Series {
     }
 
     /// Write group `snapshots/NNNNNN` (replacing a half-written one of the same index) and flush.
+    /// If that fails, the half-written group is unlinked as far as the file still allows
+    /// (without its `time` attribute readers skip it anyway).
     pub(super) fn write(&mut self, index: usize, snapshot: &Snapshot) -> Result<(), OutputError> {
         self.write_group(index, snapshot)
             .and_then(|()| self.file.flush())
-            .map_err(|source| OutputError::Hdf5 {
-                path: self.partial.clone(),
-                source,
+            .map_err(|source| {
+                let _ = self
+                    .file
+                    .group(SNAPSHOTS)
+                    .and_then(|g| g.unlink(&index_tag(index)))
+                    .and_then(|()| self.file.flush());
+                OutputError::Hdf5 {
+                    path: self.partial.clone(),
+                    source,
+                }
             })?;
         let file_name = self.path.file_name().expect("NAME.h5").to_string_lossy();
         self.grids.truncate(index);
@@ -107,14 +118,6 @@ impl Hdf5Series {
             write_1d(&self.file.create_group(TOPOLOGY)?, "vertices", "1", &vertices)?;
         }
         let group = snapshots.create_group(&name)?;
-        group
-            .new_attr::<f64>()
-            .create("time")?
-            .write_scalar(&snapshot.time)?;
-        group
-            .new_attr::<u64>()
-            .create("step")?
-            .write_scalar(&snapshot.step)?;
         write_vectors(&group, "position", "m", snapshot.position)?;
         write_1d(&group, "kind", "1", snapshot.kind)?;
         write_1d(&group, "phase", "1", snapshot.phase)?;
@@ -124,10 +127,18 @@ impl Hdf5Series {
                 FieldData::Vector(values) => write_vectors(&group, field.name, field.unit, values)?,
             }
         }
-        Ok(())
+        group
+            .new_attr::<u64>()
+            .create("step")?
+            .write_scalar(&snapshot.step)?;
+        group
+            .new_attr::<f64>()
+            .create("time")?
+            .write_scalar(&snapshot.time)
     }
 
-    /// Close the file and give it its final name; returns that name.
+    /// Close the file, write its sidecar and give the file its final name; returns that name.
+    /// Should any of it fail, the file keeps its `.partial` name.
     pub(super) fn finish(self) -> Result<PathBuf, OutputError> {
         let Hdf5Series {
             partial,
@@ -139,13 +150,25 @@ impl Hdf5Series {
             path: partial.clone(),
             source,
         })?;
-        fs::rename(&partial, &path).map_err(|source| OutputError::Io {
-            path: path.clone(),
-            source: std::io::Error::new(source.kind(), format!("renaming {}: {source}", partial.display())),
-        })?;
         let sidecar = path.with_extension("xdmf");
         write_atomic(&sidecar, xdmf(&grids).as_bytes()).map_err(|e| OutputError::io(&sidecar, e))?;
+        fs::rename(&partial, &path).map_err(|source| {
+            let _ = fs::remove_file(&sidecar);
+            OutputError::Io {
+                path: path.clone(),
+                source: std::io::Error::new(
+                    source.kind(),
+                    format!("renaming {}: {source}", partial.display()),
+                ),
+            }
+        })?;
         Ok(path)
+    }
+
+    /// Close the file after a write error, keeping its `.partial` name (errors ignored: the
+    /// write error is the one reported).
+    pub(super) fn abandon(self) {
+        let _ = self.file.close();
     }
 }
 

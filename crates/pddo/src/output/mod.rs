@@ -12,7 +12,9 @@
 //! Nothing is ever half-written: every `.vtu` and every version of the `.pvd` goes through a
 //! temporary file and a rename ([`write_atomic`]), so a run stopped at any moment leaves a valid
 //! time series of the snapshots written so far. The HDF5 file is flushed after each snapshot and
-//! gets its final name only in [`OutputSet::finish`] (or, failing that, when the set is dropped).
+//! gets its final name only in [`OutputSet::finish`] (or, failing that, when the set is dropped),
+//! and never after a write error: then it stays `.NAME.h5.partial`, holding the snapshots
+//! written whole.
 //!
 //! Every snapshot holds the point positions, `kind` (0 fluid, 1 wall), `phase` and the solver's
 //! fields, under the same names and with the same units in both formats; each file also names
@@ -120,13 +122,16 @@ impl OutputError {
 ///
 /// If the set is dropped without [`OutputSet::finish`] (a panic or an early return elsewhere),
 /// the `.pvd` is already valid, and `Drop` closes the HDF5 file and renames it to `NAME.h5`,
-/// ignoring errors (there is no one to report them to). A process killed outright leaves the
-/// HDF5 data of the snapshots flushed so far in `.NAME.h5.partial`.
+/// ignoring errors (there is no one to report them to). After a write error (`failed`) the HDF5
+/// file is closed and keeps its `.partial` name. A process killed outright leaves the HDF5 data
+/// of the snapshots flushed so far in `.NAME.h5.partial`.
 pub struct OutputSet {
     dir: PathBuf,
     vtk: Option<vtk::VtkSeries>,
     hdf5: Option<hdf5::Hdf5Series>,
     written: usize,
+    /// A write failed: the series is incomplete and the HDF5 file is never renamed.
+    failed: bool,
 }
 
 impl OutputSet {
@@ -144,6 +149,7 @@ impl OutputSet {
             vtk: None,
             hdf5: None,
             written: 0,
+            failed: false,
         };
         if info.formats.is_empty() {
             return Ok(set);
@@ -160,8 +166,9 @@ impl OutputSet {
 
     /// Append one snapshot (index = number written so far); all formats.
     ///
-    /// The snapshot is checked before anything is written. If writing fails part way, the
-    /// snapshot does not count, and writing it again replaces what was written of it.
+    /// The snapshot is checked before anything is written (a refused snapshot changes nothing).
+    /// If writing fails part way, the snapshot does not count, writing it again replaces what
+    /// was written of it, and the set stays failed: its HDF5 file keeps the `.partial` name.
     pub fn write(&mut self, snapshot: &Snapshot) -> Result<(), OutputError> {
         let index = self.written;
         validate(snapshot).map_err(|message| OutputError::InvalidSnapshot {
@@ -169,13 +176,20 @@ impl OutputSet {
             index,
             message,
         })?;
+        let written = self.write_formats(index, snapshot);
+        self.failed |= written.is_err();
+        written?;
+        self.written += 1;
+        Ok(())
+    }
+
+    fn write_formats(&mut self, index: usize, snapshot: &Snapshot) -> Result<(), OutputError> {
         if let Some(vtk) = &mut self.vtk {
             vtk.write(index, snapshot)?;
         }
         if let Some(hdf5) = &mut self.hdf5 {
             hdf5.write(index, snapshot)?;
         }
-        self.written += 1;
         Ok(())
     }
 
@@ -189,7 +203,8 @@ impl OutputSet {
         self.written == 0
     }
 
-    /// Close everything: final .pvd in place, HDF5 file renamed to its final name. Also called on failure paths.
+    /// Close everything: final .pvd in place, HDF5 file renamed to its final name. Also called on
+    /// the failure paths of the solver (a numerical failure keeps the snapshots before it).
     ///
     /// Returns the paths of the finished files (`.pvd`, then `.h5`, for the formats asked for).
     pub fn finish(mut self) -> Result<Vec<PathBuf>, OutputError> {
@@ -201,8 +216,10 @@ impl OutputSet {
         if let Some(vtk) = self.vtk.take() {
             paths.push(vtk.finish());
         }
-        if let Some(hdf5) = self.hdf5.take() {
-            paths.push(hdf5.finish()?);
+        match self.hdf5.take() {
+            Some(hdf5) if self.failed => hdf5.abandon(),
+            Some(hdf5) => paths.push(hdf5.finish().inspect_err(|_| self.failed = true)?),
+            None => {}
         }
         Ok(paths)
     }

@@ -82,7 +82,8 @@ pub fn find_hdf5(dir: &Path) -> Result<PathBuf, ReadError> {
     }
 }
 
-/// Read a whole HDF5 file written by a run.
+/// Read a whole HDF5 file written by a run: every snapshot written whole (a group without its
+/// `time` attribute, half-written when a write failed, is skipped).
 pub fn read_hdf5(path: &Path) -> Result<StoredRun, ReadError> {
     read_file(path, Pick::All)
 }
@@ -126,7 +127,16 @@ fn read_file(path: &Path, pick: Pick) -> Result<StoredRun, ReadError> {
     let scene = string_attr(&file, "scene").map_err(hdf5_fail)?;
     let version = string_attr(&file, "version").map_err(hdf5_fail)?;
     let group = file.group("snapshots").map_err(hdf5_fail)?;
-    let mut names = group.member_names().map_err(hdf5_fail)?;
+    let mut names = Vec::new();
+    for name in group.member_names().map_err(hdf5_fail)? {
+        let attributes = group
+            .group(&name)
+            .and_then(|g| g.attr_names())
+            .map_err(hdf5_fail)?;
+        if attributes.iter().any(|a| a == "time") {
+            names.push(name);
+        }
+    }
     names.sort();
     let picked = match pick {
         Pick::All => names,

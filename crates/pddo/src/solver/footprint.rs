@@ -6,8 +6,9 @@
 //! and its PDDO function values. [`BYTES_PER_POINT`] and [`BYTES_PER_MEMBER`] bound what the
 //! shipped scenes measure (peak resident memory less the program's own, `summary.json`
 //! `peak_memory_bytes`), so the estimate errs on the large side. A scene whose estimate exceeds
-//! the memory the machine has available (Linux `MemAvailable`) is refused with the estimate
-//! and the keys that set it, before the lattice is painted.
+//! the memory the machine has available (Linux `MemAvailable`), or a limit given
+//! (`--max-memory`), is refused with the estimate and the keys that set it, before the lattice
+//! is painted.
 
 use crate::scene::{Scene, SceneError};
 use std::f64::consts::PI;
@@ -45,10 +46,14 @@ pub fn available() -> Option<f64> {
     Some(kib * 1024.0)
 }
 
-/// Refuse a scene whose estimate exceeds `limit` bytes (default: [`available`]).
+/// Refuse a scene whose estimate exceeds `limit` bytes (`--max-memory`; default: [`available`]).
 pub fn require_memory(scene: &Scene, limit: Option<f64>) -> Result<(), SceneError> {
-    let Some(limit) = limit.or_else(available) else {
-        return Ok(());
+    let (limit, what) = match limit {
+        Some(bytes) => (bytes, format!("--max-memory {}", human(bytes))),
+        None => match available() {
+            Some(bytes) => (bytes, format!("{} available", human(bytes))),
+            None => return Ok(()),
+        },
     };
     let (points, bytes) = estimate(scene);
     if bytes <= limit {
@@ -68,7 +73,7 @@ pub fn require_memory(scene: &Scene, limit: Option<f64>) -> Result<(), SceneErro
         key,
         format!(
             "{points:.3e} points (lattice {:.0} x {:.0} at dx = {:e} m, {} wall layers, horizon {}) \
-             need about {} of memory, more than the {} available: coarsen domain.spacing, or \
+             need about {} of memory, more than the {what}: coarsen domain.spacing, or \
              lower domain.wall_layers or domain.horizon",
             nx,
             ny,
@@ -76,7 +81,6 @@ pub fn require_memory(scene: &Scene, limit: Option<f64>) -> Result<(), SceneErro
             d.wall_layers,
             d.horizon,
             human(bytes),
-            human(limit)
         ),
     ))
 }

@@ -26,7 +26,7 @@ pub use crate::physics::effect::Timings;
 use crate::physics::effect::{Effect, Exchange, Geometry, MovingGeometry, Stage, CORE};
 use crate::physics::{registry, Fields};
 use crate::scene::{Scene, SceneError, WallExtrapolation};
-use crate::solver::plan::Plan;
+use crate::solver::plan::{Caps, Plan};
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -152,18 +152,19 @@ macro_rules! moving_stage {
 impl Simulation {
     /// Build points, families, operators and the initial state of a validated scene.
     pub fn new(scene: Scene) -> Result<Simulation, SceneError> {
-        Simulation::build(scene, None)
+        Simulation::within(scene, None, &Caps::default())
     }
 
     /// Build the simulation of a validated scene at a stored state (`restart.rs`, which
     /// checked that the state's points are the scene's): positions, density, velocity,
     /// acceleration and temperature of the fluid points, time and step count.
     pub fn restart(scene: Scene, state: &RestartState) -> Result<Simulation, SceneError> {
-        Simulation::build(scene, Some(state))
+        Simulation::within(scene, Some(state), &Caps::default())
     }
 
-    fn build(scene: Scene, state: Option<&RestartState>) -> Result<Simulation, SceneError> {
-        let plan = Plan::new(&scene)?;
+    /// [`Simulation::new`] or, with a `state`, [`Simulation::restart`], the plan within `caps`.
+    pub fn within(scene: Scene, state: Option<&RestartState>, caps: &Caps) -> Result<Simulation, SceneError> {
+        let plan = Plan::with_caps(&scene, caps)?;
         let mut points = MaterialPoints::from_scene(&scene);
         crate::solver::resolution::require_resolved_bodies(&scene, &points)?;
         crate::solver::resolution::require_resolved_equilibrium(&scene, &points)?;
@@ -320,6 +321,39 @@ impl Simulation {
         let mut limits = self.plan.dt_limits.clone();
         limits.extend(self.effects.iter().flat_map(|e| e.dt_limits()));
         limits
+    }
+
+    /// The smallest limit a fixed time step must not exceed to stay stable: the plan's limits at
+    /// the start and those of the effects' own schemes (an implicit scheme has none); None
+    /// without any.
+    pub fn stability_limit(&self) -> Option<crate::physics::DtLimit> {
+        self.plan
+            .dt_limits
+            .iter()
+            .cloned()
+            .chain(self.effects.iter().filter_map(|e| e.stability_limit()))
+            .min_by(|a, b| a.value.total_cmp(&b.value))
+    }
+
+    /// Refuse a fixed `numerics.time_step` above [`Simulation::stability_limit`] (`pddo run`
+    /// without `--force`).
+    pub fn require_stable_time_step(&self) -> Result<(), SceneError> {
+        let (Some(dt), Some(limit)) = (self.scene.numerics.time_step, self.stability_limit()) else {
+            return Ok(());
+        };
+        if dt <= limit.value * (1.0 + 1e-9) {
+            return Ok(());
+        }
+        Err(SceneError::new(
+            &self.scene.source,
+            "numerics.time_step",
+            format!(
+                "{dt:e} s exceeds the smallest stability limit, the {} limit {} of {:.4e} s \
+                 (pddo check lists them): lower it or leave it out for the adaptive step, or pass \
+                 --force to run it anyway",
+                limit.effect, limit.name, limit.value
+            ),
+        ))
     }
 
     /// Largest fluid speed (0 without flow).

@@ -27,6 +27,26 @@ pub const MAX_STEPS: f64 = 1e9;
 /// The most snapshots a run may write.
 pub const MAX_SNAPSHOTS: f64 = 1e5;
 
+/// What a scene may ask before it runs, besides being valid: the memory and the number of steps
+/// and snapshots it needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Caps {
+    /// A memory limit (bytes) besides the memory available (`--max-memory`).
+    pub max_memory: Option<f64>,
+    /// Refuse more than [`MAX_STEPS`] steps or [`MAX_SNAPSHOTS`] snapshots (`pddo run --force`
+    /// lifts it).
+    pub bounded_steps: bool,
+}
+
+impl Default for Caps {
+    fn default() -> Caps {
+        Caps {
+            max_memory: None,
+            bounded_steps: true,
+        }
+    }
+}
+
 /// The work a scene selects.
 #[derive(Debug, Clone)]
 pub struct Plan {
@@ -49,7 +69,15 @@ pub struct Plan {
 
 impl Plan {
     pub fn new(scene: &Scene) -> Result<Plan, SceneError> {
+        Plan::with_caps(scene, &Caps::default())
+    }
+
+    /// The plan of a scene within `caps`.
+    pub fn with_caps(scene: &Scene, caps: &Caps) -> Result<Plan, SceneError> {
         crate::solver::footprint::require_memory(scene, None)?;
+        if let Some(limit) = caps.max_memory {
+            crate::solver::footprint::require_memory(scene, Some(limit))?;
+        }
         let surface_tension = match SurfaceTensionLaw::of(scene) {
             Some(law) => Some((law, max_surface_tension(scene, &law)?)),
             None => None,
@@ -135,7 +163,9 @@ impl Plan {
                 .adaptive(&plan.dt_limits)
                 .unwrap_or(scene.run.end_time.max(scene.run.output_interval)),
         };
-        plan.require_bounded_steps(scene)?;
+        if caps.bounded_steps {
+            plan.require_bounded_steps(scene)?;
+        }
         Ok(plan)
     }
 
@@ -149,7 +179,8 @@ impl Plan {
                 "run.output_interval",
                 format!(
                     "{:e} s over end_time {:e} s is {snapshots:.3e} snapshots, more than \
-                     {MAX_SNAPSHOTS:.0e}: lengthen run.output_interval",
+                     {MAX_SNAPSHOTS:.0e}: lengthen run.output_interval (pddo run --force runs \
+                     it anyway)",
                     scene.run.output_interval, scene.run.end_time
                 ),
             ));
@@ -168,7 +199,7 @@ impl Plan {
             format!(
                 "end_time {:e} s is about {steps:.2e} steps of {:.3e} s ({why}), more than \
                  {MAX_STEPS:.0e}: shorten run.end_time, or coarsen domain.spacing or soften what \
-                 sets that limit",
+                 sets that limit (pddo run --force runs it anyway)",
                 scene.run.end_time, self.time_step
             ),
         ))

@@ -5,13 +5,15 @@
 //! failure the outputs written so far are closed properly (the last good snapshot is kept) and
 //! the summary records the failure. A stop request (the `pddo` binary sets it on SIGINT and
 //! SIGTERM) ends the run after the current step with a snapshot of that state and the summary
-//! `"status": "interrupted"`, from which `--restart` continues.
+//! `"status": "interrupted"`, from which `--restart` continues. A write error (a full disk)
+//! ends the run with the summary `"status": "io_error"`; the HDF5 file stays `.partial`.
 
 use crate::output::dir::{DirError, Existing, OutputDir};
 use crate::output::{write_atomic, OutputError, OutputSet, SeriesInfo, Snapshot};
 use crate::solver::{NumericalFailure, Simulation};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{json, Map, Value};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -101,7 +103,9 @@ pub fn run(sim: &mut Simulation, out_dir: &Path, progress: Progress) -> Result<R
 }
 
 /// Run `sim` in the claimed `dir` to the scene's end time, or until `stop` is set: then the
-/// current step is finished and its state written as the last snapshot.
+/// current step is finished and its state written as the last snapshot. A write error ends the
+/// run: the HDF5 file keeps its `.partial` name and the summary says `"status": "io_error"`
+/// (written into the room [`Reserve`] kept for it).
 pub fn run_in(
     sim: &mut Simulation,
     dir: &OutputDir,
@@ -111,8 +115,12 @@ pub fn run_in(
     let started = Instant::now();
     let scene = sim.scene.clone();
     let out_dir = dir.path();
+    let summary_path = out_dir.join("summary.json");
+    let reserve = Reserve::create(out_dir).map_err(|(path, source)| RunError::Summary { path, source })?;
     let fluids: Vec<&str> = scene.fluids.iter().map(|f| f.name.as_str()).collect();
-    let mut outputs = OutputSet::create(
+    let (time_at_start, steps_at_start) = (sim.time, sim.steps);
+    let mut series = Series::default();
+    let outcome = OutputSet::create(
         out_dir,
         &SeriesInfo {
             name: &scene.name,
@@ -121,77 +129,132 @@ pub fn run_in(
             fluids: &fluids,
             vtk_encoding: scene.run.vtk_encoding,
         },
-    )?;
-    let mut series = Series::default();
-    let end = scene.run.end_time;
-    let interval = scene.run.output_interval;
-
-    let snapshot = |sim: &mut Simulation, outputs: &mut OutputSet, series: &mut Series| {
-        sim.refresh_outputs();
-        series.record(sim.time, &sim.diagnostics());
-        write_snapshot(sim, outputs)
-    };
-    let (time_at_start, steps_at_start) = (sim.time, sim.steps);
-    snapshot(sim, &mut outputs, &mut series)?;
-    let mut next_output = first_output_after(time_at_start, interval);
-    let mut reporter = Reporter::new(progress, time_at_start, end, steps_at_start);
-    let mut failure = None;
-    let mut interrupted = false;
-    while sim.time < end * (1.0 - 1e-12) {
-        let target = (next_output as f64 * interval).min(end);
-        let (dt, reached) = step_towards(sim.time_step(), target - sim.time);
-        if let Err(e) = sim.step(dt) {
-            failure = Some(e);
-            break;
-        }
-        if reached {
-            sim.time = target;
-            snapshot(sim, &mut outputs, &mut series)?;
-            next_output += 1;
-        }
-        reporter.step(sim, reached);
-        if stop.load(Ordering::Relaxed) && sim.time < end * (1.0 - 1e-12) {
-            if !reached {
-                snapshot(sim, &mut outputs, &mut series)?;
-            }
-            interrupted = true;
-            break;
-        }
-    }
-    reporter.finish();
-
-    let files = outputs.finish()?;
+    )
+    .and_then(|mut outputs| {
+        let ending = march(sim, &mut outputs, &mut series, progress, stop)?;
+        Ok((ending, outputs.finish()?))
+    });
     let wall_seconds = started.elapsed().as_secs_f64();
     let steps = sim.steps - steps_at_start;
     let restart = sim.restarted_from.as_ref().map(|source| {
         json!({ "source": source.display().to_string(), "time": time_at_start, "step": steps_at_start })
     });
-    let status = match (&failure, interrupted) {
-        (Some(_), _) => "failed",
-        (None, true) => "interrupted",
-        (None, false) => "ok",
+    let (status, failure) = match &outcome {
+        Ok((Ending::Done, _)) => ("ok", None),
+        Ok((Ending::Interrupted, _)) => ("interrupted", None),
+        Ok((Ending::Failed(e), _)) => ("failed", Some(e.to_string())),
+        Err(e) => ("io_error", Some(e.to_string())),
     };
-    let summary = summary_json(
-        sim,
-        &series,
-        steps,
-        wall_seconds,
-        (status, failure.as_ref()),
-        restart,
-    );
-    let summary_path = out_dir.join("summary.json");
+    let summary = summary_json(sim, &series, steps, wall_seconds, (status, failure), restart);
     let text = serde_json::to_string_pretty(&summary).expect("summary is plain JSON");
+    reserve.release();
     write_atomic(&summary_path, text.as_bytes()).map_err(|source| RunError::Summary {
         path: summary_path.clone(),
         source,
     })?;
-    match failure {
-        Some(e) => Err(RunError::Numerical(e)),
-        None => Ok(RunReport {
+    match outcome? {
+        (Ending::Failed(e), _) => Err(RunError::Numerical(e)),
+        (ending, files) => Ok(RunReport {
             summary,
             files: files.into_iter().chain([summary_path]).collect(),
-            interrupted,
+            interrupted: matches!(ending, Ending::Interrupted),
         }),
+    }
+}
+
+/// How the time loop ended.
+enum Ending {
+    /// At the scene's end time.
+    Done,
+    /// By the stop request, with a snapshot of the state it stopped at.
+    Interrupted,
+    /// A numerical failure (the snapshots before it are written).
+    Failed(NumericalFailure),
+}
+
+/// The time loop from the first snapshot to the end time, the stop request or a failure.
+fn march(
+    sim: &mut Simulation,
+    outputs: &mut OutputSet,
+    series: &mut Series,
+    progress: Progress,
+    stop: &AtomicBool,
+) -> Result<Ending, OutputError> {
+    let end = sim.scene.run.end_time;
+    let interval = sim.scene.run.output_interval;
+    let snapshot = |sim: &mut Simulation, outputs: &mut OutputSet, series: &mut Series| {
+        sim.refresh_outputs();
+        series.record(sim.time, &sim.diagnostics());
+        write_snapshot(sim, outputs)
+    };
+    snapshot(sim, outputs, series)?;
+    let mut next_output = first_output_after(sim.time, interval);
+    let mut reporter = Reporter::new(progress, sim.time, end, sim.steps);
+    let mut ending = Ending::Done;
+    while sim.time < end * (1.0 - 1e-12) {
+        let target = (next_output as f64 * interval).min(end);
+        let (dt, reached) = step_towards(sim.time_step(), target - sim.time);
+        if let Err(e) = sim.step(dt) {
+            ending = Ending::Failed(e);
+            break;
+        }
+        if reached {
+            sim.time = target;
+            snapshot(sim, outputs, series).inspect_err(|_| reporter.finish())?;
+            next_output += 1;
+        }
+        reporter.step(sim, reached);
+        if stop.load(Ordering::Relaxed) && sim.time < end * (1.0 - 1e-12) {
+            if !reached {
+                snapshot(sim, outputs, series).inspect_err(|_| reporter.finish())?;
+            }
+            ending = Ending::Interrupted;
+            break;
+        }
+    }
+    reporter.finish();
+    Ok(ending)
+}
+
+/// Room on the output's file system for the summary: a file of [`Reserve::BYTES`] made before
+/// the first snapshot and removed just before `summary.json` is written, so that a run ended by
+/// a full disk can still say so.
+struct Reserve {
+    path: PathBuf,
+}
+
+impl Reserve {
+    const BYTES: usize = 256 * 1024;
+
+    /// `DIR/.summary.json.reserve`, made exclusively (a stale one, of a killed run in this
+    /// claimed directory, is removed first; a symbolic link there is removed, not followed).
+    fn create(dir: &Path) -> Result<Reserve, (PathBuf, std::io::Error)> {
+        let path = dir.join(".summary.json.reserve");
+        let fail = |e| (path.clone(), e);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(fail(e)),
+            _ => {}
+        }
+        let made = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .and_then(|mut file| {
+                file.write_all(&vec![0; Reserve::BYTES])?;
+                file.sync_all()
+            });
+        match made {
+            Ok(()) => Ok(Reserve { path }),
+            Err(e) => {
+                let _ = std::fs::remove_file(&path);
+                Err(fail(e))
+            }
+        }
+    }
+
+    /// Give the room back (a failure leaves it for the next claim of the directory to remove).
+    fn release(self) {
+        let _ = std::fs::remove_file(&self.path);
     }
 }
 
@@ -239,7 +302,7 @@ fn summary_json(
     series: &Series,
     steps: u64,
     wall_seconds: f64,
-    (status, failure): (&str, Option<&NumericalFailure>),
+    (status, failure): (&str, Option<String>),
     restart: Option<Value>,
 ) -> Value {
     let mut final_values = Map::new();
@@ -251,7 +314,7 @@ fn summary_json(
         "name": sim.scene.name,
         "version": env!("CARGO_PKG_VERSION"),
         "status": status,
-        "failure": failure.map(|f| f.to_string()),
+        "failure": failure,
         "restart": restart,
         "points": { "fluid": n_fluid, "wall": sim.points.n_wall() },
         "steps": steps,
