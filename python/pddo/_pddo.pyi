@@ -137,7 +137,9 @@ class Result:
 
 def run(scene: Scene, out: Optional[Union[str, PathLike[str]]] = None, progress: bool = True) -> Result:
     """Run to the end time (GIL released); HDF5 is always written (a temporary directory without
-    ``out``). Raises SceneError, NumericalFailure or OSError."""
+    ``out``). Raises SceneError, NumericalFailure or OSError; Ctrl-C ends the run after its
+    current step with a final snapshot (summary.json "status": "interrupted") and raises
+    KeyboardInterrupt."""
 
 def open(run: Union[str, PathLike[str]]) -> Result:
     """Read a finished run: its directory (NAME.h5, summary.json) or its ``.h5`` file;

@@ -4,8 +4,9 @@
 //! - `Scene`: load, `set` (the `--set` overrides of the CLI), `to_toml`, the scene tables as
 //!   Python dicts; every validation error is raised as `SceneError` with the message of the CLI,
 //!   `FILE: KEY: MESSAGE`.
-//! - `run(scene, out=None, progress=True)`: `pddo::solver::run::run` with the GIL released, then the run's
-//!   HDF5 file read back into a `Result` (`open(out_dir)` reads the same from disk).
+//! - `run(scene, out=None, progress=True)`: `pddo::solver::run::run_in` with the GIL released, then the run's
+//!   HDF5 file read back into a `Result` (`open(out_dir)` reads the same from disk); Ctrl-C stops
+//!   it as the CLI's SIGINT does and raises KeyboardInterrupt.
 //! - `equilibrium(times, values)`: the equilibrium of an oscillating series (`pddo::analysis::equilibrium`).
 //! - `fit_circle(points)`: the least-squares circle of the contact-angle measurement
 //!   (`pddo::analysis::contact_angle`).

@@ -5,6 +5,7 @@ use crate::scene::{not_found, scene_error, Scene};
 use crate::NumericalFailure;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
+use pddo::output::dir::{Existing, OutputDir};
 use pddo::output::read::{find_hdf5, read_hdf5, FieldValues, StoredRun, StoredSnapshot};
 use pddo::scene::{OutputFormat, Scene as RustScene};
 use pddo::solver::run::{Progress, RunError};
@@ -14,7 +15,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::time::Duration;
 
 fn pairs<'py>(py: Python<'py>, values: &[[f64; 2]]) -> Bound<'py, PyArray2<f64>> {
     let flat = values.iter().flatten().copied().collect();
@@ -294,10 +297,15 @@ pub fn open(py: Python<'_>, run: PathBuf) -> PyResult<Result> {
 /// Run `work` on a new thread that is one of the workers of its own rayon pool (as the `pddo`
 /// binary's main thread is), so that with one thread no parallel loop is handed to another
 /// thread and waited for (1.66x at one thread for the binary). The caller's (Python's) thread
-/// only waits for it; a pool of RAYON_NUM_THREADS threads (default: all cores) ends with it.
+/// waits for it, released every [`SIGNAL_POLL`] to run Python's signal handlers: when one
+/// raises (Ctrl-C: KeyboardInterrupt), `stop` is set, the run ends after its current step with
+/// a final snapshot, and that exception is returned beside the run's outcome. A pool of
+/// RAYON_NUM_THREADS threads (default: all cores) ends with the worker.
 fn with_worker_thread<T: Send>(
+    py: Python<'_>,
+    stop: &AtomicBool,
     work: impl FnOnce() -> std::result::Result<T, PyErrState> + Send,
-) -> std::result::Result<T, PyErrState> {
+) -> (std::result::Result<T, PyErrState>, Option<PyErr>) {
     std::thread::scope(|scope| {
         let worker = scope.spawn(|| {
             let pool = rayon::ThreadPoolBuilder::new()
@@ -306,15 +314,31 @@ fn with_worker_thread<T: Send>(
                 .map_err(|e| PyErrState::Io(format!("the thread pool: {e}")))?;
             pool.install(work)
         });
-        worker
+        let mut interrupt = None;
+        while !worker.is_finished() {
+            py.detach(|| std::thread::sleep(SIGNAL_POLL));
+            if interrupt.is_none() {
+                if let Err(e) = py.check_signals() {
+                    stop.store(true, Ordering::Relaxed);
+                    interrupt = Some(e);
+                }
+            }
+        }
+        let outcome = worker
             .join()
-            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (outcome, interrupt)
     })
 }
 
+/// How often a waiting `run` lets Python handle signals.
+const SIGNAL_POLL: Duration = Duration::from_millis(20);
+
 /// Run `scene` to its end time. With `out`, write the scene's outputs there (HDF5 is always
 /// written, since the result is read from it); without, run in a temporary directory with HDF5
-/// only, removed once read. `progress` shows a bar on a terminal, plain lines otherwise.
+/// only, removed once read. `progress` shows a bar on a terminal, plain lines otherwise. Ctrl-C
+/// (any signal whose Python handler raises) ends the run after its current step with a final
+/// snapshot and summary.json `"status": "interrupted"`, as the CLI's SIGINT does, and raises.
 #[pyfunction]
 #[pyo3(signature = (scene, out = None, progress = true))]
 pub fn run(py: Python<'_>, scene: &Scene, out: Option<PathBuf>, progress: bool) -> PyResult<Result> {
@@ -338,15 +362,22 @@ pub fn run(py: Python<'_>, scene: &Scene, out: Option<PathBuf>, progress: bool) 
         (true, true) => Progress::Bar,
         (true, false) => Progress::Lines,
     };
+    let stop = AtomicBool::new(false);
     let work = || -> std::result::Result<(String, StoredRun), PyErrState> {
         let mut sim = Simulation::new(rust_scene).map_err(PyErrState::Scene)?;
-        let report = pddo::solver::run::run(&mut sim, &dir, progress).map_err(PyErrState::Run)?;
+        let claimed = OutputDir::claim(&dir, &sim.scene.name, Existing::Replace)
+            .map_err(|e| PyErrState::Run(RunError::Dir(e)))?;
+        let report =
+            pddo::solver::run::run_in(&mut sim, &claimed, progress, &stop).map_err(PyErrState::Run)?;
         let stored = find_hdf5(&dir)
             .and_then(|path| read_hdf5(&path))
             .map_err(|e| PyErrState::Io(e.to_string()))?;
         Ok((report.summary.to_string(), stored))
     };
-    let outcome = py.detach(|| with_worker_thread(work));
+    let (outcome, interrupt) = with_worker_thread(py, &stop, work);
+    if let Some(interrupt) = interrupt {
+        return Err(interrupt);
+    }
     let (summary, stored) = outcome.map_err(|e| match e {
         PyErrState::Scene(e) => scene_error(py, &e),
         PyErrState::Run(RunError::Numerical(e)) => NumericalFailure::new_err(e.to_string()),

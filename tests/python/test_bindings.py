@@ -138,6 +138,25 @@ def test_open_names_the_lock_of_a_file_being_written(tmp_path):
     assert len(pddo.open(tmp_path / "run")) == 3
 
 
+def test_open_skips_a_half_written_snapshot(tmp_path):
+    import shutil
+
+    import h5py
+
+    result = pddo.run(small_scene(), out=tmp_path / "run", progress=False)
+    stopped = tmp_path / "stopped"
+    stopped.mkdir()
+    partial = stopped / ".conduction_inclusion.h5.partial"
+    shutil.copy(tmp_path / "run/conduction_inclusion.h5", partial)
+    with h5py.File(partial, "a") as f:
+        # a group without its `time` attribute, as a failed write leaves it
+        half = f["snapshots"].create_group("000003")
+        half["position"] = f["snapshots/000002/position"][()]
+    opened = pddo.open(stopped)
+    assert len(opened) == 3
+    np.testing.assert_array_equal(opened.times, result.times)
+
+
 def test_interpolate_is_exact_for_a_linear_field():
     scene = pddo.Scene.load(REPO / "cases/conduction_inclusion.toml")
     scene.set("domain.spacing", 5.76e-3 / 24)
