@@ -121,7 +121,8 @@ fn a_second_run_on_a_locked_directory_is_refused_and_changes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
     let first = start_long_run(&out);
-    wait_for_snapshots(&out, 2);
+    // Three in the .pvd: the HDF5 side of the third may still be going when the run stops.
+    wait_for_snapshots(&out, 3);
     signal(&first, "STOP");
     let before = contents(&out);
 
@@ -604,4 +605,31 @@ fn force_lifts_the_step_cap() {
         .unwrap();
     wait_for_snapshots(&out, 1);
     kill(child);
+}
+
+/// A symbolic link planted as `vtk/` is not followed: the run is refused naming it (exit 2),
+/// and with `--overwrite` the link is replaced by a directory; its target stays empty.
+#[test]
+fn a_symlink_planted_as_the_vtk_directory_is_not_followed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let victim = tmp.path().join("victim");
+    fs::create_dir(&victim).unwrap();
+    let out = tmp.path().join("out");
+    fs::create_dir(&out).unwrap();
+    std::os::unix::fs::symlink(&victim, out.join("vtk")).unwrap();
+    let sets = ["--set", COARSE, "--set", "run.end_time=0.01"];
+    let o = run(&out, &sets);
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert!(
+        message.contains("(vtk)") && message.contains("--overwrite"),
+        "{message}"
+    );
+    assert_eq!(fs::read_dir(&victim).unwrap().count(), 0);
+
+    let o = run(&out, &[&sets[..], &["--overwrite"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(fs::read_dir(&victim).unwrap().count(), 0);
+    assert!(fs::symlink_metadata(out.join("vtk")).unwrap().is_dir());
+    assert_eq!(fs::read_dir(out.join("vtk")).unwrap().count(), 2);
 }

@@ -9,7 +9,7 @@
 //! Inside the locked directory the results of an earlier run of the same name (`NAME.pvd`,
 //! `vtk/*.vtu`, `NAME.h5`, `.NAME.h5.partial`, `NAME.xdmf`, `summary.json`) are refused, or with
 //! [`Existing::Replace`] removed (those files only; a symbolic link among them is removed,
-//! never followed).
+//! never followed: so is one planted as `vtk/`, whose target the run would write into).
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Read, Write};
@@ -147,7 +147,9 @@ fn results(dir: &Path, name: &str) -> io::Result<Vec<String>> {
     .filter(|file| exists(&dir.join(file)))
     .collect();
     let vtk = dir.join("vtk");
-    if fs::symlink_metadata(&vtk).is_ok_and(|m| m.is_dir()) {
+    if fs::symlink_metadata(&vtk).is_ok_and(|m| m.is_symlink()) {
+        found.push("vtk".to_string());
+    } else if fs::symlink_metadata(&vtk).is_ok_and(|m| m.is_dir()) {
         let mut vtus: Vec<String> = fs::read_dir(&vtk)?
             .filter_map(|entry| entry.ok()?.file_name().into_string().ok())
             .filter(|file| file.ends_with(".vtu"))

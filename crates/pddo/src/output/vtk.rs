@@ -49,10 +49,21 @@ pub(super) struct VtkSeries {
 }
 
 impl VtkSeries {
-    /// Create DIR/vtk and an empty (valid) collection.
+    /// Create DIR/vtk and an empty (valid) collection. A DIR/vtk that is not a directory (a
+    /// symbolic link, which the claim of DIR removes or refuses, planted since) is an error:
+    /// the `.vtu` files are never written through it.
     pub(super) fn create(dir: &Path, info: &SeriesInfo) -> Result<VtkSeries, OutputError> {
         let vtu_dir = dir.join(VTU_DIR);
-        fs::create_dir_all(&vtu_dir).map_err(|e| OutputError::io(&vtu_dir, e))?;
+        match fs::create_dir(&vtu_dir) {
+            Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
+                return Err(OutputError::io(&vtu_dir, e));
+            }
+            _ => {}
+        }
+        if !fs::symlink_metadata(&vtu_dir).is_ok_and(|m| m.is_dir()) {
+            let e = std::io::Error::other("not a directory (a symbolic link?): refused");
+            return Err(OutputError::io(&vtu_dir, e));
+        }
         let series = VtkSeries {
             dir: dir.to_path_buf(),
             name: info.name.to_string(),
