@@ -206,23 +206,46 @@ fn fuzz_text(cases: u32) {
     );
 }
 
-/// A value of an override: a token, a number, text, or an array or table of them.
+/// Strings the scenes use as values.
+const WORDS: &[&str] = &[
+    "\"gas\"",
+    "\"liquid\"",
+    "\"drop\"",
+    "\"no-slip\"",
+    "\"free-slip\"",
+    "\"insulated\"",
+    "\"explicit\"",
+    "\"implicit\"",
+    "\"vtk\"",
+    "\"hdf5\"",
+    "\"x\"",
+    "\"bottom\"",
+    "\"top\"",
+];
+
+/// One value: mostly a number of a physical size (1e-12 to 1e12, either sign), else a word of
+/// the scenes, a token, any float or integer, or garbage.
+fn leaf() -> impl Strategy<Value = String> {
+    prop_oneof![
+        6 => (-12i32..12, -1.0..1.0f64).prop_map(|(e, m)| format!("{:e}", m * 10f64.powi(e))),
+        2 => (0..WORDS.len()).prop_map(|w| WORDS[w].to_string()),
+        2 => (0..TOKENS.len()).prop_map(|t| TOKENS[t].to_string()),
+        1 => any::<f64>().prop_map(|x| format!("{x:e}")),
+        1 => any::<i64>().prop_map(|n| n.to_string()),
+        1 => "[a-z_\"' =.\\[\\]{}-]{0,12}",
+    ]
+}
+
+/// A value of an override: a value, or an array or a table of them.
 fn value() -> impl Strategy<Value = String> {
-    let leaf = prop_oneof![
-        (0..TOKENS.len()).prop_map(|t| TOKENS[t].to_string()),
-        any::<f64>().prop_map(|x| format!("{x:e}")),
-        any::<i64>().prop_map(|n| n.to_string()),
-        "[a-z_\"' =.\\[\\]{}-]{0,12}",
-    ];
-    leaf.prop_recursive(2, 8, 4, |inner| {
-        prop_oneof![
-            prop::collection::vec(inner.clone(), 0..4).prop_map(|v| format!("[{}]", v.join(", "))),
-            prop::collection::vec(("[a-z_]{1,8}", inner), 0..3).prop_map(|v| {
-                let pairs: Vec<String> = v.into_iter().map(|(k, x)| format!("{k} = {x}")).collect();
-                format!("{{{}}}", pairs.join(", "))
-            }),
-        ]
-    })
+    prop_oneof![
+        8 => leaf(),
+        2 => prop::collection::vec(leaf(), 0..4).prop_map(|v| format!("[{}]", v.join(", "))),
+        1 => prop::collection::vec(("[a-z_]{1,8}", leaf()), 0..3).prop_map(|v| {
+            let pairs: Vec<String> = v.into_iter().map(|(k, x)| format!("{k} = {x}")).collect();
+            format!("{{{}}}", pairs.join(", "))
+        }),
+    ]
 }
 
 /// `KEY=VALUE`, now and then without the `=` or with a made-up last part.
@@ -253,13 +276,13 @@ fn fuzz_set_overrides() {
 }
 
 #[test]
-#[ignore = "1e5 cases, about a minute in release: cargo test --release --test reliability -- --ignored fuzz"]
+#[ignore = "1e5 cases, 5 to 30 s in release: cargo test --release --test reliability -- --ignored fuzz"]
 fn fuzz_scene_text_long() {
     fuzz_text(LONG);
 }
 
 #[test]
-#[ignore = "1e5 cases, about a minute in release: cargo test --release --test reliability -- --ignored fuzz"]
+#[ignore = "1e5 cases, 5 to 30 s in release: cargo test --release --test reliability -- --ignored fuzz"]
 fn fuzz_set_overrides_long() {
     fuzz_overrides(LONG);
 }

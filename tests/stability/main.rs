@@ -178,7 +178,8 @@ fn sessile_drop_with_wetting_and_marangoni() {
 
 #[test]
 fn unstable_time_step_stops_with_exit_code_3() {
-    // 20 times the acoustic limit of the R/dx = 8 drop (3.9e-4 s)
+    // 20 times the acoustic limit of the R/dx = 8 drop (3.9e-4 s); `pddo run` refuses such a
+    // step without --force
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new(pddo_bin())
         .args(["run", "cases/static_drop.toml", "--quiet", "--force", "--out"])

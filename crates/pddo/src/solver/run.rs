@@ -239,10 +239,7 @@ impl Reserve {
             .write(true)
             .create_new(true)
             .open(&path)
-            .and_then(|mut file| {
-                file.write_all(&vec![0; Reserve::BYTES])?;
-                file.sync_all()
-            });
+            .and_then(|mut file| file.write_all(&vec![0; Reserve::BYTES]));
         match made {
             Ok(()) => Ok(Reserve { path }),
             Err(e) => {
