@@ -404,41 +404,57 @@ impl Drop for Tmpfs {
 
 /// A run that fills its disk exits 1 naming the write error; the HDF5 file stays `.partial`
 /// (no `NAME.h5` or sidecar that would look finished), holding only snapshots written whole,
-/// summary.json says `"status": "io_error"` with the message, and no temporary file is left.
+/// which a restart continues; summary.json says `"status": "io_error"` with the message, and no
+/// temporary file is left. At 1 MB the HDF5 write fails first, at 1.3 MB the VTK one.
 #[test]
 fn a_full_disk_ends_the_run_with_exit_1_and_a_partial_file() {
-    let tmp = tempfile::tempdir().unwrap();
-    let Some(_disk) = Tmpfs::mount(&tmp.path().join("disk"), "1m") else {
-        return;
-    };
-    let out = tmp.path().join("disk/out");
-    let o = run(&out, &["--set", COARSE, "--set", "run.end_time=1000"]);
-    let message = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{message}");
-    assert!(message.contains(&out.display().to_string()), "{message}");
-    assert!(message.contains("io_error"), "{message}");
-    let partial = out.join(format!(".{NAME}.h5.partial"));
-    assert!(partial.is_file(), "{message}");
-    for finished in [format!("{NAME}.h5"), format!("{NAME}.xdmf")] {
-        assert!(!out.join(&finished).exists(), "{finished} after: {message}");
-    }
-    let summary = read_summary(&out);
-    assert_eq!(summary["status"], "io_error");
-    let failure = summary["failure"].as_str().expect("the message");
-    assert!(message.contains(failure), "{failure} not in: {message}");
-    let listed = pvd_entries(&out);
-    assert!((1..1000).contains(&listed), "{listed} snapshots listed");
-    for file in contents(&out) {
-        let name = file.0.display().to_string();
+    for (size, failing) in [
+        ("1m", format!(".{NAME}.h5.partial")),
+        ("1300k", "vtk/".to_string()),
+    ] {
+        let tmp = tempfile::tempdir().unwrap();
+        let Some(_disk) = Tmpfs::mount(&tmp.path().join("disk"), size) else {
+            return;
+        };
+        let out = tmp.path().join("disk/out");
+        let o = run(&out, &["--set", COARSE, "--set", "run.end_time=1000"]);
+        let message = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{size}: {message}");
         assert!(
-            !name.ends_with(".tmp") && !name.ends_with(".reserve"),
-            "{name} left"
+            message.contains(&out.join(&failing).display().to_string()),
+            "{size}: {message}"
         );
-    }
-    if let Ok(stored) = read_hdf5(&partial) {
+        assert!(message.contains("io_error"), "{message}");
+        let partial = out.join(format!(".{NAME}.h5.partial"));
+        assert!(partial.is_file(), "{message}");
+        for finished in [format!("{NAME}.h5"), format!("{NAME}.xdmf")] {
+            assert!(!out.join(&finished).exists(), "{finished} after: {message}");
+        }
+        let summary = read_summary(&out);
+        assert_eq!(summary["status"], "io_error");
+        let failure = summary["failure"].as_str().expect("the message");
+        assert!(message.contains(failure), "{failure} not in: {message}");
+        let listed = pvd_entries(&out);
+        assert!((1..1000).contains(&listed), "{listed} snapshots listed");
+        for file in contents(&out) {
+            let name = file.0.display().to_string();
+            assert!(
+                !name.ends_with(".tmp") && !name.ends_with(".reserve"),
+                "{name} left"
+            );
+        }
+        let stored = read_hdf5(&partial).unwrap_or_else(|e| panic!("{size}: {e}"));
         let fields = stored.snapshots[0].fields.len();
         assert!(stored.snapshots.iter().all(|s| s.fields.len() == fields));
-        assert!(stored.snapshots.len() <= listed + 1);
+        assert!(stored.snapshots.len() <= listed, "{size}");
+        let last = stored.snapshots.last().unwrap().time;
+
+        let continued = tmp.path().join("continued");
+        let end = format!("run.end_time={}", last + 0.02);
+        let source = partial.to_str().unwrap();
+        let o = run(&continued, &["--set", COARSE, "--set", &end, "--restart", source]);
+        assert!(o.status.success(), "{size}: {}", stderr(&o));
+        assert_eq!(read_summary(&continued)["restart"]["time"], last);
     }
 }
 
