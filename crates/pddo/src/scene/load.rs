@@ -3,13 +3,29 @@
 
 use std::path::Path;
 
+use serde::de::DeserializeOwned;
 use toml::{Table, Value};
 
 use super::error::SceneError;
 use super::raw::RawScene;
-use super::section::SectionKind;
+use super::section::Section;
 use super::types::Scene;
 use super::{overrides, validate};
+
+/// How an effect reads its `[effects.NAME]` table.
+#[derive(Clone, Copy)]
+pub struct SectionKind {
+    pub name: &'static str,
+    /// The table resolved against the rest of the scene.
+    pub resolve: fn(&Table, &Scene) -> Result<Section, SceneError>,
+}
+
+/// Deserialises a section's table into its raw mirror, with errors keyed `effects.NAME.KEY` in
+/// the vocabulary of the scene format.
+pub fn read_section<T: DeserializeOwned>(table: &Table, scene: &Scene, name: &str) -> Result<T, SceneError> {
+    serde_path_to_error::deserialize(Value::Table(table.clone()))
+        .map_err(|e| serde_error(&scene.source, &e, &format!("effects.{name}")))
+}
 
 pub fn load_with(path: &Path, overrides: &[String], catalogue: &[SectionKind]) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path)

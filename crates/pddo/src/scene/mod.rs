@@ -22,7 +22,8 @@ mod write;
 use std::path::Path;
 
 pub use error::SceneError;
-pub use section::{SectionKind, SectionValue, Sections};
+pub use load::{read_section, SectionKind};
+pub use section::{Section, SectionValue, Sections};
 pub use types::*;
 
 impl Scene {

@@ -10,9 +10,8 @@ use toml::{Table, Value};
 
 use super::EFFECT;
 use crate::physics::heat::temperature_bounds;
-use crate::scene::section::{self, Section, SectionKind, SectionValue};
 use crate::scene::value_checks::{num, Ctx};
-use crate::scene::{Scene, SceneError};
+use crate::scene::{read_section, Scene, SceneError, Section, SectionKind, SectionValue};
 
 /// The resolved section.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,7 +58,7 @@ impl SectionValue for Buoyancy {
 }
 
 fn resolve(table: &Table, scene: &Scene) -> Result<Section, SceneError> {
-    let raw: RawBuoyancy = section::read(table, scene, EFFECT)?;
+    let raw: RawBuoyancy = read_section(table, scene, EFFECT)?;
     let ctx = Ctx { file: &scene.source };
     let key = |k: &str| format!("effects.{EFFECT}.{k}");
     let expansion = ctx.finite(&key("expansion"), raw.expansion)?;
