@@ -15,6 +15,9 @@ use super::value_checks::{fluid_ref, num, pair, quoted, Ctx};
 /// Relative tolerance for `size / spacing` to count as a whole number.
 const WHOLE_TOLERANCE: f64 = 1e-6;
 
+/// Longest scene name in bytes: the stem of every output file.
+const MAX_NAME_BYTES: usize = 200;
+
 /// Most lattice spacings per direction: beyond this a scene is surely a typo.
 const MAX_SPACINGS: f64 = 1e7;
 
@@ -50,6 +53,26 @@ pub fn resolve(raw: RawScene, file: &Path) -> Result<Scene, SceneError> {
 fn scene_name(ctx: &Ctx, name: String) -> Result<String, SceneError> {
     if name.trim().is_empty() {
         return Err(ctx.err("name", "must not be empty (it is the stem of the output files)"));
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return Err(ctx.err(
+            "name",
+            format!(
+                "is {} bytes long, more than {MAX_NAME_BYTES}: the output files NAME.h5, \
+                 .NAME.h5.partial and their temporary names must fit the 255-byte file names of \
+                 the file system",
+                name.len()
+            ),
+        ));
+    }
+    if let Some(c) = name.chars().find(|c| c.is_control()) {
+        return Err(ctx.err(
+            "name",
+            format!(
+                "holds the control character {:?}; a file stem takes printable characters only",
+                c
+            ),
+        ));
     }
     if name.contains(['/', '\\']) || name == "." || name == ".." {
         return Err(ctx.err(
