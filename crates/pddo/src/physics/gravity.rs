@@ -3,7 +3,7 @@
 //! dt <= 0.25 sqrt(dx / |b|) (Eq. 127).
 
 use super::effect::Registration;
-use super::{DtLimit, Term};
+use super::{force_limit, terms_when, DtLimit, Term};
 use crate::scene::Scene;
 use crate::Vec2;
 
@@ -11,10 +11,7 @@ use crate::Vec2;
 pub const REGISTRATION: Registration = Registration {
     name: "gravity",
     section: None,
-    terms: |scene| match scene.effects.gravity {
-        Some(_) => TERMS.to_vec(),
-        None => Vec::new(),
-    },
+    terms: |scene| terms_when(scene.effects.gravity.is_some(), TERMS),
     dt_limits: |input| match input.scene.effects.gravity {
         Some(_) => vec![limit(input.scene.domain.spacing, body(input.scene))],
         None => Vec::new(),
@@ -39,14 +36,10 @@ pub fn body(scene: &Scene) -> Vec2 {
 
 /// Eq. 127 (infinite for a zero acceleration).
 pub fn limit(spacing: f64, body: Vec2) -> DtLimit {
-    let b = body.norm();
-    DtLimit {
-        effect: "gravity",
-        name: "body force 0.25 sqrt(dx / |b|) (Eq. 127)",
-        value: if b > 0.0 {
-            0.25 * (spacing / b).sqrt()
-        } else {
-            f64::INFINITY
-        },
-    }
+    force_limit(
+        "gravity",
+        "body force 0.25 sqrt(dx / |b|) (Eq. 127)",
+        spacing,
+        body.norm(),
+    )
 }

@@ -28,6 +28,29 @@ pub struct DtLimit {
     pub value: f64,
 }
 
+/// `terms` when the effect is on, none otherwise (a registration's `terms`).
+pub fn terms_when(on: bool, terms: &[Term]) -> Vec<Term> {
+    if on {
+        terms.to_vec()
+    } else {
+        Vec::new()
+    }
+}
+
+/// The force-based limit of Eq. 127 for an acceleration magnitude a: 0.25 sqrt(dx / a), no
+/// limit for a = 0.
+pub fn force_limit(effect: &'static str, name: &'static str, spacing: f64, acceleration: f64) -> DtLimit {
+    DtLimit {
+        effect,
+        name,
+        value: if acceleration > 0.0 {
+            0.25 * (spacing / acceleration).sqrt()
+        } else {
+            f64::INFINITY
+        },
+    }
+}
+
 /// One term of the governing equations that the step evaluates.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Term {

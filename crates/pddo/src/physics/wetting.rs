@@ -26,7 +26,7 @@
 
 use super::effect::Registration;
 use super::surface_tension::{MIN_OFFSET_FACTOR, RELIABLE_FRACTION};
-use super::Term;
+use super::{terms_when, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::{MaterialPoints, WallPlacement};
@@ -45,10 +45,7 @@ pub const TRANSITION_SPACINGS: f64 = 2.0;
 pub const REGISTRATION: Registration = Registration {
     name: EFFECT,
     section: None,
-    terms: |scene| match scene.effects.wetting {
-        Some(_) => TERMS.to_vec(),
-        None => Vec::new(),
-    },
+    terms: |scene| terms_when(scene.effects.wetting.is_some(), TERMS),
     dt_limits: |_| Vec::new(),
     build: |_| None,
 };

@@ -12,8 +12,8 @@
 //! Eq. 127 for the largest |a_b| over the temperatures the scene reaches (its initial field and
 //! Dirichlet walls bound them). Its diagnostic `buoyancy_heat_transport` is the heat the flow
 //! carries, H = sum_i V_i rho_i cp_i v_i (T_i - T_mean) (W per m of depth, times m), from which
-//! the mean Nusselt number of a cavity is 1 + H_x / (k dT L). Validation against the
-//! differentially heated cavity of de Vahl Davis (1983): `docs/method/buoyancy.md`.
+//! the mean Nusselt number of a cavity is 1 + H_x / (k dT L). The model, its coupling and the
+//! cavity of de Vahl Davis (1983) it is to be checked against: `docs/method/buoyancy.md`.
 
 mod section;
 
@@ -23,7 +23,7 @@ use serde_json::json;
 
 use super::effect::{Diagnostics, Effect, Exchange, Geometry, Registration};
 use super::heat::temperature_bounds;
-use super::{gravity, DtLimit, Fields, Term};
+use super::{force_limit, gravity, terms_when, DtLimit, Fields, Term};
 use crate::Vec2;
 pub use section::Buoyancy;
 
@@ -40,10 +40,7 @@ pub const TERMS: &[Term] = &[Term {
 pub const REGISTRATION: Registration = Registration {
     name: EFFECT,
     section: Some(section::SECTION),
-    terms: |scene| match Buoyancy::of(scene) {
-        Some(_) => TERMS.to_vec(),
-        None => Vec::new(),
-    },
+    terms: |scene| terms_when(Buoyancy::of(scene).is_some(), TERMS),
     dt_limits: |input| match Buoyancy::of(input.scene) {
         Some(b) => vec![limit(
             input.scene.domain.spacing,
@@ -82,15 +79,12 @@ impl Buoyancy {
 
 /// 0.25 sqrt(dx / |a_b|max) (Eq. 127 with the buoyant acceleration).
 pub fn limit(spacing: f64, acceleration: f64) -> DtLimit {
-    DtLimit {
-        effect: EFFECT,
-        name: "buoyancy 0.25 sqrt(dx / |a_b|max), a_b = -beta (T - T0) g (Eq. 127)",
-        value: if acceleration > 0.0 {
-            0.25 * (spacing / acceleration).sqrt()
-        } else {
-            f64::INFINITY
-        },
-    }
+    force_limit(
+        EFFECT,
+        "buoyancy 0.25 sqrt(dx / |a_b|max), a_b = -beta (T - T0) g (Eq. 127)",
+        spacing,
+        acceleration,
+    )
 }
 
 /// The buoyant acceleration of every fluid point from its temperature.

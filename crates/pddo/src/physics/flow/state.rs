@@ -19,7 +19,7 @@ use crate::physics::effect::{
     Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Registration, Unhealthy,
 };
 use crate::physics::flow::{AccelerationInput, FlowModel, WallJump, TERMS};
-use crate::physics::Fields;
+use crate::physics::{terms_when, Fields};
 use crate::scene::{Scene, ShiftingSpeed};
 use crate::Vec2;
 use rayon::prelude::*;
@@ -29,10 +29,7 @@ use rayon::prelude::*;
 pub const REGISTRATION: Registration = Registration {
     name: "flow",
     section: None,
-    terms: |scene| match scene.effects.flow {
-        Some(_) => TERMS.to_vec(),
-        None => Vec::new(),
-    },
+    terms: |scene| terms_when(scene.effects.flow.is_some(), TERMS),
     dt_limits: |input| {
         input.flow.map_or(Vec::new(), |model| {
             let (scene, speed) = (input.scene, input.max_speed);

@@ -13,7 +13,7 @@ use crate::physics::effect::{
 use crate::physics::heat::implicit::{accuracy_time_step, ConductionOperator, ThetaStepper};
 use crate::physics::heat::{fixed_points_limit, max_diffusivity, thermal_limit, HeatConduction, TERMS};
 use crate::physics::DtLimit;
-use crate::physics::Fields;
+use crate::physics::{terms_when, Fields};
 use crate::scene::{HeatScheme, InitialTemperature, Scene};
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -23,10 +23,7 @@ use serde_json::{json, Value};
 pub const REGISTRATION: Registration = Registration {
     name: "heat",
     section: None,
-    terms: |scene| match scene.effects.heat {
-        Some(_) => TERMS.to_vec(),
-        None => Vec::new(),
-    },
+    terms: |scene| terms_when(scene.effects.heat.is_some(), TERMS),
     dt_limits: |input| match (&input.scene.effects.heat, input.flow) {
         (Some(_), Some(_)) => vec![thermal_limit(
             input.scene.domain.spacing,

@@ -21,7 +21,7 @@
 
 pub(crate) mod state;
 
-use super::{DtLimit, Term};
+use super::{force_limit, DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
@@ -171,15 +171,12 @@ pub fn limit(
     min_density: f64,
 ) -> DtLimit {
     let acceleration = law.temperature_coefficient.abs() * gradient * max_colour / (min_density * spacing);
-    DtLimit {
-        effect: EFFECT,
-        name: "Marangoni force 0.25 sqrt(dx / a_M), a_M = |dgamma/dT| G dc_max / (rho_min dx)",
-        value: if acceleration > 0.0 {
-            0.25 * (spacing / acceleration).sqrt()
-        } else {
-            f64::INFINITY
-        },
-    }
+    force_limit(
+        EFFECT,
+        "Marangoni force 0.25 sqrt(dx / a_M), a_M = |dgamma/dT| G dc_max / (rho_min dx)",
+        spacing,
+        acceleration,
+    )
 }
 
 /// The reference velocity and time of thermo-capillary migration.

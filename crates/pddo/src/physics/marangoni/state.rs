@@ -11,7 +11,7 @@
 
 use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, Registration};
 use crate::physics::marangoni::{self, MigrationScale, SurfaceTensionLaw, TERMS};
-use crate::physics::Fields;
+use crate::physics::{terms_when, Fields};
 use crate::scene::{ColourDifference, InitialTemperature, Scene};
 use crate::Vec2;
 use rayon::prelude::*;
@@ -22,10 +22,7 @@ use serde_json::json;
 pub const REGISTRATION: Registration = Registration {
     name: "marangoni",
     section: None,
-    terms: |scene| match scene.effects.marangoni {
-        Some(_) => TERMS.to_vec(),
-        None => Vec::new(),
-    },
+    terms: |scene| terms_when(scene.effects.marangoni.is_some(), TERMS),
     dt_limits: |input| {
         let scene = input.scene;
         match (&scene.effects.marangoni, input.surface_tension, input.flow) {
