@@ -87,6 +87,29 @@ fn hundred_times_the_surface_tension() {
     );
 }
 
+/// A closed air column at rest for 1 s: 156 periods of its lowest acoustic mode, 25 000 steps.
+/// The bound is the elastic energy of the hydrostatic compression, rho0 g^2 H^3 L / (6 c^2);
+/// the kinetic energy must also fall. With the continuity rate of the spec's step 4 taken at
+/// v^n (§5.13) instead of v^(n+1/2) the acoustic modes grew by sqrt(1 + (omega dt)^2 / 2) per
+/// step: the kinetic energy passed the bound at t = 0.8 s and reached 1.7e-6 J/m at 1 s.
+#[test]
+fn hydrostatic_column_stays_at_rest() {
+    let (rho0, g, h) = (1.0, 9.81, 0.01_f64);
+    let c = 10.0 * (g * h).sqrt();
+    let bound = rho0 * g * g * h.powi(4) / (6.0 * c * c);
+    let record = run_checked(
+        "air column at rest, 1 s",
+        scene("tests/stability/scenes/air_column.toml", &[]),
+        1.0,
+        u64::MAX,
+        0.05,
+        bound,
+    );
+    let late = record.mean_energy_after(0.75);
+    println!("air column: kinetic energy peak {:.3e}, last quarter {late:.3e} J/m", record.peak_energy());
+    assert!(late < 0.01 * record.peak_energy(), "{:?}", record.energy);
+}
+
 /// With the Eq. 34 sound speeds (eta = 1 %) this drop reached max |rho/rho0 - 1| = 3.11 % at
 /// t = 6.7 s (17 t_c), 3.04 % with density diffusion 0.5: Eq. 34 sizes the speeds by the Laplace
 /// pressure gamma / R, while the painted staircase relaxes through corners of curvature ~1/dx.

@@ -205,6 +205,8 @@ pub struct MovingGeometry<'a> {
     pub points: &'a mut MaterialPoints,
     pub neighbours: &'a NeighbourList,
     pub wall_neighbours: &'a NeighbourList,
+    /// The PDDO functions of the positions before the drift.
+    pub operators: &'a Operators,
     pub steps: u64,
 }
 

@@ -141,6 +141,7 @@ macro_rules! moving_stage {
                 points: &mut $sim.points,
                 neighbours: &$sim.neighbours,
                 wall_neighbours: &$sim.wall_neighbours,
+                operators: &$sim.operators,
                 steps: $sim.steps,
             };
             let _timer = $sim.timings.guard($stage, $effect.name());

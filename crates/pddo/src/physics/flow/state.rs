@@ -169,25 +169,33 @@ impl FlowState {
         );
     }
 
-    /// v* = v + dt/2 a; x += dt v*.
-    fn half_kick_and_drift(
+    /// v* = v + dt/2 a, with the wall velocities of v*.
+    fn half_kick(
         &self,
         dt: f64,
         acceleration: &[Vec2],
-        points: &mut MaterialPoints,
+        points: &MaterialPoints,
+        walls_nbrs: &NeighbourList,
         fields: &mut Fields,
     ) {
         let n = points.n_fluid;
-        let periodicity = points.periodicity;
         let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
         velocity[..n]
             .par_iter_mut()
-            .zip(points.position[..n].par_iter_mut())
             .zip(acceleration.par_iter())
-            .for_each(|((v, x), a)| {
-                *v += 0.5 * dt * a;
-                *x = periodicity.wrap(*x + dt * *v);
-            });
+            .for_each(|(v, a)| *v += 0.5 * dt * a);
+        self.walls.apply_velocity(walls_nbrs, velocity, n);
+    }
+
+    /// x += dt v*.
+    fn drift_points(&self, dt: f64, points: &mut MaterialPoints, fields: &Fields) {
+        let n = points.n_fluid;
+        let periodicity = points.periodicity;
+        let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
+        points.position[..n]
+            .par_iter_mut()
+            .zip(velocity[..n].par_iter())
+            .for_each(|(x, v)| *x = periodicity.wrap(*x + dt * *v));
     }
 
     /// V = m / rho of the fluid points.
@@ -371,13 +379,17 @@ impl Effect for FlowState {
         }
     }
 
-    fn rates(&mut self, geometry: Geometry, fields: &Fields) {
-        self.continuity(geometry.points, geometry.neighbours, geometry.operators, fields);
-    }
-
-    /// v* = v + dt/2 a, x += dt v*, then the shifting of Eqs. 128–132.
+    /// v* = v + dt/2 a, drho/dt of v* at x^n, x += dt v*, then the shifting of Eqs. 128–132.
     fn drift(&mut self, dt: f64, geometry: &mut MovingGeometry, fields: &mut Fields, exchange: &Exchange) {
-        self.half_kick_and_drift(dt, &exchange.acceleration, geometry.points, fields);
+        self.half_kick(
+            dt,
+            &exchange.acceleration,
+            geometry.points,
+            geometry.wall_neighbours,
+            fields,
+        );
+        self.continuity(geometry.points, geometry.neighbours, geometry.operators, fields);
+        self.drift_points(dt, geometry.points, fields);
         if self.shifting > 0.0 {
             let velocity = fields.velocity.as_deref().expect("flow allocates velocity");
             let scale = match self.shifting_speed {
