@@ -89,9 +89,10 @@ fn hundred_times_the_surface_tension() {
 
 /// A closed air column at rest for 1 s: 156 periods of its lowest acoustic mode, 25 000 steps.
 /// The bound is the elastic energy of the hydrostatic compression, rho0 g^2 H^3 L / (6 c^2);
-/// the kinetic energy must also fall. With the continuity rate of the spec's step 4 taken at
-/// v^n (§5.13) instead of v^(n+1/2) the acoustic modes grew by sqrt(1 + (omega dt)^2 / 2) per
-/// step: the kinetic energy passed the bound at t = 0.8 s and reached 1.7e-6 J/m at 1 s.
+/// the kinetic energy must also fall. A continuity rate taken at v^n (the spec's step 4, §5.13)
+/// instead of v^(n+1/2) makes the acoustic modes grow by sqrt(1 + (omega dt)^2 / 2) per step:
+/// the kinetic energy passes the bound at t = 0.8 s and reaches 1.7e-6 J/m at 1 s
+/// (`docs/method/flow.md`, "Time integration").
 #[test]
 fn hydrostatic_column_stays_at_rest() {
     let (rho0, g, h) = (1.0, 9.81, 0.01_f64);
