@@ -107,7 +107,10 @@ fn hydrostatic_column_stays_at_rest() {
         bound,
     );
     let late = record.mean_energy_after(0.75);
-    println!("air column: kinetic energy peak {:.3e}, last quarter {late:.3e} J/m", record.peak_energy());
+    println!(
+        "air column: kinetic energy peak {:.3e}, last quarter {late:.3e} J/m",
+        record.peak_energy()
+    );
     assert!(late < 0.01 * record.peak_energy(), "{:?}", record.energy);
 }
 
