@@ -182,8 +182,8 @@ def test_marangoni_layer_traction_matches_the_surface_gradient(tmp_path):
 def test_migration_of_both_solvers_at_r_over_dx_8(tmp_path):
     """Spec §6.5 (L = 4R) at 32 x 32 cells and R/dx 8, 0.12 s = 2 t_r, through
     ``python -m pddo.checks.migration``: the drop migrates towards the hot top and U* = u / U_r
-    levels off over t* in [1, 2]. Figures of this run: plateau interFoam 0.134, pddo 0.126
-    (+6.0 %; App. C of the spec, quasi-steady Stokes in the confined box: 0.153); the bracket
+    levels off over t* in [1, 2]. Figures of this run: plateau interFoam 0.134, pddo 0.128
+    (+5.0 %; App. C of the spec, quasi-steady Stokes in the confined box: 0.153); the bracket
     0.12..0.16 holds the coarse figures and the Stokes estimate; the issue's 10 % between the
     solvers is the command's own tolerance; MULES keeps the drop area within 1e-4."""
     out = tmp_path / "report"

@@ -230,7 +230,7 @@ def test_sessile_drop_90_of_both_solvers_at_50_cells(sessile_90_at_50_cells):
     """The cross-check's run, report and measurement. The angle oscillates in both solvers
     (interFoam 75.5..105.2 deg after 0.1 s; pddo 82.0..95.1 deg) with periods of 0.55-0.65 s
     and not the same phase; the band of the angles is the measured range plus 6 deg. pddo's
-    equilibrium (the damped-sinusoid fit, RMS residual 0.07 deg) is 90.23 deg. The issue's
+    equilibrium (the damped-sinusoid fit, RMS residual 0.07 deg) is 90.25 deg. The issue's
     figures are the next test."""
     run, report, out = sessile_90_at_50_cells
     (res,) = report["resolutions"]
@@ -265,7 +265,7 @@ def test_sessile_drop_90_at_50_cells_meets_the_issue_figures(sessile_90_at_50_ce
     """The issue's 3 deg and 5 % between the equilibrium angles and cap heights of the two
     solvers. Measured over 1 s: interFoam 89.67 deg (the mean over whole periods, 0.42-0.96 s:
     its series leaves an RMS residual above a tenth of its swing against the damped-sinusoid
-    fit, so crates/pddo/src/analysis/equilibrium.rs falls back), pddo 90.23 deg (the fit), -0.57 deg; cap height
+    fit, so crates/pddo/src/analysis/equilibrium.rs falls back), pddo 90.25 deg (the fit), -0.58 deg; cap height
     -1.19 %. Over 0.5 s interFoam's last quarter gives 95.25 deg, +5.15 deg."""
     (res,) = sessile_90_at_50_cells[1]["resolutions"]
     assert abs(res["angle_difference"]) < 3.0 and abs(res["height_difference"]) < 0.05, res
@@ -278,8 +278,8 @@ def test_viscous_sessile_drop_60_of_both_solvers_at_50_cells(tmp_path):
     1.5 s, with pddo's settings at this spacing (as above). With the scene's own liquid
     interFoam's 60 deg drop sloshes over 22-103 deg for 3 s (period about 0.75 s) and has no
     equilibrium to compare. Measured: interFoam 57.36 deg (the fit, an exponential approach,
-    RMS 0.12 deg; 57.24 at 1.5 s), pddo 58.10 deg (the last quarter, 56.9-58.9 deg; 488 s at
-    1 thread beside other runs); difference -0.74 deg, cap height -1.73 %, within the issue's
+    RMS 0.12 deg; 57.24 at 1.5 s), pddo 58.18 deg (the last quarter, 56.9-58.9 deg; 257 s at
+    1 thread beside other runs); difference -0.82 deg, cap height -1.78 %, within the issue's
     3 deg and 5 %."""
     out = tmp_path / "report"
     sets = SLIP + ["numerics.density_variation=0.01", "run.end_time=1.5", "fluids.liquid.viscosity=0.5"]
@@ -301,9 +301,9 @@ def test_obtuse_drop_reaches_150_deg_when_the_phases_have_equal_densities(tmp_pa
     """The wetting prescription itself, apart from the density ratio: cases/wetting_150.toml at
     dx = 1e-3 with the gas as dense as the liquid (1000 kg/m^3) and both fluids at 0.5 Pa s (the
     drop creeps to its cap; spec §6.3's equilibrium shape depends on neither density nor
-    viscosity), 2 s. Measured: 148.60 deg (the fit, an exponential approach), cap height
-    17.91 mm against the cap's 18.07 (-0.87 %), base width 10.07 mm against 9.68 (+4.1 %,
-    within half a spacing), 105-167 s at 1 thread. At the scene's 1000 : 1.2 the same viscous
+    viscosity), 2 s. Measured: 149.06 deg (the fit, an exponential approach), cap height
+    17.93 mm against the cap's 18.07 (-0.75 %), base width 9.93 mm against 9.68 (+2.6 %,
+    within half a spacing). At the scene's 1000 : 1.2 the same viscous
     drop holds 151.6 deg over 0.6-1.2 s (docs/method/wetting.md)."""
     out = tmp_path / "run"
     sets = ["fluids.gas.density=1000.0", "fluids.gas.viscosity=0.5", "fluids.liquid.viscosity=0.5", "run.end_time=2.0"]

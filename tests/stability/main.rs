@@ -114,9 +114,9 @@ fn hydrostatic_column_stays_at_rest() {
     assert!(late < 0.01 * record.peak_energy(), "{:?}", record.energy);
 }
 
-/// With the Eq. 34 sound speeds (eta = 1 %) this drop reached max |rho/rho0 - 1| = 3.11 % at
-/// t = 6.7 s (17 t_c), 3.04 % with density diffusion 0.5: Eq. 34 sizes the speeds by the Laplace
-/// pressure gamma / R, while the painted staircase relaxes through corners of curvature ~1/dx.
+/// With the Eq. 34 sound speeds (eta = 1 %) this drop reaches max |rho/rho0 - 1| = 2.91 %, within
+/// 0.1 % of the bound: Eq. 34 sizes the speeds by the Laplace pressure gamma / R, while the
+/// painted staircase relaxes through corners of curvature ~1/dx.
 /// At eta = 0.25 % (`numerics.density_variation`, every speed 2x, twice the steps; measured by
 /// this test: 40 140 steps to 20 t_c) 0.32 %, kinetic energy peak 2.1e-4 J/m.
 #[test]
@@ -135,9 +135,8 @@ fn low_viscosity() {
     );
 }
 
-/// With the density diffusion at delta = 0.1 (measured: max |rho/rho0 - 1| 1.81, 1.43, 2.64,
-/// 1.91, 1.28 % for seeds 1-5; kinetic energy peaks 1.4-1.9e-3 J/m, 1.7-2.4e-6 J/m over the
-/// last quarter). Without it seed 1 reaches 3.09 % at t = 0.99 s (2.5 t_c).
+/// With the density diffusion at delta = 0.1 (measured: max |rho/rho0 - 1| 1.50, 1.28, 1.84,
+/// 1.27, 1.25 % for seeds 1-5). Without it seed 1 reaches 3.06 % at t = 0.95 s (2.4 t_c).
 #[test]
 fn randomly_perturbed_lattices() {
     for seed in 1..=5 {
@@ -152,10 +151,8 @@ fn randomly_perturbed_lattices() {
     }
 }
 
-/// With the Eq. 34 sound speeds (eta = 1 %) this drop reached max |rho/rho0 - 1| = 3.77 % at
-/// t = 17 s (about 44 000 steps); density diffusion 0.1 gave 3.16 % at 2.0 s, 0.5 a blow-up at
-/// 1.1 s. At eta = 0.25 % (measured by this test: 1e5 steps to t = 13.9 s) 0.37 %, kinetic
-/// energy peak 3.4e-6 J/m.
+/// With the Eq. 34 sound speeds (eta = 1 %) this drop reaches max |rho/rho0 - 1| = 6.2 % at
+/// t = 18 s. At eta = 0.25 % (measured by this test: 1e5 steps to t = 13.9 s) 0.40 %.
 #[test]
 fn hundred_thousand_steps_of_a_static_drop() {
     // a small drop (R/dx = 4 in a 16 x 16 box: 256 points) so that 1e5 steps take a minute
@@ -181,10 +178,9 @@ fn hundred_thousand_steps_of_a_static_drop() {
     assert!(late < record.peak_energy(), "{:?}", record.energy);
 }
 
-/// The scene's bottom wall is Navier-slip with L = dx: with a no-slip bottom the moving contact
-/// line reached max |rho/rho0 - 1| = 4.0 % at t = 0.048 s (0.8 t_r; 3.01 % at 0.072 s with
-/// density diffusion 0.5, 13 % at 0.032 s with both sound speeds 2x). Measured by this test:
-/// 4461 steps, max density deviation 1.72 %, kinetic energy peak 3.5e-8 J/m.
+/// The scene's bottom wall is no-slip, the default, with the contact line's slip band. Measured:
+/// max |rho/rho0 - 1| 1.05 % (1.04 % with `effects.wetting.slip_band = 0`, 1.05 % with a
+/// Navier-slip bottom of L = dx).
 #[test]
 fn sessile_drop_with_wetting_and_marangoni() {
     // U_r = |dgamma/dT| G R / mu_outer = 0.024 m/s (see the scene); the bound lets every point
