@@ -43,13 +43,20 @@ def summary(run):
 def paraview(run, tmp_path_factory):
     if shutil.which("pvpython") is None or shutil.which("xvfb-run") is None:
         pytest.fail("pvpython and xvfb-run are needed (scripts/setup.sh installs them)")
-    png = tmp_path_factory.mktemp("render") / "last.png"
-    result = subprocess.run(
-        ["xvfb-run", "-a", "pvpython", str(REPO / "tests/python/pvpython_client.py"), str(run),
-         NAME, str(png), str(SPACING)],
-        capture_output=True, text=True, timeout=600,
-    )
-    assert result.returncode == 0, result.stderr
+    render = tmp_path_factory.mktemp("render")
+    png, server_log = render / "last.png", render / "xvfb.log"
+    # A virtual X server that is not yet accepting connections when pvpython opens its window
+    # aborts the client ("bad X server connection"); that start-up is retried, nothing else.
+    for _ in range(3):
+        result = subprocess.run(
+            ["xvfb-run", "-a", "-e", str(server_log), "pvpython",
+             str(REPO / "tests/python/pvpython_client.py"), str(run), NAME, str(png), str(SPACING)],
+            capture_output=True, text=True, timeout=600,
+        )
+        if "bad X server connection" not in result.stderr:
+            break
+    log = server_log.read_text(errors="replace") if server_log.exists() else ""
+    assert result.returncode == 0, result.stderr + log
     assert png.is_file()
     return json.loads(result.stdout.strip().splitlines()[-1])
 
