@@ -2,7 +2,7 @@
 //! selects it, a written key winning, and `pddo check` printing each value with its reason.
 
 use crate::common::{pddo_bin, scene};
-use pddo::scene::{ColourDifference, PressureSum, Scene, ShiftingSpeed};
+use pddo::scene::{ColourDifference, PressureGradient, PressureSum, Scene, ShiftingSpeed};
 use std::process::Command;
 
 /// A drop of `liquid` kg/m^3 in gas of 1.2 (flow and surface tension), with `extra` appended.
@@ -139,4 +139,40 @@ fn check_prints_each_derived_value_with_its_reason() {
     ] {
         assert!(out.contains(line), "{line} not in:\n{out}");
     }
+}
+
+#[test]
+fn one_fluid_takes_the_adjoint_pressure_form_without_velocity_smoothing() {
+    let s = scene(
+        "name = \"box\"\n[domain]\nsize = [0.01, 0.01]\nspacing = 1e-3\n[[fluids]]\nname = \"air\"\n\
+         density = 1.0\nviscosity = 1.8e-5\n[effects.flow]\n[run]\nend_time = 0.0\n",
+    );
+    assert_eq!(s.numerics.pressure_gradient, PressureGradient::Adjoint);
+    assert!(!s.numerics.mls_velocity);
+    assert_eq!(
+        (s.numerics.shifting, s.numerics.shifting_speed),
+        (0.1, ShiftingSpeed::Family)
+    );
+    let reason = &derived(&s, "numerics.shifting").unwrap().reason;
+    assert!(reason.contains("no velocity smoothing"), "{reason}");
+    let two = drop(1000.0, "");
+    assert_eq!(two.numerics.pressure_gradient, PressureGradient::Difference);
+    assert!(two.numerics.mls_velocity);
+    assert!(derived(&two, "numerics.pressure_gradient")
+        .unwrap()
+        .reason
+        .contains("several fluids"));
+}
+
+#[test]
+fn written_smoothing_keys_win_over_the_derived_ones() {
+    let s = drop(12.0, "[numerics]\nmls_velocity = false");
+    assert!(!s.numerics.mls_velocity);
+    assert!(derived(&s, "numerics.mls_velocity").is_none());
+    assert_eq!(
+        (s.numerics.shifting, s.numerics.shifting_speed),
+        (0.1, ShiftingSpeed::Family)
+    );
+    let again = scene(&s.to_toml());
+    assert_eq!(again, s);
 }

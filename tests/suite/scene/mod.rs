@@ -145,17 +145,19 @@ fn defaults_are_filled_in() {
         Numerics {
             time_step: None,
             cfl: 0.25,
-            shifting: 0.01,
-            shifting_speed: ShiftingSpeed::Global,
+            shifting: 0.1,
+            shifting_speed: ShiftingSpeed::Family,
             density_diffusion: 0.0,
             density_variation: 0.01,
             mls_every: 20,
+            mls_velocity: false,
             wall_extrapolation: WallExtrapolation::Linear,
             temperature_extrapolation: WallExtrapolation::Quadratic,
             bond_conductivity: BondConductivity::Series,
             heat_scheme: HeatScheme::Implicit,
             second_order_gradient: false,
             pressure_sum: PressureSum::Own,
+            pressure_gradient: PressureGradient::Adjoint,
             pddo_weight: PddoWeight::Gaussian,
         }
     );

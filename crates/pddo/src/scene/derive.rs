@@ -10,13 +10,19 @@
 //!   in the dense side's band; 0 with the plain colour (it balances the jump without) or one fluid;
 //! - shifting: C = 0.1 scaled by each family's speed with wetting (the contact line on a wall
 //!   needs the normal part of the shift to keep the phases apart at the foot, and the still
-//!   bulk must not be shifted by the contact line's speed); the spec's 0.01, global, otherwise;
+//!   bulk must not be shifted by the contact line's speed) and without MLS velocity smoothing
+//!   (which otherwise also evens the lattice); the spec's 0.01, global, otherwise;
+//! - pressure gradient: the adjoint of the continuity's divergence with one fluid (the walls then
+//!   do no work on the acoustic modes); the spec's difference form with several (its interface
+//!   balance has no adjoint counterpart yet);
+//! - MLS velocity smoothing: only with the difference form, whose wall modes it damps; it acts as
+//!   a viscosity h^2 / (4 N dt) that the adjoint form does not need;
 //! - the rest keep the spec's values (cfl 0.25 of Eq. 123, eta 0.01 of Eq. 34, MLS every 20
 //!   steps of §5.10) or follow from the choices above (the pressure sum from the colour).
 //!
 //! Why each: `docs/method/defaults.md`.
 
-use super::types::{Derived, Fluid};
+use super::types::{Derived, Fluid, PressureGradient};
 use super::value_checks::num;
 
 /// The physics the rules read.
@@ -88,12 +94,44 @@ pub fn density_diffusion(facts: &Facts, weighted: bool) -> Rule<f64> {
     }
 }
 
-/// C of Eq. 129 and whether alpha takes each family's speed.
-pub fn shifting(facts: &Facts) -> Rule<(f64, bool)> {
+/// C of Eq. 129 and whether alpha takes each family's speed, with `smoothed_velocity` whether
+/// the MLS smoothing acts on the velocity.
+pub fn shifting(facts: &Facts, smoothed_velocity: bool) -> Rule<(f64, bool)> {
     if facts.wetting {
         rule((0.1, true), "wetting: a contact line on a wall")
+    } else if !smoothed_velocity {
+        rule(
+            (0.1, true),
+            "no velocity smoothing: the shift alone keeps points from pairing up where the flow turns",
+        )
     } else {
         rule((0.01, false), "spec Eq. 129")
+    }
+}
+
+/// The pressure gradient of the momentum equation.
+pub fn pressure_gradient(facts: &Facts) -> Rule<PressureGradient> {
+    if facts.fluids > 1 {
+        rule(
+            PressureGradient::Difference,
+            "several fluids: the force-balanced form of spec §5.5 carries the interface jump",
+        )
+    } else {
+        rule(
+            PressureGradient::Adjoint,
+            "one fluid: the adjoint of the continuity, so the walls do no work on sound waves",
+        )
+    }
+}
+
+/// Whether the MLS smoothing also smooths the velocity, for the resolved pressure gradient.
+pub fn mls_velocity(gradient: PressureGradient) -> Rule<bool> {
+    match gradient {
+        PressureGradient::Difference => rule(true, "spec §5.10: damps the difference form's wall modes"),
+        PressureGradient::Adjoint => rule(
+            false,
+            "the adjoint form needs no damping; smoothing adds a viscosity h^2 / (4 N dt)",
+        ),
     }
 }
 

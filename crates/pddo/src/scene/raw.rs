@@ -197,12 +197,14 @@ pub struct RawNumerics {
     pub density_diffusion: Option<f64>,
     pub density_variation: Option<f64>,
     pub mls_every: Option<usize>,
+    pub mls_velocity: Option<bool>,
     pub wall_extrapolation: Option<String>,
     pub temperature_extrapolation: Option<String>,
     pub bond_conductivity: Option<String>,
     pub heat_scheme: Option<String>,
     pub second_order_gradient: Option<bool>,
     pub pressure_sum: Option<String>,
+    pub pressure_gradient: Option<String>,
     pub pddo_weight: Option<String>,
 }
 

@@ -371,7 +371,28 @@ pub fn numerics(
         |c| c > 0.0 && c <= 1.0,
         "(0, 1]",
     )?;
-    let derived_shift = derive::shifting(facts);
+    let gradients = [
+        ("difference", PressureGradient::Difference),
+        ("adjoint", PressureGradient::Adjoint),
+    ];
+    let derived_gradient = derive::pressure_gradient(facts);
+    let pressure_gradient = ctx.choice(
+        "numerics.pressure_gradient",
+        "pressure gradient",
+        raw.pressure_gradient.as_deref(),
+        derived_gradient.value,
+        &gradients,
+    )?;
+    if pressure_gradient == PressureGradient::Adjoint && facts.fluids > 1 {
+        return Err(ctx.err(
+            "numerics.pressure_gradient",
+            "\"adjoint\" needs one fluid: the interface jump has no adjoint form (use \"difference\")",
+        ));
+    }
+    let derived_smoothing = derive::mls_velocity(pressure_gradient);
+    let mls_velocity = raw.mls_velocity.unwrap_or(derived_smoothing.value);
+    let mls_every = raw.mls_every.unwrap_or(20);
+    let derived_shift = derive::shifting(facts, mls_velocity && mls_every > 0);
     let shifting = ctx.within(
         "numerics.shifting",
         raw.shifting.unwrap_or(derived_shift.value.0),
@@ -407,7 +428,6 @@ pub fn numerics(
         |eta| eta > 0.0 && eta <= 0.1,
         "(0, 0.1]",
     )?;
-    let mls_every = raw.mls_every.unwrap_or(20);
     if flow {
         record.number(raw.cfl.is_some(), "numerics.cfl", cfl, "spec Eq. 123");
         record.number(
@@ -554,6 +574,18 @@ pub fn numerics(
     }
     if flow {
         record.note(
+            raw.pressure_gradient.is_some(),
+            "numerics.pressure_gradient",
+            name(&gradients, pressure_gradient),
+            derived_gradient.reason,
+        );
+        record.note(
+            raw.mls_velocity.is_some(),
+            "numerics.mls_velocity",
+            mls_velocity.to_string(),
+            derived_smoothing.reason,
+        );
+        record.note(
             raw.second_order_gradient.is_some(),
             "numerics.second_order_gradient",
             "false",
@@ -608,12 +640,14 @@ pub fn numerics(
         density_diffusion,
         density_variation,
         mls_every,
+        mls_velocity,
         wall_extrapolation,
         temperature_extrapolation,
         bond_conductivity,
         heat_scheme,
         second_order_gradient: raw.second_order_gradient.unwrap_or(false),
         pressure_sum,
+        pressure_gradient,
         pddo_weight,
     })
 }

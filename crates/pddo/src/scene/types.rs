@@ -483,6 +483,16 @@ pub enum PressureSum {
     Harmonic,
 }
 
+/// The discrete pressure gradient of the momentum equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PressureGradient {
+    /// -(1/rho_i) sum_j w_ij (p_j - p_i) g1 V_j with own-pressure wall ghosts (spec §5.5).
+    Difference,
+    /// The volume-weighted adjoint of the continuity's divergence, walls included
+    /// (`physics/flow/adjoint.rs`); one fluid.
+    Adjoint,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Numerics {
     /// Fixed dt (s); None = adaptive from the limits of the enabled effects.
@@ -499,6 +509,8 @@ pub struct Numerics {
     pub density_variation: f64,
     /// Steps between MLS smoothing, 0 = off (default 20).
     pub mls_every: usize,
+    /// Whether the MLS smoothing also smooths the velocity (default: with the difference form).
+    pub mls_velocity: bool,
     /// Wall extrapolation rule of the velocity and pressure (default linear).
     pub wall_extrapolation: WallExtrapolation,
     /// Wall extrapolation rule of the temperature (default: `wall_extrapolation` when the
@@ -512,6 +524,8 @@ pub struct Numerics {
     pub second_order_gradient: bool,
     /// Density in the pressure sum (default: own, or arithmetic with the density-weighted colour).
     pub pressure_sum: PressureSum,
+    /// The pressure gradient (default: adjoint with one fluid, difference with several).
+    pub pressure_gradient: PressureGradient,
     /// PDDO weight (default: tapered with flow, Gaussian on fixed points).
     pub pddo_weight: PddoWeight,
 }

@@ -122,6 +122,7 @@ pub fn to_toml(scene: &Scene) -> String {
     out.kv("density_diffusion", float(numerics.density_diffusion));
     out.kv("density_variation", float(numerics.density_variation));
     out.kv("mls_every", numerics.mls_every.to_string());
+    out.kv("mls_velocity", numerics.mls_velocity.to_string());
     let extrapolation = |rule: WallExtrapolation| match rule {
         WallExtrapolation::Linear => "linear",
         WallExtrapolation::Quadratic => "quadratic",
@@ -155,6 +156,13 @@ pub fn to_toml(scene: &Scene) -> String {
             PressureSum::Own => "own",
             PressureSum::Arithmetic => "arithmetic",
             PressureSum::Harmonic => "harmonic",
+        }),
+    );
+    out.kv(
+        "pressure_gradient",
+        string(match numerics.pressure_gradient {
+            PressureGradient::Difference => "difference",
+            PressureGradient::Adjoint => "adjoint",
         }),
     );
     out.kv(

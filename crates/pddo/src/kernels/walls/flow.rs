@@ -47,6 +47,19 @@ impl VelocityRule {
         }
     }
 
+    /// The linear part L of `reflect`: reflect(v) = L v + reflect(0).
+    fn linear(self) -> nalgebra::Matrix2<f64> {
+        let identity = nalgebra::Matrix2::identity();
+        match self {
+            VelocityRule::NoSlip(_) => -identity,
+            VelocityRule::FreeSlip(n) => identity - 2.0 * n * n.transpose(),
+            VelocityRule::Navier(n, factor) => {
+                let normal = n * n.transpose();
+                (identity - normal) * factor - normal
+            }
+        }
+    }
+
     /// The velocity of a point no fluid member reaches.
     fn unreached(self) -> Vec2 {
         match self {
@@ -221,6 +234,26 @@ impl FlowWalls {
                 None => outer.unreached(),
             };
         });
+    }
+
+    /// The transpose of `apply_velocity`'s dependence on the fluid velocities: with
+    /// v_r = L_r sum_q a_rq v_q + c_r, adds sum_r a_rq L_r^T f_r to `out[q]` for the per-row
+    /// vectors `rows` (an unreached row depends on no fluid velocity).
+    pub fn add_transposed_velocity(&self, neighbours: &NeighbourList, rows: &[Vec2], out: &mut [Vec2]) {
+        for (r, f) in rows.iter().enumerate() {
+            let Some(row) = self.stencil.row(neighbours, r) else {
+                continue;
+            };
+            let (mut outer, inner) = self.rules[r];
+            if self.slipping[r] {
+                outer = self.band_rules[r].expect("a slipping row has a band rule");
+            }
+            let linear = outer.linear() * inner.map_or(nalgebra::Matrix2::identity(), VelocityRule::linear);
+            let reflected = linear.transpose() * f;
+            for (&a, &q) in row.iter().zip(neighbours.of(r)) {
+                out[q as usize] += reflected * a;
+            }
+        }
     }
 
     /// Fill the pressures of the fictitious points, per fluid ([`FlowWalls::phase_pressure`]) and

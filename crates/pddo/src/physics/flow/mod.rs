@@ -7,7 +7,8 @@
 //!   a_i = -(1/rho_i) sum_j w_ij (p_j - p_i) g1 V_j + (1/rho_i) sum_j mu_ij (v_j - v_i) (g2^20 + g2^02) V_j
 //!         + F_s,i / rho_i + b,
 //! mu_ij = 2 mu_i mu_j / (mu_i + mu_j), w_ij = 1 (own), 2 rho_i / (rho_i + rho_j) (arithmetic) or
-//! rho_i / rho_ij (harmonic rho_ij, §5.5.1).
+//! rho_i / rho_ij (harmonic rho_ij, §5.5.1); with one fluid by default the continuity's adjoint
+//! (`adjoint.rs`) instead, the loop below then adding viscosity and the wall-gap pressure only.
 //! Wall bonds (j fictitious, inward wall normal n, d_i the point's distance to the wall, d0 = dx/2):
 //!   p_ij - p_i = [(I - n n) G_i + ((rho_i b + f_i) . n) n] . xi_ij +
 //!   rho_i c0_i^2 max(0, d0 / max(d_i, d0 / 10) - 1),  rho_j = rho_i,
@@ -23,6 +24,7 @@
 //! `sound_speed`. Time-step limits: acoustic cfl dx / (c_max + |v|max) (Eq. 123), viscous
 //! 0.125 dx^2 / nu_max (Eq. 124). Derivations and measurements: `docs/method/flow.md`.
 
+pub mod adjoint;
 pub mod diagnostics;
 pub(crate) mod state;
 
@@ -32,7 +34,7 @@ use crate::kernels::operators::Operators;
 use crate::kernels::points::inward_normal;
 use crate::kernels::points::{painted_counts, MaterialPoints};
 use crate::kernels::walls::NO_COLOUR;
-use crate::scene::{PressureSum, Scene, SceneError, WallSide, WallVelocity};
+use crate::scene::{PressureGradient, PressureSum, Scene, SceneError, WallSide, WallVelocity};
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -64,6 +66,24 @@ pub const TERMS: &[Term] = &[
         equation: "§5.9, Eqs. 128-141",
     },
 ];
+
+/// The pressure term of `numerics.pressure_gradient = "adjoint"` (`adjoint.rs`).
+const ADJOINT_PRESSURE: Term = Term {
+    effect: "flow",
+    name: "pressure gradient -(1/rho) G(p - p_h), G the adjoint of the continuity's divergence",
+    equation: "§5.5, adjoint form",
+};
+
+/// The flow's terms in `scene` (none without `[effects.flow]`).
+pub fn terms(scene: &Scene) -> Vec<Term> {
+    let mut terms = super::terms_when(scene.effects.flow.is_some(), TERMS);
+    if scene.numerics.pressure_gradient == PressureGradient::Adjoint {
+        for term in terms.iter_mut().filter(|t| t.equation == "§5.5") {
+            *term = ADJOINT_PRESSURE;
+        }
+    }
+    terms
+}
 
 /// What the flow accelerations read.
 #[derive(Clone, Copy)]

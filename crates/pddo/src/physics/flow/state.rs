@@ -18,9 +18,10 @@ use crate::output::restart::RestartState;
 use crate::physics::effect::{
     Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Registration, Unhealthy,
 };
-use crate::physics::flow::{AccelerationInput, FlowModel, WallJump, TERMS};
-use crate::physics::{terms_when, Fields};
-use crate::scene::{Scene, ShiftingSpeed};
+use crate::physics::flow::adjoint::{self, AdjointInput};
+use crate::physics::flow::{self, AccelerationInput, FlowModel, WallJump};
+use crate::physics::Fields;
+use crate::scene::{PressureGradient, Scene, ShiftingSpeed};
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -29,7 +30,7 @@ use rayon::prelude::*;
 pub const REGISTRATION: Registration = Registration {
     name: "flow",
     section: None,
-    terms: |scene| terms_when(scene.effects.flow.is_some(), TERMS),
+    terms: flow::terms,
     dt_limits: |input| {
         input.flow.map_or(Vec::new(), |model| {
             let (scene, speed) = (input.scene, input.max_speed);
@@ -66,6 +67,11 @@ pub(crate) struct FlowState {
     shifting: f64,
     shifting_speed: ShiftingSpeed,
     mls_every: u64,
+    /// Whether the MLS smoothing also smooths the velocity.
+    mls_velocity: bool,
+    pressure_gradient: PressureGradient,
+    /// Zero pressures: the momentum loop's input where the adjoint form takes the pressure.
+    no_pressure: Vec<f64>,
     /// Densities of the interface band, kept through the MLS smoothing.
     band_scratch: Vec<(usize, f64)>,
     initial_mass: f64,
@@ -131,6 +137,9 @@ impl FlowState {
             shifting: scene.numerics.shifting,
             shifting_speed: scene.numerics.shifting_speed,
             mls_every: scene.numerics.mls_every as u64,
+            mls_velocity: scene.numerics.mls_velocity,
+            pressure_gradient: scene.numerics.pressure_gradient,
+            no_pressure: Vec::new(),
             band_scratch: Vec::new(),
         }
     }
@@ -211,10 +220,15 @@ impl FlowState {
         }
     }
 
-    /// rho += dt drho/dt; V = m / rho.
+    /// rho += dt drho/dt; V = m / rho. With the adjoint pressure form the densities are then
+    /// scaled by one factor that keeps sum V as it was before the step: the fluid fills the
+    /// rigid box, while the discrete continuity's wall bonds let sum V drift
+    /// (`docs/method/flow.md`, "The adjoint pressure form").
     fn update_density(&self, dt: f64, points: &mut MaterialPoints, fields: &mut Fields) {
         let n = points.n_fluid;
         let density = fields.density.as_mut().expect("flow allocates density");
+        let total_volume = (self.pressure_gradient == PressureGradient::Adjoint)
+            .then(|| points.volume[..n].par_iter().sum::<f64>());
         density[..n]
             .par_iter_mut()
             .zip(points.volume[..n].par_iter_mut())
@@ -223,6 +237,16 @@ impl FlowState {
                 *rho += dt * rate;
                 *v = m / *rho;
             });
+        if let Some(reference) = total_volume {
+            let factor = points.volume[..n].par_iter().sum::<f64>() / reference;
+            density[..n]
+                .par_iter_mut()
+                .zip(points.volume[..n].par_iter_mut())
+                .for_each(|(rho, v)| {
+                    *rho *= factor;
+                    *v /= factor;
+                });
+        }
     }
 
     /// p from rho (Eq. 96).
@@ -236,7 +260,7 @@ impl FlowState {
     /// Pressure, viscous and body forces into the one acceleration array (the interface forces
     /// are added after it, `physics/surface_tension/state.rs`), with the interface force the wall pressure
     /// condition reads.
-    fn accelerations(&self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
+    fn accelerations(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
         let points = geometry.points;
         let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
         let pressure = fields.pressure.as_ref().expect("flow allocates pressure");
@@ -258,7 +282,34 @@ impl FlowState {
                 jump: &exchange.wall_jump,
             }),
         };
-        self.model.acceleration(&input, &mut exchange.acceleration);
+        match self.pressure_gradient {
+            PressureGradient::Difference => self.model.acceleration(&input, &mut exchange.acceleration),
+            PressureGradient::Adjoint => {
+                self.no_pressure.resize(pressure.len(), 0.0);
+                let viscous = AccelerationInput {
+                    pressure: &self.no_pressure,
+                    body: Vec2::zeros(),
+                    body_acceleration: None,
+                    ..input
+                };
+                self.model.acceleration(&viscous, &mut exchange.acceleration);
+                let adjoint_input = AdjointInput {
+                    points,
+                    neighbours: geometry.neighbours,
+                    wall_neighbours: geometry.wall_neighbours,
+                    gradient: &geometry.operators.gradient,
+                    walls: &self.walls,
+                    pressure,
+                    density,
+                    rest_density: self.model.rest_density[0],
+                    sound_speed: self.model.sound_speed[0],
+                    background_pressure: self.model.background_pressure,
+                    body: self.body,
+                    body_acceleration: &exchange.body_acceleration,
+                };
+                adjoint::add_pressure_and_body(&adjoint_input, &mut exchange.acceleration);
+            }
+        }
     }
 
     /// v = v* + dt/2 a, and the wall velocities for the next step.
@@ -300,10 +351,12 @@ impl FlowState {
         for &(i, rho) in &self.band_scratch {
             density[i] = rho;
         }
-        self.mls.smooth(
-            neighbours,
-            fields.velocity.as_mut().expect("flow allocates velocity"),
-        );
+        if self.mls_velocity {
+            self.mls.smooth(
+                neighbours,
+                fields.velocity.as_mut().expect("flow allocates velocity"),
+            );
+        }
         self.equation_of_state(points, fields);
         self.wall_values(points, walls_nbrs, fields);
     }
