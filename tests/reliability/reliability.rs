@@ -4,10 +4,14 @@
 //! continues.
 
 use crate::common::{pddo_bin, repo};
+use pddo::output::dir::{Existing, OutputDir};
 use pddo::output::read::read_hdf5;
+use pddo::solver::run::{run_in, Progress, RunError};
+use pddo::solver::Simulation;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 const NAME: &str = "marangoni_layer";
@@ -67,6 +71,25 @@ fn signal(child: &Child, name: &str) {
     assert!(status.success(), "kill -{name}");
 }
 
+/// SIGSTOP, then wait until the kernel reports every thread of the process stopped (`kill`
+/// returns when the signal is sent, and a loaded machine may let the run write on a while).
+fn stop(child: &Child) {
+    signal(child, "STOP");
+    let tasks = PathBuf::from(format!("/proc/{}/task", child.id()));
+    let stopped = |task: fs::DirEntry| {
+        fs::read_to_string(task.path().join("stat"))
+            .is_ok_and(|s| s.rsplit_once(") ").is_some_and(|(_, rest)| rest.starts_with('T')))
+    };
+    let started = Instant::now();
+    while !fs::read_dir(&tasks).is_ok_and(|mut all| all.all(|t| t.is_ok_and(stopped))) {
+        assert!(
+            started.elapsed() < Duration::from_secs(10),
+            "the run did not stop"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
 fn kill(child: Child) {
     signal(&child, "KILL");
     let _ = finish(child, Duration::from_secs(10));
@@ -123,7 +146,7 @@ fn a_second_run_on_a_locked_directory_is_refused_and_changes_nothing() {
     let first = start_long_run(&out);
     // Three in the .pvd: the HDF5 side of the third may still be going when the run stops.
     wait_for_snapshots(&out, 3);
-    signal(&first, "STOP");
+    stop(&first);
     let before = contents(&out);
 
     let second = run(&out, &["--set", COARSE, "--set", "run.end_time=0.02"]);
@@ -455,6 +478,32 @@ fn a_full_disk_ends_the_run_with_exit_1_and_a_partial_file() {
         let o = run(&continued, &["--set", COARSE, "--set", &end, "--restart", source]);
         assert!(o.status.success(), "{size}: {}", stderr(&o));
         assert_eq!(read_summary(&continued)["restart"]["time"], last);
+    }
+}
+
+/// A summary that cannot be written (here `summary.json` is a non-empty directory) ends the run
+/// with that error, and the HDF5 file keeps its `.partial` name without a sidecar: no finished
+/// file stands without the summary of its run.
+#[test]
+fn a_run_whose_summary_fails_leaves_no_finished_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let overrides: Vec<String> = [COARSE, "run.end_time=0.002", "run.output_interval=0.001"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let scene = pddo::load_scene(&repo().join("cases/marangoni_layer.toml"), &overrides).unwrap();
+    let mut sim = Simulation::new(scene).unwrap();
+    let dir = OutputDir::claim(&out, NAME, Existing::Refuse).unwrap();
+    fs::create_dir_all(out.join("summary.json/inside")).unwrap();
+    let result = run_in(&mut sim, &dir, Progress::Quiet, &AtomicBool::new(false));
+    match result {
+        Err(RunError::Summary { path, .. }) => assert_eq!(path, out.join("summary.json")),
+        other => panic!("expected the summary's error, got {other:?}"),
+    }
+    assert!(out.join(format!(".{NAME}.h5.partial")).is_file());
+    for finished in [format!("{NAME}.h5"), format!("{NAME}.xdmf")] {
+        assert!(!out.join(&finished).exists(), "{finished} exists");
     }
 }
 

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use hdf5::types::VarLenUnicode;
-use pddo::output::{write_atomic, Field, FieldData, OutputError, OutputSet, SeriesInfo, Snapshot};
+use pddo::output::{write_atomic, Field, FieldData, Finished, OutputError, OutputSet, SeriesInfo, Snapshot};
 use pddo::scene::{OutputFormat, VtkEncoding};
 use pddo::Vec2;
 use rand::rngs::StdRng;
@@ -91,7 +91,7 @@ fn write_series(dir: &Path, data: &[Data]) -> Vec<PathBuf> {
         set.write(&d.snapshot(&fields)).expect("write");
         assert_eq!(set.len(), i + 1);
     }
-    set.finish().expect("finish")
+    set.finish().and_then(Finished::publish).expect("finish")
 }
 
 /// All file names under `dir`, recursively, relative to it.
@@ -426,7 +426,7 @@ fn wrong_field_length_is_an_error() {
     assert!(set.write(&nan_time).is_err());
 
     assert_eq!(set.len(), 0);
-    assert_eq!(set.finish().expect("finish").len(), 2);
+    assert_eq!(set.finish().and_then(Finished::publish).expect("finish").len(), 2);
     assert_eq!(all_files(&dir), ["drops.h5", "drops.pvd", "drops.xdmf"]);
 }
 
@@ -440,7 +440,11 @@ fn no_formats_writes_nothing() {
     let fields = d.fields();
     set.write(&d.snapshot(&fields)).expect("write");
     assert_eq!(set.len(), 1);
-    assert!(set.finish().expect("finish").is_empty());
+    assert!(set
+        .finish()
+        .and_then(Finished::publish)
+        .expect("finish")
+        .is_empty());
     assert!(!dir.exists());
 }
 
@@ -482,7 +486,7 @@ fn base64_encoding_writes_uncompressed_arrays_that_read_back() {
     let mut set = OutputSet::create(&dir, &info).expect("create");
     let fields = d.fields();
     set.write(&d.snapshot(&fields)).expect("write");
-    set.finish().expect("finish");
+    set.finish().and_then(Finished::publish).expect("finish");
     let path = dir.join("vtk/drops_000000.vtu");
     let text = fs::read_to_string(&path).expect("read");
     assert!(!text.contains("compressor="), "uncompressed");

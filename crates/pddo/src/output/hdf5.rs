@@ -22,7 +22,7 @@
 //! that ParaView opens the HDF5 series (`paraview NAME.xdmf`) with h5py, `pddo.open` and
 //! `--restart` reading the same file. The file is flushed after each snapshot, so the `.partial`
 //! file holds every snapshot written so far even if the process is killed;
-//! [`Hdf5Series::finish`] closes it and renames it, [`Hdf5Series::abandon`] (after a write
+//! [`Hdf5Series::close`] closes it and [`ClosedHdf5::publish`] renames it, [`Hdf5Series::abandon`] (after a write
 //! error) closes it and leaves it `.partial`.
 
 use std::fs;
@@ -48,7 +48,7 @@ const TOPOLOGY: &str = "topology";
 pub(super) struct Hdf5Series {
     /// Where the file is while the run goes.
     partial: PathBuf,
-    /// Where it goes in `finish`.
+    /// Where it goes when published.
     path: PathBuf,
     file: File,
     /// The sidecar's grids, by snapshot index.
@@ -137,9 +137,9 @@ impl Hdf5Series {
             .write_scalar(&snapshot.time)
     }
 
-    /// Close the file, write its sidecar and give the file its final name; returns that name.
-    /// Should any of it fail, the file keeps its `.partial` name.
-    pub(super) fn finish(self) -> Result<PathBuf, OutputError> {
+    /// Close the file and write its sidecar; [`ClosedHdf5::publish`] then gives the file its final
+    /// name. Should the close or the sidecar fail, the file keeps its `.partial` name.
+    pub(super) fn close(self) -> Result<ClosedHdf5, OutputError> {
         let Hdf5Series {
             partial,
             path,
@@ -152,23 +152,51 @@ impl Hdf5Series {
         })?;
         let sidecar = path.with_extension("xdmf");
         write_atomic(&sidecar, xdmf(&grids).as_bytes()).map_err(|e| OutputError::io(&sidecar, e))?;
-        fs::rename(&partial, &path).map_err(|source| {
-            let _ = fs::remove_file(&sidecar);
-            OutputError::Io {
-                path: path.clone(),
-                source: std::io::Error::new(
-                    source.kind(),
-                    format!("renaming {}: {source}", partial.display()),
-                ),
-            }
-        })?;
-        Ok(path)
+        Ok(ClosedHdf5 {
+            partial,
+            path,
+            sidecar,
+            published: false,
+        })
     }
 
     /// Close the file after a write error, keeping its `.partial` name (errors ignored: the
     /// write error is the one reported).
     pub(super) fn abandon(self) {
         let _ = self.file.close();
+    }
+}
+
+/// A closed HDF5 file still under its `.partial` name, with its sidecar written. Dropped
+/// unpublished (the run's summary could not be written), it keeps that name and its sidecar is
+/// removed, so nothing looks finished.
+pub(super) struct ClosedHdf5 {
+    partial: PathBuf,
+    path: PathBuf,
+    sidecar: PathBuf,
+    published: bool,
+}
+
+impl ClosedHdf5 {
+    /// Rename the file to its final name; returns that name.
+    pub(super) fn publish(mut self) -> Result<PathBuf, OutputError> {
+        fs::rename(&self.partial, &self.path).map_err(|source| OutputError::Io {
+            path: self.path.clone(),
+            source: std::io::Error::new(
+                source.kind(),
+                format!("renaming {}: {source}", self.partial.display()),
+            ),
+        })?;
+        self.published = true;
+        Ok(self.path.clone())
+    }
+}
+
+impl Drop for ClosedHdf5 {
+    fn drop(&mut self) {
+        if !self.published {
+            let _ = fs::remove_file(&self.sidecar);
+        }
     }
 }
 

@@ -203,23 +203,41 @@ impl OutputSet {
         self.written == 0
     }
 
-    /// Close everything: final .pvd in place, HDF5 file renamed to its final name. Also called on
-    /// the failure paths of the solver (a numerical failure keeps the snapshots before it).
-    ///
-    /// Returns the paths of the finished files (`.pvd`, then `.h5`, for the formats asked for).
-    pub fn finish(mut self) -> Result<Vec<PathBuf>, OutputError> {
+    /// Close everything: final .pvd in place, HDF5 file closed under its `.partial` name, which
+    /// [`Finished::publish`] changes to the final one once the run's summary is written. Also
+    /// called on the failure paths of the solver (a numerical failure keeps the snapshots
+    /// before it).
+    pub fn finish(mut self) -> Result<Finished, OutputError> {
         self.close()
     }
 
-    fn close(&mut self) -> Result<Vec<PathBuf>, OutputError> {
-        let mut paths = Vec::new();
-        if let Some(vtk) = self.vtk.take() {
-            paths.push(vtk.finish());
-        }
-        match self.hdf5.take() {
-            Some(hdf5) if self.failed => hdf5.abandon(),
-            Some(hdf5) => paths.push(hdf5.finish().inspect_err(|_| self.failed = true)?),
-            None => {}
+    fn close(&mut self) -> Result<Finished, OutputError> {
+        let vtk = self.vtk.take().map(vtk::VtkSeries::finish);
+        let hdf5 = match self.hdf5.take() {
+            Some(hdf5) if self.failed => {
+                hdf5.abandon();
+                None
+            }
+            Some(hdf5) => Some(hdf5.close().inspect_err(|_| self.failed = true)?),
+            None => None,
+        };
+        Ok(Finished { vtk, hdf5 })
+    }
+}
+
+/// A closed output set whose HDF5 file still has its `.partial` name.
+pub struct Finished {
+    vtk: Option<PathBuf>,
+    hdf5: Option<hdf5::ClosedHdf5>,
+}
+
+impl Finished {
+    /// Give the HDF5 file its final name; returns the paths of the finished files (`.pvd`,
+    /// then `.h5`, for the formats asked for). Dropped instead, the HDF5 file stays `.partial`.
+    pub fn publish(self) -> Result<Vec<PathBuf>, OutputError> {
+        let mut paths: Vec<PathBuf> = self.vtk.into_iter().collect();
+        if let Some(hdf5) = self.hdf5 {
+            paths.push(hdf5.publish()?);
         }
         Ok(paths)
     }
@@ -229,7 +247,7 @@ impl Drop for OutputSet {
     /// After `finish` there is nothing left to close; otherwise this finishes what it can.
     fn drop(&mut self) {
         // Drop cannot report errors; if this fails the `.partial` file stays.
-        let _ = self.close();
+        let _ = self.close().and_then(Finished::publish);
     }
 }
 

@@ -145,14 +145,36 @@ pub fn run_in(
         Ok((Ending::Failed(e), _)) => ("failed", Some(e.to_string())),
         Err(e) => ("io_error", Some(e.to_string())),
     };
-    let summary = summary_json(sim, &series, steps, wall_seconds, (status, failure), restart);
+    let summary = summary_json(
+        sim,
+        &series,
+        steps,
+        wall_seconds,
+        (status, failure),
+        restart.clone(),
+    );
     let text = serde_json::to_string_pretty(&summary).expect("summary is plain JSON");
     reserve.release();
+    // the summary first: without it the HDF5 file keeps its `.partial` name
     write_atomic(&summary_path, text.as_bytes()).map_err(|source| RunError::Summary {
         path: summary_path.clone(),
         source,
     })?;
-    match outcome? {
+    let (ending, finished) = outcome?;
+    let files = finished.publish().map_err(|e| {
+        let failed = summary_json(
+            sim,
+            &series,
+            steps,
+            wall_seconds,
+            ("io_error", Some(e.to_string())),
+            restart,
+        );
+        let text = serde_json::to_string_pretty(&failed).expect("summary is plain JSON");
+        let _ = write_atomic(&summary_path, text.as_bytes());
+        RunError::from(e)
+    })?;
+    match (ending, files) {
         (Ending::Failed(e), _) => Err(RunError::Numerical(e)),
         (ending, files) => Ok(RunReport {
             summary,
