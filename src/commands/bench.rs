@@ -9,6 +9,7 @@
 //! of `repeats`, the thread counts alternating within each repeat.
 
 use pddo::physics::effect::{Stage, CORE};
+use pddo::physics::marangoni::{self, Marangoni};
 use pddo::scene::{Scene, SceneError};
 use pddo::solver::Simulation;
 use std::fmt::Write;
@@ -175,13 +176,13 @@ type Variant = (&'static str, fn(&mut Scene));
 fn ablations(scene: &Scene) -> Vec<Variant> {
     let e = &scene.effects;
     let mut variants: Vec<Variant> = vec![("all", |_| {})];
-    if e.marangoni.is_some() {
-        variants.push(("no marangoni", |s| s.effects.marangoni = None));
+    if Marangoni::of(scene).is_some() {
+        variants.push(("no marangoni", |s| s.effects.sections.remove(marangoni::EFFECT)));
     }
     if e.heat.is_some() && e.flow.is_some() {
         variants.push(("no heat", |s| {
             s.effects.heat = None;
-            s.effects.marangoni = None;
+            s.effects.sections.remove(marangoni::EFFECT);
             if let Some(st) = s.effects.surface_tension.as_mut() {
                 st.temperature_coefficient = None;
                 st.reference_temperature = None;
@@ -194,7 +195,7 @@ fn ablations(scene: &Scene) -> Vec<Variant> {
     if e.surface_tension.is_some() && e.flow.is_some() {
         variants.push(("no surface tension", |s| {
             s.effects.surface_tension = None;
-            s.effects.marangoni = None;
+            s.effects.sections.remove(marangoni::EFFECT);
             s.effects.wetting = None;
         }));
     }

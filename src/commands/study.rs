@@ -22,6 +22,7 @@
 //! metric it has is kept) or `no_metric` (finished without a value of the metric; `note` says
 //! why); only `ok` runs enter the reference, the order and the plots. Usage: `docs/cli.md`.
 
+use pddo::physics::marangoni::Marangoni;
 use pddo::scene::{Scene, SceneError};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -71,8 +72,8 @@ impl Metric {
         let drop = scene.fluids.len() >= 2 && e.flow.is_some();
         match self {
             Metric::ContactAngle => e.wetting.is_some(),
-            Metric::MarangoniTraction => e.marangoni.is_some() && e.flow.is_none(),
-            Metric::MigrationPlateau => e.marangoni.is_some() && drop,
+            Metric::MarangoniTraction => Marangoni::of(scene).is_some() && e.flow.is_none(),
+            Metric::MigrationPlateau => Marangoni::of(scene).is_some() && drop,
             Metric::PressureJump => e.surface_tension.is_some() && drop,
             Metric::Radius => drop,
         }

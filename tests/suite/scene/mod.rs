@@ -6,6 +6,7 @@ mod derive;
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use pddo::physics::gravity::Gravity;
 use pddo::scene::*;
 
 fn scenes_dir(kind: &str) -> PathBuf {
@@ -236,8 +237,8 @@ fn linear_temperature_and_other_scene_values() {
     assert_eq!(s.walls.left.velocity, WallVelocity::FreeSlip);
     assert!(s.run.outputs.is_empty());
     assert_eq!(
-        s.effects.gravity,
-        Some(Gravity {
+        Gravity::of(&s),
+        Some(&Gravity {
             acceleration: [0.0, -9.81]
         })
     );
@@ -251,10 +252,10 @@ fn all_effects_scene_values() {
         vec![
             "heat",
             "flow",
-            "gravity",
             "surface_tension",
+            "wetting",
             "marangoni",
-            "wetting"
+            "gravity"
         ]
     );
     let st = s.effects.surface_tension.clone().expect("surface tension on");
@@ -354,7 +355,7 @@ fn set_overrides_array_elements_by_index_and_by_name() {
 #[test]
 fn set_creates_tables_and_applies_in_order() {
     let s = load_with(
-        "minimal",
+        "lid_driven",
         &[
             "effects.gravity.acceleration=[0.0, -1.0]",
             "numerics.time_step=1e-3",
@@ -362,8 +363,8 @@ fn set_creates_tables_and_applies_in_order() {
     )
     .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
-        s.effects.gravity,
-        Some(Gravity {
+        Gravity::of(&s),
+        Some(&Gravity {
             acceleration: [0.0, -1.0]
         })
     );
@@ -421,13 +422,13 @@ fn every_effect_is_implemented_and_a_missing_one_is_named() {
     pddo::load_scene(&path, &[]).expect("every effect is implemented");
     let s = good("marangoni_all");
     let e = s
-        .require_effects_implemented(&["heat", "flow", "gravity", "surface_tension", "wetting"])
-        .expect_err("marangoni left out");
+        .require_effects_implemented(&["heat", "flow", "surface_tension"])
+        .expect_err("wetting left out");
     assert_eq!(e.file, path);
     assert_eq!(
         key_message(&e),
-        "effects.marangoni: effect `marangoni` is not implemented yet in this version of pddo \
-         (implemented: heat, flow, gravity, surface_tension, wetting)"
+        "effects.wetting: effect `wetting` is not implemented yet in this version of pddo \
+         (implemented: heat, flow, surface_tension)"
     );
     assert!(s
         .require_effects_implemented(pddo::solver::plan::IMPLEMENTED_EFFECTS)

@@ -90,13 +90,13 @@ fn a_scene_allocates_only_the_fields_of_its_effects() {
         [&["temperature"], flow, tension, &["marangoni_force"]].concat()
     );
     assert_eq!(
-        migration(|s| s.effects.marangoni = None),
+        migration(|s| s.effects.sections.remove("marangoni")),
         [&["temperature"], flow, tension].concat()
     );
     assert_eq!(
         migration(|s| {
             s.effects.heat = None;
-            s.effects.marangoni = None;
+            s.effects.sections.remove("marangoni");
             let st = s.effects.surface_tension.as_mut().unwrap();
             st.temperature_coefficient = None;
             st.reference_temperature = None;
@@ -106,7 +106,7 @@ fn a_scene_allocates_only_the_fields_of_its_effects() {
     assert_eq!(
         migration(|s| {
             s.effects.surface_tension = None;
-            s.effects.marangoni = None;
+            s.effects.sections.remove("marangoni");
         }),
         [&["temperature"], flow].concat()
     );

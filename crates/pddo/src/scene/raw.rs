@@ -146,9 +146,7 @@ pub struct RawLinearTemperature {
 pub struct RawEffects {
     pub heat: Option<RawNoKeys>,
     pub flow: Option<RawNoKeys>,
-    pub gravity: Option<RawGravity>,
     pub surface_tension: Option<RawSurfaceTension>,
-    pub marangoni: Option<RawNoKeys>,
     pub wetting: Option<RawWetting>,
 }
 
@@ -156,12 +154,6 @@ pub struct RawEffects {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawNoKeys {}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawGravity {
-    pub acceleration: [f64; 2],
-}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

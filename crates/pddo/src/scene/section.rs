@@ -32,6 +32,11 @@ impl Sections {
         self.0.push((name, value));
     }
 
+    /// Switches the effect `name` off (a scene variant without it).
+    pub fn remove(&mut self, name: &str) {
+        self.0.retain(|(n, _)| *n != name);
+    }
+
     /// The section `name` as the type its effect resolved it to.
     pub fn get<T: 'static>(&self, name: &str) -> Option<&T> {
         self.0

@@ -76,31 +76,10 @@ pub fn effects(
     facts: &Facts,
     record: &mut Record,
 ) -> Result<Effects, SceneError> {
-    let gravity = match &raw.gravity {
-        Some(g) => Some(Gravity {
-            acceleration: ctx.finite2("effects.gravity.acceleration", g.acceleration)?,
-        }),
-        None => None,
-    };
     let surface_tension = match &raw.surface_tension {
         Some(st) => Some(surface_tension(ctx, st, fluids, facts, record)?),
         None => None,
     };
-    if raw.marangoni.is_some() {
-        match &surface_tension {
-            None => return Err(ctx.err("effects.marangoni", "needs [effects.surface_tension]")),
-            Some(st) if st.temperature_coefficient.is_none() => {
-                return Err(ctx.err(
-                    "effects.marangoni",
-                    "needs effects.surface_tension.temperature_coefficient (a temperature-dependent surface tension)",
-                ))
-            }
-            Some(_) => {}
-        }
-        if raw.heat.is_none() {
-            return Err(ctx.err("effects.marangoni", "needs [effects.heat] (a temperature field)"));
-        }
-    }
     if let Some(st) = &surface_tension {
         if st.temperature_coefficient.is_some() && raw.heat.is_none() {
             return Err(ctx.err(
@@ -121,9 +100,7 @@ pub fn effects(
     Ok(Effects {
         heat: raw.heat.as_ref().map(|_| Heat {}),
         flow: raw.flow.as_ref().map(|_| Flow {}),
-        gravity,
         surface_tension,
-        marangoni: raw.marangoni.as_ref().map(|_| Marangoni {}),
         wetting,
         sections: Default::default(),
     })

@@ -277,9 +277,7 @@ impl InitialTemperature {
 pub struct Effects {
     pub heat: Option<Heat>,
     pub flow: Option<Flow>,
-    pub gravity: Option<Gravity>,
     pub surface_tension: Option<SurfaceTension>,
-    pub marangoni: Option<Marangoni>,
     pub wetting: Option<Wetting>,
     /// The sections the effects that declare their own resolved (`scene::section`).
     pub sections: super::section::Sections,
@@ -295,14 +293,8 @@ impl Effects {
         if self.flow.is_some() {
             names.push("flow");
         }
-        if self.gravity.is_some() {
-            names.push("gravity");
-        }
         if self.surface_tension.is_some() {
             names.push("surface_tension");
-        }
-        if self.marangoni.is_some() {
-            names.push("marangoni");
         }
         if self.wetting.is_some() {
             names.push("wetting");
@@ -317,12 +309,6 @@ pub struct Heat {}
 
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Flow {}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Gravity {
-    /// Body acceleration (m/s^2), required.
-    pub acceleration: [f64; 2],
-}
 
 /// Colour difference of a cross-phase pair (spec Eqs. 61/62).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -382,9 +368,6 @@ pub struct SurfaceTension {
     /// T at which gamma = gamma0 (required with temperature_coefficient).
     pub reference_temperature: Option<f64>,
 }
-
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Marangoni {}
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Wetting {

@@ -196,10 +196,6 @@ fn effects(out: &mut Out, scene: &Scene) {
     if effects.flow.is_some() {
         out.header("[effects.flow]");
     }
-    if let Some(gravity) = &effects.gravity {
-        out.header("[effects.gravity]");
-        out.kv("acceleration", pair(gravity.acceleration));
-    }
     if let Some(st) = &effects.surface_tension {
         out.header("[effects.surface_tension]");
         out.kv("coefficient", float(st.coefficient));
@@ -237,9 +233,6 @@ fn effects(out: &mut Out, scene: &Scene) {
         if let Some(t) = st.reference_temperature {
             out.kv("reference_temperature", float(t));
         }
-    }
-    if effects.marangoni.is_some() {
-        out.header("[effects.marangoni]");
     }
     if let Some(wetting) = &effects.wetting {
         out.header("[effects.wetting]");

@@ -9,7 +9,7 @@ use crate::kernels::operators::{GradientOrder, OperatorRequest, Weight};
 use crate::physics::effect::LimitInput;
 use crate::physics::flow::FlowModel;
 use crate::physics::heat::temperature_bounds;
-use crate::physics::marangoni::SurfaceTensionLaw;
+use crate::physics::marangoni::{Marangoni, SurfaceTensionLaw};
 use crate::physics::{gravity, registry, DtLimit, Term};
 use crate::scene::{PddoWeight, Scene, SceneError};
 use crate::Vec2;
@@ -86,20 +86,13 @@ impl Plan {
         };
         if scene.effects.surface_tension.is_some()
             && scene.effects.flow.is_none()
-            && scene.effects.marangoni.is_none()
+            && Marangoni::of(scene).is_none()
         {
             return Err(SceneError::new(
                 &scene.source,
                 "effects.surface_tension",
                 "needs [effects.flow] (without flow only [effects.marangoni] uses the interface, \
                  evaluated on fixed points)",
-            ));
-        }
-        if scene.effects.gravity.is_some() && scene.effects.flow.is_none() {
-            return Err(SceneError::new(
-                &scene.source,
-                "effects.gravity",
-                "needs [effects.flow]",
             ));
         }
         let effects = scene.effects.enabled();
@@ -128,7 +121,7 @@ impl Plan {
                 GradientOrder::First
             });
         }
-        if scene.effects.marangoni.is_some() {
+        if Marangoni::of(scene).is_some() {
             operators.gradient.get_or_insert(GradientOrder::First);
         }
         let body = gravity::body(scene);

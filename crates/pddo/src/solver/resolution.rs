@@ -15,6 +15,7 @@
 //! 2 l_c sin(theta / 2) with the capillary length l_c = sqrt(gamma / (Delta rho g)).
 
 use crate::kernels::points::MaterialPoints;
+use crate::physics::gravity::Gravity;
 use crate::scene::{Scene, SceneError, Shape, WallSide};
 
 /// The fewest points across a body of one fluid that surface tension resolves.
@@ -170,11 +171,7 @@ pub fn require_resolved_equilibrium(scene: &Scene, points: &MaterialPoints) -> R
     let [nx, ny] = scene.lattice_counts();
     let phase = &points.phase[..points.n_fluid];
     let liquid = wetting.fluid as u8;
-    let gravity = scene
-        .effects
-        .gravity
-        .as_ref()
-        .map_or(0.0, |g| g.acceleration[0].hypot(g.acceleration[1]));
+    let gravity = Gravity::of(scene).map_or(0.0, |g| g.acceleration[0].hypot(g.acceleration[1]));
     let contrast = scene
         .fluids
         .iter()

@@ -9,6 +9,7 @@ use serde::Deserialize;
 use toml::{Table, Value};
 
 use super::EFFECT;
+use crate::physics::gravity::Gravity;
 use crate::physics::heat::temperature_bounds;
 use crate::scene::value_checks::{num, Ctx};
 use crate::scene::{read_section, Scene, SceneError, Section, SectionKind, SectionValue};
@@ -65,7 +66,7 @@ fn resolve(table: &Table, scene: &Scene) -> Result<Section, SceneError> {
     let t0 = ctx.temperature(&key("reference_temperature"), raw.reference_temperature)?;
     let missing: Vec<&str> = [
         ("[effects.heat]", scene.effects.heat.is_none()),
-        ("[effects.gravity]", scene.effects.gravity.is_none()),
+        ("[effects.gravity]", Gravity::of(scene).is_none()),
     ]
     .into_iter()
     .filter_map(|(name, absent)| absent.then_some(name))

@@ -401,7 +401,7 @@ fn driving_pressure(scene: &Scene) -> (f64, String) {
             why = format!("Young-Laplace gamma / R, R = {radius:.4e} m");
         }
     }
-    if let Some(g) = &scene.effects.gravity {
+    if let Some(g) = super::gravity::section::Gravity::of(scene) {
         let dense = scene.fluids.iter().map(|f| f.density).fold(0.0, f64::max);
         let hydrostatic =
             dense * Vec2::new(g.acceleration[0], g.acceleration[1]).norm() * scene.domain.size[1];

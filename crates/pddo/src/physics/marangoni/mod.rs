@@ -19,6 +19,7 @@
 //! Time-step limit: dt <= 0.25 sqrt(dx / a_M) (Monaghan 1992, as Eq. 127), a_M = |dgamma/dT| G
 //! dc_max / (rho_min dx) the largest Marangoni acceleration. Details: `docs/method/marangoni.md`.
 
+mod section;
 pub(crate) mod state;
 
 use super::{force_limit, DtLimit, Term};
@@ -28,6 +29,7 @@ use crate::kernels::points::MaterialPoints;
 use crate::scene::{InitialTemperature, Scene, WallSide};
 use crate::Vec2;
 use rayon::prelude::*;
+pub use section::Marangoni;
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "marangoni";
@@ -198,7 +200,7 @@ impl MigrationScale {
     /// The scales of a scene with flow, Marangoni and one drop, at its initial points; None
     /// for other scenes or without an imposed gradient.
     pub fn of(scene: &Scene, points: &MaterialPoints) -> Option<MigrationScale> {
-        scene.effects.marangoni.as_ref()?;
+        Marangoni::of(scene)?;
         scene.effects.flow.as_ref()?;
         let law = SurfaceTensionLaw::of(scene)?;
         if scene.fluids.len() != 2 || scene.regions.iter().filter(|r| r.fluid == 1).count() != 1 {

@@ -10,7 +10,7 @@
 //! t_r go to the flow's diagnostics.
 
 use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, Registration};
-use crate::physics::marangoni::{self, MigrationScale, SurfaceTensionLaw, TERMS};
+use crate::physics::marangoni::{self, Marangoni, MigrationScale, SurfaceTensionLaw, TERMS};
 use crate::physics::{terms_when, Fields};
 use crate::scene::{ColourDifference, InitialTemperature, Scene};
 use crate::Vec2;
@@ -20,12 +20,12 @@ use serde_json::json;
 /// Marangoni in the registry: on with `[effects.marangoni]`; with flow the force-based limit of
 /// the largest temperature gradient the scene imposes or starts from.
 pub const REGISTRATION: Registration = Registration {
-    name: "marangoni",
-    section: None,
-    terms: |scene| terms_when(scene.effects.marangoni.is_some(), TERMS),
+    name: marangoni::EFFECT,
+    section: Some(marangoni::section::SECTION),
+    terms: |scene| terms_when(Marangoni::of(scene).is_some(), TERMS),
     dt_limits: |input| {
         let scene = input.scene;
-        match (&scene.effects.marangoni, input.surface_tension, input.flow) {
+        match (Marangoni::of(scene), input.surface_tension, input.flow) {
             (Some(_), Some((law, _)), Some(_)) => {
                 let min_density = scene
                     .fluids
@@ -47,7 +47,7 @@ pub const REGISTRATION: Registration = Registration {
     },
     build: |b| {
         let g = b.geometry;
-        g.scene.effects.marangoni.as_ref()?;
+        Marangoni::of(g.scene)?;
         let law = SurfaceTensionLaw::of(g.scene).expect("validated: Marangoni needs surface tension");
         b.fields.marangoni_force = Some(vec![Vec2::zeros(); g.points.len()]);
         b.exchange.migration = MigrationScale::of(g.scene, g.points);

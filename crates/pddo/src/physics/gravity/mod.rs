@@ -1,18 +1,24 @@
 //! Gravity: a uniform body acceleration b added to every fluid point (spec Eq. 15, 21), the
 //! hydrostatic term of the wall pressure (Eq. 116, Adami et al. 2012) and the body-force limit
-//! dt <= 0.25 sqrt(dx / |b|) (Eq. 127).
+//! dt <= 0.25 sqrt(dx / |b|) (Eq. 127). Its scene section: `section.rs`.
+
+pub mod section;
 
 use super::effect::Registration;
 use super::{force_limit, terms_when, DtLimit, Term};
 use crate::scene::Scene;
 use crate::Vec2;
+pub use section::Gravity;
+
+/// Name of the effect in scenes, plans and reports.
+pub const EFFECT: &str = "gravity";
 
 /// Gravity in the registry: its terms and limit; the flow integrates its force (`Build::body`).
 pub const REGISTRATION: Registration = Registration {
-    name: "gravity",
-    section: None,
-    terms: |scene| terms_when(scene.effects.gravity.is_some(), TERMS),
-    dt_limits: |input| match input.scene.effects.gravity {
+    name: EFFECT,
+    section: Some(section::SECTION),
+    terms: |scene| terms_when(Gravity::of(scene).is_some(), TERMS),
+    dt_limits: |input| match Gravity::of(input.scene) {
         Some(_) => vec![limit(input.scene.domain.spacing, body(input.scene))],
         None => Vec::new(),
     },
@@ -20,24 +26,20 @@ pub const REGISTRATION: Registration = Registration {
 };
 
 pub const TERMS: &[Term] = &[Term {
-    effect: "gravity",
+    effect: EFFECT,
     name: "body force b in the momentum equation and the wall pressure",
     equation: "Eqs. 21, 116",
 }];
 
 /// The body acceleration of the scene (zero without gravity).
 pub fn body(scene: &Scene) -> Vec2 {
-    scene
-        .effects
-        .gravity
-        .as_ref()
-        .map_or(Vec2::zeros(), |g| Vec2::new(g.acceleration[0], g.acceleration[1]))
+    Gravity::of(scene).map_or(Vec2::zeros(), |g| Vec2::new(g.acceleration[0], g.acceleration[1]))
 }
 
 /// Eq. 127 (infinite for a zero acceleration).
 pub fn limit(spacing: f64, body: Vec2) -> DtLimit {
     force_limit(
-        "gravity",
+        EFFECT,
         "body force 0.25 sqrt(dx / |b|) (Eq. 127)",
         spacing,
         body.norm(),

@@ -1,0 +1,58 @@
+//! `[effects.gravity]`: `acceleration` (b, m/s^2, a finite pair), required; it needs
+//! `[effects.flow]`, which integrates the force.
+
+use std::any::Any;
+use std::sync::Arc;
+
+use serde::Deserialize;
+use toml::{Table, Value};
+
+use super::EFFECT;
+use crate::scene::value_checks::Ctx;
+use crate::scene::{read_section, Scene, SceneError, Section, SectionKind, SectionValue};
+
+/// The resolved section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gravity {
+    /// Body acceleration b (m/s^2).
+    pub acceleration: [f64; 2],
+}
+
+impl Gravity {
+    /// The scene's section, when it enables gravity.
+    pub fn of(scene: &Scene) -> Option<&Gravity> {
+        scene.effects.sections.get(EFFECT)
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGravity {
+    acceleration: [f64; 2],
+}
+
+pub const SECTION: SectionKind = SectionKind {
+    name: EFFECT,
+    resolve,
+};
+
+impl SectionValue for Gravity {
+    fn to_table(&self) -> Table {
+        let pair = self.acceleration.iter().map(|&a| Value::Float(a)).collect();
+        Table::from_iter([("acceleration".to_string(), Value::Array(pair))])
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+fn resolve(table: &Table, scene: &Scene) -> Result<Section, SceneError> {
+    let raw: RawGravity = read_section(table, scene, EFFECT)?;
+    let ctx = Ctx { file: &scene.source };
+    let acceleration = ctx.finite2(&format!("effects.{EFFECT}.acceleration"), raw.acceleration)?;
+    if scene.effects.flow.is_none() {
+        return Err(ctx.err(format!("effects.{EFFECT}"), "needs [effects.flow]"));
+    }
+    Ok(Arc::new(Gravity { acceleration }))
+}
