@@ -186,7 +186,7 @@ enum Command {
         /// Benchmark this scene (timed by part) instead of the heat step.
         #[arg(long)]
         scene: Option<PathBuf>,
-        /// Spacings of the scene benchmark.
+        /// Spacings of the scene benchmark (default: the scene's own).
         #[arg(long, value_delimiter = ',')]
         spacings: Vec<f64>,
         /// Steps per measurement of the scene benchmark.

@@ -8,6 +8,7 @@
 //! heat step is timed over 20 steps per repeat. A scene row is the run of median total time
 //! of `repeats`, the thread counts alternating within each repeat.
 
+use pddo::physics::buoyancy::{self, Buoyancy};
 use pddo::physics::effect::{Stage, CORE};
 use pddo::physics::marangoni::{self, Marangoni};
 use pddo::scene::{Scene, SceneError};
@@ -170,19 +171,23 @@ struct SceneRow {
 /// the full scene takes over the time without it).
 type Variant = (&'static str, fn(&mut Scene));
 
-/// The full scene, then each interface and heat effect it enables switched off in turn (with
-/// what depends on it: Marangoni and gamma(T) need heat, Marangoni and wetting need surface
-/// tension).
+/// The full scene, then each interface, heat and buoyancy effect it enables switched off in
+/// turn (with what depends on it: Marangoni, gamma(T) and buoyancy need heat, Marangoni and
+/// wetting need surface tension).
 fn ablations(scene: &Scene) -> Vec<Variant> {
     let e = &scene.effects;
     let mut variants: Vec<Variant> = vec![("all", |_| {})];
     if Marangoni::of(scene).is_some() {
         variants.push(("no marangoni", |s| s.effects.sections.remove(marangoni::EFFECT)));
     }
+    if Buoyancy::of(scene).is_some() {
+        variants.push(("no buoyancy", |s| s.effects.sections.remove(buoyancy::EFFECT)));
+    }
     if e.heat.is_some() && e.flow.is_some() {
         variants.push(("no heat", |s| {
             s.effects.heat = None;
             s.effects.sections.remove(marangoni::EFFECT);
+            s.effects.sections.remove(buoyancy::EFFECT);
             if let Some(st) = s.effects.surface_tension.as_mut() {
                 st.temperature_coefficient = None;
                 st.reference_temperature = None;
@@ -215,6 +220,8 @@ pub fn scene(
     ablate: bool,
     repeats: usize,
 ) -> Result<String, Box<dyn std::error::Error>> {
+    let own = [pddo::load_scene(path, &[])?.domain.spacing];
+    let spacings = if spacings.is_empty() { &own[..] } else { spacings };
     let mut rows = Vec::new();
     for &spacing in spacings {
         let sets = [
