@@ -180,6 +180,10 @@ enum Command {
         /// No progress output.
         #[arg(long)]
         quiet: bool,
+        /// Passed to every run: a fixed numerics.time_step above its stability limit runs, and
+        /// the step and snapshot caps are lifted (see `pddo run --force`).
+        #[arg(long)]
+        force: bool,
     },
     /// Benchmark the heat step at several point counts, or a scene at several spacings, on 1 and 2 threads.
     Bench {
@@ -312,6 +316,7 @@ fn main() -> ExitCode {
             out,
             python,
             quiet,
+            force,
         } => study(
             StudyArgs {
                 scene,
@@ -321,6 +326,7 @@ fn main() -> ExitCode {
                 out,
                 python,
                 quiet,
+                force,
                 threads: cli.threads,
             },
             &param,
@@ -646,6 +652,7 @@ struct StudyArgs {
     out: Option<PathBuf>,
     python: Option<PathBuf>,
     quiet: bool,
+    force: bool,
     threads: Option<usize>,
 }
 
@@ -676,6 +683,7 @@ fn study(args: StudyArgs, param: &[String]) -> ExitCode {
         reference: args.reference,
         set: args.set,
         quiet: args.quiet,
+        force: args.force,
         threads: args.threads,
     };
     let exe = match std::env::current_exe() {
@@ -687,7 +695,10 @@ fn study(args: StudyArgs, param: &[String]) -> ExitCode {
     };
     let study = match pddo_cli::commands::study::run(&request, &exe) {
         Ok(s) => s,
-        Err(pddo_cli::commands::study::StudyError::Scene(e)) => {
+        Err(
+            e @ (pddo_cli::commands::study::StudyError::Scene(_)
+            | pddo_cli::commands::study::StudyError::Refused(_)),
+        ) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
         }

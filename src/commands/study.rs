@@ -278,6 +278,8 @@ pub struct Request {
     pub set: Vec<String>,
     pub out: PathBuf,
     pub quiet: bool,
+    /// `pddo run --force` for every run.
+    pub force: bool,
     /// Worker threads of every run (`pddo --threads`); None: the run's own default.
     pub threads: Option<usize>,
 }
@@ -289,6 +291,9 @@ pub enum StudyError {
     Scene(#[from] SceneError),
     #[error("{0}")]
     Run(String),
+    /// `pddo run` refused one of the study's scenes before it started (exit 2).
+    #[error("{0}")]
+    Refused(String),
     #[error("{path}: {source}")]
     Io { path: PathBuf, source: std::io::Error },
 }
@@ -332,6 +337,9 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
         if let Some(n) = request.threads {
             cmd.arg("--threads").arg(n.to_string());
         }
+        if request.force {
+            cmd.arg("--force");
+        }
         for s in request.set.iter().chain(sets) {
             cmd.arg("--set").arg(s);
         }
@@ -340,6 +348,14 @@ pub fn run(request: &Request, pddo: &Path) -> Result<Value, StudyError> {
             .status()
             .map_err(|e| StudyError::Run(format!("cannot start {}: {e}", pddo.display())))?;
         let summary_path = dir.join("summary.json");
+        if status.code() == Some(2) && !summary_path.exists() {
+            return Err(StudyError::Refused(format!(
+                "run {} of {} ({}): `pddo run` refused its scene before it started (its error is above)",
+                k + 1,
+                runs.len(),
+                sets.join(" ")
+            )));
+        }
         let text = std::fs::read_to_string(&summary_path).map_err(io(&summary_path))?;
         let summary: Value = serde_json::from_str(&text)
             .map_err(|e| StudyError::Run(format!("{}: {e}", summary_path.display())))?;

@@ -188,3 +188,37 @@ fn a_parameter_value_with_quotes_and_commas_reads_back_from_the_csv() {
     assert_eq!(column("status"), "ok");
     assert_eq!(column("value"), "");
 }
+
+#[test]
+fn a_run_refused_by_pddo_run_stops_the_study_with_exit_2_unless_forced() {
+    let dir = tempfile::tempdir().unwrap();
+    // square_droplet's fixed 8e-5 s is above the viscous limit 6.1e-6 s at dx = 3.125e-3
+    let args = [
+        "cases/square_droplet.toml",
+        "--param",
+        "domain.spacing=3.125e-3",
+        "--set",
+        "run.end_time=2e-4",
+        "--quiet",
+    ];
+    let o = study(&args, &dir.path().join("refused"));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("numerics.time_step: 8e-5 s exceeds the smallest stability limit"),
+        "{stderr}"
+    );
+    assert!(
+        stderr
+            .contains("run 1 of 1 (domain.spacing=3.125e-3): `pddo run` refused its scene before it started"),
+        "{stderr}"
+    );
+    let forced = dir.path().join("forced");
+    let o = study(&[&args[..], &["--force"]].concat(), &forced);
+    // the plots need the Python package; without it the exit code is 1
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(forced.join("study.json")).unwrap()).unwrap();
+    assert_eq!(study["runs"][0]["status"], "ok", "{study}");
+    assert_eq!(study["runs"][0]["steps"], 3);
+}
