@@ -1,37 +1,14 @@
 """Analytic conduction solutions of the heat scenes that have one, by eigenfunction series.
 
-A scene qualifies when the box holds one material (every fluid painted anywhere has the same k
-and rho cp; diffusivity alpha = k / (rho cp)) and its walls and initial field are one of:
+A scene qualifies when the box holds one material (diffusivity alpha = k / (rho cp)) and its walls
+and initial field are one of: a 1D problem with Dirichlet walls on both ends of one direction
+and the other two insulated; a 1D problem with one Dirichlet wall and three insulated; the 2D
+product of two adjacent Dirichlet walls at one T_w with a uniform start. Anything else has no
+solution here: ``solution`` returns None.
 
-* a 1D problem along x or y: the two walls across that direction Dirichlet (values T_a at
-  s = 0 and T_b at s = L, which may differ), the other two insulated, a uniform initial T or a
-  linear one whose gradient is along s. With the residual T_0(s) - T_a - (T_b - T_a) s / L =
-  p + q s of the initial field,
-
-      T(s, t) = T_a + (T_b - T_a) s / L + sum_{n >= 1} c_n sin(k_n s) exp(-k_n^2 alpha t),
-      k_n = n pi / L,   c_n = (2 / L) [p (1 - (-1)^n) / k_n - q L (-1)^n / k_n];
-
-* a 1D problem with one Dirichlet wall (T_w) and the three others insulated, a uniform or
-  linear (gradient along s) initial field; u is the distance from the Dirichlet wall and
-  T_0 - T_w = p + q u:
-
-      T(u, t) = T_w + sum_{n >= 1} c_n sin(l_n u) exp(-l_n^2 alpha t),
-      l_n = (n - 1/2) pi / L,   c_n = (2 / L) [p / l_n + q (-1)^(n+1) / l_n^2]
-
-  (sin(l_n u) is cos(l_n v) up to sign, v = L - u the distance from the insulated wall);
-
-* the 2D product: two adjacent walls Dirichlet at one T_w, the other two insulated, a uniform
-  initial T_0: T = T_w + (T_0 - T_w) X(x, t) Y(y, t), with X and Y the series above for a unit
-  start that vanishes on the Dirichlet wall of its direction.
-
-Anything else (two materials, other wall layouts, a gradient across the 1D direction, a linear
-start in the 2D case) has no solution here: ``solution`` returns None.
-
-Truncation: at each time t > 0 a series keeps the fewest terms whose neglected tail
-sum |c_n| exp(-k_n^2 alpha t) is below ``tolerance`` (default 1e-11 K, a fraction of it for each
-factor of the product), so the truncation error is below 1e-9 K at any positive time (the term
-count grows as 1 / sqrt(t); it is capped at ``MAX_TERMS``). At t <= 0 the solution is the limit
-t -> 0+: the initial field inside, the wall value on a Dirichlet wall.
+At each t > 0 a series keeps the fewest terms whose neglected tail is below ``tolerance``
+(default 1e-11 K), so the truncation error is below 1e-9 K; at t <= 0 the solution is the limit
+t -> 0+. The series and their coefficients: ``docs/crosschecks.md``.
 """
 
 from __future__ import annotations

@@ -1,73 +1,21 @@
 """OpenFOAM interFoam cases from pddo scenes (OpenFOAM v1912, the Debian ``openfoam`` package).
 
 ``FoamProblem.from_scene(scene, cells)`` reads a two-fluid flow scene (``pddo.Scene``) and
-``write_case(problem, directory)`` writes a complete case for interFoam, the algebraic VOF solver
-of OpenFOAM (Weller's compressive MULES scheme; surface tension by the CSF model of Brackbill,
-Kothe & Zemach, J. Comput. Phys. 100 (1992) 335; Deshpande, Anumolu & Trujillo, Comput. Sci.
-Disc. 5 (2012) 014016 for the method and its validation):
+``write_case(problem, directory)`` writes a complete case for interFoam (algebraic VOF with
+MULES, CSF surface tension: Brackbill, Kothe & Zemach, J. Comput. Phys. 100 (1992) 335;
+Deshpande, Anumolu & Trujillo, Comput. Sci. Disc. 5 (2012) 014016), or, for a scene with
+``[effects.heat]``, for interThermocapillaryFoam (``foam-cases/solvers/``: interFoam with the
+energy equation and the Marangoni force of spec Eq. 83).
 
-- ``system/blockMeshDict``: the box [0, Lx] x [0, Ly] in ``cells`` x round(Ly / dx) square
-  cells of side dx = Lx / cells, one cell (dx) thick with ``empty`` front and back (2D); patches
-  ``bottom``, ``top``, ``left``, ``right`` (``cyclic`` pairs in the scene's periodic directions).
-- ``constant/transportProperties``: ``phases (DROP OUTER)`` named after the scene's fluids:
-  alpha1 = ``alpha.DROP`` is the **second** fluid (the one the regions paint), the first fluid
-  (the one that fills the box) is phase 2; rho and nu = mu / rho of each; sigma = the
-  surface-tension coefficient (0 without ``[effects.surface_tension]``).
-- ``constant/g``: ``[effects.gravity]`` acceleration (zero without it);
-  ``constant/turbulenceProperties``: laminar.
-- ``0/U``: the initial velocity; walls ``noSlip`` (no-slip), ``slip`` (free-slip),
-  ``movingWallVelocity`` (a moving wall [u, v]), ``partialSlip`` with ``valueFraction`` =
-  (dx/2) / (L + dx/2) (a Navier slip length L: the face velocity L / (L + dx/2) of the cell's,
-  the linear profile through the cell centre with u = L du/dn at the wall). ``0/p_rgh``: zero,
-  ``fixedFluxPressure`` on walls. ``0/alpha.DROP``: the cell area fractions of the second fluid, by sub-sampling each cell
-  on ``SAMPLES`` x ``SAMPLES`` points painted like the pddo lattice (``pddo.heat.paint``: the
-  first fluid everywhere, each region repaints what it covers, in order), which is exact for
-  rectangles on cell faces and within 1 / SAMPLES of a cell for a curved boundary crossing it;
-  walls ``zeroGradient`` (90 degrees), or ``constantAlphaContactAngle`` on the walls of
-  ``[effects.wetting]`` with theta0 measured through alpha.DROP (the scene's contact angle when
-  its wetting fluid is the second fluid, 180 degrees minus it otherwise).
-- ``system/controlDict``: endTime = run.end_time, written every run.output_interval
-  (``adjustableRunTime``), adaptive steps at maxCo = maxAlphaCo = ``foamdicts.COURANT`` and at most half
-  the capillary limit sqrt((rho1 + rho2) dx^3 / (4 pi sigma)) (Brackbill et al. 1992, Eq. 61;
-  Denner & van Wachem, J. Comput. Phys. 285 (2015) 24).
-- ``system/fvSchemes``, ``system/fvSolution``: the laminar damBreak tutorial of v1912, with
-  ``pRefCell 0; pRefValue 0;`` (a closed box fixes no pressure level) and the interface normal
-  (``nHat``, whose divergence is the CSF curvature) from point-interpolated face values
-  (``Gauss pointLinear``): on the static drop at R/dx 16 its jump is 12 % below sigma / R,
-  against 18 % with the cell-face ``Gauss linear`` of the tutorial.
-- ``Allrun``: the explicit steps (Debian has no RunFunctions): blockMesh, the cell centres and
-  volumes of the mesh (``postProcess -func writeCellCentres|writeCellVolumes``), interFoam, each
-  into ``log.STEP``; it sets ``WM_PROJECT_DIR=/usr/share/openfoam`` unless set.
+The box is one cell thick (2D), ``cells`` x round(Ly / dx) square cells; alpha1 is the scene's
+second fluid, initialised from sub-sampled cell fractions painted like the pddo lattice; walls
+map to noSlip / slip / movingWallVelocity / partialSlip and, on wetting walls,
+constantAlphaContactAngle. Scenes the solvers cannot represent are refused with
+``ValueError("FILE: KEY: MESSAGE")``. The files are plain, deterministic text (``pddo.foamdicts``),
+so the committed ``foam-cases/`` are checked by regenerating them (``python -m pddo.openfoam``);
+foamlib reads every one back.
 
-A scene with ``[effects.heat]`` (and ``[effects.marangoni]`` with the temperature-dependent surface
-tension of spec Eq. 25) is written for **interThermocapillaryFoam** (``foam-cases/solvers/``, built
-by ``scripts/build_openfoam_solver.sh``: interFoam + the energy equation d(rho cp T)/dt +
-div(rho cp U T) = div(k grad T) + the Marangoni force dsigma/dT (I - n n) grad T |grad alpha| of
-Eq. 83, with sigma(T) in the normal CSF force), with these additions:
-
-- ``0/T``: the initial temperature at the cell centres (uniform, or the scene's linear field);
-  walls ``fixedValue`` (a Dirichlet ``temperature``) or ``zeroGradient`` (``"insulated"``).
-- ``constant/transportProperties``: per phase ``cp`` and ``kappa`` (the scene's
-  ``heat_capacity`` and ``conductivity``); ``sigma`` = sigma0 (``coefficient``), ``dSigmadT``
-  (``temperature_coefficient``), ``TSigma0`` (``reference_temperature``), ``curvatureSmoothing 0``.
-- ``system/fvSchemes``: ``div(rhoCpPhi,T) Gauss vanLeer``; ``system/fvSolution``: a ``T`` solver,
-  and ``frozenFlow yes`` in PIMPLE for a scene without ``[effects.flow]`` (spec §6.4: conduction
-  on the fixed interface, the force evaluated and written as ``Fmarangoni``).
-- ``system/controlDict``: the capillary limit with the largest sigma(T) over the wall and initial
-  temperatures; ``Allrun`` runs interThermocapillaryFoam.
-
-Scenes the solvers cannot represent are refused with ``ValueError("FILE: KEY: MESSAGE")``: other
-than two fluids, fluid names that are not OpenFOAM words, heat without a surface tension, a
-sigma(T) without ``[effects.marangoni]`` (the solver always applies the tangential force of its
-sigma(T)), a temperature-dependent surface tension without heat; ``from_scene(..., thermal=False)``
-(the drop cross-check of ``pddo.checks.openfoam``) refuses heat and Marangoni as interFoam cannot run them. The solvers differ in one more way the
-case cannot remove: pddo is weakly compressible (sound speed c0), interFoam incompressible.
-
-The files are plain text (``pddo.foamdicts`` writes each dictionary; no foamlib needed to
-generate): deterministic, so the committed cases of ``foam-cases/`` are checked by regenerating
-them (``python -m pddo.openfoam``). foamlib reads every one back; its writer is not used, as
-foamlib 1.7.10 (the last for Python 3.11) writes a 3-value scalar field as a uniform vector of
-class volVectorField and cannot write the banner that says how to regenerate a case. ``case_files`` and ``write_case`` are this module's.
+Every dictionary, the boundary conditions and the refusals: ``docs/crosschecks.md``.
 """
 
 from __future__ import annotations

@@ -75,7 +75,7 @@ def test_degenerate_input_gives_no_fit():
 
 
 def former_fit_circle(points):
-    """The numpy copy of src/contact_angle.rs::fit_circle that the check carried until it took
+    """The numpy copy of crates/pddo/src/analysis/contact_angle.rs::fit_circle that the check carried until it took
     the Rust fit through the bindings, kept here as the oracle of the change."""
     points = np.asarray(points, dtype=float)
     if len(points) < 3:
@@ -113,7 +113,7 @@ def interface_point_sets():
 
 
 def test_the_rust_fit_gives_the_figures_of_the_former_numpy_fit(monkeypatch):
-    """pddo.fit_circle (src/contact_angle.rs through the bindings) against the numpy copy it
+    """pddo.fit_circle (crates/pddo/src/analysis/contact_angle.rs through the bindings) against the numpy copy it
     replaced, on the same points: centres and radii within 1e-12 of the radius, and measure's
     angle, height and width (the figures of the reports) within 1e-12 relative; the same None for
     degenerate input."""

@@ -1,34 +1,19 @@
 """The heat-conduction cross-check: pddo against FiPy and scikit-fem (and the analytic series
 where one exists). ``pddo crosscheck heat|fipy|skfem SCENE`` runs this module through
-``python -m pddo.checks heat|fipy|skfem``; ``python -m pddo.checks openfoam SCENE ...`` is the
-interFoam cross-check of two-fluid flow scenes (``pddo.checks.openfoam``; sessile drops, scenes
-with ``[effects.wetting]``: ``pddo.checks.wetting``).
+``python -m pddo.checks heat|fipy|skfem``.
 
-For each resolution (``--cells N``: dx = Lx / N; default the scene's spacing) the scene is run by
-pddo (``pddo.run``), by the FiPy model and by the scikit-fem model (``pddo.fipy``,
-``pddo.skfem``). All three are compared at each output time on the lattice cell centres (the
-FiPy cells): pddo through ``pddo.compare.interpolate`` (phase-aware MLS, the phase of each centre
-given), scikit-fem through its element interpolation (``Basis.probes``). Each solver is also
-compared with the analytic series at its own points (pddo fluid points, FiPy cells, scikit-fem
-nodes) when the scene has one (``pddo.analytic``). Norms are weighted by the cell areas.
+For each resolution (``--cells N``: dx = Lx / N) the scene is run by pddo (``pddo.run``), by the
+FiPy model and by the scikit-fem model (``pddo.fipy``, ``pddo.skfem``). All three are compared at
+each output time on the lattice cell centres: pddo through ``pddo.compare.interpolate``
+(phase-aware MLS), scikit-fem through ``Basis.probes``; each is also compared with the analytic
+series (``pddo.analytic``) where the scene has one. Time to accuracy (``pddo.accuracy``): each
+solver's end-time error against wall time, against the analytic solution or a finer scikit-fem
+reference (``--reference-cells``).
 
-Time to accuracy (``pddo.accuracy``): at each resolution every solver's error at the end time is
-measured on the lattice cell centres (the same points for all three) against a reference: the
-analytic solution where the scene has one, else a scikit-fem run at ``--reference-cells`` cells
-across Lx (default twice the finest requested) with its steps per output scaled by the same
-factor over the finest. With the wall time of each run this gives each solver's error against
-wall time, and pddo's wall time over each peer's at equal error. Wall times are those of whole
-runs (set-up included); each external solver is first run once untimed on the coarsest scene
-(one step per output) so that its imports and first-call set-up are not counted.
-
-Outputs in ``--out``: ``report.json``, ``report.md``, ``fields.png`` (the three final fields and
-their differences), ``profile.png`` (the centre line x = Lx / 2, with the analytic solution) and
-``error_vs_time.png`` (log-log error against wall time, one marker per resolution).
-The figures of the tables and the verdict are those of the end time (``report.json`` also has
-every output time under ``series``; at t = 0 a uniform start next to a Dirichlet wall is
-discontinuous, which each method represents differently). Exit status: 0 when every pairwise
-difference and every difference from the analytic solution at the finest resolution and the end
-time is within ``--tolerance`` (K) in ``--metric``; 1 when it is not; 2 for invalid input.
+Outputs in ``--out``: ``report.json``, ``report.md``, ``fields.png``, ``profile.png``,
+``error_vs_time.png``. Exit status: 0 when every pairwise difference and every difference from
+the analytic solution at the finest resolution and the end time is within ``--tolerance`` (K)
+in ``--metric``; 1 when it is not; 2 for invalid input. Details: ``docs/crosschecks.md``.
 """
 
 from __future__ import annotations

@@ -1,55 +1,23 @@
 """The OpenFOAM interFoam cross-check of two-fluid flow scenes: ``pddo crosscheck openfoam SCENE``
 runs this module through ``python -m pddo.checks openfoam``.
 
-For each resolution (``--cells N``: N cells across Lx for interFoam and pddo dx = Lx / N; default
-the scene's spacing) the scene is written as an interFoam case (``pddo.openfoam``) into
-``OUT/openfoam-N/``, run there by ``pddo.foamrun`` (its ``Allrun``: serially, or with
-``--processes P`` > 1 on P MPI processes, ``Allrun -parallel P``: decomposePar, mpirun,
-reconstructPar) and read back with foamlib (cell centres C, volumes V, alpha, U, p at every
-written time), and run by pddo (``pddo.run``, into ``OUT/pddo-N/``).
-With ``--curvature-smoothing N`` (N > 0, no wetting walls) the case runs interThermocapillaryFoam
-instead, isothermal, whose CSF curvature is that of alpha smoothed N times by the cell-face-cell
-average (Lafaurie et al. 1994; ``foam-cases/README.md``): interFoam's curvature of the sharp MULES
-alpha underestimates 1 / R by about 12 % at every resolution (Francois et al. 2006).
+For each resolution (``--cells N``: N cells across Lx for interFoam and pddo dx = Lx / N) the
+scene is written as an interFoam case (``pddo.openfoam``) into ``OUT/openfoam-N/``, run there by
+``pddo.foamrun`` (serially or on ``--processes`` MPI processes), read back with foamlib, and run
+by pddo into ``OUT/pddo-N/``. A scene with ``[effects.wetting]`` goes to ``pddo.checks.wetting``.
 
-Interface figures, at every output time, of the drop phase (the scene's second fluid, alpha1):
+Figures of the drop phase at every output time: area and equivalent radius, centroid and
+velocity, the bulk pressure jump (the definition of pddo's diagnostics), and the distance of
+OpenFOAM's alpha = 0.5 contour from pddo's interface points. Fields at the end time on the cell
+centres through ``pddo.compare.interpolate``, with L1 / L2 / Linf of the differences.
 
-- area A = sum alpha V / dz (OpenFOAM; dz the one-cell thickness), sum V of the drop points
-  (pddo, summary ``fluids.NAME.area``); equivalent radius sqrt(A / pi); centroid and velocity
-  (alpha V weighted; pddo mass weighted);
-- pressure jump: mean p of the drop's bulk minus that of the first fluid's bulk, the bulk being
-  the cells (points) with no cell of the other phase (alpha on the other side of 0.5) and no wall
-  within the pddo horizon (``domain.horizon`` dx): the definition of ``src/diagnostics.rs``;
-- the alpha = 0.5 contour of OpenFOAM against the pddo interface points (midpoints of the
-  drop-outer pairs of fluid points closer than 1.5 dx): mean and largest distance, in cells.
+Verdict (exit 0, else 1): at the finest resolution the equivalent radii within
+``--radius-tolerance`` (default 0.5 %) and the late pressure jumps within ``--jump-tolerance``
+(default 5 %) of each other. Exit 2 for invalid input (``FILE: KEY: MESSAGE``), 3 when a solver
+fails. Outputs: ``report.md``, ``report.json``, ``interface.png``, ``fields.png``, ``series.png``.
 
-Fields at the end time on the cell centres: pddo's velocity and pressure by the phase-aware MLS
-of ``pddo.compare.interpolate`` (each centre takes the phase of its nearest pddo point), pddo's
-phase indicator by the phase-blind MLS (a volume fraction, compared with alpha); each pressure
-relative to its own outer bulk mean (the two solvers fix the level differently: interFoam
-p = 0 in cell 0, pddo its equation of state). L1 / L2 / Linf of the differences, weighted by V.
-
-A scene with ``[effects.wetting]`` (sessile drops, spec §6.3) goes to ``pddo.checks.wetting``
-instead, with the same ``--out``, ``--cells``, ``--set``, ``--processes`` and ``--quiet``: contact angle, cap
-height and base width of both solvers, and its own verdict (angle within ``--angle-tolerance``
-degrees, default 3, cap height within ``--height-tolerance``, default 5 %); the radius and jump
-tolerances below do not apply to it.
-
-Verdict (exit status 0, else 1): at the finest resolution the two equivalent radii at the end
-time within ``--radius-tolerance`` (relative, default 0.5 %) and the late pressure jumps (mean
-over the outputs at t >= 0.8 end_time, where the weakly compressible pddo jump still carries
-acoustic oscillations) within ``--jump-tolerance`` (default 5 %) of each other: the targets of
-issue 6. Exit status 2 for invalid input (message ``FILE: KEY: MESSAGE``), 3 when a solver fails
-(the message names the log or the step).
-
-Outputs in ``--out``: ``report.md``, ``report.json`` (every output time under ``series``),
-``interface.png`` (contours over pddo's interface points), ``fields.png`` (alpha, speed and
-pressure of both and their differences), ``series.png`` (radius and jump against time, with the
-2D Young-Laplace jump sigma / R). Run times: wall seconds of each solver at the same resolution
-(interFoam on its ``--processes``; pddo on rayon's threads, ``RAYON_NUM_THREADS``).
-
-References: the square droplet of spec §6.1; interFoam: Deshpande, Anumolu & Trujillo, Comput.
-Sci. Disc. 5 (2012) 014016; the bulk-pressure jump: Brackbill, Kothe & Zemach (1992).
+Every definition in detail: ``docs/crosschecks.md``. References: spec §6.1; Deshpande, Anumolu &
+Trujillo, Comput. Sci. Disc. 5 (2012) 014016; Brackbill, Kothe & Zemach (1992).
 """
 
 from __future__ import annotations

@@ -1,59 +1,23 @@
-"""Sessile drops by pddo and interFoam (issue 6, spec §6.3): contact angle, cap height and base
-width of both solvers, measured the same way.
+"""Sessile drops by pddo and interFoam (spec §6.3): contact angle, cap height and base width of
+both solvers, measured the same way.
 
     python -m pddo.checks.wetting SCENE [--cells 50,100] [--out DIR] [--angle-tolerance 3]
                                   [--height-tolerance 0.05] [--set KEY=VALUE]... [--quiet]
 
-``pddo crosscheck openfoam SCENE`` comes here for a scene with ``[effects.wetting]``
-(``pddo.checks.openfoam.main`` routes it, with ``--out``, ``--cells``, ``--set``, the two tolerances,
-``--processes`` and ``--quiet``). The wetting fluid must be the scene's second fluid, the drop the regions paint
-(alpha1). At each ``--cells`` N (default Lx / the scene's spacing) the
-scene, with the ``--set`` overrides, is written as an interFoam case (``pddo.openfoam``: the
-wetting walls get ``constantAlphaContactAngle``) into ``OUT/openfoam-N/`` and run (serially, or on ``--processes`` MPI processes), and
-pddo runs it at the matched spacing dx = Lx / N into ``OUT/pddo-N/``.
+``pddo crosscheck openfoam SCENE`` comes here for a scene with ``[effects.wetting]``. At each
+``--cells`` N the scene is written as an interFoam case (``pddo.openfoam``) into
+``OUT/openfoam-N/`` and run, and pddo runs it at dx = Lx / N into ``OUT/pddo-N/``. Both
+interfaces (pddo's bond midpoints, OpenFOAM's alpha = 0.5 contour) are fitted, away from the
+box sides, by the circle fit of ``crates/pddo/src/analysis/contact_angle.rs`` (``pddo.fit_circle``,
+Kasa 1976); with d_c the signed distance of the centre from the resting wall, cos theta = -d_c / R, h = R + d_c,
+w = 2 sqrt(R^2 - d_c^2). Equilibria come from ``pddo.equilibrium`` (the Rust damped-sinusoid fit).
 
-Measurement (the method of ``src/contact_angle.rs``, applied to both): the interface points are
-pddo's midpoints of the bonds shorter than 1.5 dx between a point of the wetting fluid and a
-point of the other fluid (pddo's own ``summary.json`` series), and the vertices of OpenFOAM's
-alpha = 0.5 contour of the wetting phase (linear between cell centres; every written time). The
-points closer than 2 dx (the triple-line blend, Eq. 71) to any side of the box are left out, and
-a circle is fitted to the rest by algebraic least squares (Kasa 1976: x^2 + y^2 + D x + E y + F
-= 0 in coordinates centred on the points' mean; ``pddo.fit_circle``: the Rust fit itself, through
-the bindings). The resting wall is the listed wetting wall with the most wetting-fluid points
-(cells with alpha >= 0.5) closer than dx to it. With d_c the signed distance of the centre from
-that wall (positive on the fluid side):
+Verdict at the finest resolution (exit 0, else 1): the equilibrium angles within
+``--angle-tolerance`` degrees and the cap heights within ``--height-tolerance`` of each other.
+Exit 2 for invalid input (``FILE: KEY: MESSAGE``), 3 when a solver fails. Outputs in DIR:
+``report.json``, ``report.md``, ``wetting.png``.
 
-    cos theta = -d_c / R,   h = R + d_c,   w = 2 sqrt(R^2 - d_c^2),
-
-cos theta clamped to [-1, 1] (180 degrees: the fitted circle no longer reaches the wall). A time
-with no wetting fluid within dx of a wetting wall has no figures (NaN); the report says from
-when on a drop has left the wall.
-
-Equilibrium: spec §6.3 warns that with the scene's low viscosities the approach to equilibrium
-oscillates and 1 s may not settle, so "equilibrium" here is, for each figure, the m of a
-damped-sinusoid fit m + exp(-lambda t) (a cos wt + b sin wt) to its series after end_time / 4
-(``pddo.equilibrium``, the same Rust code as ``pddo study``; it falls back to the mean over
-whole periods, else the last quarter, where the fit would extrapolate), with the range
-(min..max) over that window beside it. A mean over the last quarter of a drop still sloshing
-carries its phase (for interFoam's 90° drop, windows ending 0.1 s apart differed by up to 30°);
-the fit does not. The final values are given too. The analytic circular cap of spec §6.3 for the discrete liquid area A (pddo: N_liquid dx^2
-of the initial lattice; OpenFOAM: the integral of alpha at t = 0, which MULES conserves) and the
-prescribed angle theta: A = R^2 (theta - sin theta cos theta), h = R (1 - cos theta),
-w = 2 R sin theta.
-
-Verdict at the finest resolution (exit status 0, else 1): the equilibrium angles within
-``--angle-tolerance`` degrees (default 3) and the equilibrium cap heights within
-``--height-tolerance`` (relative to pddo's, default 5 %) of each other, the figures of issue 6.
-Exit status 2 for invalid input (``FILE: KEY: MESSAGE``), 3 when a solver fails.
-
-Outputs in DIR (default runs/wettingcheck-NAME): ``report.json`` (every written time under
-``series``), ``report.md`` and ``wetting.png`` (both interfaces at the end time with their fitted
-circles; the angle against time of every run). Run times are wall seconds (interFoam on its ``--processes``,
-pddo on rayon's ``RAYON_NUM_THREADS`` threads).
-
-References: Kasa, IEEE Trans. Instrum. Meas. 25 (1976) 8; the interFoam contact-angle condition:
-Brackbill, Kothe & Zemach, J. Comput. Phys. 100 (1992) 335; spec §6.3 (the seed paper's sessile
-drops after Meier et al.).
+Measurement, equilibrium and outputs in detail: ``docs/crosschecks.md``.
 """
 
 from __future__ import annotations
