@@ -16,14 +16,12 @@
 //! /topology/vertices     N u32, 0..N: the sidecar's one vertex cell per point
 //! ```
 //!
-//! Every dataset has a `units` attribute (SI, `1` when dimensionless); vectors are N x 2 (x, y)
-//! here and N x 3 with z = 0 in the VTK files. The sidecar is an XDMF 3 temporal collection: per
-//! snapshot a Polyvertex grid whose XY geometry, scalars and vectors point into `NAME.h5`, so
-//! that ParaView opens the HDF5 series (`paraview NAME.xdmf`) with h5py, `pddo.open` and
-//! `--restart` reading the same file. The file is flushed after each snapshot, so the `.partial`
-//! file holds every snapshot written so far even if the process is killed;
-//! [`Hdf5Series::close`] closes it and [`ClosedHdf5::publish`] renames it, [`Hdf5Series::abandon`] (after a write
-//! error) closes it and leaves it `.partial`.
+//! Every dataset has a `units` attribute (SI, `1` when dimensionless); vectors are N x 2 (x, y).
+//! The sidecar is an XDMF 3 temporal collection of Polyvertex grids pointing into `NAME.h5`, so
+//! ParaView opens the series (`paraview NAME.xdmf`) while h5py, `pddo.open` and `--restart` read
+//! the same file. It is flushed after each snapshot (a killed run keeps them all in `.partial`);
+//! [`Hdf5Series::close`] closes it, [`ClosedHdf5::publish`] renames it, and
+//! [`Hdf5Series::abandon`] (after a write error) closes it and leaves it `.partial`.
 
 use std::fs;
 use std::path::{Path, PathBuf};
