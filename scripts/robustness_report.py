@@ -80,6 +80,7 @@ def main(results, markdown, figure):
             marker="o" if r["passed"] else "x",
             color="tab:green" if r["passed"] else "tab:red",
             s=40,
+            zorder=2 if r["passed"] else 3,
         )
     ax.set_yscale("log")
     ax.set_xticks([30, 45, 60, 75, 90, 120, 150, 165, 190])
