@@ -36,9 +36,8 @@ pub fn not_found(path: &Path) -> PyErr {
     ))
 }
 
-/// The checks of `pddo run` after parsing: effects not implemented yet, and the plan.
+/// The check of `pddo run` after parsing: the plan.
 fn validated(scene: RustScene) -> Result<RustScene, SceneError> {
-    scene.require_effects_implemented(pddo::IMPLEMENTED_EFFECTS)?;
     pddo::solver::plan::Plan::new(&scene)?;
     Ok(scene)
 }

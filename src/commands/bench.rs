@@ -11,10 +11,13 @@
 use pddo::physics::buoyancy::{self, Buoyancy};
 use pddo::physics::effect::{Stage, CORE};
 use pddo::physics::marangoni::{self, Marangoni};
+use pddo::physics::surface_tension::{self, SurfaceTension};
+use pddo::physics::{flow, heat, wetting};
 use pddo::scene::{Scene, SceneError};
 use pddo::solver::Simulation;
 use std::fmt::Write;
 use std::path::Path;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 const STEPS_PER_REPEAT: usize = 20;
@@ -175,7 +178,7 @@ type Variant = (&'static str, fn(&mut Scene));
 /// turn (with what depends on it: Marangoni, gamma(T) and buoyancy need heat, Marangoni and
 /// wetting need surface tension).
 fn ablations(scene: &Scene) -> Vec<Variant> {
-    let e = &scene.effects;
+    let on = |name: &str| scene.effects.enabled().contains(&name);
     let mut variants: Vec<Variant> = vec![("all", |_| {})];
     if Marangoni::of(scene).is_some() {
         variants.push(("no marangoni", |s| s.effects.sections.remove(marangoni::EFFECT)));
@@ -183,25 +186,31 @@ fn ablations(scene: &Scene) -> Vec<Variant> {
     if Buoyancy::of(scene).is_some() {
         variants.push(("no buoyancy", |s| s.effects.sections.remove(buoyancy::EFFECT)));
     }
-    if e.heat.is_some() && e.flow.is_some() {
+    if on(heat::EFFECT) && on(flow::EFFECT) {
         variants.push(("no heat", |s| {
-            s.effects.heat = None;
+            s.effects.sections.remove(heat::EFFECT);
             s.effects.sections.remove(marangoni::EFFECT);
             s.effects.sections.remove(buoyancy::EFFECT);
-            if let Some(st) = s.effects.surface_tension.as_mut() {
-                st.temperature_coefficient = None;
-                st.reference_temperature = None;
+            if let Some(st) = SurfaceTension::of(&*s).cloned() {
+                let constant = SurfaceTension {
+                    temperature_coefficient: None,
+                    reference_temperature: None,
+                    ..st
+                };
+                s.effects
+                    .sections
+                    .replace(surface_tension::EFFECT, Arc::new(constant));
             }
         }));
     }
-    if e.wetting.is_some() {
-        variants.push(("no wetting", |s| s.effects.wetting = None));
+    if on(wetting::EFFECT) {
+        variants.push(("no wetting", |s| s.effects.sections.remove(wetting::EFFECT)));
     }
-    if e.surface_tension.is_some() && e.flow.is_some() {
+    if on(surface_tension::EFFECT) && on(flow::EFFECT) {
         variants.push(("no surface tension", |s| {
-            s.effects.surface_tension = None;
+            s.effects.sections.remove(surface_tension::EFFECT);
             s.effects.sections.remove(marangoni::EFFECT);
-            s.effects.wetting = None;
+            s.effects.sections.remove(wetting::EFFECT);
         }));
     }
     variants
@@ -231,7 +240,7 @@ pub fn scene(
         let mut base = pddo::load_scene(path, &sets)?;
         // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
         base.numerics.time_step = None;
-        if ablate && base.effects.flow.is_some() {
+        if ablate && pddo::physics::flow::Flow::of(&base).is_some() {
             // every variant keeps the full scene's sound speeds: the same acoustic dt limit, and
             // the one without surface tension runs although they were estimated from it
             let model = pddo::physics::flow::FlowModel::new(&base)?;

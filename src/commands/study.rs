@@ -22,7 +22,10 @@
 //! metric it has is kept) or `no_metric` (finished without a value of the metric; `note` says
 //! why); only `ok` runs enter the reference, the order and the plots. Usage: `docs/cli.md`.
 
+use pddo::physics::flow::Flow;
 use pddo::physics::marangoni::Marangoni;
+use pddo::physics::surface_tension::SurfaceTension;
+use pddo::physics::wetting::Wetting;
 use pddo::scene::{Scene, SceneError};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -68,13 +71,12 @@ impl Metric {
 
     /// Whether the metric applies to the scene.
     fn applies(self, scene: &Scene) -> bool {
-        let e = &scene.effects;
-        let drop = scene.fluids.len() >= 2 && e.flow.is_some();
+        let drop = scene.fluids.len() >= 2 && Flow::of(scene).is_some();
         match self {
-            Metric::ContactAngle => e.wetting.is_some(),
-            Metric::MarangoniTraction => Marangoni::of(scene).is_some() && e.flow.is_none(),
+            Metric::ContactAngle => Wetting::of(scene).is_some(),
+            Metric::MarangoniTraction => Marangoni::of(scene).is_some() && Flow::of(scene).is_none(),
             Metric::MigrationPlateau => Marangoni::of(scene).is_some() && drop,
-            Metric::PressureJump => e.surface_tension.is_some() && drop,
+            Metric::PressureJump => SurfaceTension::of(scene).is_some() && drop,
             Metric::Radius => drop,
         }
     }
@@ -117,14 +119,14 @@ impl Metric {
     pub fn evaluate(self, scene: &Scene, summary: &Value) -> Result<(f64, Option<f64>), String> {
         let series = &summary["series"];
         let final_ = &summary["final"];
-        let name = match &scene.effects.wetting {
+        let name = match pddo::physics::wetting::Wetting::of(&scene) {
             Some(w) => scene.fluids[w.fluid].name.clone(),
             None => scene.fluids.get(1).map_or(String::new(), |f| f.name.clone()),
         };
         let late = |key: &str| late_mean(series, key);
         Ok(match self {
             Metric::ContactAngle => {
-                let prescribed = scene.effects.wetting.as_ref().map(|w| w.contact_angle);
+                let prescribed = pddo::physics::wetting::Wetting::of(&scene).map(|w| w.contact_angle);
                 (late(&format!("contact_angle_deg.{name}"))?, prescribed)
             }
             Metric::MarangoniTraction => {
@@ -136,11 +138,7 @@ impl Metric {
             }
             Metric::MigrationPlateau => (plateau(series)?, None),
             Metric::PressureJump => {
-                let gamma = scene
-                    .effects
-                    .surface_tension
-                    .as_ref()
-                    .map_or(0.0, |s| s.coefficient);
+                let gamma = SurfaceTension::of(scene).map_or(0.0, |s| s.coefficient);
                 let radius = number(final_, &format!("fluids.{name}.radius"))?;
                 (late(&format!("pressure_jump.{name}"))?, Some(gamma / radius))
             }

@@ -115,12 +115,7 @@ fn shipped() -> Vec<(String, String)> {
 /// never a panic.
 fn load(text: &str, source: &str, overrides: &[String]) {
     if let Ok(scene) = Scene::from_toml_str(text, Path::new(source), overrides) {
-        if scene
-            .require_effects_implemented(pddo::IMPLEMENTED_EFFECTS)
-            .is_ok()
-        {
-            let _ = pddo::solver::plan::Plan::new(&scene);
-        }
+        let _ = pddo::solver::plan::Plan::new(&scene);
     }
 }
 

@@ -17,12 +17,10 @@ pub mod physics;
 pub mod scene;
 pub mod solver;
 
-pub use solver::plan::IMPLEMENTED_EFFECTS;
-
 /// A 2D vector of the physics (positions, velocities, gradients).
 pub type Vec2 = nalgebra::Vector2<f64>;
 
-/// Load a scene, apply `--set` overrides and refuse effects the solver cannot simulate yet.
+/// Load a scene, apply `--set` overrides and check that its plan can be built.
 pub fn load_scene(path: &std::path::Path, overrides: &[String]) -> Result<scene::Scene, scene::SceneError> {
     load_scene_within(path, overrides, &solver::plan::Caps::default())
 }
@@ -34,7 +32,6 @@ pub fn load_scene_within(
     caps: &solver::plan::Caps,
 ) -> Result<scene::Scene, scene::SceneError> {
     let scene = scene::Scene::load_with(path, overrides)?;
-    scene.require_effects_implemented(IMPLEMENTED_EFFECTS)?;
     solver::plan::Plan::with_caps(&scene, caps)?;
     Ok(scene)
 }

@@ -34,11 +34,12 @@ fn painted_caps_measure_their_angle() {
     ];
     for (name, angle, height, width) in caps {
         let sim = Simulation::new(case(name, &[])).unwrap();
-        let wetting = sim.scene.effects.wetting.as_ref().unwrap();
+        let wetting = pddo::physics::wetting::Wetting::of(&sim.scene).unwrap();
         let contact = measure(
             &sim.points,
             &sim.neighbours,
-            wetting,
+            wetting.fluid as u8,
+            &wetting.walls,
             TRANSITION_SPACINGS * sim.points.spacing,
         )
         .unwrap();
@@ -77,11 +78,12 @@ fn painted_150_deg_cap_errors(dx: f64) -> (f64, f64) {
             &[&format!("domain.spacing={dx}"), &region],
         ))
         .unwrap();
-        let wetting = sim.scene.effects.wetting.as_ref().unwrap();
+        let wetting = pddo::physics::wetting::Wetting::of(&sim.scene).unwrap();
         let contact = measure(
             &sim.points,
             &sim.neighbours,
-            wetting,
+            wetting.fluid as u8,
+            &wetting.walls,
             TRANSITION_SPACINGS * sim.points.spacing,
         )
         .unwrap();

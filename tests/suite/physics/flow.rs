@@ -454,7 +454,7 @@ fn density_variation_sets_the_estimated_sound_speeds() {
 #[test]
 fn a_laplace_jump_meeting_a_wall_is_balanced_by_the_surface_force() {
     use pddo::physics::surface_tension::{Colour, Interface, InterfaceInput};
-    use pddo::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
+    use pddo::physics::surface_tension::{CurvatureCorrection, ForceCurvature, NormalEstimate};
     let sim = Simulation::new(crate::common::scene(
         r#"
 name = "wall_jump"

@@ -6,7 +6,7 @@ use pddo::kernels::neighbours::{CellList, NeighbourList};
 use pddo::kernels::operators::{GradientOrder, OperatorRequest, Operators, Weight};
 use pddo::kernels::points::MaterialPoints;
 use pddo::physics::surface_tension::{capillary_limit, Colour, Interface, InterfaceInput, TERMS};
-use pddo::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
+use pddo::physics::surface_tension::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use pddo::solver::HORIZON_TOLERANCE;
 use pddo::Vec2;
 use std::f64::consts::PI;

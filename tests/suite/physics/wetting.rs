@@ -4,8 +4,8 @@
 use crate::common::{case, repo, scene};
 use pddo::physics::flow::{AccelerationInput, WallJump};
 use pddo::physics::surface_tension::{Colour, Interface, InterfaceInput, WallColours};
+use pddo::physics::surface_tension::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use pddo::physics::wetting::TripleLine;
-use pddo::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use pddo::solver::Simulation;
 use pddo::Vec2;
 
@@ -297,7 +297,7 @@ impl Cap {
             colour: Vec::new(),
         };
         let band = cap.interface(None);
-        let wetting = cap.sim.scene.effects.wetting.as_ref().unwrap();
+        let wetting = pddo::physics::wetting::Wetting::of(&cap.sim.scene).unwrap();
         let mut triple_line = TripleLine::new(wetting);
         let s = &cap.sim;
         triple_line.detect_walls(&s.points, &s.neighbours, &s.operators);

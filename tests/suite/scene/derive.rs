@@ -2,7 +2,8 @@
 //! selects it, a written key winning, and `pddo check` printing each value with its reason.
 
 use crate::common::{pddo_bin, scene};
-use pddo::scene::{ColourDifference, PressureGradient, PressureSum, Scene, ShiftingSpeed};
+use pddo::physics::surface_tension::ColourDifference;
+use pddo::scene::{PressureGradient, PressureSum, Scene, ShiftingSpeed};
 use std::process::Command;
 
 /// A drop of `liquid` kg/m^3 in gas of 1.2 (flow and surface tension), with `extra` appended.
@@ -49,7 +50,7 @@ fn the_colour_is_density_weighted_from_a_ratio_of_30() {
         } else {
             (ColourDifference::Plain, PressureSum::Own)
         };
-        let st = s.effects.surface_tension.as_ref().unwrap();
+        let st = pddo::physics::surface_tension::SurfaceTension::of(&s).unwrap();
         assert_eq!(
             (st.colour, s.numerics.pressure_sum),
             expected,

@@ -7,6 +7,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use pddo::physics::gravity::Gravity;
+use pddo::physics::surface_tension::SurfaceTension;
+use pddo::physics::wetting::Wetting;
 use pddo::scene::*;
 
 fn scenes_dir(kind: &str) -> PathBuf {
@@ -258,10 +260,10 @@ fn all_effects_scene_values() {
             "gravity"
         ]
     );
-    let st = s.effects.surface_tension.clone().expect("surface tension on");
+    let st = SurfaceTension::of(&s).expect("surface tension on");
     assert_eq!(st.temperature_coefficient, Some(-0.002));
     assert_eq!(st.reference_temperature, Some(290.0));
-    let wetting = s.effects.wetting.clone().expect("wetting on");
+    let wetting = Wetting::of(&s).expect("wetting on");
     assert_eq!(wetting.fluid, 0);
     assert_eq!(wetting.walls, vec![WallSide::Bottom, WallSide::Left]);
     assert_eq!(s.lattice_counts(), [64, 64]);
@@ -414,33 +416,6 @@ fn set_errors() {
         assert_eq!(e.file, good_path("two_materials"));
         assert_eq!(key_message(&e), *expected, "--set {arg}");
     }
-}
-
-#[test]
-fn every_effect_is_implemented_and_a_missing_one_is_named() {
-    let path = good_path("marangoni_all");
-    pddo::load_scene(&path, &[]).expect("every effect is implemented");
-    let s = good("marangoni_all");
-    let e = s
-        .require_effects_implemented(&["heat", "flow", "surface_tension"])
-        .expect_err("wetting left out");
-    assert_eq!(e.file, path);
-    assert_eq!(
-        key_message(&e),
-        "effects.wetting: effect `wetting` is not implemented yet in this version of pddo \
-         (implemented: heat, flow, surface_tension)"
-    );
-    assert!(s
-        .require_effects_implemented(pddo::solver::plan::IMPLEMENTED_EFFECTS)
-        .is_ok());
-    let e = s
-        .require_effects_implemented(&[])
-        .expect_err("nothing implemented");
-    assert_eq!(
-        key_message(&e),
-        "effects.heat: effect `heat` is not implemented yet in this version of pddo (implemented: none)"
-    );
-    assert!(good("minimal").require_effects_implemented(&[]).is_ok());
 }
 
 #[test]

@@ -5,8 +5,10 @@ mod resolution;
 mod restart;
 
 use crate::common::case;
+use pddo::physics::surface_tension::SurfaceTension;
 use pddo::scene::Scene;
 use pddo::solver::Simulation;
+use std::sync::Arc;
 
 /// The Verlet skin of the neighbour search changes no result: the square droplet (moving
 /// points, shifting, MLS smoothing, surface tension) run with and without it ends with the same
@@ -95,17 +97,20 @@ fn a_scene_allocates_only_the_fields_of_its_effects() {
     );
     assert_eq!(
         migration(|s| {
-            s.effects.heat = None;
+            s.effects.sections.remove("heat");
             s.effects.sections.remove("marangoni");
-            let st = s.effects.surface_tension.as_mut().unwrap();
-            st.temperature_coefficient = None;
-            st.reference_temperature = None;
+            let st = SurfaceTension {
+                temperature_coefficient: None,
+                reference_temperature: None,
+                ..SurfaceTension::of(&*s).unwrap().clone()
+            };
+            s.effects.sections.replace("surface_tension", Arc::new(st));
         }),
         [flow, tension].concat()
     );
     assert_eq!(
         migration(|s| {
-            s.effects.surface_tension = None;
+            s.effects.sections.remove("surface_tension");
             s.effects.sections.remove("marangoni");
         }),
         [&["temperature"], flow].concat()
@@ -115,8 +120,10 @@ fn a_scene_allocates_only_the_fields_of_its_effects() {
         [flow, tension, &["raw_normal", "wall_normal"]].concat()
     );
     assert_eq!(
-        allocated("wetting_90.toml", "domain.spacing=2e-3", |s| s.effects.wetting =
-            None),
+        allocated("wetting_90.toml", "domain.spacing=2e-3", |s| s
+            .effects
+            .sections
+            .remove("wetting")),
         [flow, tension].concat()
     );
 }

@@ -108,8 +108,8 @@ fn check_refuses_an_unresolved_drop_with_exit_2() {
 #[test]
 fn without_surface_tension_a_thin_body_is_not_refused() {
     let mut thin = case("wetting_90.toml", &["domain.spacing=2.5e-3"]);
-    thin.effects.wetting = None;
-    thin.effects.surface_tension = None;
+    thin.effects.sections.remove("wetting");
+    thin.effects.sections.remove("surface_tension");
     let points = MaterialPoints::from_scene(&thin);
     assert!(points.phase.contains(&1));
     pddo::solver::resolution::require_resolved_bodies(&thin, &points).expect("no curvature to resolve");
@@ -152,7 +152,9 @@ fn a_wetting_body_that_settles_under_five_points_high_is_refused_with_its_cap_he
 fn a_wetting_body_flattened_by_gravity_below_five_points_is_refused() {
     // the puddle height 2 l_c sin(theta / 2), l_c = sqrt(gamma / (Delta rho g))
     let scene = case("wetting_90.toml", &["effects.gravity.acceleration=[0.0, -500.0]"]);
-    let gamma = scene.effects.surface_tension.as_ref().unwrap().coefficient;
+    let gamma = pddo::physics::surface_tension::SurfaceTension::of(&scene)
+        .unwrap()
+        .coefficient;
     let delta_rho = scene.fluids[1].density - scene.fluids[0].density;
     let puddle = 2.0 * (gamma / (delta_rho * 500.0)).sqrt() * 45f64.to_radians().sin();
     let e = Simulation::new(scene).err().expect("refused");

@@ -4,11 +4,13 @@
 use crate::common::{case, pddo_bin, repo};
 use pddo::output::read::{find_hdf5, read_hdf5, StoredSnapshot};
 use pddo::output::restart::RestartState;
+use pddo::physics::heat::Heat;
 use pddo::scene::Scene;
 use pddo::solver::run::{run, Progress};
 use pddo::solver::Simulation;
 use std::path::Path;
 use std::process::Command;
+use std::sync::Arc;
 
 /// Run `scene` into `out` from t = 0, or from the last snapshot of `from`.
 fn run_into(scene: Scene, out: &Path, from: Option<&Path>) -> serde_json::Value {
@@ -222,7 +224,7 @@ fn a_restart_refuses_a_run_of_another_scene() {
         )
     );
     let mut with_heat = case("wetting_150.toml", &["domain.spacing=2e-3", "run.end_time=0.02"]);
-    with_heat.effects.heat = case("marangoni_layer.toml", &[]).effects.heat;
+    with_heat.effects.sections.push("heat", Arc::new(Heat));
     assert_eq!(
         refuse(with_heat),
         format!(
@@ -317,8 +319,12 @@ fn a_restart_takes_the_snapshot_at_the_time_asked() {
     assert_eq!(at.time, 0.01);
     assert_eq!(at.step, leg["steps"].as_u64().unwrap());
     assert_eq!(at.position, last.position);
-    assert_eq!(at.velocity, last.velocity);
-    assert_eq!(at.acceleration, last.acceleration);
+    assert!(
+        at.vector("velocity").is_some(),
+        "a flow run restores its velocity"
+    );
+    assert_eq!(at.vector("velocity"), last.vector("velocity"));
+    assert_eq!(at.vector("acceleration"), last.vector("acceleration"));
 
     let err = RestartState::load(&long, Some(0.015), &wetting(0.03))
         .unwrap_err()

@@ -19,7 +19,7 @@
 
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::points::MaterialPoints;
-use crate::scene::{WallSide, Wetting};
+use crate::scene::WallSide;
 use crate::Vec2;
 use nalgebra::{Matrix3, Vector3};
 
@@ -78,17 +78,17 @@ fn resting_wall(points: &MaterialPoints, phase: u8, walls: &[WallSide]) -> Optio
         .map(|(_, side)| side)
 }
 
-/// Measures the contact of the wetting fluid, leaving out the interface within `clearance` (m)
-/// of the wall (the wetting's transition band); None when it touches no listed wall or the fit
-/// has too few points.
+/// Measures the contact of the fluid of `phase` with one of `walls`, leaving out the interface
+/// within `clearance` (m) of the wall (the wetting's transition band); None when it touches no
+/// listed wall or the fit has too few points.
 pub fn measure(
     points: &MaterialPoints,
     neighbours: &NeighbourList,
-    wetting: &Wetting,
+    phase: u8,
+    walls: &[WallSide],
     clearance: f64,
 ) -> Option<Contact> {
-    let phase = wetting.fluid as u8;
-    let wall = resting_wall(points, phase, &wetting.walls)?;
+    let wall = resting_wall(points, phase, walls)?;
     let n = points.n_fluid;
     let reach = 1.5 * points.spacing;
     let mut interface = Vec::new();

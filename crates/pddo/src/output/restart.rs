@@ -1,8 +1,9 @@
 //! Restart: continue a run from the last snapshot of its HDF5 file, or the one at a given time
 //! (`pddo run --restart RUN [--restart-time T]`).
 //!
-//! A run's state is what its snapshots store: the fluid points' positions, density and
-//! velocity (with flow), temperature (with heat), the time and the step count. The masses are
+//! A run's state is what its snapshots store: the fluid points' positions, the fields the
+//! enabled effects restore themselves from (each effect lists its own: density, velocity and
+//! acceleration with flow, temperature with heat), the time and the step count. The masses are
 //! the lattice's (m_i = rho0_i dx^2, Eq. 86), so the volumes follow from the density. With
 //! flow the snapshot's `acceleration` is part of the state too: velocity Verlet's first half
 //! kick uses the last step's acceleration, of the half-step velocity and of the state before
@@ -36,6 +37,16 @@ pub struct RestartError {
     pub message: String,
 }
 
+/// A stored field an effect restores its state from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RestartField {
+    pub name: &'static str,
+    /// A vector (else a scalar).
+    pub vector: bool,
+    /// Every value must be positive (a density).
+    pub positive: bool,
+}
+
 /// The state a run restarts from.
 #[derive(Debug, Clone)]
 pub struct RestartState {
@@ -45,20 +56,37 @@ pub struct RestartState {
     pub step: u64,
     /// Fluid points only (the fictitious points are the scene's).
     pub position: Vec<Vec2>,
-    /// Fluid points; with flow.
-    pub density: Option<Vec<f64>>,
-    /// Fluid points; with flow.
-    pub velocity: Option<Vec<Vec2>>,
-    /// Fluid points; with flow: the last evaluation's, which the next half kick uses.
-    pub acceleration: Option<Vec<Vec2>>,
-    /// Fluid points; with heat.
-    pub temperature: Option<Vec<f64>>,
+    /// The scalar fields asked for, fluid points only.
+    scalars: Vec<(&'static str, Vec<f64>)>,
+    /// The vector fields asked for, fluid points only.
+    vectors: Vec<(&'static str, Vec<Vec2>)>,
 }
 
 impl RestartState {
+    /// The stored scalar field `name`, fluid points only, when it was asked for.
+    pub fn scalar(&self, name: &str) -> Option<&[f64]> {
+        self.scalars
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// The stored vector field `name`, fluid points only, when it was asked for.
+    pub fn vector(&self, name: &str) -> Option<&[Vec2]> {
+        self.vectors
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
     /// Read the last snapshot of `source` (a file or a run's directory), or the one at `time`,
-    /// and check it against the points of `scene`.
-    pub fn load(source: &Path, time: Option<f64>, scene: &Scene) -> Result<RestartState, RestartError> {
+    /// check it against the points of `scene` and take the `fields` its effects restore from.
+    pub fn read(
+        source: &Path,
+        time: Option<f64>,
+        scene: &Scene,
+        fields: &[RestartField],
+    ) -> Result<RestartState, RestartError> {
         let path = resolve(source)?;
         let fail = |message: String| RestartError {
             path: path.clone(),
@@ -90,42 +118,42 @@ impl RestartState {
         check_points(snapshot, &points, scene).map_err(fail)?;
         let n = points.n_fluid;
         let fluid_rows = |v: &[[f64; 2]]| v[..n].iter().map(|p| Vec2::new(p[0], p[1])).collect::<Vec<_>>();
-        let field = |name: &str, needed: bool| -> Result<Option<&FieldValues>, String> {
-            match (snapshot.fields.iter().find(|(f, _)| f == name), needed) {
-                (_, false) => Ok(None),
-                (Some((_, values)), true) => Ok(Some(values)),
-                (None, true) => Err(format!(
-                    "its snapshot has no `{name}` field, which the scene's effects need"
-                )),
-            }
-        };
-        let scalar = |name: &str, needed: bool| -> Result<Option<Vec<f64>>, String> {
-            match field(name, needed)? {
-                None => Ok(None),
-                Some(FieldValues::Scalar(v)) => finite(name, &v[..n]).map(|()| Some(v[..n].to_vec())),
-                Some(FieldValues::Vector(_)) => Err(format!("field `{name}` is a vector, expected a scalar")),
-            }
-        };
-        let flow = scene.effects.flow.is_some();
-        let density = scalar("density", flow).map_err(fail)?;
-        if let Some(rho) = &density {
-            if let Some(i) = rho.iter().position(|&r| r <= 0.0) {
-                return Err(fail(format!("field `density` is {} at fluid point {i}", rho[i])));
+        let mut scalars = Vec::new();
+        let mut vectors = Vec::new();
+        for wanted in fields {
+            let name = wanted.name;
+            let values = snapshot
+                .fields
+                .iter()
+                .find(|(f, _)| f == name)
+                .map(|(_, values)| values)
+                .ok_or_else(|| {
+                    fail(format!(
+                        "its snapshot has no `{name}` field, which the scene's effects need"
+                    ))
+                })?;
+            match (values, wanted.vector) {
+                (FieldValues::Scalar(v), false) => {
+                    finite(name, &v[..n]).map_err(fail)?;
+                    if let Some(i) = v[..n].iter().position(|&x| wanted.positive && x <= 0.0) {
+                        return Err(fail(format!("field `{name}` is {} at fluid point {i}", v[i])));
+                    }
+                    scalars.push((name, v[..n].to_vec()));
+                }
+                (FieldValues::Vector(v), true) => {
+                    if let Some(i) = non_finite_row(&v[..n]) {
+                        return Err(fail(format!("field `{name}` is {:?} at fluid point {i}", v[i])));
+                    }
+                    vectors.push((name, fluid_rows(v)));
+                }
+                (FieldValues::Vector(_), false) => {
+                    return Err(fail(format!("field `{name}` is a vector, expected a scalar")))
+                }
+                (FieldValues::Scalar(_), true) => {
+                    return Err(fail(format!("field `{name}` is a scalar, expected a vector")))
+                }
             }
         }
-        let vector = |name: &str, needed: bool| -> Result<Option<Vec<Vec2>>, String> {
-            match field(name, needed)? {
-                None => Ok(None),
-                Some(FieldValues::Vector(v)) => match non_finite_row(&v[..n]) {
-                    Some(i) => Err(format!("field `{name}` is {:?} at fluid point {i}", v[i])),
-                    None => Ok(Some(fluid_rows(v))),
-                },
-                Some(FieldValues::Scalar(_)) => Err(format!("field `{name}` is a scalar, expected a vector")),
-            }
-        };
-        let velocity = vector("velocity", flow).map_err(fail)?;
-        let acceleration = vector("acceleration", flow).map_err(fail)?;
-        let temperature = scalar("temperature", scene.effects.heat.is_some()).map_err(fail)?;
         if let Some(i) = non_finite_row(&snapshot.position[..n]) {
             return Err(fail(format!("fluid point {i} is at {:?}", snapshot.position[i])));
         }
@@ -135,10 +163,8 @@ impl RestartState {
             time: snapshot.time,
             step,
             position,
-            density,
-            velocity,
-            acceleration,
-            temperature,
+            scalars,
+            vectors,
         })
     }
 }

@@ -12,7 +12,7 @@
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
-use crate::output::restart::RestartState;
+use crate::output::restart::{RestartField, RestartState};
 use crate::physics::flow::FlowModel;
 use crate::physics::marangoni::{MigrationScale, SurfaceTensionLaw};
 use crate::physics::{DtLimit, Term};
@@ -32,6 +32,8 @@ pub struct Registration {
     pub terms: fn(&Scene) -> Vec<Term>,
     pub dt_limits: fn(&LimitInput) -> Vec<DtLimit>,
     pub build: fn(&mut Build) -> Option<Box<dyn Effect>>,
+    /// The stored fields a restart must hold for it (`Effect::initial_state` reads them).
+    pub restart_fields: &'static [RestartField],
 }
 
 /// What the time-step limits read: the scene, the plan's flow constants and surface tension

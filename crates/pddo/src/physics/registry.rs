@@ -6,6 +6,7 @@ use std::path::Path;
 
 use super::effect::{Build, Effect, LimitInput, Registration};
 use super::{DtLimit, Term};
+use crate::output::restart::{RestartError, RestartField, RestartState};
 use crate::scene::{Scene, SceneError, SectionKind};
 
 /// Every effect, in stage order.
@@ -13,9 +14,9 @@ pub const EFFECTS: &[Registration] = &[
     super::heat::state::REGISTRATION,
     super::flow::state::REGISTRATION,
     super::surface_tension::state::REGISTRATION,
+    super::wetting::REGISTRATION,
     super::marangoni::state::REGISTRATION,
     super::gravity::REGISTRATION,
-    super::wetting::REGISTRATION,
     super::buoyancy::REGISTRATION,
 ];
 
@@ -38,6 +39,25 @@ pub fn dt_limits(input: &LimitInput) -> Vec<DtLimit> {
         .iter()
         .flat_map(|effect| (effect.dt_limits)(input))
         .collect()
+}
+
+/// The stored fields a restart of `scene` must hold, for its enabled effects in order.
+pub fn restart_fields(scene: &Scene) -> Vec<RestartField> {
+    let enabled = scene.effects.enabled();
+    EFFECTS
+        .iter()
+        .filter(|effect| enabled.contains(&effect.name))
+        .flat_map(|effect| effect.restart_fields.iter().copied())
+        .collect()
+}
+
+/// Reading a restart with the fields of the scene's effects.
+impl RestartState {
+    /// Read the last snapshot of `source` (a file or a run's directory), or the one at `time`,
+    /// and check it against the points and the effects of `scene`.
+    pub fn load(source: &Path, time: Option<f64>, scene: &Scene) -> Result<RestartState, RestartError> {
+        RestartState::read(source, time, scene, &restart_fields(scene))
+    }
 }
 
 /// The sections the effects read themselves.

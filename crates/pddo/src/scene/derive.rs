@@ -22,30 +22,19 @@
 //!
 //! Why each: `docs/method/defaults.md`.
 
+use super::section::Facts;
 use super::types::{Derived, Fluid, PressureGradient};
 use super::value_checks::num;
 
-/// The physics the rules read.
-#[derive(Debug, Clone, Copy)]
-pub struct Facts {
-    /// Largest over smallest fluid density (1 with one fluid).
-    pub density_ratio: f64,
-    pub fluids: usize,
-    pub flow: bool,
-    pub wetting: bool,
-}
-
-impl Facts {
-    pub fn new(fluids: &[Fluid], flow: bool, wetting: bool) -> Facts {
-        let (low, high) = fluids.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), f| {
-            (l.min(f.density), h.max(f.density))
-        });
-        Facts {
-            density_ratio: if fluids.is_empty() { 1.0 } else { high / low },
-            fluids: fluids.len(),
-            flow,
-            wetting,
-        }
+/// Largest over smallest fluid density (1 without fluids).
+pub fn density_ratio(fluids: &[Fluid]) -> f64 {
+    let (low, high) = fluids.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), f| {
+        (l.min(f.density), h.max(f.density))
+    });
+    if fluids.is_empty() {
+        1.0
+    } else {
+        high / low
     }
 }
 
@@ -58,17 +47,17 @@ pub struct Rule<T> {
     pub reason: String,
 }
 
-fn rule<T>(value: T, reason: impl Into<String>) -> Rule<T> {
+pub fn rule<T>(value: T, reason: impl Into<String>) -> Rule<T> {
     Rule {
         value,
         reason: reason.into(),
     }
 }
 
-/// Whether the colour difference is density-weighted.
-pub fn weighted_colour(facts: &Facts) -> Rule<bool> {
-    let ratio = num_short(facts.density_ratio);
-    if facts.density_ratio >= WEIGHTED_COLOUR_RATIO {
+/// Whether the colour difference is density-weighted, at the fluids' density ratio.
+pub fn weighted_colour(density_ratio: f64) -> Rule<bool> {
+    let ratio = num_short(density_ratio);
+    if density_ratio >= WEIGHTED_COLOUR_RATIO {
         rule(
             true,
             format!("density ratio {ratio} >= {WEIGHTED_COLOUR_RATIO}: Eq. 62"),
@@ -81,9 +70,13 @@ pub fn weighted_colour(facts: &Facts) -> Rule<bool> {
     }
 }
 
-/// delta of the same-phase density diffusion, with `weighted` the colour the scene resolved.
-pub fn density_diffusion(facts: &Facts, weighted: bool) -> Rule<f64> {
-    match (facts.flow && facts.fluids > 1, facts.wetting, weighted) {
+/// delta of the same-phase density diffusion.
+pub fn density_diffusion(facts: &Facts) -> Rule<f64> {
+    match (
+        facts.flow && facts.fluids > 1,
+        facts.wetting,
+        facts.weighted_colour,
+    ) {
         (false, ..) => rule(0.0, "one fluid"),
         (true, true, _) => rule(0.1, "wetting: damps the pressure noise at the contact line"),
         (true, false, true) => rule(

@@ -1,13 +1,16 @@
-//! Reading a scene: TOML syntax, `--set` overrides, deserialisation with key paths, validation,
-//! then the sections the effects of the catalogue read themselves (`section`).
+//! Reading a scene: TOML syntax, `--set` overrides, deserialisation with key paths, and
+//! validation, with the `[effects]` sections the effects of the catalogue read themselves
+//! (`section`).
 
 use std::path::Path;
 
 use serde::de::DeserializeOwned;
 use toml::{Table, Value};
 
+use super::derive::Record;
 use super::error::SceneError;
 use super::raw::RawScene;
+use super::resolving::Resolving;
 use super::section::Section;
 use super::types::Scene;
 use super::{overrides, validate};
@@ -16,15 +19,20 @@ use super::{overrides, validate};
 #[derive(Clone, Copy)]
 pub struct SectionKind {
     pub name: &'static str,
-    /// The table resolved against the rest of the scene.
-    pub resolve: fn(&Table, &Scene) -> Result<Section, SceneError>,
+    /// The table resolved against the scene's core and the sections before it; the values it
+    /// derives for keys the table leaves out go in the record.
+    pub resolve: fn(&Table, &Resolving, &mut Record) -> Result<Section, SceneError>,
 }
 
 /// Deserialises a section's table into its raw mirror, with errors keyed `effects.NAME.KEY` in
 /// the vocabulary of the scene format.
-pub fn read_section<T: DeserializeOwned>(table: &Table, scene: &Scene, name: &str) -> Result<T, SceneError> {
+pub fn read_section<T: DeserializeOwned>(
+    table: &Table,
+    scene: &Resolving,
+    name: &str,
+) -> Result<T, SceneError> {
     serde_path_to_error::deserialize(Value::Table(table.clone()))
-        .map_err(|e| serde_error(&scene.source, &e, &format!("effects.{name}")))
+        .map_err(|e| serde_error(scene.source, &e, &format!("effects.{name}")))
 }
 
 pub fn load_with(path: &Path, overrides: &[String], catalogue: &[SectionKind]) -> Result<Scene, SceneError> {
@@ -48,12 +56,7 @@ pub fn from_toml_str(
     let sections = take_sections(&mut table, source, catalogue)?;
     let raw: RawScene = serde_path_to_error::deserialize(Value::Table(table))
         .map_err(|e| with_catalogue(serde_error(source, &e, ""), catalogue))?;
-    let mut scene = validate::resolve(raw, source)?;
-    for (kind, table) in sections {
-        let value = (kind.resolve)(&table, &scene)?;
-        scene.effects.sections.push(kind.name, value);
-    }
-    Ok(scene)
+    validate::resolve(raw, source, sections)
 }
 
 /// Removes the tables of the catalogue's sections from `effects`, in catalogue order.
@@ -71,11 +74,11 @@ fn take_sections(
             None => {}
             Some(Value::Table(t)) => sections.push((*kind, t)),
             Some(other) => {
-                return Err(SceneError::new(
-                    source,
-                    format!("effects.{}", kind.name),
-                    format!("expected a table, got {}", other.type_str()),
-                ))
+                let key = format!("effects.{}", kind.name);
+                return Err(match serde_path_to_error::deserialize::<_, Table>(other) {
+                    Err(e) => serde_error(source, &e, &key),
+                    Ok(_) => SceneError::new(source, key, "expected a table"),
+                });
             }
         }
     }
@@ -88,10 +91,9 @@ fn with_catalogue(mut error: SceneError, catalogue: &[SectionKind]) -> SceneErro
         .key
         .strip_prefix("effects.")
         .is_some_and(|k| !k.contains('.'));
-    if is_effect && error.message.starts_with("unknown key; expected one of: ") {
-        for kind in catalogue {
-            error.message.push_str(&format!(", {}", kind.name));
-        }
+    if is_effect && error.message.starts_with("unknown key;") {
+        let names: Vec<&str> = catalogue.iter().map(|kind| kind.name).collect();
+        error.message = format!("unknown key; expected one of: {}", names.join(", "));
     }
     error
 }

@@ -7,11 +7,12 @@
 //! `SceneError` naming the file, the key and what is wrong. `Scene::load` with the catalogue
 //! of the enabled effects is in `physics::registry`.
 
-mod derive;
+pub mod derive;
 pub mod error;
 mod load;
 mod overrides;
 mod raw;
+pub mod resolving;
 pub mod section;
 mod settings;
 pub mod types;
@@ -21,9 +22,11 @@ mod write;
 
 use std::path::Path;
 
+pub use derive::Record;
 pub use error::SceneError;
 pub use load::{read_section, SectionKind};
-pub use section::{Section, SectionValue, Sections};
+pub use resolving::{HasSections, Resolving};
+pub use section::{Facts, Section, SectionValue, Sections};
 pub use types::*;
 
 impl Scene {
@@ -55,30 +58,6 @@ impl Scene {
     /// Index of the fluid called `name`.
     pub fn fluid_index(&self, name: &str) -> Option<usize> {
         self.fluids.iter().position(|f| f.name == name)
-    }
-
-    /// Refuses the first enabled effect (in the order of `Effects::enabled`) not in `implemented`.
-    pub fn require_effects_implemented(&self, implemented: &[&str]) -> Result<(), SceneError> {
-        match self
-            .effects
-            .enabled()
-            .into_iter()
-            .find(|e| !implemented.contains(e) && !self.effects.sections.names().any(|s| s == *e))
-        {
-            None => Ok(()),
-            Some(name) => {
-                let list = if implemented.is_empty() {
-                    "none".to_string()
-                } else {
-                    implemented.join(", ")
-                };
-                Err(SceneError::new(
-                    &self.source,
-                    format!("effects.{name}"),
-                    format!("effect `{name}` is not implemented yet in this version of pddo (implemented: {list})"),
-                ))
-            }
-        }
     }
 
     /// Fluid points per direction: round(L / dx).

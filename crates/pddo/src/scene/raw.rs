@@ -141,43 +141,11 @@ pub struct RawLinearTemperature {
     pub gradient: [f64; 2],
 }
 
+/// `[effects]` after the catalogue's sections were taken out (`load.rs`): any key left is an
+/// unknown effect.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RawEffects {
-    pub heat: Option<RawNoKeys>,
-    pub flow: Option<RawNoKeys>,
-    pub surface_tension: Option<RawSurfaceTension>,
-    pub wetting: Option<RawWetting>,
-}
-
-/// An effect table that takes no keys: its presence switches the effect on.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawNoKeys {}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawSurfaceTension {
-    pub coefficient: f64,
-    pub colour: Option<String>,
-    pub normals: Option<String>,
-    pub curvature: Option<String>,
-    pub force_curvature: Option<String>,
-    pub temperature_coefficient: Option<f64>,
-    pub reference_temperature: Option<f64>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawWetting {
-    pub contact_angle: f64,
-    pub fluid: String,
-    pub walls: Option<Vec<String>>,
-    pub wall_colour: Option<String>,
-    pub prescribed_normal: Option<String>,
-    pub slip_length: Option<f64>,
-    pub slip_band: Option<f64>,
-}
+pub struct RawEffects {}
 
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]

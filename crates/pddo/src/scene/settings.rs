@@ -1,23 +1,15 @@
-//! Validation of the second half of a scene: initial state, effects, numerics and run settings.
+//! Validation of the initial state, the numerics and the run settings of a scene.
 
-use super::derive::{self, Facts, Record};
+use super::derive::{self, Record};
 use super::error::SceneError;
 use super::raw::*;
+use super::section::Facts;
 use super::types::*;
-use super::value_checks::fluid_ref;
 use super::value_checks::{num, pair, quoted, Ctx};
 
-pub fn initial(
-    ctx: &Ctx,
-    raw: &RawInitial,
-    effects: &RawEffects,
-    domain: &Domain,
-) -> Result<Initial, SceneError> {
+pub fn initial(ctx: &Ctx, raw: &RawInitial, domain: &Domain) -> Result<Initial, SceneError> {
     let velocity = ctx.finite2("initial.velocity", raw.velocity.unwrap_or([0.0, 0.0]))?;
     let temperature = match &raw.temperature {
-        None if effects.heat.is_some() => {
-            return Err(ctx.err("initial.temperature", "required when [effects.heat] is on"))
-        }
         None => None,
         Some(RawInitialTemperature::Uniform(t)) => Some(InitialTemperature::Uniform(
             ctx.temperature("initial.temperature", *t)?,
@@ -68,273 +60,19 @@ pub fn initial(
     })
 }
 
-pub fn effects(
-    ctx: &Ctx,
-    raw: &RawEffects,
-    fluids: &[Fluid],
-    domain: &Domain,
-    facts: &Facts,
-    record: &mut Record,
-) -> Result<Effects, SceneError> {
-    let surface_tension = match &raw.surface_tension {
-        Some(st) => Some(surface_tension(ctx, st, fluids, facts, record)?),
-        None => None,
-    };
-    if let Some(st) = &surface_tension {
-        if st.temperature_coefficient.is_some() && raw.heat.is_none() {
-            return Err(ctx.err(
-                "effects.surface_tension.temperature_coefficient",
-                "needs [effects.heat] (a temperature field)",
-            ));
-        }
-    }
-    let wetting = match &raw.wetting {
-        Some(w) => {
-            if surface_tension.is_none() {
-                return Err(ctx.err("effects.wetting", "needs [effects.surface_tension]"));
-            }
-            Some(wetting(ctx, w, fluids, domain, record)?)
-        }
-        None => None,
-    };
-    Ok(Effects {
-        heat: raw.heat.as_ref().map(|_| Heat {}),
-        flow: raw.flow.as_ref().map(|_| Flow {}),
-        surface_tension,
-        wetting,
-        sections: Default::default(),
-    })
-}
-
-fn surface_tension(
-    ctx: &Ctx,
-    raw: &RawSurfaceTension,
-    fluids: &[Fluid],
-    facts: &Facts,
-    record: &mut Record,
-) -> Result<SurfaceTension, SceneError> {
-    let key = "effects.surface_tension";
-    let coefficient = ctx.positive(&format!("{key}.coefficient"), raw.coefficient)?;
-    let temperature_coefficient = raw
-        .temperature_coefficient
-        .map(|c| ctx.finite(&format!("{key}.temperature_coefficient"), c))
-        .transpose()?;
-    let reference_temperature = raw
-        .reference_temperature
-        .map(|t| ctx.temperature(&format!("{key}.reference_temperature"), t))
-        .transpose()?;
-    match (temperature_coefficient, reference_temperature) {
-        (Some(_), None) => {
-            return Err(ctx.err(
-                format!("{key}.reference_temperature"),
-                "required with temperature_coefficient",
-            ))
-        }
-        (None, Some(_)) => {
-            return Err(ctx.err(
-                format!("{key}.temperature_coefficient"),
-                "required with reference_temperature",
-            ))
-        }
-        _ => {}
-    }
-    if fluids.len() < 2 {
-        return Err(ctx.err(
-            key,
-            format!("needs at least 2 fluids (an interface), got {}", fluids.len()),
-        ));
-    }
-    let weighted = derive::weighted_colour(facts);
-    let colours = [
-        ("plain", ColourDifference::Plain),
-        ("density-weighted", ColourDifference::DensityWeighted),
-    ];
-    let colour = ctx.choice(
-        &format!("{key}.colour"),
-        "colour",
-        raw.colour.as_deref(),
-        colours[usize::from(weighted.value)].1,
-        &colours,
-    )?;
-    record.note(
-        raw.colour.is_some(),
-        &format!("{key}.colour"),
-        colours[usize::from(weighted.value)].0,
-        weighted.reason,
-    );
-    let normals = ctx.choice(
-        &format!("{key}.normals"),
-        "normals",
-        raw.normals.as_deref(),
-        NormalEstimate::Smoothed,
-        &[
-            ("smoothed", NormalEstimate::Smoothed),
-            ("raw", NormalEstimate::Raw),
-        ],
-    )?;
-    let curvature = ctx.choice(
-        &format!("{key}.curvature"),
-        "curvature correction",
-        raw.curvature.as_deref(),
-        CurvatureCorrection::ReliableFamily,
-        &[
-            ("reliable-family", CurvatureCorrection::ReliableFamily),
-            ("kernel-fraction", CurvatureCorrection::KernelFraction),
-        ],
-    )?;
-    let force_curvature = ctx.choice(
-        &format!("{key}.force_curvature"),
-        "force curvature",
-        raw.force_curvature.as_deref(),
-        match colour {
-            ColourDifference::DensityWeighted => ForceCurvature::Interface,
-            ColourDifference::Plain => ForceCurvature::Point,
-        },
-        &[
-            ("interface", ForceCurvature::Interface),
-            ("point", ForceCurvature::Point),
-        ],
-    )?;
-    Ok(SurfaceTension {
-        coefficient,
-        colour,
-        normals,
-        curvature,
-        force_curvature,
-        temperature_coefficient,
-        reference_temperature,
-    })
-}
-
-fn wetting(
-    ctx: &Ctx,
-    raw: &RawWetting,
-    fluids: &[Fluid],
-    domain: &Domain,
-    record: &mut Record,
-) -> Result<Wetting, SceneError> {
-    let contact_angle = ctx.within(
-        "effects.wetting.contact_angle",
-        raw.contact_angle,
-        |a| a > 0.0 && a < 180.0,
-        "(0, 180) degrees",
-    )?;
-    let fluid = fluid_ref(ctx, "effects.wetting.fluid", &raw.fluid, fluids)?;
-    if domain.periodic == [true, true] {
-        return Err(ctx.err(
-            "effects.wetting",
-            "needs a wall, but the domain is periodic in x and y (domain.periodic)",
-        ));
-    }
-    let walls = match &raw.walls {
-        None => WallSide::ALL
-            .into_iter()
-            .filter(|&s| domain.has_wall(s))
-            .collect(),
-        Some(names) if names.is_empty() => {
-            return Err(ctx.err(
-                "effects.wetting.walls",
-                "must not be empty (leave it out for all four walls)",
-            ))
-        }
-        Some(names) => {
-            let mut walls = Vec::with_capacity(names.len());
-            for (i, name) in names.iter().enumerate() {
-                let key = format!("effects.wetting.walls[{i}]");
-                let side = WallSide::ALL
-                    .into_iter()
-                    .find(|s| s.name() == name)
-                    .ok_or_else(|| {
-                        ctx.err(
-                            key.as_str(),
-                            format!(
-                                "unknown wall {}; walls are: bottom, top, left, right",
-                                quoted(name)
-                            ),
-                        )
-                    })?;
-                if walls.contains(&side) {
-                    return Err(ctx.err(key, format!("duplicate wall {}", quoted(name))));
-                }
-                if !domain.has_wall(side) {
-                    let direction = ["x", "y"][side.axis()];
-                    return Err(ctx.err(
-                        key,
-                        format!(
-                            "there is no {} wall: the domain is periodic in {direction} (domain.periodic)",
-                            quoted(name)
-                        ),
-                    ));
-                }
-                walls.push(side);
-            }
-            walls
-        }
-    };
-    let wall_colour = ctx.choice(
-        "effects.wetting.wall_colour",
-        "wall colour",
-        raw.wall_colour.as_deref(),
-        WallColour::None,
-        &[
-            ("none", WallColour::None),
-            ("contact-angle", WallColour::ContactAngle),
-        ],
-    )?;
-    let prescribed_normal = ctx.choice(
-        "effects.wetting.prescribed_normal",
-        "prescribed normal",
-        raw.prescribed_normal.as_deref(),
-        PrescribedNormal::OwnHeight,
-        &[
-            ("own-height", PrescribedNormal::OwnHeight),
-            ("continued-cap", PrescribedNormal::ContinuedCap),
-        ],
-    )?;
-    let slip_length = ctx.positive(
-        "effects.wetting.slip_length",
-        raw.slip_length.unwrap_or(domain.spacing),
-    )?;
-    let slip_band = ctx.non_negative(
-        "effects.wetting.slip_band",
-        raw.slip_band.unwrap_or(domain.horizon * domain.spacing),
-    )?;
-    record.number(
-        raw.slip_length.is_some(),
-        "effects.wetting.slip_length",
-        slip_length,
-        "one spacing, the numerical slip of a VOF cell",
-    );
-    record.number(
-        raw.slip_band.is_some(),
-        "effects.wetting.slip_band",
-        slip_band,
-        "the horizon: the families that reach the contact line",
-    );
-    Ok(Wetting {
-        contact_angle,
-        fluid,
-        walls,
-        wall_colour,
-        prescribed_normal,
-        slip_length,
-        slip_band,
-    })
-}
-
 pub fn numerics(
     ctx: &Ctx,
     raw: &RawNumerics,
-    effects: &Effects,
     facts: &Facts,
     record: &mut Record,
 ) -> Result<Numerics, SceneError> {
-    let flow = effects.flow.is_some();
+    let flow = facts.flow;
+    let heat = facts.heat;
     let time_step = raw
         .time_step
         .map(|dt| ctx.positive("numerics.time_step", dt))
         .transpose()?;
-    if effects.flow.is_some() || effects.heat.is_some() {
+    if flow || heat {
         record.note(
             raw.time_step.is_some(),
             "numerics.time_step",
@@ -388,11 +126,8 @@ pub fn numerics(
         speeds[by_family].1,
         &speeds,
     )?;
-    let weighted = effects
-        .surface_tension
-        .as_ref()
-        .is_some_and(|st| st.colour == ColourDifference::DensityWeighted);
-    let derived_diffusion = derive::density_diffusion(facts, weighted);
+    let weighted = facts.weighted_colour;
+    let derived_diffusion = derive::density_diffusion(facts);
     let density_diffusion = ctx.within(
         "numerics.density_diffusion",
         raw.density_diffusion.unwrap_or(derived_diffusion.value),
@@ -454,7 +189,7 @@ pub fn numerics(
         "numerics.temperature_extrapolation",
         "wall extrapolation",
         raw.temperature_extrapolation.as_deref(),
-        match (raw.wall_extrapolation.is_some(), effects.flow.is_some()) {
+        match (raw.wall_extrapolation.is_some(), flow) {
             (true, _) => wall_extrapolation,
             (false, true) => WallExtrapolation::Linear,
             (false, false) => WallExtrapolation::Quadratic,
@@ -469,14 +204,14 @@ pub fn numerics(
         "numerics.bond_conductivity",
         "bond conductivity",
         raw.bond_conductivity.as_deref(),
-        if effects.flow.is_some() {
+        if flow {
             BondConductivity::Harmonic
         } else {
             BondConductivity::Series
         },
         &conductivities,
     )?;
-    if bond_conductivity == BondConductivity::Series && effects.flow.is_some() {
+    if bond_conductivity == BondConductivity::Series && flow {
         return Err(ctx.err(
             "numerics.bond_conductivity",
             "\"series\" is tabulated once for fixed points; with [effects.flow] use \"harmonic\"",
@@ -493,7 +228,7 @@ pub fn numerics(
         HeatScheme::Implicit,
         &schemes,
     )?;
-    if raw.heat_scheme.is_some() && (effects.heat.is_none() || effects.flow.is_some()) {
+    if raw.heat_scheme.is_some() && (!heat || flow) {
         return Err(ctx.err(
             "numerics.heat_scheme",
             "chooses how heat advances on fixed points: it needs [effects.heat] without [effects.flow] \
@@ -524,7 +259,7 @@ pub fn numerics(
         "numerics.pddo_weight",
         "PDDO weight",
         raw.pddo_weight.as_deref(),
-        if effects.flow.is_some() {
+        if flow {
             PddoWeight::Tapered
         } else {
             PddoWeight::Gaussian
@@ -569,7 +304,7 @@ pub fn numerics(
             "first derivatives from the N = 1 system, as the spec",
         );
     }
-    if effects.heat.is_some() {
+    if heat {
         record.note(
             raw.temperature_extrapolation.is_some() || raw.wall_extrapolation.is_some(),
             "numerics.temperature_extrapolation",
@@ -600,7 +335,7 @@ pub fn numerics(
         }
     }
     record.note(
-        raw.pddo_weight.is_some() || (!flow && effects.heat.is_none()),
+        raw.pddo_weight.is_some() || (!flow && !heat),
         "numerics.pddo_weight",
         name(&weights, pddo_weight),
         if flow {

@@ -272,139 +272,18 @@ impl InitialTemperature {
     }
 }
 
-/// Effects the scene enables. `None` = off and costs nothing.
+/// Effects the scene enables, each by its section; an effect left out is off and costs nothing.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Effects {
-    pub heat: Option<Heat>,
-    pub flow: Option<Flow>,
-    pub surface_tension: Option<SurfaceTension>,
-    pub wetting: Option<Wetting>,
-    /// The sections the effects that declare their own resolved (`scene::section`).
+    /// The sections of the enabled effects, resolved by their owners (`scene::section`).
     pub sections: super::section::Sections,
 }
 
 impl Effects {
-    /// Names of the enabled effects, in a fixed order.
+    /// Names of the enabled effects, in the catalogue's fixed order.
     pub fn enabled(&self) -> Vec<&'static str> {
-        let mut names = Vec::new();
-        if self.heat.is_some() {
-            names.push("heat");
-        }
-        if self.flow.is_some() {
-            names.push("flow");
-        }
-        if self.surface_tension.is_some() {
-            names.push("surface_tension");
-        }
-        if self.wetting.is_some() {
-            names.push("wetting");
-        }
-        names.extend(self.sections.names());
-        names
+        self.sections.names().collect()
     }
-}
-
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Heat {}
-
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Flow {}
-
-/// Colour difference of a cross-phase pair (spec Eqs. 61/62).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ColourDifference {
-    /// Eq. 61: 1 for every cross-phase pair (default).
-    Plain,
-    /// Eq. 62: 2 rho_i / (rho_i + rho_j), for large density ratios.
-    DensityWeighted,
-}
-
-/// Where the interface normals come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum NormalEstimate {
-    /// Kernel average of the neighbours' colour gradients (default; see
-    /// `physics/surface_tension/mod.rs`).
-    Smoothed,
-    /// Eq. 63 as printed: the point's own colour gradient.
-    Raw,
-}
-
-/// How the curvature sum over reliable normals is corrected for the members it leaves out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CurvatureCorrection {
-    /// PDDO functions of the family restricted to reliable members: exact for linear normal
-    /// fields (default; see `physics/surface_tension/mod.rs`).
-    ReliableFamily,
-    /// Eq. 77 as printed: divide by the kernel-mass fraction C of the reliable members (Morris 2000).
-    KernelFraction,
-}
-
-/// Which curvature the normal force F = gamma kappa n delta carries.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ForceCurvature {
-    /// The curvature of the interface, carried along the normal from each band point (the
-    /// default with the density-weighted colour, whose band lies on the heavy side).
-    Interface,
-    /// kappa** at the point itself, the curvature of the level set through it (Eq. 79 as
-    /// printed; the default with the plain colour, whose band is centred on the interface).
-    Point,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct SurfaceTension {
-    /// gamma0, N/m (required).
-    pub coefficient: f64,
-    /// Colour difference (default plain).
-    pub colour: ColourDifference,
-    /// Normals (default smoothed).
-    pub normals: NormalEstimate,
-    /// Curvature correction (default reliable-family).
-    pub curvature: CurvatureCorrection,
-    /// Curvature of the normal force (default: interface with the density-weighted colour,
-    /// point with the plain one).
-    pub force_curvature: ForceCurvature,
-    /// dgamma/dT, N/(m K); None = temperature-independent.
-    pub temperature_coefficient: Option<f64>,
-    /// T at which gamma = gamma0 (required with temperature_coefficient).
-    pub reference_temperature: Option<f64>,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Wetting {
-    /// Equilibrium contact angle in degrees, measured inside `fluid`.
-    pub contact_angle: f64,
-    /// Index into `Scene::fluids`.
-    pub fluid: usize,
-    /// Walls where the contact angle is prescribed (default: all walls, periodic sides excluded).
-    pub walls: Vec<WallSide>,
-    /// The colour the fictitious points of those walls carry.
-    pub wall_colour: WallColour,
-    /// Where the prescribed normal of a band point beside those walls comes from.
-    pub prescribed_normal: PrescribedNormal,
-    /// Navier slip length (m) of a no-slip wetting wall within `slip_band` of a contact line.
-    pub slip_length: f64,
-    /// Half-width (m) of that band along the wall; 0 = no slip anywhere.
-    pub slip_band: f64,
-}
-
-/// The prescribed normal of the band points beside a wetting wall (`physics/wetting.rs`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PrescribedNormal {
-    /// The angle at the point's own height above the wall, blended out by Eq. 71 (default).
-    OwnHeight,
-    /// The cap continued from the first layer's contact crossing through the point, over the
-    /// whole transition.
-    ContinuedCap,
-}
-
-/// The colour of the fictitious points at wetting walls (`physics/wetting.rs`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum WallColour {
-    /// None (default): the colour gradient beside a wall is one-sided.
-    None,
-    /// The phase on their side of the interface continued into the wall at the prescribed
-    /// angle, with the Laplace jump across it in their ghost pressures.
-    ContactAngle,
 }
 
 /// How the value of a fictitious point is extrapolated from the fluid average (spec §5.8).

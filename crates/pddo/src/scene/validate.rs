@@ -1,14 +1,21 @@
 //! Validation of a raw scene and its resolution into the `Scene` the physics reads.
 //!
 //! Sections are checked in file order (name, domain, walls, fluids, regions, initial, effects,
-//! numerics, run), so the first error reported is the first problem in the file.
+//! numerics, run), so the first error reported is the first problem in the file; the effects'
+//! sections are resolved by their owners (`section`), in the catalogue's order.
 
 use std::path::Path;
 
-use super::derive::{Facts, Record};
+use toml::Table;
+
+use super::derive::density_ratio;
+use super::derive::Record;
 use super::error::SceneError;
+use super::load::SectionKind;
 use super::raw::*;
-use super::settings::{effects, initial, numerics, run};
+use super::resolving::Resolving;
+use super::section::{Facts, Sections};
+use super::settings::{initial, numerics, run};
 use super::types::*;
 use super::value_checks::{fluid_ref, num, pair, quoted, Ctx};
 
@@ -21,19 +28,35 @@ const MAX_NAME_BYTES: usize = 200;
 /// Most lattice spacings per direction: beyond this a scene is surely a typo.
 const MAX_SPACINGS: f64 = 1e7;
 
-pub fn resolve(raw: RawScene, file: &Path) -> Result<Scene, SceneError> {
+/// Resolves the scene, its `[effects]` sections by the kinds they were taken out with, in order.
+pub fn resolve(raw: RawScene, file: &Path, sections: Vec<(SectionKind, Table)>) -> Result<Scene, SceneError> {
     let ctx = Ctx { file };
     let name = scene_name(&ctx, raw.name)?;
     let domain = domain(&ctx, &raw.domain)?;
     let walls = walls(&ctx, &raw.walls, &domain)?;
-    let fluids = fluids(&ctx, &raw.fluids, &raw.effects)?;
+    let fluids = fluids(&ctx, &raw.fluids)?;
     let regions = regions(&ctx, &raw.regions, &fluids, &domain)?;
-    let initial = initial(&ctx, &raw.initial, &raw.effects, &domain)?;
+    let initial = initial(&ctx, &raw.initial, &domain)?;
+    // The catalogue's sections were taken out: an `[effects]` key left was refused as unknown.
+    let RawEffects {} = raw.effects;
     let mut record = Record::default();
-    let facts = Facts::new(&fluids, raw.effects.flow.is_some(), raw.effects.wetting.is_some());
-    let effects = effects(&ctx, &raw.effects, &fluids, &domain, &facts, &mut record)?;
-    let numerics = numerics(&ctx, &raw.numerics, &effects, &facts, &mut record)?;
+    let mut resolved = Sections::default();
+    for (kind, table) in sections {
+        let input = Resolving {
+            source: file,
+            domain: &domain,
+            walls: &walls,
+            fluids: &fluids,
+            initial: &initial,
+            sections: &resolved,
+        };
+        let value = (kind.resolve)(&table, &input, &mut record)?;
+        resolved.push(kind.name, value);
+    }
+    let facts = Facts::new(density_ratio(&fluids), fluids.len(), &resolved);
+    let numerics = numerics(&ctx, &raw.numerics, &facts, &mut record)?;
     let run = run(&ctx, &raw.run)?;
+    let effects = Effects { sections: resolved };
     Ok(Scene {
         source: file.to_path_buf(),
         name,
@@ -274,7 +297,7 @@ fn wall(ctx: &Ctx, side: &str, raw: &RawWall) -> Result<Wall, SceneError> {
     })
 }
 
-fn fluids(ctx: &Ctx, raw: &[RawFluid], effects: &RawEffects) -> Result<Vec<Fluid>, SceneError> {
+fn fluids(ctx: &Ctx, raw: &[RawFluid]) -> Result<Vec<Fluid>, SceneError> {
     if raw.is_empty() {
         return Err(ctx.err(
             "fluids",
@@ -296,41 +319,16 @@ fn fluids(ctx: &Ctx, raw: &[RawFluid], effects: &RawEffects) -> Result<Vec<Fluid
                 ),
             ));
         }
-        let who = format!("(fluid {})", quoted(&f.name));
         let density = ctx.positive(&key("density"), f.density)?;
         let viscosity = f
             .viscosity
             .map(|mu| ctx.non_negative(&key("viscosity"), mu))
             .transpose()?;
-        if effects.flow.is_some() {
-            match viscosity {
-                None => {
-                    return Err(ctx.err(
-                        key("viscosity"),
-                        format!("required when [effects.flow] is on {who}"),
-                    ))
-                }
-                Some(mu) if mu <= 0.0 => {
-                    return Err(ctx.err(
-                        key("viscosity"),
-                        format!("must be > 0 when [effects.flow] is on {who}, got {}", num(mu)),
-                    ))
-                }
-                Some(_) => {}
-            }
-        }
         let optional_positive =
             |field: &str, x: Option<f64>| x.map(|x| ctx.positive(&key(field), x)).transpose();
         let sound_speed = optional_positive("sound_speed", f.sound_speed)?;
         let conductivity = optional_positive("conductivity", f.conductivity)?;
         let heat_capacity = optional_positive("heat_capacity", f.heat_capacity)?;
-        if effects.heat.is_some() {
-            for (field, value) in [("conductivity", conductivity), ("heat_capacity", heat_capacity)] {
-                if value.is_none() {
-                    return Err(ctx.err(key(field), format!("required when [effects.heat] is on {who}")));
-                }
-            }
-        }
         fluids.push(Fluid {
             name: f.name.clone(),
             density,

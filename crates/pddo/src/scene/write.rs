@@ -189,75 +189,7 @@ pub fn to_toml(scene: &Scene) -> String {
 }
 
 fn effects(out: &mut Out, scene: &Scene) {
-    let effects = &scene.effects;
-    if effects.heat.is_some() {
-        out.header("[effects.heat]");
-    }
-    if effects.flow.is_some() {
-        out.header("[effects.flow]");
-    }
-    if let Some(st) = &effects.surface_tension {
-        out.header("[effects.surface_tension]");
-        out.kv("coefficient", float(st.coefficient));
-        out.kv(
-            "colour",
-            string(match st.colour {
-                ColourDifference::Plain => "plain",
-                ColourDifference::DensityWeighted => "density-weighted",
-            }),
-        );
-        out.kv(
-            "normals",
-            string(match st.normals {
-                NormalEstimate::Smoothed => "smoothed",
-                NormalEstimate::Raw => "raw",
-            }),
-        );
-        out.kv(
-            "curvature",
-            string(match st.curvature {
-                CurvatureCorrection::ReliableFamily => "reliable-family",
-                CurvatureCorrection::KernelFraction => "kernel-fraction",
-            }),
-        );
-        out.kv(
-            "force_curvature",
-            string(match st.force_curvature {
-                ForceCurvature::Interface => "interface",
-                ForceCurvature::Point => "point",
-            }),
-        );
-        if let Some(c) = st.temperature_coefficient {
-            out.kv("temperature_coefficient", float(c));
-        }
-        if let Some(t) = st.reference_temperature {
-            out.kv("reference_temperature", float(t));
-        }
-    }
-    if let Some(wetting) = &effects.wetting {
-        out.header("[effects.wetting]");
-        out.kv("contact_angle", float(wetting.contact_angle));
-        out.kv("fluid", fluid_name(scene, wetting.fluid));
-        let walls: Vec<String> = wetting.walls.iter().map(|w| string(w.name())).collect();
-        out.kv("walls", format!("[{}]", walls.join(", ")));
-        out.kv(
-            "wall_colour",
-            string(match wetting.wall_colour {
-                WallColour::None => "none",
-                WallColour::ContactAngle => "contact-angle",
-            }),
-        );
-        out.kv(
-            "prescribed_normal",
-            string(match wetting.prescribed_normal {
-                PrescribedNormal::OwnHeight => "own-height",
-                PrescribedNormal::ContinuedCap => "continued-cap",
-            }),
-        );
-        out.kv("slip_length", float(wetting.slip_length));
-        out.kv("slip_band", float(wetting.slip_band));
-    }
-    for (name, table) in effects.sections.tables() {
+    for (name, table) in scene.effects.sections.tables() {
         out.header(&format!("[effects.{name}]"));
         for (key, value) in table {
             out.kv(&key, value.to_string());

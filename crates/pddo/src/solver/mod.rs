@@ -64,7 +64,10 @@ fn max_norm(v: &[Vec2]) -> f64 {
 fn wall_radius(scene: &Scene, points: &MaterialPoints) -> f64 {
     let base = wall_family_radius(points);
     let quadratic = scene.numerics.temperature_extrapolation == WallExtrapolation::Quadratic;
-    if scene.effects.heat.is_none() || scene.effects.flow.is_some() || !quadratic {
+    if crate::physics::heat::Heat::of(&scene).is_none()
+        || crate::physics::flow::Flow::of(&scene).is_some()
+        || !quadratic
+    {
         return base;
     }
     let reach = image_reach(points) * (1.0 + 1e-6);

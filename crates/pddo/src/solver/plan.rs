@@ -14,16 +14,6 @@ use crate::physics::{gravity, registry, DtLimit, Term};
 use crate::scene::{PddoWeight, Scene, SceneError};
 use crate::Vec2;
 
-/// Effects the solver can simulate in this version.
-pub const IMPLEMENTED_EFFECTS: &[&str] = &[
-    "heat",
-    "flow",
-    "gravity",
-    "surface_tension",
-    "marangoni",
-    "wetting",
-];
-
 /// The most steps a run may take.
 pub const MAX_STEPS: f64 = 1e9;
 /// The most snapshots a run may write.
@@ -84,8 +74,8 @@ impl Plan {
             Some(law) => Some((law, max_surface_tension(scene, &law)?)),
             None => None,
         };
-        if scene.effects.surface_tension.is_some()
-            && scene.effects.flow.is_none()
+        if crate::physics::surface_tension::SurfaceTension::of(&scene).is_some()
+            && crate::physics::flow::Flow::of(&scene).is_none()
             && Marangoni::of(scene).is_none()
         {
             return Err(SceneError::new(
@@ -106,11 +96,11 @@ impl Plan {
                 PddoWeight::Tapered => Weight::Tapered,
             },
         };
-        let flow = match scene.effects.flow {
+        let flow = match crate::physics::flow::Flow::of(scene) {
             Some(_) => Some(FlowModel::new(scene)?),
             None => None,
         };
-        if scene.effects.heat.is_some() {
+        if crate::physics::heat::Heat::of(&scene).is_some() {
             operators.laplacian = true;
         }
         if flow.is_some() {
@@ -212,7 +202,7 @@ impl Plan {
 /// them by the initial field in the box and the Dirichlet wall values); an error if gamma falls
 /// to zero or below in that range.
 fn max_surface_tension(scene: &Scene, law: &SurfaceTensionLaw) -> Result<f64, SceneError> {
-    let Some((low, high)) = temperature_bounds(scene).filter(|_| law.varies()) else {
+    let Some((low, high)) = temperature_bounds(scene.into()).filter(|_| law.varies()) else {
         return Ok(law.coefficient);
     };
     let (min_gamma, at) = [low, high]

@@ -106,7 +106,7 @@ fn labelled(phase: &[u8], counts: [usize; 2], periodic: [bool; 2]) -> (Vec<usize
 /// Refuse a scene with surface tension that paints a body under [`MIN_POINTS_ACROSS`] points
 /// across, naming the region that paints it and the spacing that would resolve it.
 pub fn require_resolved_bodies(scene: &Scene, points: &MaterialPoints) -> Result<(), SceneError> {
-    if scene.effects.surface_tension.is_none() {
+    if crate::physics::surface_tension::SurfaceTension::of(&scene).is_none() {
         return Ok(());
     }
     let dx = scene.domain.spacing;
@@ -164,7 +164,10 @@ pub fn equilibrium_height(area: f64, theta_deg: f64, capillary_length: Option<f6
 /// Refuse a wetting scene whose wetting fluid, on a wetting wall, would settle under
 /// [`MIN_EQUILIBRIUM_POINTS`] points high.
 pub fn require_resolved_equilibrium(scene: &Scene, points: &MaterialPoints) -> Result<(), SceneError> {
-    let (Some(wetting), Some(st)) = (&scene.effects.wetting, &scene.effects.surface_tension) else {
+    let (Some(wetting), Some(st)) = (
+        crate::physics::wetting::Wetting::of(&scene),
+        crate::physics::surface_tension::SurfaceTension::of(&scene),
+    ) else {
         return Ok(());
     };
     let dx = scene.domain.spacing;

@@ -4,6 +4,7 @@
 use crate::common::scene;
 use pddo::kernels::walls::contact_line::contact_points;
 use pddo::kernels::walls::FlowWalls;
+use pddo::physics::wetting::Wetting;
 use pddo::scene::WallSide;
 use pddo::solver::Simulation;
 use pddo::Vec2;
@@ -86,9 +87,9 @@ fn rows_within_the_band_slip_and_the_rest_stay_no_slip() {
     let band = 2.2e-3;
     let length = 2e-3;
     let sim = sessile(0.012, 0.025, "");
-    let mut wetting = sim.scene.effects.wetting.clone().unwrap();
-    wetting.slip_band = band;
-    wetting.slip_length = length;
+    let mut slip = Wetting::of(&sim.scene).unwrap().slip_band();
+    slip.band = band;
+    slip.slip_length = length;
     let p = &sim.points;
     let mut walls = FlowWalls::new(
         p,
@@ -96,7 +97,7 @@ fn rows_within_the_band_slip_and_the_rest_stay_no_slip() {
         &sim.wall_neighbours,
         sim.scene.numerics.wall_extrapolation,
         2,
-        Some(&wetting),
+        Some(&slip),
     );
     walls.locate_contact_lines(p);
     let n = p.n_fluid;

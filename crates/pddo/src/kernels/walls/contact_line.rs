@@ -21,6 +21,19 @@ use crate::kernels::points::MaterialPoints;
 use crate::scene::WallSide;
 use crate::Vec2;
 
+/// The Navier slip a wetting effect asks of its no-slip walls near the contact lines.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlipBand {
+    /// The wetting fluid's phase.
+    pub liquid: u8,
+    /// The wetting walls (those with a no-slip velocity slip).
+    pub walls: Vec<WallSide>,
+    /// Navier slip length (m).
+    pub slip_length: f64,
+    /// Half-width of the band along the wall (m); 0 = no slip anywhere.
+    pub band: f64,
+}
+
 /// The walls that slip near their contact lines and where those lines are.
 #[derive(Debug, Clone)]
 pub struct ContactLineSlip {

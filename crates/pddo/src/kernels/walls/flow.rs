@@ -13,12 +13,12 @@
 //! its own ghost pressure per bond (`effects::flow`); these values serve the outputs and the
 //! wall tests. Why: `docs/method/walls.md`.
 
-use super::contact_line::ContactLineSlip;
+use super::contact_line::{ContactLineSlip, SlipBand};
 use super::{choose_side, Mirror, WallStencil};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::points::inward_normal;
 use crate::kernels::points::MaterialPoints;
-use crate::scene::{WallExtrapolation, WallSide, WallVelocity, Walls, Wetting};
+use crate::scene::{WallExtrapolation, WallSide, WallVelocity, Walls};
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -97,7 +97,7 @@ impl FlowWalls {
         neighbours: &NeighbourList,
         extrapolation: WallExtrapolation,
         fluids: usize,
-        wetting: Option<&Wetting>,
+        slip: Option<&SlipBand>,
     ) -> FlowWalls {
         let no_slip = |side: WallSide| {
             matches!(
@@ -141,8 +141,8 @@ impl FlowWalls {
                 Mirror::Corner(side, other) => (rule(side, r), Some(rule(other, r))),
             })
             .collect();
-        let slipping_sides: Vec<WallSide> = wetting
-            .filter(|w| w.slip_band > 0.0)
+        let slipping_sides: Vec<WallSide> = slip
+            .filter(|w| w.band > 0.0)
             .map(|w| {
                 w.walls
                     .iter()
@@ -155,16 +155,16 @@ impl FlowWalls {
             .iter()
             .enumerate()
             .map(|(r, &side)| {
-                let length = wetting?.slip_length;
+                let length = slip?.slip_length;
                 slipping_sides.contains(&side).then(|| {
                     let behind = -points.distance_inside(side, points.position[points.n_fluid + r]);
                     VelocityRule::Navier(inward_normal(side), (length - behind) / (length + behind))
                 })
             })
             .collect();
-        let contact_line = wetting
+        let contact_line = slip
             .filter(|_| !slipping_sides.is_empty())
-            .map(|w| ContactLineSlip::new(w.fluid as u8, w.slip_band, slipping_sides));
+            .map(|w| ContactLineSlip::new(w.liquid, w.band, slipping_sides));
         let mut walls = FlowWalls {
             slipping: vec![false; rules.len()],
             band_rules,

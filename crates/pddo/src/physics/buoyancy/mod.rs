@@ -62,13 +62,14 @@ pub const REGISTRATION: Registration = Registration {
                 .collect(),
         }))
     },
+    restart_fields: &[],
 };
 
 impl Buoyancy {
     /// The largest |a_b| = |beta| |g| max |T - T0| over the temperatures the scene reaches.
     pub fn largest_acceleration(&self, scene: &crate::scene::Scene) -> f64 {
         let g = gravity::body(scene).norm();
-        temperature_bounds(scene).map_or(0.0, |(low, high)| {
+        temperature_bounds(scene.into()).map_or(0.0, |(low, high)| {
             let dt = (low - self.reference_temperature)
                 .abs()
                 .max((high - self.reference_temperature).abs());

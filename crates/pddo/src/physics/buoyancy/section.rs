@@ -10,9 +10,10 @@ use toml::{Table, Value};
 
 use super::EFFECT;
 use crate::physics::gravity::Gravity;
-use crate::physics::heat::temperature_bounds;
+use crate::physics::heat::{temperature_bounds, Heat};
 use crate::scene::value_checks::{num, Ctx};
-use crate::scene::{read_section, Scene, SceneError, Section, SectionKind, SectionValue};
+use crate::scene::{read_section, SceneError, Section, SectionKind, SectionValue};
+use crate::scene::{HasSections, Record, Resolving};
 
 /// The resolved section.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,8 +26,8 @@ pub struct Buoyancy {
 
 impl Buoyancy {
     /// The scene's section, when it enables buoyancy.
-    pub fn of(scene: &Scene) -> Option<&Buoyancy> {
-        scene.effects.sections.get(EFFECT)
+    pub fn of(scene: &impl HasSections) -> Option<&Buoyancy> {
+        scene.sections().get(EFFECT)
     }
 }
 
@@ -58,14 +59,14 @@ impl SectionValue for Buoyancy {
     }
 }
 
-fn resolve(table: &Table, scene: &Scene) -> Result<Section, SceneError> {
+fn resolve(table: &Table, scene: &Resolving, _: &mut Record) -> Result<Section, SceneError> {
     let raw: RawBuoyancy = read_section(table, scene, EFFECT)?;
-    let ctx = Ctx { file: &scene.source };
+    let ctx = Ctx { file: scene.source };
     let key = |k: &str| format!("effects.{EFFECT}.{k}");
     let expansion = ctx.finite(&key("expansion"), raw.expansion)?;
     let t0 = ctx.temperature(&key("reference_temperature"), raw.reference_temperature)?;
     let missing: Vec<&str> = [
-        ("[effects.heat]", scene.effects.heat.is_none()),
+        ("[effects.heat]", Heat::of(scene).is_none()),
         ("[effects.gravity]", Gravity::of(scene).is_none()),
     ]
     .into_iter()
@@ -80,7 +81,7 @@ fn resolve(table: &Table, scene: &Scene) -> Result<Section, SceneError> {
             ),
         ));
     }
-    if let Some((low, high)) = temperature_bounds(scene) {
+    if let Some((low, high)) = temperature_bounds(scene.into()) {
         for t in [low, high] {
             let factor = 1.0 - expansion * (t - t0);
             if factor <= 0.0 {

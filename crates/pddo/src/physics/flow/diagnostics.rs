@@ -134,9 +134,10 @@ pub fn flow(
         ));
         out.push((format!("pressure_jump.{}", fluid.name), json!(bulk(s) - outer)));
     }
-    if let Some(wetting) = &scene.effects.wetting {
+    if let Some(wetting) = crate::physics::wetting::Wetting::of(&scene) {
         let clearance = TRANSITION_SPACINGS * points.spacing;
-        let contact = contact_angle::measure(points, neighbours, wetting, clearance);
+        let contact =
+            contact_angle::measure(points, neighbours, wetting.fluid as u8, &wetting.walls, clearance);
         let name = &scene.fluids[wetting.fluid].name;
         let value = |f: fn(&contact_angle::Contact) -> f64| json!(contact.as_ref().map_or(f64::NAN, f));
         out.push((format!("contact_angle_deg.{name}"), value(|c| c.angle_deg)));

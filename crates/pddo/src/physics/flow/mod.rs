@@ -26,6 +26,7 @@
 
 pub mod adjoint;
 pub mod diagnostics;
+pub mod section;
 pub(crate) mod state;
 
 use super::{DtLimit, Term};
@@ -37,6 +38,11 @@ use crate::kernels::walls::NO_COLOUR;
 use crate::scene::{PressureGradient, PressureSum, Scene, SceneError, WallSide, WallVelocity};
 use crate::Vec2;
 use rayon::prelude::*;
+
+pub use section::Flow;
+
+/// Name of the effect in scenes, plans and reports.
+pub const EFFECT: &str = "flow";
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[
@@ -76,7 +82,7 @@ const ADJOINT_PRESSURE: Term = Term {
 
 /// The flow's terms in `scene` (none without `[effects.flow]`).
 pub fn terms(scene: &Scene) -> Vec<Term> {
-    let mut terms = super::terms_when(scene.effects.flow.is_some(), TERMS);
+    let mut terms = super::terms_when(crate::physics::flow::Flow::of(&scene).is_some(), TERMS);
     if scene.numerics.pressure_gradient == PressureGradient::Adjoint {
         for term in terms.iter_mut().filter(|t| t.equation == "§5.5") {
             *term = ADJOINT_PRESSURE;
@@ -391,7 +397,7 @@ impl FlowModel {
 fn driving_pressure(scene: &Scene) -> (f64, String) {
     let mut dp = 0.0;
     let mut why = String::from("none");
-    if let Some(st) = &scene.effects.surface_tension {
+    if let Some(st) = crate::physics::surface_tension::SurfaceTension::of(&scene) {
         let counts = painted_counts(scene);
         let dx2 = scene.domain.spacing.powi(2);
         let largest = counts.iter().skip(1).copied().max().unwrap_or(0);

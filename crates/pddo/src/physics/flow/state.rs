@@ -14,7 +14,7 @@ use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::shifting::{shift, ShiftScale};
 use crate::kernels::walls::FlowWalls;
-use crate::output::restart::RestartState;
+use crate::output::restart::{RestartField, RestartState};
 use crate::physics::effect::{
     Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Registration, Unhealthy,
 };
@@ -28,8 +28,8 @@ use rayon::prelude::*;
 /// Flow in the registry: on with `[effects.flow]`; the acoustic and viscous limits of
 /// Eqs. 123–124 at the current largest speed.
 pub const REGISTRATION: Registration = Registration {
-    name: "flow",
-    section: None,
+    name: super::EFFECT,
+    section: Some(super::section::SECTION),
     terms: flow::terms,
     dt_limits: |input| {
         input.flow.map_or(Vec::new(), |model| {
@@ -52,6 +52,23 @@ pub const REGISTRATION: Registration = Registration {
             b.exchange,
         )))
     },
+    restart_fields: &[
+        RestartField {
+            name: "density",
+            vector: false,
+            positive: true,
+        },
+        RestartField {
+            name: "velocity",
+            vector: true,
+            positive: false,
+        },
+        RestartField {
+            name: "acceleration",
+            vector: true,
+            positive: false,
+        },
+    ],
 };
 
 pub(crate) struct FlowState {
@@ -125,7 +142,9 @@ impl FlowState {
                 walls_nbrs,
                 scene.numerics.wall_extrapolation,
                 scene.fluids.len(),
-                scene.effects.wetting.as_ref(),
+                crate::physics::wetting::Wetting::of(&scene)
+                    .map(|w| w.slip_band())
+                    .as_ref(),
             ),
             initial_mass: points.mass[..n].iter().sum(),
             model,
@@ -408,10 +427,10 @@ impl Effect for FlowState {
         fields: &mut Fields,
     ) -> bool {
         let n = geometry.points.n_fluid;
-        if let Some(density) = restart.and_then(|s| s.density.as_ref()) {
+        if let Some(density) = restart.and_then(|s| s.scalar("density")) {
             fields.density.as_mut().expect("flow allocates density")[..n].copy_from_slice(density);
         }
-        if let Some(velocity) = restart.and_then(|s| s.velocity.as_ref()) {
+        if let Some(velocity) = restart.and_then(|s| s.vector("velocity")) {
             fields.velocity.as_mut().expect("flow allocates velocity")[..n].copy_from_slice(velocity);
         }
         self.sync_volumes(geometry.points, fields);
@@ -427,7 +446,7 @@ impl Effect for FlowState {
         // the stored one is the last step's (of v* and the state before its MLS smoothing),
         // which the next half kick uses; the evaluation at the start gave the surface state its
         // reliable flags and cap curvature
-        if let Some(acceleration) = state.acceleration.as_ref() {
+        if let Some(acceleration) = state.vector("acceleration") {
             exchange.acceleration.copy_from_slice(acceleration);
         }
     }

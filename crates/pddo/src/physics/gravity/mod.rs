@@ -23,6 +23,7 @@ pub const REGISTRATION: Registration = Registration {
         None => Vec::new(),
     },
     build: |_| None,
+    restart_fields: &[],
 };
 
 pub const TERMS: &[Term] = &[Term {

@@ -8,8 +8,10 @@ use serde::Deserialize;
 use toml::{Table, Value};
 
 use super::EFFECT;
+use crate::physics::flow::section::Flow;
 use crate::scene::value_checks::Ctx;
-use crate::scene::{read_section, Scene, SceneError, Section, SectionKind, SectionValue};
+use crate::scene::{read_section, SceneError, Section, SectionKind, SectionValue};
+use crate::scene::{HasSections, Record, Resolving};
 
 /// The resolved section.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,8 +22,8 @@ pub struct Gravity {
 
 impl Gravity {
     /// The scene's section, when it enables gravity.
-    pub fn of(scene: &Scene) -> Option<&Gravity> {
-        scene.effects.sections.get(EFFECT)
+    pub fn of(scene: &impl HasSections) -> Option<&Gravity> {
+        scene.sections().get(EFFECT)
     }
 }
 
@@ -47,11 +49,11 @@ impl SectionValue for Gravity {
     }
 }
 
-fn resolve(table: &Table, scene: &Scene) -> Result<Section, SceneError> {
+fn resolve(table: &Table, scene: &Resolving, _: &mut Record) -> Result<Section, SceneError> {
     let raw: RawGravity = read_section(table, scene, EFFECT)?;
-    let ctx = Ctx { file: &scene.source };
+    let ctx = Ctx { file: scene.source };
     let acceleration = ctx.finite2(&format!("effects.{EFFECT}.acceleration"), raw.acceleration)?;
-    if scene.effects.flow.is_none() {
+    if Flow::of(scene).is_none() {
         return Err(ctx.err(format!("effects.{EFFECT}"), "needs [effects.flow]"));
     }
     Ok(Arc::new(Gravity { acceleration }))

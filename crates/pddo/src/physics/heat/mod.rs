@@ -15,6 +15,7 @@
 
 pub mod bond_conductivity;
 pub mod implicit;
+pub mod section;
 pub(crate) mod state;
 
 use super::{DtLimit, Term};
@@ -22,8 +23,14 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::scene::BondConductivity;
-use crate::scene::Scene;
+use crate::scene::Resolving;
+use crate::scene::{Domain, Initial, Scene, Walls};
 use rayon::prelude::*;
+
+pub use section::Heat;
+
+/// Name of the effect in scenes, plans and reports.
+pub const EFFECT: &str = "heat";
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[Term {
@@ -173,10 +180,38 @@ pub fn thermal_limit(spacing: f64, max_diffusivity: f64) -> DtLimit {
     }
 }
 
+/// Where the temperatures of a scene come from: its initial field and its Dirichlet walls.
+#[derive(Clone, Copy)]
+pub struct TemperatureSources<'a> {
+    pub initial: &'a Initial,
+    pub domain: &'a Domain,
+    pub walls: &'a Walls,
+}
+
+impl<'a> From<&'a Scene> for TemperatureSources<'a> {
+    fn from(scene: &'a Scene) -> Self {
+        TemperatureSources {
+            initial: &scene.initial,
+            domain: &scene.domain,
+            walls: &scene.walls,
+        }
+    }
+}
+
+impl<'a> From<&Resolving<'a>> for TemperatureSources<'a> {
+    fn from(scene: &Resolving<'a>) -> Self {
+        TemperatureSources {
+            initial: scene.initial,
+            domain: scene.domain,
+            walls: scene.walls,
+        }
+    }
+}
+
 /// The lowest and highest temperature the scene can reach: by the maximum principle, those of
 /// its initial field over the box (a linear field takes them at the corners) and of its
 /// Dirichlet walls; `None` without an initial temperature.
-pub fn temperature_bounds(scene: &Scene) -> Option<(f64, f64)> {
+pub fn temperature_bounds(scene: TemperatureSources) -> Option<(f64, f64)> {
     let initial = scene.initial.temperature?;
     let [lx, ly] = scene.domain.size;
     let corners = [[0.0, 0.0], [lx, 0.0], [0.0, ly], [lx, ly]].map(|c| initial.at(c));

@@ -6,7 +6,7 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::walls::TemperatureWalls;
-use crate::output::restart::RestartState;
+use crate::output::restart::{RestartField, RestartState};
 use crate::physics::effect::{
     Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Registration, Unhealthy,
 };
@@ -21,10 +21,10 @@ use serde_json::{json, Value};
 /// Heat in the registry: on with `[effects.heat]`; on moving points the explicit limit of
 /// Eq. 126 (on fixed points its own scheme sets the step, `Effect::scheme_time_step`).
 pub const REGISTRATION: Registration = Registration {
-    name: "heat",
-    section: None,
-    terms: |scene| terms_when(scene.effects.heat.is_some(), TERMS),
-    dt_limits: |input| match (&input.scene.effects.heat, input.flow) {
+    name: super::EFFECT,
+    section: Some(super::section::SECTION),
+    terms: |scene| terms_when(crate::physics::heat::Heat::of(&scene).is_some(), TERMS),
+    dt_limits: |input| match (crate::physics::heat::Heat::of(&input.scene), input.flow) {
         (Some(_), Some(_)) => vec![thermal_limit(
             input.scene.domain.spacing,
             max_diffusivity(input.scene),
@@ -33,7 +33,7 @@ pub const REGISTRATION: Registration = Registration {
     },
     build: |b| {
         let g = b.geometry;
-        g.scene.effects.heat.as_ref()?;
+        crate::physics::heat::Heat::of(&g.scene)?;
         Some(Box::new(HeatState::new(
             g.scene,
             g.points,
@@ -43,6 +43,11 @@ pub const REGISTRATION: Registration = Registration {
             b.fields,
         )))
     },
+    restart_fields: &[RestartField {
+        name: "temperature",
+        vector: false,
+        positive: false,
+    }],
 };
 
 pub(crate) struct HeatState {
@@ -104,7 +109,7 @@ impl HeatState {
         let initial_energy = model.energy(points, &temperature);
         let dirichlet = (0..points.n_wall()).map(|r| walls.is_dirichlet(r)).collect();
         let bounds = temperature_bounds(scene, &temperature[..points.n_fluid], initial);
-        let fixed = scene.effects.flow.is_none().then(|| {
+        let fixed = crate::physics::flow::Flow::of(&scene).is_none().then(|| {
             let operator = ConductionOperator::assemble(
                 &model,
                 points,
@@ -290,7 +295,7 @@ impl Effect for HeatState {
         geometry: &mut MovingGeometry,
         fields: &mut Fields,
     ) -> bool {
-        if let Some(stored) = restart.and_then(|s| s.temperature.as_ref()) {
+        if let Some(stored) = restart.and_then(|s| s.scalar("temperature")) {
             let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
             temperature[..geometry.points.n_fluid].copy_from_slice(stored);
             self.wall_values(geometry.points, geometry.wall_neighbours, fields);

@@ -62,7 +62,7 @@ pub struct SurfaceTensionLaw {
 impl SurfaceTensionLaw {
     /// The law of the scene's surface tension (constant without a temperature coefficient).
     pub fn of(scene: &Scene) -> Option<SurfaceTensionLaw> {
-        let st = scene.effects.surface_tension.as_ref()?;
+        let st = crate::physics::surface_tension::SurfaceTension::of(&scene)?;
         Some(SurfaceTensionLaw {
             coefficient: st.coefficient,
             temperature_coefficient: st.temperature_coefficient.unwrap_or(0.0),
@@ -201,7 +201,7 @@ impl MigrationScale {
     /// for other scenes or without an imposed gradient.
     pub fn of(scene: &Scene, points: &MaterialPoints) -> Option<MigrationScale> {
         Marangoni::of(scene)?;
-        scene.effects.flow.as_ref()?;
+        crate::physics::flow::Flow::of(&scene)?;
         let law = SurfaceTensionLaw::of(scene)?;
         if scene.fluids.len() != 2 || scene.regions.iter().filter(|r| r.fluid == 1).count() != 1 {
             return None;

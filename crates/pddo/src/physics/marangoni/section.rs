@@ -9,8 +9,10 @@ use serde::Deserialize;
 use toml::Table;
 
 use super::EFFECT;
+use crate::physics::surface_tension::SurfaceTension;
 use crate::scene::value_checks::Ctx;
-use crate::scene::{read_section, Scene, SceneError, Section, SectionKind, SectionValue};
+use crate::scene::{read_section, SceneError, Section, SectionKind, SectionValue};
+use crate::scene::{HasSections, Record, Resolving};
 
 /// The resolved section: its presence switches the effect on.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,8 +20,8 @@ pub struct Marangoni;
 
 impl Marangoni {
     /// The scene's section, when it enables Marangoni.
-    pub fn of(scene: &Scene) -> Option<&Marangoni> {
-        scene.effects.sections.get(EFFECT)
+    pub fn of(scene: &impl HasSections) -> Option<&Marangoni> {
+        scene.sections().get(EFFECT)
     }
 }
 
@@ -42,11 +44,11 @@ impl SectionValue for Marangoni {
     }
 }
 
-fn resolve(table: &Table, scene: &Scene) -> Result<Section, SceneError> {
+fn resolve(table: &Table, scene: &Resolving, _: &mut Record) -> Result<Section, SceneError> {
     let RawMarangoni {} = read_section(table, scene, EFFECT)?;
-    let ctx = Ctx { file: &scene.source };
+    let ctx = Ctx { file: scene.source };
     let key = format!("effects.{EFFECT}");
-    match &scene.effects.surface_tension {
+    match SurfaceTension::of(scene) {
         None => return Err(ctx.err(key, "needs [effects.surface_tension]")),
         Some(st) if st.temperature_coefficient.is_none() => return Err(ctx.err(
             key,

@@ -11,8 +11,9 @@
 
 use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, Registration};
 use crate::physics::marangoni::{self, Marangoni, MigrationScale, SurfaceTensionLaw, TERMS};
+use crate::physics::surface_tension::ColourDifference;
 use crate::physics::{terms_when, Fields};
-use crate::scene::{ColourDifference, InitialTemperature, Scene};
+use crate::scene::{InitialTemperature, Scene};
 use crate::Vec2;
 use rayon::prelude::*;
 use serde_json::json;
@@ -32,10 +33,11 @@ pub const REGISTRATION: Registration = Registration {
                     .iter()
                     .map(|f| f.density)
                     .fold(f64::INFINITY, f64::min);
-                let max_colour = match scene.effects.surface_tension.as_ref().map(|st| st.colour) {
-                    Some(ColourDifference::DensityWeighted) => 2.0,
-                    _ => 1.0,
-                };
+                let max_colour =
+                    match crate::physics::surface_tension::SurfaceTension::of(&scene).map(|st| st.colour) {
+                        Some(ColourDifference::DensityWeighted) => 2.0,
+                        _ => 1.0,
+                    };
                 let gradient = marangoni::imposed_gradient(scene)
                     .norm()
                     .max(initial_gradient(scene));
@@ -51,9 +53,10 @@ pub const REGISTRATION: Registration = Registration {
         let law = SurfaceTensionLaw::of(g.scene).expect("validated: Marangoni needs surface tension");
         b.fields.marangoni_force = Some(vec![Vec2::zeros(); g.points.len()]);
         b.exchange.migration = MigrationScale::of(g.scene, g.points);
-        let fixed_points = g.scene.effects.flow.is_none();
+        let fixed_points = crate::physics::flow::Flow::of(&g.scene).is_none();
         Some(Box::new(MarangoniState::new(law, g.points.n_fluid, fixed_points)))
     },
+    restart_fields: &[],
 };
 
 /// The norm of the gradient of a linear initial temperature (0 for a uniform one).

@@ -22,6 +22,7 @@
 //! Capillary limit (Eq. 125): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi gamma_max)).
 //! Derivations and measurements: `docs/method/surface_tension.md`.
 
+pub mod section;
 pub(crate) mod state;
 
 use super::{DtLimit, Term};
@@ -29,10 +30,10 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::walls::NO_COLOUR;
-use crate::scene::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use crate::Vec2;
 use nalgebra::Matrix2;
 use rayon::prelude::*;
+pub use section::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalEstimate, SurfaceTension};
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "surface_tension";

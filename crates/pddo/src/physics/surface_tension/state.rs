@@ -11,6 +11,7 @@
 //! Without flow (heat and Marangoni on fixed points, spec §6.4) the interface is detected once,
 //! with the fluids' rest densities in the colour difference: no curvature, no normal force.
 
+use super::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalEstimate};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
@@ -21,7 +22,7 @@ use crate::physics::surface_tension::{
 };
 use crate::physics::wetting::{LastCurvature, TripleLine};
 use crate::physics::Fields;
-use crate::scene::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalEstimate, Scene};
+use crate::scene::Scene;
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -39,9 +40,12 @@ struct SurfaceInput<'a> {
 /// Surface tension in the registry: on with `[effects.surface_tension]` (without flow only the
 /// interface, for Marangoni on fixed points); with flow the capillary limit of Eq. 125.
 pub const REGISTRATION: Registration = Registration {
-    name: "surface_tension",
-    section: None,
-    terms: |scene| match (&scene.effects.surface_tension, &scene.effects.flow) {
+    name: super::EFFECT,
+    section: Some(super::section::SECTION),
+    terms: |scene| match (
+        crate::physics::surface_tension::SurfaceTension::of(&scene),
+        crate::physics::flow::Flow::of(&scene),
+    ) {
         (Some(_), Some(_)) => TERMS.to_vec(),
         (Some(_), None) => TERMS[..1].to_vec(),
         (None, _) => Vec::new(),
@@ -58,6 +62,7 @@ pub const REGISTRATION: Registration = Registration {
         let g = b.geometry;
         SurfaceState::new(g.scene, g.points, b.fields).map(|s| Box::new(s) as Box<dyn Effect>)
     },
+    restart_fields: &[],
 };
 
 pub(crate) struct SurfaceState {
@@ -88,16 +93,16 @@ pub(crate) struct SurfaceState {
 impl SurfaceState {
     /// Allocates the interface buffers and output fields of the enabled interface effects.
     pub(crate) fn new(scene: &Scene, points: &MaterialPoints, fields: &mut Fields) -> Option<SurfaceState> {
-        let st = scene.effects.surface_tension.as_ref()?;
+        let st = crate::physics::surface_tension::SurfaceTension::of(&scene)?;
         let (n_fluid, n_points) = (points.n_fluid, points.len());
         let law = SurfaceTensionLaw::of(scene).expect("surface tension is on");
-        let normal_force = scene.effects.flow.is_some();
+        let normal_force = crate::physics::flow::Flow::of(&scene).is_some();
         fields.normal = Some(vec![Vec2::zeros(); n_points]);
         if normal_force {
             fields.curvature = Some(vec![0.0; n_points]);
             fields.surface_force = Some(vec![Vec2::zeros(); n_points]);
         }
-        if scene.effects.wetting.is_some() {
+        if crate::physics::wetting::Wetting::of(&scene).is_some() {
             fields.raw_normal = Some(vec![Vec2::zeros(); n_points]);
             fields.wall_normal = Some(vec![Vec2::zeros(); n_points]);
         }
@@ -119,7 +124,7 @@ impl SurfaceState {
             } else {
                 Vec::new()
             },
-            triple_line: scene.effects.wetting.as_ref().map(TripleLine::new),
+            triple_line: crate::physics::wetting::Wetting::of(&scene).map(TripleLine::new),
             wall_colour: Vec::new(),
             rest_density: scene.fluids.iter().map(|f| f.density).collect(),
             jump: Vec::new(),

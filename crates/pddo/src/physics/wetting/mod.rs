@@ -24,6 +24,8 @@
 //! points beside a contact line take the phase of the interface continued into the wall).
 //! Derivations, measurements and known limits: `docs/method/wetting.md`.
 
+pub mod section;
+
 use super::effect::Registration;
 use super::surface_tension::{MIN_OFFSET_FACTOR, RELIABLE_FRACTION};
 use super::{terms_when, Term};
@@ -31,9 +33,10 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::{MaterialPoints, WallPlacement};
 use crate::kernels::walls::NO_COLOUR;
-use crate::scene::{PrescribedNormal, WallColour, WallSide, Wetting};
+use crate::scene::WallSide;
 use crate::Vec2;
 use rayon::prelude::*;
+pub use section::{PrescribedNormal, WallColour, Wetting};
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "wetting";
@@ -44,10 +47,11 @@ pub const TRANSITION_SPACINGS: f64 = 2.0;
 /// Wetting in the registry: its terms; surface tension evaluates it (`TripleLine`).
 pub const REGISTRATION: Registration = Registration {
     name: EFFECT,
-    section: None,
-    terms: |scene| terms_when(scene.effects.wetting.is_some(), TERMS),
+    section: Some(section::SECTION),
+    terms: |scene| terms_when(Wetting::of(scene).is_some(), TERMS),
     dt_limits: |_| Vec::new(),
     build: |_| None,
+    restart_fields: &[],
 };
 
 /// Terms this effect adds to the step.
