@@ -8,6 +8,7 @@ use pddo::kernels::neighbours::{naive_search, CellList, NeighbourList};
 use pddo::kernels::operators::{GradientOrder, OperatorRequest, Operators, Weight};
 use pddo::kernels::periodic::Periodicity;
 use pddo::kernels::points::MaterialPoints;
+use pddo::physics::heat::TEMPERATURE;
 use pddo::scene::{Scene, WallSide};
 use pddo::solver::Simulation;
 use pddo::Vec2;
@@ -357,7 +358,7 @@ outputs = []
     let nx = cells / 4;
     assert_eq!(sim.points.n_fluid, nx * cells);
     advance(&mut sim, 0.1);
-    let t = sim.fields.temperature.as_ref().expect("heat is on");
+    let t = sim.fields.get(TEMPERATURE).expect("heat is on");
     let spread = t[..sim.points.n_fluid]
         .chunks(nx)
         .map(|row| {

@@ -4,6 +4,8 @@
 use crate::common::{case, repo, scene};
 use approx::assert_relative_eq;
 use pddo::physics::buoyancy::Buoyancy;
+use pddo::physics::flow::{ACCELERATION, DENSITY, VELOCITY};
+use pddo::physics::heat::TEMPERATURE;
 use pddo::scene::{Scene, WallSide};
 use pddo::solver::Simulation;
 use pddo::Vec2;
@@ -36,7 +38,7 @@ fn heat_transport(sim: &Simulation) -> serde_json::Value {
 
 fn acceleration(sim: &mut Simulation) -> Vec<Vec2> {
     sim.refresh_outputs();
-    sim.fields.acceleration.clone().unwrap()
+    sim.fields.get(ACCELERATION).unwrap().to_vec()
 }
 
 #[test]
@@ -45,7 +47,7 @@ fn each_point_feels_minus_beta_t_minus_t0_times_g_on_top_of_the_rest() {
     let mut without = Simulation::new(cavity(0.0)).unwrap();
     let (a_with, a_without) = (acceleration(&mut with), acceleration(&mut without));
     let points = &with.points;
-    let temperature = with.fields.temperature.as_ref().unwrap();
+    let temperature = with.fields.get(TEMPERATURE).unwrap();
     let g = Vec2::new(0.0, -9.81);
     let mut interior = 0;
     for i in 0..points.n_fluid {
@@ -76,7 +78,7 @@ fn heat_transport_is_the_sum_of_rho_cp_v_t_minus_the_mean() {
     let mut sim = Simulation::new(cavity(EXPANSION)).unwrap();
     let n = sim.points.n_fluid;
     let centre = 5.0e-4;
-    let velocity = sim.fields.velocity.as_mut().unwrap();
+    let velocity = sim.fields.get_mut(VELOCITY).unwrap();
     for (v, x) in velocity.iter_mut().zip(&sim.points.position[..n]) {
         *v = Vec2::new(x.x - centre, 0.0);
     }
@@ -84,7 +86,7 @@ fn heat_transport_is_the_sum_of_rho_cp_v_t_minus_the_mean() {
     // rho cp G sum_i V_i (x_i - x_mean)^2 over the 10 x 10 lattice of dx = 1e-4 m: with
     // sum_k (x_k - x_mean)^2 = dx^2 N (N^2 - 1) / 12 per row, times N rows of volume dx^2
     let (dx, cells) = (1.0e-4_f64, 10.0_f64);
-    let density: f64 = sim.fields.density.as_ref().unwrap()[..n].iter().sum::<f64>() / n as f64;
+    let density: f64 = sim.fields.get(DENSITY).unwrap()[..n].iter().sum::<f64>() / n as f64;
     let expected = density * 1000.0 * GRADIENT * dx.powi(4) * cells * cells * (cells * cells - 1.0) / 12.0;
     assert_relative_eq!(h[0].as_f64().unwrap(), expected, max_relative = 0.01);
     assert!(h[1].as_f64().unwrap().abs() < 1e-12 * expected);
@@ -121,7 +123,7 @@ fn natural_convection(expansion: f64, end: f64) -> (f64, f64, f64) {
     let nusselt = 1.0 + h[0].as_f64().unwrap() / (k * dt * l);
     let n = sim.points.n_fluid;
     let interpolator = Interpolator::new(&sim.points.position[..n], None, Some(sim.points.spacing));
-    let velocity = &sim.fields.velocity.as_ref().unwrap()[..n];
+    let velocity = &sim.fields.get(VELOCITY).unwrap()[..n];
     let line: Vec<f64> = (0..=200).map(|q| l * q as f64 / 200.0).collect();
     let largest = |points: Vec<Vec2>, component: usize| {
         let values: Vec<f64> = velocity.iter().map(|v| v[component]).collect();

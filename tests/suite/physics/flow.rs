@@ -4,6 +4,7 @@
 
 use crate::common::case;
 use crate::diagnostics::{diagnostics, number};
+use pddo::physics::flow::{PRESSURE, VELOCITY};
 use pddo::solver::Simulation;
 
 /// Advance to `end`, calling `each` after every step.
@@ -20,7 +21,7 @@ fn hydrostatic_column_keeps_its_pressure_profile() {
     let mut sim = Simulation::new(case("hydrostatic.toml", &["run.outputs=[]"])).unwrap();
     advance(&mut sim, 0.3, |_| {});
     let (rho, g, h) = (1000.0, 9.81, 0.1);
-    let p = sim.fields.pressure.as_ref().unwrap();
+    let p = sim.fields.get(PRESSURE).unwrap();
     let n = sim.points.n_fluid;
     let p0 = sim.plan.flow.as_ref().unwrap().background_pressure;
     let worst = (0..n)
@@ -194,7 +195,7 @@ fn square_droplet_relaxes_to_the_laplace_circle() {
 
 /// Max |u - u_exact(y)| / max |u_exact| over the fluid points, and |v| max / max |u_exact|.
 fn profile_error(sim: &Simulation, exact: impl Fn(f64) -> f64) -> (f64, f64) {
-    let v = sim.fields.velocity.as_ref().unwrap();
+    let v = sim.fields.get(VELOCITY).unwrap();
     let n = sim.points.n_fluid;
     let scale = (0..n)
         .map(|i| exact(sim.points.position[i].y).abs())

@@ -4,6 +4,8 @@
 use super::heat::{advance, series, L, T_BOTTOM, T_TOP};
 use crate::common::case;
 use approx::assert_relative_eq;
+use pddo::physics::heat::TEMPERATURE;
+use pddo::physics::marangoni::MARANGONI_FORCE;
 use pddo::physics::marangoni::{tangential_force, traction};
 use pddo::solver::Simulation;
 use pddo::Vec2;
@@ -58,7 +60,7 @@ fn per_layer_force_matches_the_spec_table() {
     for cells in [32, 64, 128] {
         let sim = steady_layer(cells);
         let dx = L / cells as f64;
-        let force = sim.fields.marangoni_force.as_ref().unwrap();
+        let force = sim.fields.get(MARANGONI_FORCE).unwrap();
         let mid = (cells / 2) as f64 + 0.5;
         for (&x, &f) in sim.points.position[..sim.points.n_fluid].iter().zip(force) {
             if ((x.y / dx) - mid).abs() > 1e-6 {
@@ -112,7 +114,7 @@ fn transient_layer_temperature_and_traction_at_a_tenth_of_a_second() {
     advance(&mut sim, 0.1);
     sim.refresh_outputs();
     let alpha = 1.2e-6 / (250.0 * 0.5e-4);
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     let dx = sim.points.spacing;
     let centre_line = (0..sim.points.n_fluid)
         .filter(|&i| (sim.points.position[i].x - 0.5 * L).abs() < dx)

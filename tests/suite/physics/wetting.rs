@@ -3,9 +3,11 @@
 
 use crate::common::{case, repo, scene};
 use pddo::physics::flow::{AccelerationInput, WallJump};
+use pddo::physics::surface_tension::NORMAL;
 use pddo::physics::surface_tension::{Colour, Interface, InterfaceInput, WallColours};
 use pddo::physics::surface_tension::{CurvatureCorrection, ForceCurvature, NormalEstimate};
 use pddo::physics::wetting::TripleLine;
+use pddo::physics::wetting::{RAW_NORMAL, WALL_NORMAL};
 use pddo::solver::Simulation;
 use pddo::Vec2;
 
@@ -22,9 +24,9 @@ fn triple_line_deviation(name: &str, centre_y: f64, radius: f64) -> (f64, f64, u
     sim.refresh_outputs();
     let p = &sim.points;
     let dx = p.spacing;
-    let raw = sim.fields.raw_normal.as_ref().unwrap();
-    let corrected = sim.fields.normal.as_ref().unwrap();
-    let wall = sim.fields.wall_normal.as_ref().unwrap();
+    let raw = sim.fields.get(RAW_NORMAL).unwrap();
+    let corrected = sim.fields.get(NORMAL).unwrap();
+    let wall = sim.fields.get(WALL_NORMAL).unwrap();
     let centre = Vec2::new(0.05, centre_y);
     let half_base = (radius * radius - centre_y * centre_y).sqrt();
     let (mut before, mut after, mut count) = (0.0f64, 0.0f64, 0);
@@ -89,7 +91,7 @@ fn deviation_at_the_first_layer_crossing(
     sim.refresh_outputs();
     let p = &sim.points;
     let dx = p.spacing;
-    let corrected = sim.fields.normal.as_ref().unwrap();
+    let corrected = sim.fields.get(NORMAL).unwrap();
     let centre = Vec2::new(0.05, centre_y);
     let y = 0.5 * dx;
     let half_chord = (radius * radius - (y - centre_y).powi(2)).sqrt();
@@ -233,7 +235,7 @@ fn wall_normals_of_moved_points_point_away_from_the_wall() {
     sim.step(1e-12).unwrap();
     sim.refresh_outputs();
     let p = &sim.points;
-    let wall = sim.fields.wall_normal.as_ref().unwrap();
+    let wall = sim.fields.get(WALL_NORMAL).unwrap();
     let (mut worst, mut count) = (0.0f64, 0);
     for (&x, &normal) in p.position[..n].iter().zip(&wall[..n]) {
         if normal == Vec2::zeros() || x.x < 4.0 * dx || x.x > p.size[0] - 4.0 * dx {
@@ -507,8 +509,8 @@ fn band_deviation_beside_the_wall((theta, radius): (f64, f64), mode: &str) -> f6
     sim.refresh_outputs();
     let p = &sim.points;
     let dx = p.spacing;
-    let raw = sim.fields.raw_normal.as_ref().unwrap();
-    let corrected = sim.fields.normal.as_ref().unwrap();
+    let raw = sim.fields.get(RAW_NORMAL).unwrap();
+    let corrected = sim.fields.get(NORMAL).unwrap();
     let half_base = (radius * radius - centre.y * centre.y).sqrt();
     (0..p.n_fluid)
         .filter(|&i| {

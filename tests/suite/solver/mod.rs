@@ -5,7 +5,11 @@ mod resolution;
 mod restart;
 
 use crate::common::case;
-use pddo::physics::surface_tension::SurfaceTension;
+use pddo::physics::flow::{ACCELERATION, DENSITY, PRESSURE, VELOCITY};
+use pddo::physics::heat::TEMPERATURE;
+use pddo::physics::marangoni::MARANGONI_FORCE;
+use pddo::physics::surface_tension::{SurfaceTension, CURVATURE, NORMAL, SURFACE_FORCE};
+use pddo::physics::wetting::{RAW_NORMAL, WALL_NORMAL};
 use pddo::scene::Scene;
 use pddo::solver::Simulation;
 use std::sync::Arc;
@@ -42,9 +46,12 @@ fn same(plain: &Simulation, skinned: &Simulation) {
     assert_eq!(plain.wall_neighbours, skinned.wall_neighbours);
     assert_eq!(plain.points.position, skinned.points.position);
     assert_eq!(plain.points.volume, skinned.points.volume);
-    assert_eq!(plain.fields.density, skinned.fields.density);
-    assert_eq!(plain.fields.pressure, skinned.fields.pressure);
-    assert_eq!(plain.fields.velocity, skinned.fields.velocity);
+    for key in [DENSITY, PRESSURE] {
+        assert!(plain.fields.get(key).is_some(), "{} allocated", key.name);
+        assert_eq!(plain.fields.get(key), skinned.fields.get(key), "{}", key.name);
+    }
+    assert!(plain.fields.get(VELOCITY).is_some());
+    assert_eq!(plain.fields.get(VELOCITY), skinned.fields.get(VELOCITY));
     assert_eq!(plain.operators.gradient, skinned.operators.gradient);
     assert_eq!(plain.operators.laplacian, skinned.operators.laplacian);
 }
@@ -60,17 +67,17 @@ fn a_scene_allocates_only_the_fields_of_its_effects() {
         let sim = Simulation::new(scene).unwrap();
         let f = &sim.fields;
         let named = [
-            ("temperature", f.temperature.is_some()),
-            ("density", f.density.is_some()),
-            ("pressure", f.pressure.is_some()),
-            ("velocity", f.velocity.is_some()),
-            ("acceleration", f.acceleration.is_some()),
-            ("normal", f.normal.is_some()),
-            ("curvature", f.curvature.is_some()),
-            ("surface_force", f.surface_force.is_some()),
-            ("raw_normal", f.raw_normal.is_some()),
-            ("wall_normal", f.wall_normal.is_some()),
-            ("marangoni_force", f.marangoni_force.is_some()),
+            ("temperature", f.get(TEMPERATURE).is_some()),
+            ("density", f.get(DENSITY).is_some()),
+            ("pressure", f.get(PRESSURE).is_some()),
+            ("velocity", f.get(VELOCITY).is_some()),
+            ("acceleration", f.get(ACCELERATION).is_some()),
+            ("normal", f.get(NORMAL).is_some()),
+            ("curvature", f.get(CURVATURE).is_some()),
+            ("surface_force", f.get(SURFACE_FORCE).is_some()),
+            ("raw_normal", f.get(RAW_NORMAL).is_some()),
+            ("wall_normal", f.get(WALL_NORMAL).is_some()),
+            ("marangoni_force", f.get(MARANGONI_FORCE).is_some()),
         ];
         named
             .iter()

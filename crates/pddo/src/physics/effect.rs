@@ -34,6 +34,9 @@ pub struct Registration {
     pub build: fn(&mut Build) -> Option<Box<dyn Effect>>,
     /// The stored fields a restart must hold for it (`Effect::initial_state` reads them).
     pub restart_fields: &'static [RestartField],
+    /// Whether the fictitious families must reach the mirror images of their points, for the
+    /// quadratic fit there (the solver widens them when the periods allow).
+    pub wide_wall_families: fn(&Scene) -> bool,
 }
 
 /// What the time-step limits read: the scene, the plan's flow constants and surface tension
@@ -181,6 +184,11 @@ pub trait Effect: Send {
     /// The limit a fixed step must not exceed for its scheme to stay stable.
     fn stability_limit(&self) -> Option<DtLimit> {
         None
+    }
+
+    /// The largest speed of its fluid points (m/s), which the time-step limits read.
+    fn max_speed(&self, points: &MaterialPoints, fields: &Fields) -> f64 {
+        0.0
     }
 
     /// A NaN or a blow-up after a step.

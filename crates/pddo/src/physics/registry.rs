@@ -60,6 +60,14 @@ impl RestartState {
     }
 }
 
+/// Whether an enabled effect needs fictitious families that reach the mirror images.
+pub fn wide_wall_families(scene: &Scene) -> bool {
+    let enabled = scene.effects.enabled();
+    EFFECTS
+        .iter()
+        .any(|effect| enabled.contains(&effect.name) && (effect.wide_wall_families)(scene))
+}
+
 /// The sections the effects read themselves.
 pub fn catalogue() -> Vec<SectionKind> {
     EFFECTS.iter().filter_map(|effect| effect.section).collect()

@@ -25,10 +25,8 @@ use crate::output::restart::RestartState;
 pub use crate::physics::effect::Timings;
 use crate::physics::effect::{Effect, Exchange, Geometry, MovingGeometry, Stage, CORE};
 use crate::physics::{registry, Fields};
-use crate::scene::{Scene, SceneError, WallExtrapolation};
+use crate::scene::{Scene, SceneError};
 use crate::solver::plan::{Caps, Plan};
-use crate::Vec2;
-use rayon::prelude::*;
 
 /// Relative tolerance on the horizon so that lattice neighbours at exactly delta are members.
 pub const HORIZON_TOLERANCE: f64 = 1e-9;
@@ -54,20 +52,11 @@ pub struct NumericalFailure {
     pub hint: String,
 }
 
-/// Largest norm in a slice of vectors.
-fn max_norm(v: &[Vec2]) -> f64 {
-    v.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max)
-}
-
 /// The fictitious families' radius (see [`Simulation::wall_radius`]); the images stay out of
 /// reach where a period is too short for the larger families.
 fn wall_radius(scene: &Scene, points: &MaterialPoints) -> f64 {
     let base = wall_family_radius(points);
-    let quadratic = scene.numerics.temperature_extrapolation == WallExtrapolation::Quadratic;
-    if crate::physics::heat::Heat::of(&scene).is_none()
-        || crate::physics::flow::Flow::of(&scene).is_some()
-        || !quadratic
-    {
+    if !registry::wide_wall_families(scene) {
         return base;
     }
     let reach = image_reach(points) * (1.0 + 1e-6);
@@ -362,10 +351,10 @@ impl Simulation {
 
     /// Largest fluid speed (0 without flow).
     pub fn max_speed(&self) -> f64 {
-        self.fields
-            .velocity
-            .as_ref()
-            .map_or(0.0, |v| max_norm(&v[..self.points.n_fluid]))
+        self.effects
+            .iter()
+            .map(|e| e.max_speed(&self.points, &self.fields))
+            .fold(0.0, f64::max)
     }
 
     /// Advance by `dt`: on moving points the velocity Verlet of spec §5.13, on fixed points the

@@ -3,6 +3,8 @@
 
 use crate::common::scene;
 use pddo::kernels::walls::{FlowWalls, WallStencil};
+use pddo::physics::flow::DENSITY;
+use pddo::physics::heat::TEMPERATURE;
 use pddo::scene::WallExtrapolation;
 use pddo::solver::Simulation;
 use pddo::Vec2;
@@ -54,7 +56,7 @@ fn linear_rule_is_exact_for_a_linear_profile() {
     // Dirichlet bottom/top on the profile, insulated sides along it: every fictitious value is
     // the profile itself, corners included
     let sim = Simulation::new(scene(&linear_scene("linear", "292.0"))).unwrap();
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     for i in in_families(&sim) {
         let x = sim.points.position[i];
         let exact = 290.0 + 2000.0 * x.y;
@@ -69,12 +71,12 @@ fn linear_rule_is_exact_for_a_linear_profile() {
 #[test]
 fn linear_steady_state_stays_steady() {
     let mut sim = Simulation::new(scene(&linear_scene("linear", "292.0"))).unwrap();
-    let before = sim.fields.temperature.clone().unwrap();
+    let before = sim.fields.get(TEMPERATURE).unwrap().to_vec();
     let dt = sim.time_step();
     for _ in 0..50 {
         sim.step(dt).unwrap();
     }
-    let after = sim.fields.temperature.as_ref().unwrap();
+    let after = sim.fields.get(TEMPERATURE).unwrap();
     let change = before
         .iter()
         .zip(after)
@@ -86,7 +88,7 @@ fn linear_steady_state_stays_steady() {
 #[test]
 fn mirror_rule_is_not_exact_behind_the_first_layer() {
     let sim = Simulation::new(scene(&linear_scene("mirror", "292.0"))).unwrap();
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     let worst = in_families(&sim)
         .into_iter()
         .map(|i| (t[i] - (290.0 + 2000.0 * sim.points.position[i].y)).abs())
@@ -106,7 +108,7 @@ fn insulated(rule: &str) -> Simulation {
 #[test]
 fn insulated_walls_take_the_value_at_the_mirror_image() {
     let sim = insulated("linear");
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     let [_, ly] = sim.points.size;
     for i in in_families(&sim) {
         let x = sim.points.position[i];
@@ -136,7 +138,7 @@ fn insulated_walls_take_the_value_at_the_mirror_image() {
 #[test]
 fn insulated_mirror_rule_takes_the_fluid_average() {
     let sim = insulated("mirror");
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     let n = sim.points.n_fluid;
     let (lo, hi) = t[..n]
         .iter()
@@ -203,7 +205,7 @@ fn each_fluid_reads_its_own_pressure_behind_the_wall() {
             2,
             None,
         );
-        let density = &sim.fields.density.as_ref().unwrap()[..n];
+        let density = &sim.fields.get(DENSITY).unwrap()[..n];
         walls.apply_pressure(p, &sim.wall_neighbours, density, Vec2::zeros(), &mut pressure);
         let mut mixed = 0;
         for r in 0..p.n_wall() {

@@ -4,6 +4,7 @@
 use super::series::TwoLayers;
 use super::{advance, line_spread, L, T_BOTTOM, T_TOP};
 use crate::common::case;
+use pddo::physics::heat::TEMPERATURE;
 use pddo::solver::Simulation;
 
 /// The layers side by side instead: Dirichlet left and right walls, insulated bottom and top.
@@ -29,7 +30,7 @@ fn layered_error(cells: usize, rule: &str, end: f64, slab: &TwoLayers, rotated: 
     }
     let mut sim = Simulation::new(case("conduction_layered.toml", &overrides)).unwrap();
     advance(&mut sim, end);
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     let across = |i: usize| {
         let x = sim.points.position[i];
         if rotated {

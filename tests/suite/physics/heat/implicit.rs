@@ -6,6 +6,7 @@
 use super::series::Bar;
 use super::{advance, line_spread};
 use crate::common::case;
+use pddo::physics::heat::TEMPERATURE;
 use pddo::solver::Simulation;
 
 const BAR: f64 = 0.012;
@@ -25,7 +26,7 @@ fn run(name: &str, across: f64, cells: usize, overrides: &[&str]) -> Simulation 
 
 /// Max |T - exact(x, y)| over the fluid points.
 fn max_error(sim: &Simulation, exact: impl Fn(f64, f64) -> f64) -> f64 {
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     (0..sim.points.n_fluid)
         .map(|i| {
             let x = sim.points.position[i];
@@ -140,8 +141,8 @@ fn the_explicit_option_runs_at_the_measured_bound_and_agrees_with_the_implicit_s
     println!("explicit dt {dt:e} s, Eq. 126 {eq126:e} s ({:.1}x)", dt / eq126);
     assert!(dt > 5.0 * eq126, "{dt:e} against Eq. 126's {eq126:e}");
     let (a, b) = (
-        implicit.fields.temperature.as_ref().unwrap(),
-        explicit.fields.temperature.as_ref().unwrap(),
+        implicit.fields.get(TEMPERATURE).unwrap(),
+        explicit.fields.get(TEMPERATURE).unwrap(),
     );
     let difference = (0..implicit.points.n_fluid)
         .map(|i| (a[i] - b[i]).abs())

@@ -6,6 +6,7 @@ mod implicit;
 pub(crate) mod series;
 
 use crate::common::case;
+use pddo::physics::heat::TEMPERATURE;
 use pddo::solver::Simulation;
 
 pub(crate) const T_BOTTOM: f64 = 289.424;
@@ -15,7 +16,7 @@ pub(crate) const L: f64 = 5.76e-3;
 /// The largest spread of T over the fluid points of one lattice line, the lines told apart by
 /// `coordinate(x) / dx` rounded down (the coordinate the solution depends on).
 pub(crate) fn line_spread(sim: &Simulation, coordinate: impl Fn(pddo::Vec2) -> f64) -> f64 {
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     let n = sim.points.n_fluid;
     let mut lines: std::collections::BTreeMap<i64, (f64, f64)> = Default::default();
     for (x, &ti) in sim.points.position[..n].iter().zip(&t[..n]) {
@@ -57,7 +58,7 @@ fn conduction_error(cells: usize, extrapolation: &str) -> f64 {
         Simulation::new(case("marangoni_layer.toml", &[&spacing, &rule, "run.outputs=[]"])).unwrap();
     advance(&mut sim, 0.1);
     let alpha = 1.2e-6 / (250.0 * 0.5e-4);
-    let t = sim.fields.temperature.as_ref().unwrap();
+    let t = sim.fields.get(TEMPERATURE).unwrap();
     (0..sim.points.n_fluid)
         .map(|i| (t[i] - series(sim.points.position[i].y, 0.1, alpha)).abs())
         .fold(0.0, f64::max)

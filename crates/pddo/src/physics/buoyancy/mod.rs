@@ -17,12 +17,13 @@
 
 mod section;
 
+use crate::physics::flow::{DENSITY, VELOCITY};
 use rayon::prelude::*;
 
 use serde_json::json;
 
 use super::effect::{Diagnostics, Effect, Exchange, Geometry, Registration};
-use super::heat::temperature_bounds;
+use super::heat::{temperature_bounds, TEMPERATURE};
 use super::{force_limit, gravity, terms_when, DtLimit, Fields, Term};
 use crate::Vec2;
 pub use section::Buoyancy;
@@ -63,6 +64,7 @@ pub const REGISTRATION: Registration = Registration {
         }))
     },
     restart_fields: &[],
+    wide_wall_families: |_| false,
 };
 
 impl Buoyancy {
@@ -104,10 +106,7 @@ impl Effect for BuoyancyForce {
 
     fn interface(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
         let n = geometry.points.n_fluid;
-        let temperature = &fields
-            .temperature
-            .as_ref()
-            .expect("validated: buoyancy needs heat")[..n];
+        let temperature = &fields.get(TEMPERATURE).expect("validated: buoyancy needs heat")[..n];
         let acceleration = &mut exchange.body_acceleration;
         acceleration.resize(n, Vec2::zeros());
         let (per_kelvin, t0) = (self.per_kelvin, self.reference_temperature);
@@ -121,12 +120,9 @@ impl Effect for BuoyancyForce {
         let points = geometry.points;
         let n = points.n_fluid;
         let volume = &points.volume[..n];
-        let temperature = &fields
-            .temperature
-            .as_ref()
-            .expect("validated: buoyancy needs heat")[..n];
-        let density = &fields.density.as_ref().expect("validated: buoyancy needs flow")[..n];
-        let velocity = &fields.velocity.as_ref().expect("validated: buoyancy needs flow")[..n];
+        let temperature = &fields.get(TEMPERATURE).expect("validated: buoyancy needs heat")[..n];
+        let density = &fields.get(DENSITY).expect("validated: buoyancy needs flow")[..n];
+        let velocity = &fields.get(VELOCITY).expect("validated: buoyancy needs flow")[..n];
         let total: f64 = volume.iter().sum();
         let mean = volume.iter().zip(temperature).map(|(v, t)| v * t).sum::<f64>() / total;
         let transport = (0..n).fold(Vec2::zeros(), |sum, i| {

@@ -17,6 +17,7 @@
 use crate::analysis::contact_angle;
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::points::MaterialPoints;
+use crate::physics::flow::{DENSITY, PRESSURE, VELOCITY};
 use crate::physics::marangoni::MigrationScale;
 use crate::physics::wetting::TRANSITION_SPACINGS;
 use crate::physics::Fields;
@@ -46,7 +47,7 @@ pub fn flow(
 ) -> Vec<(String, Value)> {
     let n = points.n_fluid;
     let (Some(velocity), Some(density), Some(pressure)) =
-        (&fields.velocity, &fields.density, &fields.pressure)
+        (fields.get(VELOCITY), fields.get(DENSITY), fields.get(PRESSURE))
     else {
         return Vec::new();
     };

@@ -35,6 +35,7 @@ use crate::kernels::operators::Operators;
 use crate::kernels::points::inward_normal;
 use crate::kernels::points::{painted_counts, MaterialPoints};
 use crate::kernels::walls::NO_COLOUR;
+use crate::physics::fields::FieldKey;
 use crate::scene::{PressureGradient, PressureSum, Scene, SceneError, WallSide, WallVelocity};
 use crate::Vec2;
 use rayon::prelude::*;
@@ -43,6 +44,16 @@ pub use section::Flow;
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "flow";
+
+/// Density (kg/m^3) of every point.
+pub const DENSITY: FieldKey<f64> = FieldKey::scalar("density", "kg/m^3");
+/// Pressure (Pa) of every point.
+pub const PRESSURE: FieldKey<f64> = FieldKey::scalar("pressure", "Pa");
+/// Velocity (m/s) of every point.
+pub const VELOCITY: FieldKey<Vec2> = FieldKey::vector("velocity", "m/s");
+/// All forces per unit mass (m/s^2), the one array of the last evaluation (filled for the
+/// outputs; the first half kick of a restart uses it).
+pub const ACCELERATION: FieldKey<Vec2> = FieldKey::vector("acceleration", "m/s^2");
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[

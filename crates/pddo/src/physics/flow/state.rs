@@ -20,6 +20,7 @@ use crate::physics::effect::{
 };
 use crate::physics::flow::adjoint::{self, AdjointInput};
 use crate::physics::flow::{self, AccelerationInput, FlowModel, WallJump};
+use crate::physics::flow::{ACCELERATION, DENSITY, PRESSURE, VELOCITY};
 use crate::physics::Fields;
 use crate::scene::{PressureGradient, Scene, ShiftingSpeed};
 use crate::Vec2;
@@ -69,6 +70,7 @@ pub const REGISTRATION: Registration = Registration {
             positive: false,
         },
     ],
+    wide_wall_families: |_| false,
 };
 
 pub(crate) struct FlowState {
@@ -126,14 +128,15 @@ impl FlowState {
             hydrostatic_density(scene, &model, points, body.y, &mut rest);
         }
         let v0 = Vec2::new(scene.initial.velocity[0], scene.initial.velocity[1]);
-        fields.velocity = Some(
+        fields.insert(
+            VELOCITY,
             (0..points.len())
                 .map(|i| if i < n { v0 } else { Vec2::zeros() })
                 .collect(),
         );
-        fields.acceleration = Some(vec![Vec2::zeros(); points.len()]);
-        fields.pressure = Some(vec![model.background_pressure; points.len()]);
-        fields.density = Some(rest);
+        fields.insert(ACCELERATION, vec![Vec2::zeros(); points.len()]);
+        fields.insert(DENSITY, rest);
+        fields.insert(PRESSURE, vec![model.background_pressure; points.len()]);
         exchange.acceleration = vec![Vec2::zeros(); n];
         FlowState {
             walls: FlowWalls::new(
@@ -167,11 +170,12 @@ impl FlowState {
     fn wall_values(&mut self, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) {
         let n = points.n_fluid;
         self.walls.locate_contact_lines(points);
-        let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
+        let velocity = fields.get_mut(VELOCITY).expect("flow allocates velocity");
         self.walls.apply_velocity(walls_nbrs, velocity, n);
-        let density = fields.density.as_mut().expect("flow allocates density");
+        let [density, pressure] = fields
+            .get_disjoint_mut([DENSITY, PRESSURE])
+            .expect("flow allocates density and pressure");
         self.walls.apply_zero_gradient(walls_nbrs, density, n);
-        let pressure = fields.pressure.as_mut().expect("flow allocates pressure");
         self.walls
             .apply_pressure(points, walls_nbrs, &density[..n], self.body, pressure);
     }
@@ -184,8 +188,8 @@ impl FlowState {
         operators: &Operators,
         fields: &Fields,
     ) {
-        let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
-        let density = fields.density.as_ref().expect("flow allocates density");
+        let velocity = fields.get(VELOCITY).expect("flow allocates velocity");
+        let density = fields.get(DENSITY).expect("flow allocates density");
         self.model.continuity(
             points,
             neighbours,
@@ -207,7 +211,7 @@ impl FlowState {
         fields: &mut Fields,
     ) {
         let n = points.n_fluid;
-        let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
+        let velocity = fields.get_mut(VELOCITY).expect("flow allocates velocity");
         velocity[..n]
             .par_iter_mut()
             .zip(acceleration.par_iter())
@@ -219,7 +223,7 @@ impl FlowState {
     fn drift_points(&self, dt: f64, points: &mut MaterialPoints, fields: &Fields) {
         let n = points.n_fluid;
         let periodicity = points.periodicity;
-        let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
+        let velocity = fields.get(VELOCITY).expect("flow allocates velocity");
         points.position[..n]
             .par_iter_mut()
             .zip(velocity[..n].par_iter())
@@ -229,7 +233,7 @@ impl FlowState {
     /// V = m / rho of the fluid points.
     fn sync_volumes(&self, points: &mut MaterialPoints, fields: &Fields) {
         let n = points.n_fluid;
-        let density = fields.density.as_ref().expect("flow allocates density");
+        let density = fields.get(DENSITY).expect("flow allocates density");
         for ((v, m), rho) in points.volume[..n]
             .iter_mut()
             .zip(&points.mass[..n])
@@ -245,7 +249,7 @@ impl FlowState {
     /// (`docs/method/flow.md`, "The adjoint pressure form").
     fn update_density(&self, dt: f64, points: &mut MaterialPoints, fields: &mut Fields) {
         let n = points.n_fluid;
-        let density = fields.density.as_mut().expect("flow allocates density");
+        let density = fields.get_mut(DENSITY).expect("flow allocates density");
         let total_volume = (self.pressure_gradient == PressureGradient::Adjoint)
             .then(|| points.volume[..n].par_iter().sum::<f64>());
         density[..n]
@@ -270,8 +274,9 @@ impl FlowState {
 
     /// p from rho (Eq. 96).
     fn equation_of_state(&self, points: &MaterialPoints, fields: &mut Fields) {
-        let density = fields.density.as_ref().expect("flow allocates density");
-        let pressure = fields.pressure.as_mut().expect("flow allocates pressure");
+        let [density, pressure] = fields
+            .get_disjoint_mut([DENSITY, PRESSURE])
+            .expect("flow allocates density and pressure");
         self.model
             .equation_of_state(points, &density[..points.n_fluid], pressure);
     }
@@ -281,9 +286,9 @@ impl FlowState {
     /// condition reads.
     fn accelerations(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
         let points = geometry.points;
-        let velocity = fields.velocity.as_ref().expect("flow allocates velocity");
-        let pressure = fields.pressure.as_ref().expect("flow allocates pressure");
-        let density = &fields.density.as_ref().expect("flow allocates density")[..points.n_fluid];
+        let velocity = fields.get(VELOCITY).expect("flow allocates velocity");
+        let pressure = fields.get(PRESSURE).expect("flow allocates pressure");
+        let density = &fields.get(DENSITY).expect("flow allocates density")[..points.n_fluid];
         let input = AccelerationInput {
             points,
             neighbours: geometry.neighbours,
@@ -341,7 +346,7 @@ impl FlowState {
         fields: &mut Fields,
     ) {
         let n = points.n_fluid;
-        let velocity = fields.velocity.as_mut().expect("flow allocates velocity");
+        let velocity = fields.get_mut(VELOCITY).expect("flow allocates velocity");
         velocity[..n]
             .par_iter_mut()
             .zip(acceleration.par_iter())
@@ -360,7 +365,7 @@ impl FlowState {
         fields: &mut Fields,
     ) {
         self.mls.rebuild(points, neighbours);
-        let density = fields.density.as_mut().expect("flow allocates density");
+        let density = fields.get_mut(DENSITY).expect("flow allocates density");
         self.band_scratch.clear();
         if let Some(band) = band {
             let band = band.iter().enumerate().filter(|(_, d)| **d > 0.0);
@@ -373,7 +378,7 @@ impl FlowState {
         if self.mls_velocity {
             self.mls.smooth(
                 neighbours,
-                fields.velocity.as_mut().expect("flow allocates velocity"),
+                fields.get_mut(VELOCITY).expect("flow allocates velocity"),
             );
         }
         self.equation_of_state(points, fields);
@@ -384,8 +389,8 @@ impl FlowState {
     /// speed or a fluid point more than one spacing outside the box: (field, point, value).
     fn check(&self, points: &MaterialPoints, fields: &Fields) -> Option<(&'static str, usize, f64)> {
         let n = points.n_fluid;
-        let density = fields.density.as_ref()?;
-        let velocity = fields.velocity.as_ref()?;
+        let density = fields.get(DENSITY)?;
+        let velocity = fields.get(VELOCITY)?;
         let c_max = self.model.max_sound_speed();
         let [lx, ly] = points.size;
         let margin = points.spacing;
@@ -428,10 +433,10 @@ impl Effect for FlowState {
     ) -> bool {
         let n = geometry.points.n_fluid;
         if let Some(density) = restart.and_then(|s| s.scalar("density")) {
-            fields.density.as_mut().expect("flow allocates density")[..n].copy_from_slice(density);
+            fields.get_mut(DENSITY).expect("flow allocates density")[..n].copy_from_slice(density);
         }
         if let Some(velocity) = restart.and_then(|s| s.vector("velocity")) {
-            fields.velocity.as_mut().expect("flow allocates velocity")[..n].copy_from_slice(velocity);
+            fields.get_mut(VELOCITY).expect("flow allocates velocity")[..n].copy_from_slice(velocity);
         }
         self.sync_volumes(geometry.points, fields);
         true
@@ -463,7 +468,7 @@ impl Effect for FlowState {
         self.continuity(geometry.points, geometry.neighbours, geometry.operators, fields);
         self.drift_points(dt, geometry.points, fields);
         if self.shifting > 0.0 {
-            let velocity = fields.velocity.as_deref().expect("flow allocates velocity");
+            let velocity = fields.get(VELOCITY).expect("flow allocates velocity");
             let scale = match self.shifting_speed {
                 ShiftingSpeed::Global => {
                     ShiftScale::Global(max_speed(&velocity[..geometry.points.n_fluid]) * dt)
@@ -524,9 +529,14 @@ impl Effect for FlowState {
     }
 
     fn outputs(&mut self, geometry: Geometry, fields: &mut Fields, exchange: &mut Exchange) {
-        if let Some(acceleration) = fields.acceleration.as_mut() {
+        if let Some(acceleration) = fields.get_mut(ACCELERATION) {
             acceleration[..geometry.points.n_fluid].copy_from_slice(&exchange.acceleration);
         }
+    }
+
+    fn max_speed(&self, points: &MaterialPoints, fields: &Fields) -> f64 {
+        let velocity = &fields.get(VELOCITY).expect("flow allocates velocity")[..points.n_fluid];
+        velocity.par_iter().map(|v| v.norm()).reduce(|| 0.0, f64::max)
     }
 
     fn health(&self, points: &MaterialPoints, fields: &Fields) -> Option<Unhealthy> {

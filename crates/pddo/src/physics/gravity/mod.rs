@@ -24,6 +24,7 @@ pub const REGISTRATION: Registration = Registration {
     },
     build: |_| None,
     restart_fields: &[],
+    wide_wall_families: |_| false,
 };
 
 pub const TERMS: &[Term] = &[Term {

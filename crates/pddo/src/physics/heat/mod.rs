@@ -22,6 +22,7 @@ use super::{DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
+use crate::physics::fields::FieldKey;
 use crate::scene::BondConductivity;
 use crate::scene::Resolving;
 use crate::scene::{Domain, Initial, Scene, Walls};
@@ -31,6 +32,9 @@ pub use section::Heat;
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "heat";
+
+/// Temperature (K) of every point.
+pub const TEMPERATURE: FieldKey<f64> = FieldKey::scalar("temperature", "K");
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[Term {

@@ -11,10 +11,11 @@ use crate::physics::effect::{
     Diagnostics, Effect, Exchange, Geometry, MovingGeometry, Registration, Unhealthy,
 };
 use crate::physics::heat::implicit::{accuracy_time_step, ConductionOperator, ThetaStepper};
+use crate::physics::heat::TEMPERATURE;
 use crate::physics::heat::{fixed_points_limit, max_diffusivity, thermal_limit, HeatConduction, TERMS};
 use crate::physics::DtLimit;
 use crate::physics::{terms_when, Fields};
-use crate::scene::{HeatScheme, InitialTemperature, Scene};
+use crate::scene::{HeatScheme, InitialTemperature, Scene, WallExtrapolation};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 
@@ -48,6 +49,10 @@ pub const REGISTRATION: Registration = Registration {
         vector: false,
         positive: false,
     }],
+    wide_wall_families: |scene| {
+        crate::physics::flow::Flow::of(scene).is_none()
+            && scene.numerics.temperature_extrapolation == WallExtrapolation::Quadratic
+    },
 };
 
 pub(crate) struct HeatState {
@@ -141,7 +146,7 @@ impl HeatState {
                 },
             }
         });
-        fields.temperature = Some(temperature);
+        fields.insert(TEMPERATURE, temperature);
         HeatState {
             fixed,
             rate: vec![0.0; points.n_fluid],
@@ -163,7 +168,7 @@ impl HeatState {
         operators: &Operators,
         fields: &Fields,
     ) {
-        let temperature = fields.temperature.as_ref().expect("heat allocates temperature");
+        let temperature = fields.get(TEMPERATURE).expect("heat allocates temperature");
         self.wall_heat_rate = self.model.rate(
             points,
             neighbours,
@@ -203,7 +208,7 @@ impl HeatState {
     /// read, are left to [`HeatState::boundary_values`]. Without flow only.
     fn fixed_step(&mut self, dt: f64, step: u64, points: &MaterialPoints, fields: &mut Fields) {
         let fixed = self.fixed.as_mut().expect("fixed_step on fixed points");
-        let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
+        let temperature = fields.get_mut(TEMPERATURE).expect("heat allocates temperature");
         let fluid = &mut temperature[..points.n_fluid];
         match &mut fixed.scheme {
             Scheme::Implicit(stepper) => match stepper.step(fluid, dt, ThetaStepper::startup(step)) {
@@ -230,7 +235,7 @@ impl HeatState {
         fields: &mut Fields,
     ) {
         self.wall_heat += self.wall_heat_rate * dt;
-        let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
+        let temperature = fields.get_mut(TEMPERATURE).expect("heat allocates temperature");
         temperature[..points.n_fluid]
             .par_iter_mut()
             .zip(&self.rate)
@@ -240,13 +245,13 @@ impl HeatState {
 
     /// Wall values only (after the points moved).
     fn wall_values(&self, points: &MaterialPoints, walls_nbrs: &NeighbourList, fields: &mut Fields) {
-        let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
+        let temperature = fields.get_mut(TEMPERATURE).expect("heat allocates temperature");
         self.walls.apply(walls_nbrs, temperature, points.n_fluid);
     }
 
     /// The worst point outside the bounds, if any: (field, point, value).
     fn check(&self, points: &MaterialPoints, fields: &Fields) -> Option<(&'static str, usize, f64)> {
-        let temperature = fields.temperature.as_ref()?;
+        let temperature = fields.get(TEMPERATURE)?;
         let (low, high) = self.bounds;
         temperature[..points.n_fluid]
             .par_iter()
@@ -258,7 +263,7 @@ impl HeatState {
     }
 
     fn energy_diagnostics(&self, points: &MaterialPoints, fields: &Fields) -> Vec<(String, Value)> {
-        let Some(temperature) = fields.temperature.as_ref() else {
+        let Some(temperature) = fields.get(TEMPERATURE) else {
             return Vec::new();
         };
         let fluid = &temperature[..points.n_fluid];
@@ -296,7 +301,7 @@ impl Effect for HeatState {
         fields: &mut Fields,
     ) -> bool {
         if let Some(stored) = restart.and_then(|s| s.scalar("temperature")) {
-            let temperature = fields.temperature.as_mut().expect("heat allocates temperature");
+            let temperature = fields.get_mut(TEMPERATURE).expect("heat allocates temperature");
             temperature[..geometry.points.n_fluid].copy_from_slice(stored);
             self.wall_values(geometry.points, geometry.wall_neighbours, fields);
         }

@@ -26,6 +26,7 @@ use super::{force_limit, DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
+use crate::physics::fields::FieldKey;
 use crate::scene::{InitialTemperature, Scene, WallSide};
 use crate::Vec2;
 use rayon::prelude::*;
@@ -33,6 +34,9 @@ pub use section::Marangoni;
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "marangoni";
+
+/// Tangential (Marangoni) force per unit volume (N/m^3, Eq. 83), filled for the outputs.
+pub const MARANGONI_FORCE: FieldKey<Vec2> = FieldKey::vector("marangoni_force", "N/m^3");
 
 /// Terms this effect adds to the step.
 pub const TERMS: &[Term] = &[

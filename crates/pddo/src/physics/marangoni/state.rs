@@ -10,6 +10,8 @@
 //! t_r go to the flow's diagnostics.
 
 use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, Registration};
+use crate::physics::heat::TEMPERATURE;
+use crate::physics::marangoni::MARANGONI_FORCE;
 use crate::physics::marangoni::{self, Marangoni, MigrationScale, SurfaceTensionLaw, TERMS};
 use crate::physics::surface_tension::ColourDifference;
 use crate::physics::{terms_when, Fields};
@@ -51,12 +53,14 @@ pub const REGISTRATION: Registration = Registration {
         let g = b.geometry;
         Marangoni::of(g.scene)?;
         let law = SurfaceTensionLaw::of(g.scene).expect("validated: Marangoni needs surface tension");
-        b.fields.marangoni_force = Some(vec![Vec2::zeros(); g.points.len()]);
+        b.fields
+            .insert(MARANGONI_FORCE, vec![Vec2::zeros(); g.points.len()]);
         b.exchange.migration = MigrationScale::of(g.scene, g.points);
         let fixed_points = crate::physics::flow::Flow::of(&g.scene).is_none();
         Some(Box::new(MarangoniState::new(law, g.points.n_fluid, fixed_points)))
     },
     restart_fields: &[],
+    wide_wall_families: |_| false,
 };
 
 /// The norm of the gradient of a linear initial temperature (0 for a uniform one).
@@ -90,10 +94,7 @@ impl MarangoniState {
 
     /// F_t from the current temperature on the handed-over interface.
     fn evaluate(&mut self, geometry: Geometry, fields: &Fields, exchange: &Exchange) {
-        let temperature = fields
-            .temperature
-            .as_ref()
-            .expect("validated: Marangoni needs heat");
+        let temperature = fields.get(TEMPERATURE).expect("validated: Marangoni needs heat");
         marangoni::temperature_gradient(
             geometry.neighbours,
             geometry.operators,
@@ -129,7 +130,7 @@ impl Effect for MarangoniState {
         if self.fixed_points {
             self.evaluate(geometry, fields, exchange);
         }
-        if let Some(force) = fields.marangoni_force.as_mut() {
+        if let Some(force) = fields.get_mut(MARANGONI_FORCE) {
             force[..geometry.points.n_fluid].copy_from_slice(&self.force);
         }
     }

@@ -30,6 +30,7 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::walls::NO_COLOUR;
+use crate::physics::fields::FieldKey;
 use crate::Vec2;
 use nalgebra::Matrix2;
 use rayon::prelude::*;
@@ -37,6 +38,14 @@ pub use section::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalE
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "surface_tension";
+
+/// Interface curvature (1/m) (filled for the outputs).
+pub const CURVATURE: FieldKey<f64> = FieldKey::scalar("curvature", "1/m");
+/// Interface normal the curvature and force use (with wetting the corrected n* of Eq. 70),
+/// filled for the outputs.
+pub const NORMAL: FieldKey<Vec2> = FieldKey::vector("normal", "1");
+/// Surface force per unit volume (N/m^3) (filled for the outputs).
+pub const SURFACE_FORCE: FieldKey<Vec2> = FieldKey::vector("surface_force", "N/m^3");
 
 /// Morris's reliable-normal threshold eps = RELIABLE_FRACTION / dx (Eq. 73).
 pub const RELIABLE_FRACTION: f64 = 0.01;

@@ -16,11 +16,15 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::physics::effect::{Effect, Exchange, Geometry, Registration};
+use crate::physics::flow::DENSITY;
+use crate::physics::heat::TEMPERATURE;
 use crate::physics::marangoni::SurfaceTensionLaw;
 use crate::physics::surface_tension::{
     capillary_limit, Colour, Interface, InterfaceInput, WallColours, TERMS,
 };
+use crate::physics::surface_tension::{CURVATURE, NORMAL, SURFACE_FORCE};
 use crate::physics::wetting::{LastCurvature, TripleLine};
+use crate::physics::wetting::{RAW_NORMAL, WALL_NORMAL};
 use crate::physics::Fields;
 use crate::scene::Scene;
 use crate::Vec2;
@@ -63,6 +67,7 @@ pub const REGISTRATION: Registration = Registration {
         SurfaceState::new(g.scene, g.points, b.fields).map(|s| Box::new(s) as Box<dyn Effect>)
     },
     restart_fields: &[],
+    wide_wall_families: |_| false,
 };
 
 pub(crate) struct SurfaceState {
@@ -97,14 +102,14 @@ impl SurfaceState {
         let (n_fluid, n_points) = (points.n_fluid, points.len());
         let law = SurfaceTensionLaw::of(scene).expect("surface tension is on");
         let normal_force = crate::physics::flow::Flow::of(&scene).is_some();
-        fields.normal = Some(vec![Vec2::zeros(); n_points]);
+        fields.insert(NORMAL, vec![Vec2::zeros(); n_points]);
         if normal_force {
-            fields.curvature = Some(vec![0.0; n_points]);
-            fields.surface_force = Some(vec![Vec2::zeros(); n_points]);
+            fields.insert(CURVATURE, vec![0.0; n_points]);
+            fields.insert(SURFACE_FORCE, vec![Vec2::zeros(); n_points]);
         }
         if crate::physics::wetting::Wetting::of(&scene).is_some() {
-            fields.raw_normal = Some(vec![Vec2::zeros(); n_points]);
-            fields.wall_normal = Some(vec![Vec2::zeros(); n_points]);
+            fields.insert(RAW_NORMAL, vec![Vec2::zeros(); n_points]);
+            fields.insert(WALL_NORMAL, vec![Vec2::zeros(); n_points]);
         }
         Some(SurfaceState {
             interface: Interface::default(),
@@ -247,22 +252,22 @@ impl SurfaceState {
 
     /// Copy the interface quantities into the output fields.
     fn fill_outputs(&self, n: usize, fields: &mut Fields) {
-        if let Some(normal) = fields.normal.as_mut() {
+        if let Some(normal) = fields.get_mut(NORMAL) {
             normal[..n].copy_from_slice(&self.normals);
         }
         if self.normal_force {
-            if let Some(curvature) = fields.curvature.as_mut() {
+            if let Some(curvature) = fields.get_mut(CURVATURE) {
                 curvature[..n].copy_from_slice(&self.interface.curvature);
             }
-            if let Some(force) = fields.surface_force.as_mut() {
+            if let Some(force) = fields.get_mut(SURFACE_FORCE) {
                 force[..n].copy_from_slice(&self.force);
             }
         }
         if let Some(triple_line) = &self.triple_line {
-            if let Some(raw) = fields.raw_normal.as_mut() {
+            if let Some(raw) = fields.get_mut(RAW_NORMAL) {
                 raw[..n].copy_from_slice(&self.interface.normal);
             }
-            if let Some(wall) = fields.wall_normal.as_mut() {
+            if let Some(wall) = fields.get_mut(WALL_NORMAL) {
                 wall[..n].copy_from_slice(&triple_line.wall_normal);
             }
         }
@@ -289,27 +294,27 @@ impl Effect for SurfaceState {
             neighbours: geometry.neighbours,
             operators: geometry.operators,
             density: &rest_density,
-            temperature: fields.temperature.as_deref(),
+            temperature: fields.get(TEMPERATURE),
         };
         self.detect(&input, &mut exchange.interface_force);
         self.publish(exchange);
     }
 
     fn interface(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
-        let density = fields.density.as_ref().expect("the interface moves with flow");
+        let density = fields.get(DENSITY).expect("the interface moves with flow");
         let input = SurfaceInput {
             points: geometry.points,
             neighbours: geometry.neighbours,
             operators: geometry.operators,
             density: &density[..geometry.points.n_fluid],
-            temperature: fields.temperature.as_deref(),
+            temperature: fields.get(TEMPERATURE),
         };
         self.detect(&input, &mut exchange.interface_force);
         self.publish(exchange);
     }
 
     fn forces(&mut self, geometry: Geometry, fields: &Fields, exchange: &mut Exchange) {
-        let density = fields.density.as_ref().expect("forces need flow");
+        let density = fields.get(DENSITY).expect("forces need flow");
         let tangential = (!exchange.tangential_force.is_empty()).then_some(&exchange.tangential_force[..]);
         self.add_acceleration(
             &density[..geometry.points.n_fluid],

@@ -33,6 +33,7 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::{MaterialPoints, WallPlacement};
 use crate::kernels::walls::NO_COLOUR;
+use crate::physics::fields::FieldKey;
 use crate::scene::WallSide;
 use crate::Vec2;
 use rayon::prelude::*;
@@ -40,6 +41,11 @@ pub use section::{PrescribedNormal, WallColour, Wetting};
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "wetting";
+
+/// Interface normal before the triple-line correction (Eq. 63).
+pub const RAW_NORMAL: FieldKey<Vec2> = FieldKey::vector("raw_normal", "1");
+/// Wall normal n_sf (Eq. 66; zero away from the wetting walls).
+pub const WALL_NORMAL: FieldKey<Vec2> = FieldKey::vector("wall_normal", "1");
 
 /// d_max of Eq. 71 in spacings.
 pub const TRANSITION_SPACINGS: f64 = 2.0;
@@ -52,6 +58,7 @@ pub const REGISTRATION: Registration = Registration {
     dt_limits: |_| Vec::new(),
     build: |_| None,
     restart_fields: &[],
+    wide_wall_families: |_| false,
 };
 
 /// Terms this effect adds to the step.
