@@ -4,7 +4,8 @@
 
 use crate::common::case;
 use crate::diagnostics::{diagnostics, number};
-use pddo::physics::flow::{PRESSURE, VELOCITY};
+use approx::assert_relative_eq;
+use pddo::physics::flow::{DENSITY, PRESSURE, VELOCITY};
 use pddo::solver::Simulation;
 
 /// Advance to `end`, calling `each` after every step.
@@ -361,6 +362,58 @@ fn a_point_closer_to_the_wall_than_its_layer_is_pushed_away() {
     }
 }
 
+/// A point with no member of its own phase (a droplet below the resolution) relaxes towards
+/// the density at which its pressure is its members' mean, at the rate c0 / delta; without that
+/// the other phase's divergence around it would compress it at its own sound speed.
+#[test]
+fn a_point_alone_in_its_phase_relaxes_to_its_members_pressure() {
+    let mut sim = Simulation::new(case("static_drop.toml", &["run.outputs=[]"])).unwrap();
+    let model = sim.plan.flow.clone().unwrap();
+    let n = sim.points.n_fluid;
+    let outer = 0;
+    let alone = (0..n)
+        .find(|&i| {
+            let members = sim.neighbours.of(i);
+            !members.is_empty()
+                && members
+                    .iter()
+                    .all(|&j| (j as usize) < n && sim.points.phase[j as usize] == outer)
+        })
+        .expect("a point inside the outer fluid");
+    sim.points.phase[alone] = 1;
+    let members = sim.neighbours.of(alone);
+    let mut pressure = sim.fields.get(PRESSURE).unwrap().to_vec();
+    let stiffness = model.rest_density[1] * model.sound_speed[1].powi(2);
+    for (k, &j) in members.iter().enumerate() {
+        pressure[j as usize] = model.background_pressure + 1e-3 * stiffness * k as f64 / members.len() as f64;
+    }
+    let mean = members.iter().map(|&j| pressure[j as usize]).sum::<f64>() / members.len() as f64;
+    let mut density = sim.fields.get(DENSITY).unwrap().to_vec();
+    density[alone] = 1.2 * model.rest_density[1];
+    let velocity: Vec<pddo::Vec2> = sim
+        .points
+        .position
+        .iter()
+        .map(|x| pddo::Vec2::new(x.x, -x.y))
+        .collect();
+    let mut rate = vec![0.0; n];
+    model.continuity(
+        &sim.points,
+        &sim.neighbours,
+        &sim.operators,
+        &velocity,
+        &density,
+        &pressure,
+        &mut Vec::new(),
+        &mut rate,
+    );
+    let c0 = model.sound_speed[1];
+    let equilibrium = model.rest_density[1] + (mean - model.background_pressure) / (c0 * c0);
+    let expected = (equilibrium - density[alone]) * c0 / sim.points.horizon;
+    assert!(expected < 0.0, "the compressed point expands");
+    assert_relative_eq!(rate[alone], expected, max_relative = 1e-12);
+}
+
 #[test]
 fn density_diffusion_keeps_a_linear_density_and_spreads_a_spike() {
     let sim = Simulation::new(case(
@@ -371,6 +424,7 @@ fn density_diffusion_keeps_a_linear_density_and_spreads_a_spike() {
     let n = sim.points.n_fluid;
     let model = sim.plan.flow.clone().unwrap();
     let velocity = vec![pddo::Vec2::zeros(); sim.points.len()];
+    let pressure = sim.fields.get(PRESSURE).unwrap().to_vec();
     let linear: Vec<f64> = sim
         .points
         .position
@@ -385,6 +439,7 @@ fn density_diffusion_keeps_a_linear_density_and_spreads_a_spike() {
             &sim.operators,
             &velocity,
             density,
+            &pressure,
             scratch,
             rate,
         );

@@ -6,8 +6,18 @@ use pddo::physics::surface_tension::ColourDifference;
 use pddo::scene::{PressureGradient, PressureSum, Scene, ShiftingSpeed};
 use std::process::Command;
 
-/// A drop of `liquid` kg/m^3 in gas of 1.2 (flow and surface tension), with `extra` appended.
+/// A drop of `liquid` kg/m^3 in gas of 1.2 (flow and surface tension), a rectangle on the
+/// bottom, with `extra` appended.
 fn drop(liquid: f64, extra: &str) -> Scene {
+    painted(
+        liquid,
+        "rectangle = { min = [0.004, 0.0], max = [0.016, 0.006] }",
+        extra,
+    )
+}
+
+/// The drop of [`drop`] painted as `region`.
+fn painted(liquid: f64, region: &str, extra: &str) -> Scene {
     scene(&format!(
         r#"
 name = "drop"
@@ -24,7 +34,7 @@ density = {liquid}
 viscosity = 1e-3
 [[regions]]
 fluid = "liquid"
-rectangle = {{ min = [0.004, 0.0], max = [0.016, 0.006] }}
+{region}
 [effects.flow]
 [effects.surface_tension]
 coefficient = 0.07
@@ -63,13 +73,27 @@ fn the_colour_is_density_weighted_from_a_ratio_of_30() {
 }
 
 #[test]
-fn density_diffusion_comes_with_the_weighted_colour_or_wetting() {
+fn density_diffusion_comes_with_the_weighted_colour_wetting_or_painted_corners() {
     let s = drop(1000.0, "");
     assert_eq!(s.numerics.density_diffusion, 0.1);
     assert_eq!(s.numerics.shifting, 0.01);
     assert_eq!(s.numerics.shifting_speed, ShiftingSpeed::Global);
-    assert_eq!(drop(12.0, "").numerics.density_diffusion, 0.0);
     assert_eq!(drop(12.0, WETTING).numerics.density_diffusion, 0.1);
+    // the plain colour: on with a rectangle's corners inside the box, off on a smooth shape or a
+    // layer whose corners lie on the walls
+    let corners = drop(12.0, "");
+    assert_eq!(corners.numerics.density_diffusion, 0.1);
+    let reason = &derived(&corners, "numerics.density_diffusion").unwrap().reason;
+    assert!(reason.contains("painted rectangle"), "{reason}");
+    let reshaped = |region: &str| painted(12.0, region, "").numerics.density_diffusion;
+    assert_eq!(
+        reshaped("circle = { center = [0.01, 0.005], radius = 0.003 }"),
+        0.0
+    );
+    assert_eq!(
+        reshaped("rectangle = { min = [0.0, 0.0], max = [0.02, 0.004] }"),
+        0.0
+    );
     let one = scene(
         r#"
 name = "channel"

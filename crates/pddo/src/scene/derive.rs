@@ -5,9 +5,10 @@
 //! - colour (`effects.surface_tension.colour`): density-weighted (Eq. 62, Adami et al. 2010)
 //!   from a density ratio of 30, the geometric middle of the spec's "ratio >~ 10-100" (§4.4);
 //!   the plain colour (Eq. 61) below, which balances the Laplace jump exactly (spec §5.5.1);
-//! - density diffusion: delta = 0.1 (Antuono et al. 2010's value) with wetting or the
-//!   density-weighted colour, against the point-to-point pressure noise at the contact line and
-//!   in the dense side's band; 0 with the plain colour (it balances the jump without) or one fluid;
+//! - density diffusion: delta = 0.1 (Antuono et al. 2010's value) with wetting, the
+//!   density-weighted colour or a painted rectangle, against the point-to-point pressure noise at
+//!   the contact line, in the dense side's band and from the corners' Laplace pressure (~ gamma /
+//!   dx); 0 with the plain colour on smooth shapes (it balances the jump without) or one fluid;
 //! - shifting: C = 0.1 scaled by each family's speed with wetting (the contact line on a wall
 //!   needs the normal part of the shift to keep the phases apart at the foot, and the still
 //!   bulk must not be shifted by the contact line's speed) and without MLS velocity smoothing
@@ -72,18 +73,22 @@ pub fn weighted_colour(density_ratio: f64) -> Rule<bool> {
 
 /// delta of the same-phase density diffusion.
 pub fn density_diffusion(facts: &Facts) -> Rule<f64> {
-    match (
-        facts.flow && facts.fluids > 1,
-        facts.wetting,
-        facts.weighted_colour,
-    ) {
-        (false, ..) => rule(0.0, "one fluid"),
-        (true, true, _) => rule(0.1, "wetting: damps the pressure noise at the contact line"),
-        (true, false, true) => rule(
+    if !(facts.flow && facts.fluids > 1) {
+        rule(0.0, "one fluid")
+    } else if facts.wetting {
+        rule(0.1, "wetting: damps the pressure noise at the contact line")
+    } else if facts.weighted_colour {
+        rule(
             0.1,
             "the density-weighted colour: damps the pressure noise of the dense side's band",
-        ),
-        (true, false, false) => rule(0.0, "the plain colour balances the jump without it"),
+        )
+    } else if facts.corners {
+        rule(
+            0.1,
+            "a painted rectangle: damps the pressure noise of its corners' Laplace pressure (~ gamma / dx)",
+        )
+    } else {
+        rule(0.0, "the plain colour balances the jump without it")
     }
 }
 

@@ -91,14 +91,18 @@ pub struct Facts {
     pub wetting: bool,
     /// The interface colour is density-weighted (Eq. 62).
     pub weighted_colour: bool,
+    /// The initial shape has corners inside the box (a painted rectangle), whose Laplace
+    /// pressure is about gamma / dx.
+    pub corners: bool,
 }
 
 impl Facts {
     /// The facts of `sections` over fluids of `density_ratio` (`derive::density_ratio`).
-    pub fn new(density_ratio: f64, fluids: usize, sections: &Sections) -> Facts {
+    pub fn new(density_ratio: f64, fluids: usize, corners: bool, sections: &Sections) -> Facts {
         let mut facts = Facts {
             density_ratio,
             fluids,
+            corners,
             flow: false,
             heat: false,
             wetting: false,

@@ -53,7 +53,8 @@ pub fn resolve(raw: RawScene, file: &Path, sections: Vec<(SectionKind, Table)>) 
         let value = (kind.resolve)(&table, &input, &mut record)?;
         resolved.push(kind.name, value);
     }
-    let facts = Facts::new(density_ratio(&fluids), fluids.len(), &resolved);
+    let corners = regions.iter().any(|r| has_inner_corner(r, &domain));
+    let facts = Facts::new(density_ratio(&fluids), fluids.len(), corners, &resolved);
     let numerics = numerics(&ctx, &raw.numerics, &facts, &mut record)?;
     let run = run(&ctx, &raw.run)?;
     let effects = Effects { sections: resolved };
@@ -394,6 +395,25 @@ fn regions(
         regions.push(Region { fluid, shape });
     }
     Ok(regions)
+}
+
+/// Whether a region paints another fluid than the first as a rectangle with a corner strictly
+/// inside the box (an interface corner, not one on a wall or a period's edge).
+fn has_inner_corner(region: &Region, domain: &Domain) -> bool {
+    let Shape::Rectangle { min, max } = region.shape else {
+        return false;
+    };
+    let [lx, ly] = domain.size;
+    let inside = |x: f64, y: f64| x > 0.0 && x < lx && y > 0.0 && y < ly;
+    region.fluid != 0
+        && [
+            [min[0], min[1]],
+            [max[0], min[1]],
+            [min[0], max[1]],
+            [max[0], max[1]],
+        ]
+        .iter()
+        .any(|c| inside(c[0], c[1]))
 }
 
 fn bounding_box(shape: &Shape) -> ([f64; 2], [f64; 2]) {

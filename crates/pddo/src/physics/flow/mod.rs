@@ -19,6 +19,7 @@
 //! al. 2010; per phase as Hammani et al. 2020), delta = `numerics.density_diffusion`:
 //!   drho_i/dt += delta c0_i (delta_h / 2) sum_{j same phase}
 //!                 2 [rho_j - rho_i - (G_i + G_j) . xi_ij / 2] (xi_ij . g1_ij) V_j / |xi_ij|^2.
+//! A point whose own-phase members span no plane relaxes to their mean pressure (rate c0_i/delta).
 //! Sound speeds (Eqs. 34/38): B = max(Delta p / eta, rho_dense |v|max^2 / eta), Delta p the
 //! largest of gamma / R and rho_dense |g| Ly, c0 = sqrt(B / rho0) for fluids without
 //! `sound_speed`. Time-step limits: acoustic cfl dx / (c_max + |v|max) (Eq. 123), viscous
@@ -253,6 +254,8 @@ impl FlowModel {
     }
 
     /// drho/dt of every fluid point (Eq. 95) plus the density diffusion within each phase;
+    /// a point whose own-phase members span no plane (a droplet below the resolution) relaxes to
+    /// the density of its members' mean pressure.
     /// `gradient` is scratch for the same-phase density gradients.
     #[allow(clippy::too_many_arguments)]
     pub fn continuity(
@@ -262,6 +265,7 @@ impl FlowModel {
         operators: &Operators,
         velocity: &[Vec2],
         density: &[f64],
+        pressure: &[f64],
         gradient: &mut Vec<Vec2>,
         rate: &mut [f64],
     ) {
@@ -290,16 +294,35 @@ impl FlowModel {
             let vi = velocity[i];
             let mut divergence = 0.0;
             let mut diffusion = 0.0;
+            let mut own_moment = nalgebra::Matrix2::zeros();
+            let mut surrounding = 0.0;
             for (b, &j) in neighbours.range(i).zip(neighbours.of(i)) {
                 let j = j as usize;
                 divergence += (velocity[j] - vi).dot(&g[b]);
-                if coefficient > 0.0 && j < n_fluid && phase[j] == phase[i] {
+                let same = j < n_fluid && phase[j] == phase[i];
+                surrounding += pressure[j];
+                if same {
+                    let xi = points.periodicity.bond(x[i], x[j]);
+                    own_moment += xi * xi.transpose();
+                }
+                if coefficient > 0.0 && same {
                     let xi = points.periodicity.bond(x[i], x[j]);
                     let residual = density[j] - density[i] - 0.5 * (gradient[i] + gradient[j]).dot(&xi);
                     diffusion += 2.0 * residual * xi.dot(&g[b]) / xi.norm_squared();
                 }
             }
             let c0 = self.sound_speed[phase[i] as usize];
+            let members = neighbours.of(i).len();
+            let unresolved = own_moment.determinant() <= 1e-6 * own_moment.trace().powi(2);
+            if unresolved && members > 0 {
+                // its own phase spans no plane here (a droplet below the resolution): pressure
+                // equilibrium with its members over the acoustic time delta / c0 (module header)
+                let k = phase[i] as usize;
+                let p = surrounding / members as f64;
+                let equilibrium = self.rest_density[k] + (p - self.background_pressure) / (c0 * c0);
+                *out = (equilibrium - density[i]) * c0 / points.horizon;
+                return;
+            }
             *out = -density[i] * divergence + coefficient * c0 * 0.5 * points.horizon * diffusion;
         });
     }

@@ -190,12 +190,14 @@ impl FlowState {
     ) {
         let velocity = fields.get(VELOCITY).expect("flow allocates velocity");
         let density = fields.get(DENSITY).expect("flow allocates density");
+        let pressure = fields.get(PRESSURE).expect("flow allocates pressure");
         self.model.continuity(
             points,
             neighbours,
             operators,
             velocity,
             density,
+            pressure,
             &mut self.density_gradient,
             &mut self.density_rate,
         );
