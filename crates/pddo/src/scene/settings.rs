@@ -5,7 +5,7 @@ use super::error::SceneError;
 use super::raw::*;
 use super::section::Facts;
 use super::types::*;
-use super::value_checks::{num, pair, quoted, Ctx};
+use super::value_checks::{num, pair, quoted, spelling, Ctx};
 
 pub fn initial(ctx: &Ctx, raw: &RawInitial, domain: &Domain) -> Result<Initial, SceneError> {
     let velocity = ctx.finite2("initial.velocity", raw.velocity.unwrap_or([0.0, 0.0]))?;
@@ -270,13 +270,13 @@ pub fn numerics(
         record.note(
             raw.wall_extrapolation.is_some(),
             "numerics.wall_extrapolation",
-            name(&extrapolations, wall_extrapolation),
+            spelling(&extrapolations, wall_extrapolation),
             "spec §5.8: least squares over the family at the mirror point",
         );
         record.note(
             raw.pressure_sum.is_some(),
             "numerics.pressure_sum",
-            name(&pressure_sums, pressure_sum),
+            spelling(&pressure_sums, pressure_sum),
             if weighted {
                 "the pair density of the density-weighted colour, spec §5.5.1"
             } else {
@@ -288,7 +288,7 @@ pub fn numerics(
         record.note(
             raw.pressure_gradient.is_some(),
             "numerics.pressure_gradient",
-            name(&gradients, pressure_gradient),
+            spelling(&gradients, pressure_gradient),
             derived_gradient.reason,
         );
         record.note(
@@ -308,7 +308,7 @@ pub fn numerics(
         record.note(
             raw.temperature_extrapolation.is_some() || raw.wall_extrapolation.is_some(),
             "numerics.temperature_extrapolation",
-            name(&extrapolations, temperature_extrapolation),
+            spelling(&extrapolations, temperature_extrapolation),
             if flow {
                 "with flow: the velocity walls' stencil"
             } else {
@@ -318,7 +318,7 @@ pub fn numerics(
         record.note(
             raw.bond_conductivity.is_some(),
             "numerics.bond_conductivity",
-            name(&conductivities, bond_conductivity),
+            spelling(&conductivities, bond_conductivity),
             if flow {
                 "with flow: Eq. 112 on moving points"
             } else {
@@ -329,7 +329,7 @@ pub fn numerics(
             record.note(
                 raw.heat_scheme.is_some(),
                 "numerics.heat_scheme",
-                name(&schemes, heat_scheme),
+                spelling(&schemes, heat_scheme),
                 "fixed points: Crank-Nicolson at the accuracy step",
             );
         }
@@ -337,7 +337,7 @@ pub fn numerics(
     record.note(
         raw.pddo_weight.is_some() || (!flow && !heat),
         "numerics.pddo_weight",
-        name(&weights, pddo_weight),
+        spelling(&weights, pddo_weight),
         if flow {
             "with flow: tapered to zero at the horizon"
         } else {
@@ -413,9 +413,4 @@ pub fn run(ctx: &Ctx, raw: &RawRun) -> Result<Run, SceneError> {
         outputs,
         vtk_encoding,
     })
-}
-
-/// The scene spelling of a chosen option.
-fn name<T: PartialEq>(options: &[(&'static str, T)], value: T) -> &'static str {
-    options.iter().find(|(_, v)| *v == value).map_or("", |(n, _)| *n)
 }

@@ -22,6 +22,11 @@ pub fn pair(p: [f64; 2]) -> String {
     format!("[{}, {}]", num(p[0]), num(p[1]))
 }
 
+/// The scene spelling of a chosen option (`""` if it is none of `options`).
+pub fn spelling<T: PartialEq>(options: &[(&'static str, T)], value: T) -> &'static str {
+    options.iter().find(|(_, v)| *v == value).map_or("", |(n, _)| *n)
+}
+
 /// Quotes a name for a message: `"left"`.
 pub fn quoted(name: &str) -> String {
     format!("{name:?}")

@@ -304,11 +304,10 @@ impl FlowModel {
                 if same {
                     let xi = points.periodicity.bond(x[i], x[j]);
                     own_moment += xi * xi.transpose();
-                }
-                if coefficient > 0.0 && same {
-                    let xi = points.periodicity.bond(x[i], x[j]);
-                    let residual = density[j] - density[i] - 0.5 * (gradient[i] + gradient[j]).dot(&xi);
-                    diffusion += 2.0 * residual * xi.dot(&g[b]) / xi.norm_squared();
+                    if coefficient > 0.0 {
+                        let residual = density[j] - density[i] - 0.5 * (gradient[i] + gradient[j]).dot(&xi);
+                        diffusion += 2.0 * residual * xi.dot(&g[b]) / xi.norm_squared();
+                    }
                 }
             }
             let c0 = self.sound_speed[phase[i] as usize];

@@ -13,7 +13,7 @@ use toml::{Table, Value};
 use super::EFFECT;
 use crate::physics::heat::Heat;
 use crate::scene::derive;
-use crate::scene::value_checks::Ctx;
+use crate::scene::value_checks::{spelling, Ctx};
 use crate::scene::{read_section, SceneError, Section, SectionKind, SectionValue};
 use crate::scene::{Facts, HasSections, Record, Resolving};
 
@@ -151,14 +151,8 @@ impl SectionValue for SurfaceTension {
     }
 }
 
-/// The scene spelling of a chosen option.
-fn spelling<T: PartialEq>(options: &[(&'static str, T)], value: T) -> &'static str {
-    options.iter().find(|(_, v)| *v == value).map_or("", |(n, _)| *n)
-}
-
 fn resolve(table: &Table, scene: &Resolving, record: &mut Record) -> Result<Section, SceneError> {
     let raw: RawSurfaceTension = read_section(table, scene, EFFECT)?;
-    let raw = &raw;
     let ctx = Ctx { file: scene.source };
     let fluids = scene.fluids;
     let key = "effects.surface_tension";
@@ -193,18 +187,17 @@ fn resolve(table: &Table, scene: &Resolving, record: &mut Record) -> Result<Sect
         ));
     }
     let weighted = derive::weighted_colour(derive::density_ratio(fluids));
-    let colours = COLOURS;
     let colour = ctx.choice(
         &format!("{key}.colour"),
         "colour",
         raw.colour.as_deref(),
-        colours[usize::from(weighted.value)].1,
-        &colours,
+        COLOURS[usize::from(weighted.value)].1,
+        &COLOURS,
     )?;
     record.note(
         raw.colour.is_some(),
         &format!("{key}.colour"),
-        colours[usize::from(weighted.value)].0,
+        COLOURS[usize::from(weighted.value)].0,
         weighted.reason,
     );
     let normals = ctx.choice(

@@ -130,7 +130,6 @@ impl SectionValue for Wetting {
 
 fn resolve(table: &Table, scene: &Resolving, record: &mut Record) -> Result<Section, SceneError> {
     let raw: RawWetting = read_section(table, scene, EFFECT)?;
-    let raw = &raw;
     let ctx = Ctx { file: scene.source };
     if SurfaceTension::of(scene).is_none() {
         return Err(ctx.err("effects.wetting", "needs [effects.surface_tension]"));
