@@ -1,2 +1,3 @@
+mod bodies;
 mod contact_angle;
 mod equilibrium;

@@ -24,7 +24,7 @@ fn hydrostatic_column_keeps_its_pressure_profile() {
     let (rho, g, h) = (1000.0, 9.81, 0.1);
     let p = sim.fields.get(PRESSURE).unwrap();
     let n = sim.points.n_fluid;
-    let p0 = sim.plan.flow.as_ref().unwrap().background_pressure;
+    let p0 = sim.plan.shared.flow.as_ref().unwrap().background_pressure;
     let worst = (0..n)
         .map(|i| (p[i] - p0 - rho * g * (h - sim.points.position[i].y)).abs())
         .fold(0.0, f64::max)
@@ -269,7 +269,7 @@ fn column_accelerations(
     positions(&mut sim.points);
     sim.rebuild_geometry();
     let n = sim.points.n_fluid;
-    let model = sim.plan.flow.clone().unwrap();
+    let model = sim.plan.shared.flow.clone().unwrap();
     let walls = pddo::kernels::walls::FlowWalls::new(
         &sim.points,
         &sim.scene.walls,
@@ -290,7 +290,7 @@ fn column_accelerations(
         pressure: &p,
         wall_sides: walls.sides(),
         density: &density,
-        body: sim.plan.body,
+        body: sim.plan.shared.body,
         body_acceleration: None,
         interface_force: None,
         wall_jump: None,
@@ -368,7 +368,7 @@ fn a_point_closer_to_the_wall_than_its_layer_is_pushed_away() {
 #[test]
 fn a_point_alone_in_its_phase_relaxes_to_its_members_pressure() {
     let mut sim = Simulation::new(case("static_drop.toml", &["run.outputs=[]"])).unwrap();
-    let model = sim.plan.flow.clone().unwrap();
+    let model = sim.plan.shared.flow.clone().unwrap();
     let n = sim.points.n_fluid;
     let outer = 0;
     let alone = (0..n)
@@ -422,7 +422,7 @@ fn density_diffusion_keeps_a_linear_density_and_spreads_a_spike() {
     ))
     .unwrap();
     let n = sim.points.n_fluid;
-    let model = sim.plan.flow.clone().unwrap();
+    let model = sim.plan.shared.flow.clone().unwrap();
     let velocity = vec![pddo::Vec2::zeros(); sim.points.len()];
     let pressure = sim.fields.get(PRESSURE).unwrap().to_vec();
     let linear: Vec<f64> = sim
@@ -479,7 +479,7 @@ fn density_variation_sets_the_estimated_sound_speeds() {
             &["run.outputs=[]", "domain.spacing=6.25e-2", eta],
         ))
         .unwrap();
-        sim.plan.flow.clone().unwrap()
+        sim.plan.shared.flow.clone().unwrap()
     };
     let spec = model("numerics.density_variation=0.01");
     let stiff = model("numerics.density_variation=0.0025");
@@ -595,7 +595,7 @@ outputs = []
         .collect();
     let velocity = vec![pddo::Vec2::zeros(); points.len()];
     let mut acceleration = vec![pddo::Vec2::zeros(); n];
-    let flow = sim.plan.flow.as_ref().unwrap();
+    let flow = sim.plan.shared.flow.as_ref().unwrap();
     flow.acceleration(
         &pddo::physics::flow::AccelerationInput {
             points,
@@ -605,7 +605,7 @@ outputs = []
             pressure: &pressure,
             wall_sides: walls.sides(),
             density: &density,
-            body: sim.plan.body,
+            body: sim.plan.shared.body,
             body_acceleration: None,
             interface_force: None,
             wall_jump: None,

@@ -1,7 +1,6 @@
 //! The step pipeline of `Simulation`.
 
 mod footprint;
-mod resolution;
 mod restart;
 
 use crate::common::case;

@@ -4,39 +4,59 @@
 //! ([`Timings`]), and what the core knows of an effect before it is built ([`Registration`]).
 //!
 //! The core (`solver/mod.rs`) owns the points, the families and the PDDO functions. At each
-//! stage it calls the hook of every enabled effect in the fixed order of `solver/registry.rs`
+//! stage it calls the hook of every enabled effect in the fixed order of `physics/registry.rs`
 //! and times it in the slot of that stage and effect; it names no effect. Every hook does
 //! nothing by default, so an effect implements only the stages it takes part in. The stages
 //! and the order of a step are in ARCHITECTURE.md.
 
 use crate::kernels::neighbours::NeighbourList;
+use crate::kernels::operators::OperatorRequest;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::output::restart::{RestartField, RestartState};
 use crate::physics::flow::FlowModel;
 use crate::physics::marangoni::{MigrationScale, SurfaceTensionLaw};
 use crate::physics::{DtLimit, Term};
-use crate::scene::{Scene, SectionKind};
+use crate::scene::{Scene, SceneError, SectionKind};
 use crate::Vec2;
 use std::time::Duration;
 
 use super::Fields;
 
-/// One effect as the registry lists it: its name, the scene section it reads itself (none for
-/// the sections of `scene::types`), the terms and time-step limits it adds to the plan, and how
-/// it is built (`None` when the scene does not enable it).
+/// One effect as the registry lists it: its name, the scene section it reads itself, the terms,
+/// PDDO functions and time-step limits it adds to the plan, its checks of the scene and of the
+/// painted lattice, and how it is built (`None` when the scene does not enable it).
 #[derive(Clone, Copy)]
 pub struct Registration {
     pub name: &'static str,
     pub section: Option<SectionKind>,
     pub terms: fn(&Scene) -> Vec<Term>,
     pub dt_limits: fn(&LimitInput) -> Vec<DtLimit>,
+    /// Adds the PDDO functions it needs to the request (called in registry order).
+    pub operators: fn(&Scene, &mut OperatorRequest),
+    /// Refuses a scene whose sections, each valid, do not fit together for it.
+    pub check: fn(&Scene) -> Result<(), SceneError>,
+    /// Refuses a painted lattice it cannot resolve (before the run starts).
+    pub check_painted: fn(&Scene, &MaterialPoints) -> Result<(), SceneError>,
     pub build: fn(&mut Build) -> Option<Box<dyn Effect>>,
     /// The stored fields a restart must hold for it (`Effect::initial_state` reads them).
     pub restart_fields: &'static [RestartField],
     /// Whether the fictitious families must reach the mirror images of their points, for the
     /// quadratic fit there (the solver widens them when the periods allow).
     pub wide_wall_families: fn(&Scene) -> bool,
+}
+
+/// The constants the effects share through the plan, each resolved once from the scene by the
+/// effect that owns it: the flow model (sound speeds, background pressure), the body
+/// acceleration (zero without gravity), the surface tension law with the largest gamma over
+/// the temperatures the scene reaches, and the largest speed the scene prescribes
+/// (`registry::shared`).
+#[derive(Debug, Clone)]
+pub struct Shared {
+    pub flow: Option<FlowModel>,
+    pub body: Vec2,
+    pub surface_tension: Option<(SurfaceTensionLaw, f64)>,
+    pub initial_speed: f64,
 }
 
 /// What the time-step limits read: the scene, the plan's flow constants and surface tension

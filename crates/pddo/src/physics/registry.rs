@@ -4,8 +4,12 @@
 
 use std::path::Path;
 
-use super::effect::{Build, Effect, LimitInput, Registration};
+use super::effect::{Build, Effect, LimitInput, Registration, Shared};
+use super::flow::FlowModel;
+use super::marangoni::SurfaceTensionLaw;
 use super::{DtLimit, Term};
+use crate::kernels::operators::OperatorRequest;
+use crate::kernels::points::MaterialPoints;
 use crate::output::restart::{RestartError, RestartField, RestartState};
 use crate::scene::{Scene, SceneError, SectionKind};
 
@@ -39,6 +43,43 @@ pub fn dt_limits(input: &LimitInput) -> Vec<DtLimit> {
         .iter()
         .flat_map(|effect| (effect.dt_limits)(input))
         .collect()
+}
+
+/// The constants the effects share, each from the effect that owns it.
+pub fn shared(scene: &Scene) -> Result<Shared, SceneError> {
+    let surface_tension = match SurfaceTensionLaw::of(scene) {
+        Some(law) => Some((law, law.largest(scene)?)),
+        None => None,
+    };
+    let flow = match super::flow::Flow::of(scene) {
+        Some(_) => Some(FlowModel::new(scene)?),
+        None => None,
+    };
+    Ok(Shared {
+        flow,
+        body: super::gravity::body(scene),
+        surface_tension,
+        initial_speed: super::flow::max_prescribed_speed(scene),
+    })
+}
+
+/// The PDDO functions the enabled effects need, added to `request`.
+pub fn operators(scene: &Scene, request: &mut OperatorRequest) {
+    for effect in EFFECTS {
+        (effect.operators)(scene, request);
+    }
+}
+
+/// Every effect's check of how the scene's sections fit together, in order.
+pub fn check(scene: &Scene) -> Result<(), SceneError> {
+    EFFECTS.iter().try_for_each(|effect| (effect.check)(scene))
+}
+
+/// Every effect's check of the painted lattice, in order.
+pub fn check_painted(scene: &Scene, points: &MaterialPoints) -> Result<(), SceneError> {
+    EFFECTS
+        .iter()
+        .try_for_each(|effect| (effect.check_painted)(scene, points))
 }
 
 /// The stored fields a restart of `scene` must hold, for its enabled effects in order.

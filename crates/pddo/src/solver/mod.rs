@@ -14,7 +14,6 @@
 
 pub mod footprint;
 pub mod plan;
-pub mod resolution;
 pub mod run;
 
 use crate::kernels::neighbours::{NeighbourList, Query, VerletLists};
@@ -159,8 +158,7 @@ impl Simulation {
     pub fn within(scene: Scene, state: Option<&RestartState>, caps: &Caps) -> Result<Simulation, SceneError> {
         let plan = Plan::with_caps(&scene, caps)?;
         let mut points = MaterialPoints::from_scene(&scene);
-        crate::solver::resolution::require_resolved_bodies(&scene, &points)?;
-        crate::solver::resolution::require_resolved_equilibrium(&scene, &points)?;
+        registry::check_painted(&scene, &points)?;
         if let Some(state) = state {
             points.position[..points.n_fluid].copy_from_slice(&state.position);
         }
@@ -186,8 +184,8 @@ impl Simulation {
         sim.wall_radius = wall_radius(&sim.scene, &sim.points);
         sim.rebuild_geometry();
         sim.effects = registry::build(&mut crate::physics::effect::Build {
-            flow: sim.plan.flow.as_ref(),
-            body: sim.plan.body,
+            flow: sim.plan.shared.flow.as_ref(),
+            body: sim.plan.shared.body,
             geometry: Geometry {
                 scene: &sim.scene,
                 points: &sim.points,

@@ -3,16 +3,12 @@
 //! The time step is the fixed `numerics.time_step` when given, otherwise the smallest limit of
 //! the enabled effects (spec §5.10, Eqs. 123–127), re-evaluated every step while points move
 //! (the acoustic limit depends on |v|max). Heat on fixed points sets its own step from its
-//! assembled operator (`effects::heat::implicit`). `pddo check` prints this plan.
+//! assembled operator (`physics::heat::implicit`). `pddo check` prints this plan.
 
-use crate::kernels::operators::{GradientOrder, OperatorRequest, Weight};
-use crate::physics::effect::LimitInput;
-use crate::physics::flow::FlowModel;
-use crate::physics::heat::temperature_bounds;
-use crate::physics::marangoni::{Marangoni, SurfaceTensionLaw};
-use crate::physics::{gravity, registry, DtLimit, Term};
+use crate::kernels::operators::{OperatorRequest, Weight};
+use crate::physics::effect::{LimitInput, Shared};
+use crate::physics::{registry, DtLimit, Term};
 use crate::scene::{PddoWeight, Scene, SceneError};
-use crate::Vec2;
 
 /// The most steps a run may take.
 pub const MAX_STEPS: f64 = 1e9;
@@ -45,18 +41,14 @@ pub struct Plan {
     pub effects: Vec<&'static str>,
     pub terms: Vec<Term>,
     pub operators: OperatorRequest,
-    /// Flow constants (sound speeds, background pressure), with flow.
-    pub flow: Option<FlowModel>,
-    /// Body acceleration (zero without gravity).
-    pub body: Vec2,
+    /// The constants the effects share (flow model, body force, surface tension law).
+    pub shared: Shared,
     /// The limits at the initial state.
     pub dt_limits: Vec<DtLimit>,
     /// The initial time step (s).
     pub time_step: f64,
     /// Whether the time step is fixed by the scene.
     pub fixed_time_step: bool,
-    /// The surface tension law and the largest gamma over the scene's temperature range.
-    pub surface_tension: Option<(SurfaceTensionLaw, f64)>,
 }
 
 impl Plan {
@@ -70,23 +62,8 @@ impl Plan {
         if let Some(limit) = caps.max_memory {
             crate::solver::footprint::require_memory(scene, Some(limit))?;
         }
-        let surface_tension = match SurfaceTensionLaw::of(scene) {
-            Some(law) => Some((law, max_surface_tension(scene, &law)?)),
-            None => None,
-        };
-        if crate::physics::surface_tension::SurfaceTension::of(&scene).is_some()
-            && crate::physics::flow::Flow::of(&scene).is_none()
-            && Marangoni::of(scene).is_none()
-        {
-            return Err(SceneError::new(
-                &scene.source,
-                "effects.surface_tension",
-                "needs [effects.flow] (without flow only [effects.marangoni] uses the interface, \
-                 evaluated on fixed points)",
-            ));
-        }
-        let effects = scene.effects.enabled();
-        let terms = registry::terms(scene);
+        let shared = registry::shared(scene)?;
+        registry::check(scene)?;
         let mut operators = OperatorRequest {
             gradient: None,
             laplacian: false,
@@ -96,36 +73,16 @@ impl Plan {
                 PddoWeight::Tapered => Weight::Tapered,
             },
         };
-        let flow = match crate::physics::flow::Flow::of(scene) {
-            Some(_) => Some(FlowModel::new(scene)?),
-            None => None,
-        };
-        if crate::physics::heat::Heat::of(&scene).is_some() {
-            operators.laplacian = true;
-        }
-        if flow.is_some() {
-            operators.laplacian = true;
-            operators.gradient = Some(if scene.numerics.second_order_gradient {
-                GradientOrder::Second
-            } else {
-                GradientOrder::First
-            });
-        }
-        if Marangoni::of(scene).is_some() {
-            operators.gradient.get_or_insert(GradientOrder::First);
-        }
-        let body = gravity::body(scene);
-        let initial_speed = crate::physics::flow::max_prescribed_speed(scene);
+        registry::operators(scene, &mut operators);
+        let initial_speed = shared.initial_speed;
         let mut plan = Plan {
-            effects,
-            terms,
+            effects: scene.effects.enabled(),
+            terms: registry::terms(scene),
             operators,
-            flow,
-            body,
+            shared,
             dt_limits: Vec::new(),
             time_step: 0.0,
             fixed_time_step: scene.numerics.time_step.is_some(),
-            surface_tension,
         };
         plan.dt_limits = plan.limits(scene, initial_speed);
         plan.time_step = match scene.numerics.time_step {
@@ -180,8 +137,8 @@ impl Plan {
     pub fn limits(&self, scene: &Scene, max_speed: f64) -> Vec<DtLimit> {
         registry::dt_limits(&LimitInput {
             scene,
-            flow: self.flow.as_ref(),
-            surface_tension: self.surface_tension,
+            flow: self.shared.flow.as_ref(),
+            surface_tension: self.shared.surface_tension,
             max_speed,
         })
     }
@@ -196,30 +153,4 @@ impl Plan {
     pub fn binding_limit(&self) -> Option<&DtLimit> {
         self.dt_limits.iter().min_by(|a, b| a.value.total_cmp(&b.value))
     }
-}
-
-/// The largest gamma(T) over the temperatures the scene can reach (the maximum principle bounds
-/// them by the initial field in the box and the Dirichlet wall values); an error if gamma falls
-/// to zero or below in that range.
-fn max_surface_tension(scene: &Scene, law: &SurfaceTensionLaw) -> Result<f64, SceneError> {
-    let Some((low, high)) = temperature_bounds(scene.into()).filter(|_| law.varies()) else {
-        return Ok(law.coefficient);
-    };
-    let (min_gamma, at) = [low, high]
-        .map(|t| (law.at(t), t))
-        .into_iter()
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .expect("two values");
-    if min_gamma <= 0.0 {
-        return Err(SceneError::new(
-            &scene.source,
-            "effects.surface_tension.temperature_coefficient",
-            format!(
-                "gamma(T) = coefficient + temperature_coefficient (T - reference_temperature) falls to \
-                 {min_gamma:e} N/m at T = {at} K, within the temperatures of the scene ({low} to {high} K); \
-                 it must stay positive"
-            ),
-        ));
-    }
-    Ok(law.at(low).max(law.at(high)))
 }

@@ -49,6 +49,9 @@ pub const REGISTRATION: Registration = Registration {
         )],
         None => Vec::new(),
     },
+    operators: |_, _| {},
+    check: |_| Ok(()),
+    check_painted: |_, _| Ok(()),
     build: |b| {
         let section = Buoyancy::of(b.geometry.scene)?;
         Some(Box::new(BuoyancyForce {

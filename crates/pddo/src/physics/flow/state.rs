@@ -10,6 +10,7 @@
 
 use crate::kernels::mls::MlsSmoother;
 use crate::kernels::neighbours::NeighbourList;
+use crate::kernels::operators::GradientOrder;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::shifting::{shift, ShiftScale};
@@ -40,6 +41,18 @@ pub const REGISTRATION: Registration = Registration {
                 .to_vec()
         })
     },
+    operators: |scene, request| {
+        if super::Flow::of(scene).is_some() {
+            request.laplacian = true;
+            request.gradient = Some(if scene.numerics.second_order_gradient {
+                GradientOrder::Second
+            } else {
+                GradientOrder::First
+            });
+        }
+    },
+    check: |_| Ok(()),
+    check_painted: |_, _| Ok(()),
     build: |b| {
         let model = b.flow?.clone();
         let g = b.geometry;

@@ -32,6 +32,13 @@ pub const REGISTRATION: Registration = Registration {
         )],
         _ => Vec::new(),
     },
+    operators: |scene, request| {
+        if crate::physics::heat::Heat::of(scene).is_some() {
+            request.laplacian = true;
+        }
+    },
+    check: |_| Ok(()),
+    check_painted: |_, _| Ok(()),
     build: |b| {
         let g = b.geometry;
         crate::physics::heat::Heat::of(&g.scene)?;

@@ -27,7 +27,8 @@ use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
 use crate::physics::fields::FieldKey;
-use crate::scene::{InitialTemperature, Scene, WallSide};
+use crate::physics::heat::temperature_bounds;
+use crate::scene::{InitialTemperature, Scene, SceneError, WallSide};
 use crate::Vec2;
 use rayon::prelude::*;
 pub use section::Marangoni;
@@ -82,6 +83,32 @@ impl SurfaceTensionLaw {
     /// Whether gamma depends on T.
     pub fn varies(&self) -> bool {
         self.temperature_coefficient != 0.0
+    }
+
+    /// The largest gamma(T) over the temperatures `scene` can reach (the maximum principle
+    /// bounds them by the initial field in the box and the Dirichlet wall values); an error if
+    /// gamma falls to zero or below in that range.
+    pub fn largest(&self, scene: &Scene) -> Result<f64, SceneError> {
+        let Some((low, high)) = temperature_bounds(scene.into()).filter(|_| self.varies()) else {
+            return Ok(self.coefficient);
+        };
+        let (min_gamma, at) = [low, high]
+            .map(|t| (self.at(t), t))
+            .into_iter()
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .expect("two values");
+        if min_gamma <= 0.0 {
+            return Err(SceneError::new(
+                &scene.source,
+                "effects.surface_tension.temperature_coefficient",
+                format!(
+                    "gamma(T) = coefficient + temperature_coefficient (T - reference_temperature) falls to \
+                     {min_gamma:e} N/m at T = {at} K, within the temperatures of the scene ({low} to {high} K); \
+                     it must stay positive"
+                ),
+            ));
+        }
+        Ok(self.at(low).max(self.at(high)))
     }
 }
 

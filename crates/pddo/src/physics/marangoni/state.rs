@@ -9,6 +9,7 @@
 //! (`marangoni_traction`, its magnitude); with flow and one drop the migration scales U_r and
 //! t_r go to the flow's diagnostics.
 
+use crate::kernels::operators::GradientOrder;
 use crate::physics::effect::{Diagnostics, Effect, Exchange, Geometry, Registration};
 use crate::physics::heat::TEMPERATURE;
 use crate::physics::marangoni::MARANGONI_FORCE;
@@ -49,6 +50,13 @@ pub const REGISTRATION: Registration = Registration {
             _ => Vec::new(),
         }
     },
+    operators: |scene, request| {
+        if Marangoni::of(scene).is_some() {
+            request.gradient.get_or_insert(GradientOrder::First);
+        }
+    },
+    check: |_| Ok(()),
+    check_painted: |_, _| Ok(()),
     build: |b| {
         let g = b.geometry;
         Marangoni::of(g.scene)?;

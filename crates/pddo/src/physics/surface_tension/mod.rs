@@ -22,6 +22,7 @@
 //! Capillary limit (Eq. 125): dt <= 0.25 sqrt(rho_bar dx^3 / (2 pi gamma_max)).
 //! Derivations and measurements: `docs/method/surface_tension.md`.
 
+pub mod resolution;
 pub mod section;
 pub(crate) mod state;
 

@@ -27,6 +27,7 @@ use crate::physics::wetting::{LastCurvature, TripleLine};
 use crate::physics::wetting::{RAW_NORMAL, WALL_NORMAL};
 use crate::physics::Fields;
 use crate::scene::Scene;
+use crate::scene::SceneError;
 use crate::Vec2;
 use rayon::prelude::*;
 
@@ -62,6 +63,22 @@ pub const REGISTRATION: Registration = Registration {
         }
         _ => Vec::new(),
     },
+    operators: |_, _| {},
+    check: |scene| {
+        let alone = crate::physics::surface_tension::SurfaceTension::of(scene).is_some()
+            && crate::physics::flow::Flow::of(scene).is_none()
+            && crate::physics::marangoni::Marangoni::of(scene).is_none();
+        if alone {
+            return Err(SceneError::new(
+                &scene.source,
+                "effects.surface_tension",
+                "needs [effects.flow] (without flow only [effects.marangoni] uses the interface, \
+                 evaluated on fixed points)",
+            ));
+        }
+        Ok(())
+    },
+    check_painted: super::resolution::require_resolved_bodies,
     build: |b| {
         let g = b.geometry;
         SurfaceState::new(g.scene, g.points, b.fields).map(|s| Box::new(s) as Box<dyn Effect>)

@@ -24,6 +24,7 @@
 //! points beside a contact line take the phase of the interface continued into the wall).
 //! Derivations, measurements and known limits: `docs/method/wetting.md`.
 
+pub mod resolution;
 pub mod section;
 
 use super::effect::Registration;
@@ -56,6 +57,9 @@ pub const REGISTRATION: Registration = Registration {
     section: Some(section::SECTION),
     terms: |scene| terms_when(Wetting::of(scene).is_some(), TERMS),
     dt_limits: |_| Vec::new(),
+    operators: |_, _| {},
+    check: |_| Ok(()),
+    check_painted: resolution::require_resolved_equilibrium,
     build: |_| None,
     restart_fields: &[],
     wide_wall_families: |_| false,
