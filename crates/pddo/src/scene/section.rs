@@ -18,7 +18,6 @@ use toml::Table;
 pub trait SectionValue: Debug + Send + Sync + Any {
     /// The table as the scene file writes it; loading it resolves an equal value.
     fn to_table(&self) -> Table;
-    fn as_any(&self) -> &dyn Any;
     /// What the effect tells the numerics defaults; nothing unless it says.
     fn declare(&self, _facts: &mut Facts) {}
 }
@@ -52,7 +51,7 @@ impl Sections {
         self.0
             .iter()
             .find(|(n, _)| *n == name)
-            .and_then(|(_, v)| v.as_any().downcast_ref())
+            .and_then(|(_, v)| (v.as_ref() as &dyn Any).downcast_ref())
     }
 
     /// (name, table as written) of every section.

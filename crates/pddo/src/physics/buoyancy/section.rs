@@ -2,7 +2,6 @@
 //! required; it needs `[effects.heat]` and `[effects.gravity]`, and rho0 (1 - beta (T - T0))
 //! must stay positive over the temperatures the scene reaches.
 
-use std::any::Any;
 use std::sync::Arc;
 
 use serde::Deserialize;
@@ -52,10 +51,6 @@ impl SectionValue for Buoyancy {
                 Value::Float(self.reference_temperature),
             ),
         ])
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 }
 

@@ -1,6 +1,5 @@
 //! `[effects.flow]`: takes no keys. It needs a positive `viscosity` of every fluid.
 
-use std::any::Any;
 use std::sync::Arc;
 
 use serde::Deserialize;
@@ -34,10 +33,6 @@ pub const SECTION: SectionKind = SectionKind {
 impl SectionValue for Flow {
     fn to_table(&self) -> Table {
         Table::new()
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 
     fn declare(&self, facts: &mut Facts) {

@@ -1,7 +1,6 @@
 //! `[effects.gravity]`: `acceleration` (b, m/s^2, a finite pair), required; it needs
 //! `[effects.flow]`, which integrates the force.
 
-use std::any::Any;
 use std::sync::Arc;
 
 use serde::Deserialize;
@@ -42,10 +41,6 @@ impl SectionValue for Gravity {
     fn to_table(&self) -> Table {
         let pair = self.acceleration.iter().map(|&a| Value::Float(a)).collect();
         Table::from_iter([("acceleration".to_string(), Value::Array(pair))])
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 }
 

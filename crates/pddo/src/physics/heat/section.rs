@@ -1,7 +1,6 @@
 //! `[effects.heat]`: takes no keys. It needs the `conductivity` and `heat_capacity` of every
 //! fluid and `initial.temperature`.
 
-use std::any::Any;
 use std::sync::Arc;
 
 use serde::Deserialize;
@@ -35,10 +34,6 @@ pub const SECTION: SectionKind = SectionKind {
 impl SectionValue for Heat {
     fn to_table(&self) -> Table {
         Table::new()
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 
     fn declare(&self, facts: &mut Facts) {

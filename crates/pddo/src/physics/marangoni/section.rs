@@ -2,7 +2,6 @@
 //! `[effects.surface_tension]` (its `temperature_coefficient`, which itself needs
 //! `[effects.heat]`), whose law it reads.
 
-use std::any::Any;
 use std::sync::Arc;
 
 use serde::Deserialize;
@@ -37,10 +36,6 @@ pub const SECTION: SectionKind = SectionKind {
 impl SectionValue for Marangoni {
     fn to_table(&self) -> Table {
         Table::new()
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 }
 

@@ -4,7 +4,6 @@
 //! `reference_temperature` (K) make gamma linear in T and need `[effects.heat]`. It needs two
 //! fluids.
 
-use std::any::Any;
 use std::sync::Arc;
 
 use serde::Deserialize;
@@ -140,10 +139,6 @@ impl SectionValue for SurfaceTension {
             table.insert("reference_temperature".to_string(), Value::Float(t));
         }
         table
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 
     fn declare(&self, facts: &mut Facts) {

@@ -3,7 +3,6 @@
 //! wall near a contact line, `slip_length` (default dx) within `slip_band` (default the horizon).
 //! It needs `[effects.surface_tension]` and a wall.
 
-use std::any::Any;
 use std::sync::Arc;
 
 use serde::Deserialize;
@@ -117,10 +116,6 @@ impl SectionValue for Wetting {
             ("slip_length".to_string(), Value::Float(self.slip_length)),
             ("slip_band".to_string(), Value::Float(self.slip_band)),
         ])
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 
     fn declare(&self, facts: &mut Facts) {
