@@ -208,6 +208,10 @@ enum Command {
         /// Thread counts to compare.
         #[arg(long, value_delimiter = ',', default_values_t = [1usize, 2])]
         threads: Vec<usize>,
+        /// Compare the scene's throughput with this other pddo binary's, interleaved (`pddo run`
+        /// of both, `--steps` steps each; point-steps/s from their summary.json).
+        #[arg(long, value_name = "OLD_PDDO", requires = "scene", conflicts_with = "ablate")]
+        baseline: Option<PathBuf>,
     },
 }
 
@@ -339,11 +343,23 @@ fn main() -> ExitCode {
             points,
             repeats,
             threads,
-        } => match match scene {
-            Some(path) => {
+            baseline,
+        } => match match (scene, baseline) {
+            (Some(path), Some(old)) => std::env::current_exe().map_err(|e| e.into()).and_then(|current| {
+                pddo_cli::commands::baseline::compare(&pddo_cli::commands::baseline::Comparison {
+                    scene: &path,
+                    spacings: &spacings,
+                    steps,
+                    threads: &threads,
+                    repeats,
+                    baseline: &old,
+                    current,
+                })
+            }),
+            (Some(path), None) => {
                 pddo_cli::commands::bench::scene(&path, &spacings, steps, &threads, ablate, repeats)
             }
-            None => pddo_cli::commands::bench::heat(&points, repeats, &threads),
+            (None, _) => pddo_cli::commands::bench::heat(&points, repeats, &threads),
         } {
             Ok(table) => {
                 println!("{table}");

@@ -62,7 +62,8 @@ outputs = []
     Scene::from_toml_str(&text, Path::new("<bench>"), &[])
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// The median of `v` (the upper one of an even count).
+pub(crate) fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
 }
