@@ -3,7 +3,8 @@
 //!
 //! Every repeat runs, for each spacing and thread count, OLD and then this binary as
 //! `BIN --threads T run S --quiet --out DIR --set domain.spacing=DX --set run.end_time=E
-//! --set run.outputs=[]`, E the time of `steps` steps at this binary's initial time step. Each
+//! --set run.outputs=[]`, E the time of `steps` steps at this binary's initial time step (a
+//! scene's fixed time step where it is stable at that spacing, else the adaptive one). Each
 //! run's summary.json gives its fluid points, steps and the run loop's wall seconds, so its
 //! point-steps/s leave out the start (loading, painting, the first PDDO build). A row gives the
 //! medians of both and their ratio, and the steps each took: equal steps mean that both took
@@ -107,14 +108,21 @@ pub fn compare(c: &Comparison) -> Result<String, Box<dyn std::error::Error>> {
     for &spacing in spacings {
         let mut scene = pddo::load_scene(c.scene, &[format!("domain.spacing={spacing:e}")])?;
         scene.run.outputs.clear();
+        // a fixed dt chosen for one spacing is unstable at finer ones: there both binaries
+        // take the adaptive initial step, fixed
+        let fixed = scene.numerics.time_step.take();
         let sim = pddo::solver::Simulation::new(scene)?;
-        let end = c.steps as f64 * sim.time_step();
-        let sets = [
+        let dt = fixed.map_or(sim.time_step(), |dt| dt.min(sim.time_step()));
+        let end = c.steps as f64 * dt;
+        let mut sets = vec![
             format!("domain.spacing={spacing:e}"),
             format!("run.end_time={end:e}"),
             format!("run.output_interval={end:e}"),
             "run.outputs=[]".to_string(),
         ];
+        if fixed.is_some() {
+            sets.push(format!("numerics.time_step={dt:e}"));
+        }
         let mut runs = vec![(Vec::new(), Vec::new()); c.threads.len()];
         for _ in 0..c.repeats.max(1) {
             for (k, &t) in c.threads.iter().enumerate() {
