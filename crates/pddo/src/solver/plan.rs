@@ -74,7 +74,6 @@ impl Plan {
             },
         };
         registry::operators(scene, &mut operators);
-        let initial_speed = shared.initial_speed;
         let mut plan = Plan {
             effects: scene.effects.enabled(),
             terms: registry::terms(scene),
@@ -84,7 +83,7 @@ impl Plan {
             time_step: 0.0,
             fixed_time_step: scene.numerics.time_step.is_some(),
         };
-        plan.dt_limits = plan.limits(scene, initial_speed);
+        plan.dt_limits = plan.limits(scene, plan.shared.initial_speed);
         plan.time_step = match scene.numerics.time_step {
             Some(dt) => dt,
             None => plan

@@ -295,12 +295,10 @@ impl FlowModel {
             let mut divergence = 0.0;
             let mut diffusion = 0.0;
             let mut own_moment = nalgebra::Matrix2::zeros();
-            let mut surrounding = 0.0;
             for (b, &j) in neighbours.range(i).zip(neighbours.of(i)) {
                 let j = j as usize;
                 divergence += (velocity[j] - vi).dot(&g[b]);
                 let same = j < n_fluid && phase[j] == phase[i];
-                surrounding += pressure[j];
                 if same {
                     let xi = points.periodicity.bond(x[i], x[j]);
                     own_moment += xi * xi.transpose();
@@ -311,13 +309,14 @@ impl FlowModel {
                 }
             }
             let c0 = self.sound_speed[phase[i] as usize];
-            let members = neighbours.of(i).len();
+            let members = neighbours.of(i);
             let unresolved = own_moment.determinant() <= 1e-6 * own_moment.trace().powi(2);
-            if unresolved && members > 0 {
+            if unresolved && !members.is_empty() {
                 // its own phase spans no plane here (a droplet below the resolution): pressure
                 // equilibrium with its members over the acoustic time delta / c0 (module header)
                 let k = phase[i] as usize;
-                let p = surrounding / members as f64;
+                let surrounding: f64 = members.iter().map(|&j| pressure[j as usize]).sum();
+                let p = surrounding / members.len() as f64;
                 let equilibrium = self.rest_density[k] + (p - self.background_pressure) / (c0 * c0);
                 *out = (equilibrium - density[i]) * c0 / points.horizon;
                 return;

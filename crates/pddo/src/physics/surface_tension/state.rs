@@ -65,7 +65,7 @@ pub const REGISTRATION: Registration = Registration {
     },
     operators: |_, _| {},
     check: |scene| {
-        let alone = crate::physics::surface_tension::SurfaceTension::of(scene).is_some()
+        let alone = super::SurfaceTension::of(scene).is_some()
             && crate::physics::flow::Flow::of(scene).is_none()
             && crate::physics::marangoni::Marangoni::of(scene).is_none();
         if alone {
