@@ -212,6 +212,10 @@ enum Command {
         /// of both, `--steps` steps each; point-steps/s from their summary.json).
         #[arg(long, value_name = "OLD_PDDO", requires = "scene", conflicts_with = "ablate")]
         baseline: Option<PathBuf>,
+        /// Measure the machine's limits instead: the STREAM triad bandwidth and the FMA peak
+        /// per thread count (the roofline of docs/performance.md).
+        #[arg(long, conflicts_with = "scene")]
+        machine: bool,
     },
 }
 
@@ -344,7 +348,11 @@ fn main() -> ExitCode {
             repeats,
             threads,
             baseline,
+            machine,
         } => match match (scene, baseline) {
+            _ if machine => pddo_cli::commands::machine::limits(&threads, repeats, 1.0)
+                .map(|l| pddo_cli::commands::machine::table(&l, repeats))
+                .map_err(|e| e.into()),
             (Some(path), Some(old)) => std::env::current_exe().map_err(|e| e.into()).and_then(|current| {
                 pddo_cli::commands::baseline::compare(&pddo_cli::commands::baseline::Comparison {
                     scene: &path,

@@ -5,5 +5,6 @@ pub mod baseline;
 pub mod bench;
 pub mod check;
 pub mod crosscheck;
+pub mod machine;
 pub mod plot;
 pub mod study;

@@ -1,4 +1,5 @@
 mod bench;
 mod cli;
 mod crosscheck;
+mod machine;
 mod study;
