@@ -159,7 +159,7 @@ pub fn table(limits: &[Limits], repeats: usize) -> String {
     };
     let mut out = format!(
         "machine limits (best of {repeats}): STREAM triad over 3 x {} MiB, FMA peak of {kind}\n",
-        TRIAD_LEN * 8 >> 20
+        (TRIAD_LEN * 8) >> 20
     );
     out.push_str("threads  triad GB/s  peak GFLOP/s  ridge flop/byte\n");
     for l in limits {
