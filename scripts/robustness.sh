@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The robustness matrix (tests/robustness): every seeded scene on the defaults, one JSON line
 # each into target/robustness.jsonl, then docs/robustness.md and docs/robustness.png from them.
-# Hours at one thread (each scene up to 1.5e8 point-steps; the heavy drop 3.8e8). Exit 1 when a
+# Hours at one thread (each scene up to 3e8 point-steps; the heavy drop 3.8e8). Exit 1 when a
 # scene fails its checks.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -24,9 +24,9 @@ const SEED: u64 = 33;
 const WALLED: usize = 40;
 const FREE: usize = 8;
 /// A draw whose defaults need more steps than this to its end time is drawn again.
-const MAX_STEPS: f64 = 2e5;
-/// Nor more point-steps than this (about 3 min on one core).
-const MAX_WORK: f64 = 1.5e8;
+const MAX_STEPS: f64 = 4e5;
+/// Nor more point-steps than this (about 6 min on one core).
+const MAX_WORK: f64 = 3e8;
 const CI_SCENES: usize = 12;
 
 fn scene_of(spec: &Spec) -> Scene {

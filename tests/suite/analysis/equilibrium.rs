@@ -98,3 +98,19 @@ fn series_that_do_not_oscillate_keep_their_late_values() {
     assert_eq!(equilibrium(&time, &vec![f64::NAN; time.len()]), None);
     assert_eq!(equilibrium(&[], &[]), None);
 }
+
+/// The contact angle of a viscous drop spreading from 90° towards 45° (robustness scene 24: a
+/// half disc, Oh 0.3, R/dx 8, 40 samples), still relaxing at the end: an aperiodic fit that
+/// crosses the samples and returns would put the equilibrium at 57.3°, above every sample of the
+/// last half. What is taken lies within the last quarter's samples (44.31–45.26°).
+#[test]
+fn a_relaxation_is_not_extrapolated_back_across_its_samples() {
+    let time: Vec<f64> = (0..=40).map(|k| 0.178_885 * k as f64 / 40.0).collect();
+    let angle = [
+        90.29, 90.25, 89.52, 87.93, 86.06, 83.32, 80.3, 77.25, 74.28, 71.44, 68.8, 66.29, 64.01, 61.92,
+        60.02, 58.3, 56.75, 55.35, 54.1, 52.97, 51.96, 51.07, 50.29, 48.53, 47.93, 47.4, 46.92, 46.5, 46.12,
+        45.79, 45.51, 45.26, 45.05, 44.87, 44.72, 44.6, 44.54, 44.46, 44.39, 44.35, 44.31,
+    ];
+    let e = equilibrium(&time, &angle).unwrap();
+    assert!(e.value >= 44.31 && e.value <= 45.26, "{e:?}");
+}

@@ -127,6 +127,26 @@ fn wetting_shifts_by_the_family_speed() {
 }
 
 #[test]
+fn a_contact_line_on_a_wall_takes_a_quarter_of_the_density_variation() {
+    let s = drop(1000.0, WETTING);
+    assert_eq!(s.numerics.density_variation, 0.0025);
+    let d = derived(&s, "numerics.density_variation").unwrap();
+    assert!(d.reason.contains("contact line"), "{}", d.reason);
+    let dry = drop(1000.0, "");
+    assert_eq!(dry.numerics.density_variation, 0.01);
+    assert_eq!(
+        derived(&dry, "numerics.density_variation").unwrap().reason,
+        "spec Eq. 34"
+    );
+    let written = drop(
+        1000.0,
+        &format!("{WETTING}\n[numerics]\ndensity_variation = 0.01"),
+    );
+    assert_eq!(written.numerics.density_variation, 0.01);
+    assert!(derived(&written, "numerics.density_variation").is_none());
+}
+
+#[test]
 fn a_key_the_scene_writes_wins_and_is_not_listed() {
     let s = drop(
         1000.0,

@@ -10,8 +10,11 @@
 //! squares (nalgebra) over a grid of T in [4 sample intervals, 3 L] (L the window's length) and
 //! lambda in [0, 4 / L], then over a finer grid around the best node. The aperiodic mode (an
 //! overdamped drop), m + exp(-lambda (t - t_0)) (a + b (t - t_0)) with lambda up to one per
-//! sample interval, is taken instead where it fits better. The equilibrium is m: it does not
-//! depend on the phase at which the run ends, nor need the window hold whole periods.
+//! sample interval, is taken instead where it fits better. A fit counts only where its model
+//! ends near m (3 RMS residuals, or 5 % of its largest deviation) or, after crossing m, turns
+//! back by as much inside the window (else m extrapolates a relaxation back across the
+//! samples). The equilibrium is m: it does not depend on the phase at which the run ends, nor
+//! need the window hold whole periods.
 //!
 //! The fit is kept when m lies within the range of the fitted samples and the RMS residual is at
 //! most a tenth of the amplitude at the window's start. Otherwise (a monotone drift, or a series
@@ -63,20 +66,38 @@ const MAX_PERIOD_WINDOWS: f64 = 3.0;
 const MIN_PERIOD_SAMPLES: f64 = 4.0;
 /// The fastest aperiodic decay, lambda times the sample interval.
 const APERIODIC_DECAY_SAMPLES: f64 = 1.0;
+/// The return a fit's model must make after it crosses m: the larger of this many RMS residuals
+/// and `RETURN_FRACTION` of its largest deviation in the window; and the nodes over the window on
+/// which it is checked.
+const RETURN_RESIDUALS: f64 = 3.0;
+const RETURN_FRACTION: f64 = 0.05;
+const RETURN_NODES: usize = 400;
 
-/// (m, amplitude, sum of squared residuals) of the fit with period `period` (infinite: the
-/// aperiodic mode m + exp(-lambda (t - t_0)) (a + b (t - t_0))) and decay `decay`.
-fn fit_at(samples: &[(f64, f64)], period: f64, decay: f64) -> Option<(f64, f64, f64)> {
+/// The model's basis (1, its two decaying modes) at tau = t - t_0 for `period` (infinite: the
+/// aperiodic mode) and `decay`.
+fn basis(period: f64, decay: f64, tau: f64) -> Vector3<f64> {
+    let e = (-decay * tau).exp();
+    if period.is_finite() {
+        let omega = 2.0 * std::f64::consts::PI / period;
+        Vector3::new(1.0, e * (omega * tau).cos(), e * (omega * tau).sin())
+    } else {
+        Vector3::new(1.0, e, e * tau)
+    }
+}
+
+/// A fit: its coefficients (m, a, b), amplitude at t_0 and sum of squared residuals.
+#[derive(Clone, Copy)]
+struct Fit {
+    coefficients: Vector3<f64>,
+    amplitude: f64,
+    residual: f64,
+}
+
+/// The fit with period `period` (infinite: the aperiodic mode m + exp(-lambda (t - t_0))
+/// (a + b (t - t_0))) and decay `decay`.
+fn fit_at(samples: &[(f64, f64)], period: f64, decay: f64) -> Option<Fit> {
     let t0 = samples[0].0;
-    let omega = 2.0 * std::f64::consts::PI / period;
-    let basis = |t: f64| {
-        let e = (-decay * (t - t0)).exp();
-        if period.is_finite() {
-            Vector3::new(1.0, e * (omega * (t - t0)).cos(), e * (omega * (t - t0)).sin())
-        } else {
-            Vector3::new(1.0, e, e * (t - t0))
-        }
-    };
+    let basis = |t: f64| basis(period, decay, t - t0);
     let (mut normal, mut rhs) = (Matrix3::zeros(), Vector3::zeros());
     for &(t, y) in samples {
         let b = basis(t);
@@ -88,22 +109,61 @@ fn fit_at(samples: &[(f64, f64)], period: f64, decay: f64) -> Option<(f64, f64, 
         return None;
     }
     let residual: f64 = samples.iter().map(|&(t, y)| (basis(t).dot(&c) - y).powi(2)).sum();
-    Some((c[0], c[1].hypot(c[2]), residual))
+    // the deviation at t_0 is a; the sinusoid's envelope there is |(a, b)|
+    let amplitude = if period.is_finite() {
+        c[1].hypot(c[2])
+    } else {
+        c[1].abs()
+    };
+    Some(Fit {
+        coefficients: c,
+        amplitude,
+        residual,
+    })
 }
 
-/// The best of the fits with the given periods and decays: (sum of squared residuals, period,
-/// decay, m, amplitude).
+/// Whether the samples support the model's m: the model ends within a tolerance of m (the larger
+/// of `RETURN_RESIDUALS` RMS residuals and `RETURN_FRACTION` of its largest deviation in the
+/// window), or after its first crossing of m inside the window its deviation passes a largest
+/// value and falls by the tolerance before the window ends (checked on `RETURN_NODES` nodes).
+/// Otherwise m is an extrapolation of a relaxation the samples have not finished, back across
+/// them.
+fn shows_return(samples: &[(f64, f64)], period: f64, decay: f64, fit: &Fit) -> bool {
+    let length = samples[samples.len() - 1].0 - samples[0].0;
+    let rms = (fit.residual / samples.len() as f64).sqrt();
+    let deviation: Vec<f64> = (0..RETURN_NODES)
+        .map(|k| {
+            let tau = length * k as f64 / (RETURN_NODES - 1) as f64;
+            basis(period, decay, tau).dot(&fit.coefficients) - fit.coefficients[0]
+        })
+        .collect();
+    let peak = deviation.iter().fold(0.0f64, |p, d| p.max(d.abs()));
+    let tolerance = (RETURN_RESIDUALS * rms).max(RETURN_FRACTION * peak);
+    if deviation[RETURN_NODES - 1].abs() <= tolerance {
+        return true;
+    }
+    let Some(crossing) = deviation.windows(2).position(|d| (d[0] > 0.0) != (d[1] > 0.0)) else {
+        return false;
+    };
+    let mut largest = 0.0f64;
+    deviation[crossing + 1..].iter().any(|d| {
+        largest = largest.max(d.abs());
+        largest - d.abs() >= tolerance
+    })
+}
+
+/// The best of the fits with the given periods and decays: (period, decay, fit).
 fn best_of(
     samples: &[(f64, f64)],
     periods: impl Iterator<Item = f64>,
     decays: impl Iterator<Item = f64> + Clone,
-) -> Option<(f64, f64, f64, f64, f64)> {
-    let mut best: Option<(f64, f64, f64, f64, f64)> = None;
+) -> Option<(f64, f64, Fit)> {
+    let mut best: Option<(f64, f64, Fit)> = None;
     for period in periods {
         for decay in decays.clone() {
-            if let Some((m, amplitude, residual)) = fit_at(samples, period, decay) {
-                if best.is_none_or(|b| residual < b.0) {
-                    best = Some((residual, period, decay, m, amplitude));
+            if let Some(fit) = fit_at(samples, period, decay) {
+                if best.is_none_or(|b| fit.residual < b.2.residual) {
+                    best = Some((period, decay, fit));
                 }
             }
         }
@@ -137,7 +197,7 @@ fn damped_fit(samples: &[(f64, f64)]) -> Option<(f64, Method)> {
     }
     let (lo, hi) = (MIN_PERIOD_SAMPLES * interval, MAX_PERIOD_WINDOWS * length);
     let d_hi = MAX_DECAY_WINDOWS / length;
-    let (_, period, decay, ..) = best_of(
+    let (period, decay, _) = best_of(
         samples,
         nodes(lo, hi, PERIODS, true),
         nodes(0.0, d_hi, DECAYS, false),
@@ -159,17 +219,18 @@ fn damped_fit(samples: &[(f64, f64)]) -> Option<(f64, Method)> {
             true,
         ),
     );
-    let (residual, period, decay, m, amplitude) = match aperiodic {
-        Some(a) if a.0 < periodic.0 => a,
-        _ => periodic,
-    };
-    let rms = (residual / samples.len() as f64).sqrt();
+    let (period, decay, fit) = [Some(periodic), aperiodic]
+        .into_iter()
+        .flatten()
+        .filter(|(period, decay, fit)| shows_return(samples, *period, *decay, fit))
+        .min_by(|a, b| a.2.residual.total_cmp(&b.2.residual))?;
+    let rms = (fit.residual / samples.len() as f64).sqrt();
     Some((
-        m,
+        fit.coefficients[0],
         Method::Fit {
             period,
             decay,
-            amplitude,
+            amplitude: fit.amplitude,
             rms,
         },
     ))

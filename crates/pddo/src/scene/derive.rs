@@ -18,10 +18,11 @@
 //!   balance has no adjoint counterpart yet);
 //! - MLS velocity smoothing: only with the difference form, whose wall modes it damps; it acts as
 //!   a viscosity h^2 / (4 N dt) that the adjoint form does not need;
-//! - the rest keep the spec's values (cfl 0.25 of Eq. 123, eta 0.01 of Eq. 34, MLS every 20
-//!   steps of §5.10) or follow from the choices above (the pressure sum from the colour).
-//!
-//! Why each: `docs/method/defaults.md`.
+//! - density variation: eta = 0.0025 with wetting (the foot's pressure noise, a few gamma / dx,
+//!   would compress the liquid there by several per cent), the spec's 0.01 of Eq. 34 otherwise;
+//! - the rest keep the spec's values (cfl 0.25 of Eq. 123, MLS every 20 steps of §5.10) or
+//!   follow from the choices above (the pressure sum from the colour). Why each:
+//!   `docs/method/defaults.md`.
 
 use super::section::Facts;
 use super::types::{Derived, Fluid, PressureGradient};
@@ -89,6 +90,18 @@ pub fn density_diffusion(facts: &Facts) -> Rule<f64> {
         )
     } else {
         rule(0.0, "the plain colour balances the jump without it")
+    }
+}
+
+/// eta of Eq. 34, the density variation the sound speeds are chosen for.
+pub fn density_variation(facts: &Facts) -> Rule<f64> {
+    if facts.flow && facts.wetting {
+        rule(
+            0.0025,
+            "wetting: the contact line's pressure noise on the wall, both sound speeds 2x those of spec Eq. 34",
+        )
+    } else {
+        rule(0.01, "spec Eq. 34")
     }
 }
 

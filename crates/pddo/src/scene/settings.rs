@@ -134,9 +134,10 @@ pub fn numerics(
         |c| (0.0..=1.0).contains(&c),
         "[0, 1]",
     )?;
+    let derived_variation = derive::density_variation(facts);
     let density_variation = ctx.within(
         "numerics.density_variation",
-        raw.density_variation.unwrap_or(0.01),
+        raw.density_variation.unwrap_or(derived_variation.value),
         |eta| eta > 0.0 && eta <= 0.1,
         "(0, 0.1]",
     )?;
@@ -164,7 +165,7 @@ pub fn numerics(
             raw.density_variation.is_some(),
             "numerics.density_variation",
             density_variation,
-            "spec Eq. 34",
+            derived_variation.reason,
         );
         record.note(
             raw.mls_every.is_some(),
