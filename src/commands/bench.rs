@@ -241,12 +241,13 @@ pub fn scene(
         let mut base = pddo::load_scene(path, &sets)?;
         // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
         base.numerics.time_step = None;
-        if ablate && pddo::physics::flow::Flow::of(&base).is_some() {
+        if ablate {
             // every variant keeps the full scene's sound speeds: the same acoustic dt limit, and
             // the one without surface tension runs although they were estimated from it
-            let model = pddo::physics::flow::FlowModel::new(&base)?;
-            for (fluid, &c) in base.fluids.iter_mut().zip(&model.sound_speed) {
-                fluid.sound_speed = Some(c);
+            if let Some(model) = pddo::physics::registry::flow_model(&base)? {
+                for (fluid, &c) in base.fluids.iter_mut().zip(&model.sound_speed) {
+                    fluid.sound_speed = Some(c);
+                }
             }
         }
         let variants = if ablate {

@@ -445,7 +445,9 @@ fn coloured_walls_carry_the_laplace_jump() {
         2,
         None,
     );
-    let flow = pddo::physics::flow::FlowModel::new(&cap.sim.scene).unwrap();
+    let flow = pddo::physics::registry::flow_model(&cap.sim.scene)
+        .unwrap()
+        .unwrap();
     let residual = |wall_jump: Option<WallJump>| {
         let velocity = vec![Vec2::zeros(); p.len()];
         let mut acceleration = vec![Vec2::zeros(); n];

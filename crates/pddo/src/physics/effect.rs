@@ -16,7 +16,7 @@ use crate::kernels::points::MaterialPoints;
 use crate::output::restart::{RestartField, RestartState};
 use crate::physics::flow::FlowModel;
 use crate::physics::marangoni::{MigrationScale, SurfaceTensionLaw};
-use crate::physics::{DtLimit, Term};
+use crate::physics::{DrivingPressure, DtLimit, Term};
 use crate::scene::{Scene, SceneError, SectionKind};
 use crate::Vec2;
 use std::time::Duration;
@@ -44,6 +44,27 @@ pub struct Registration {
     /// Whether the fictitious families must reach the mirror images of their points, for the
     /// quadratic fit there (the solver widens them when the periods allow).
     pub wide_wall_families: fn(&Scene) -> bool,
+    /// The pressure difference it drives the flow with; the sound speeds are sized on the
+    /// largest of the effects' (spec Eq. 34).
+    pub driving_pressure: fn(&Scene) -> Option<DrivingPressure>,
+}
+
+impl Registration {
+    /// An effect that takes part in no hook: each registration names the hooks it fills and
+    /// completes itself with `..Registration::QUIET`.
+    pub const QUIET: Registration = Registration {
+        name: "",
+        section: None,
+        terms: |_| Vec::new(),
+        dt_limits: |_| Vec::new(),
+        operators: |_, _| {},
+        check: |_| Ok(()),
+        check_painted: |_, _| Ok(()),
+        build: |_| None,
+        restart_fields: &[],
+        wide_wall_families: |_| false,
+        driving_pressure: |_| None,
+    };
 }
 
 /// The constants the effects share through the plan, each resolved once from the scene by the

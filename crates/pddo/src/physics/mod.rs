@@ -17,6 +17,14 @@ pub mod wetting;
 
 pub use fields::Fields;
 
+/// A pressure difference an effect drives the flow with (Pa; spec Eqs. 35–37), and where it
+/// comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrivingPressure {
+    pub pressure: f64,
+    pub reason: String,
+}
+
 /// A time-step restriction of one effect.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DtLimit {

@@ -7,7 +7,7 @@ use std::path::Path;
 use super::effect::{Build, Effect, LimitInput, Registration, Shared};
 use super::flow::FlowModel;
 use super::marangoni::SurfaceTensionLaw;
-use super::{DtLimit, Term};
+use super::{DrivingPressure, DtLimit, Term};
 use crate::kernels::operators::OperatorRequest;
 use crate::kernels::points::MaterialPoints;
 use crate::output::restart::{RestartError, RestartField, RestartState};
@@ -51,16 +51,28 @@ pub fn shared(scene: &Scene) -> Result<Shared, SceneError> {
         Some(law) => Some((law, law.largest(scene)?)),
         None => None,
     };
-    let flow = match super::flow::Flow::of(scene) {
-        Some(_) => Some(FlowModel::new(scene)?),
-        None => None,
-    };
     Ok(Shared {
-        flow,
+        flow: flow_model(scene)?,
         body: super::gravity::body(scene),
         surface_tension,
         initial_speed: super::flow::max_prescribed_speed(scene),
     })
+}
+
+/// The flow model of a scene with flow: its sound speeds sized on the largest pressure
+/// difference the enabled effects drive (the first of equal ones, in registry order).
+pub fn flow_model(scene: &Scene) -> Result<Option<FlowModel>, SceneError> {
+    if super::flow::Flow::of(scene).is_none() {
+        return Ok(None);
+    }
+    let driving = EFFECTS
+        .iter()
+        .filter_map(|effect| (effect.driving_pressure)(scene))
+        .fold(None, |largest: Option<DrivingPressure>, d| match largest {
+            Some(l) if l.pressure >= d.pressure => Some(l),
+            _ => Some(d),
+        });
+    FlowModel::new(scene, driving).map(Some)
 }
 
 /// The PDDO functions the enabled effects need, added to `request`.

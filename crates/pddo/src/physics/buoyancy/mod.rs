@@ -49,9 +49,6 @@ pub const REGISTRATION: Registration = Registration {
         )],
         None => Vec::new(),
     },
-    operators: |_, _| {},
-    check: |_| Ok(()),
-    check_painted: |_, _| Ok(()),
     build: |b| {
         let section = Buoyancy::of(b.geometry.scene)?;
         Some(Box::new(BuoyancyForce {
@@ -66,8 +63,7 @@ pub const REGISTRATION: Registration = Registration {
                 .collect(),
         }))
     },
-    restart_fields: &[],
-    wide_wall_families: |_| false,
+    ..Registration::QUIET
 };
 
 impl Buoyancy {

@@ -30,11 +30,11 @@ pub mod diagnostics;
 pub mod section;
 pub(crate) mod state;
 
-use super::{DtLimit, Term};
+use super::{DrivingPressure, DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::inward_normal;
-use crate::kernels::points::{painted_counts, MaterialPoints};
+use crate::kernels::points::MaterialPoints;
 use crate::kernels::walls::NO_COLOUR;
 use crate::physics::fields::FieldKey;
 use crate::scene::{PressureGradient, PressureSum, Scene, SceneError, WallSide, WallVelocity};
@@ -166,8 +166,9 @@ pub struct FlowModel {
 }
 
 impl FlowModel {
-    /// Sound speeds from the scene or Eqs. 34/38.
-    pub fn new(scene: &Scene) -> Result<FlowModel, SceneError> {
+    /// Sound speeds from the scene or Eqs. 34/38, with `driving` the largest pressure difference
+    /// the scene's effects drive the flow with (`registry::flow_model`).
+    pub fn new(scene: &Scene, driving: Option<DrivingPressure>) -> Result<FlowModel, SceneError> {
         let eta = scene.numerics.density_variation;
         let rho0: Vec<f64> = scene.fluids.iter().map(|f| f.density).collect();
         let dense = rho0.iter().copied().fold(0.0, f64::max);
@@ -182,7 +183,7 @@ impl FlowModel {
                 "B = max rho0 c0^2 of the fluids that give sound_speed (Eq. 38)".to_string(),
             )
         } else {
-            let (dp, why) = driving_pressure(scene);
+            let (dp, why) = driving.map_or((0.0, "none".to_string()), |d| (d.pressure, d.reason));
             let v = max_prescribed_speed(scene);
             let kinematic = dense * v * v / eta;
             if dp <= 0.0 && kinematic <= 0.0 {
@@ -423,32 +424,6 @@ impl FlowModel {
             },
         ]
     }
-}
-
-/// The largest pressure change that drives the flow (Eqs. 35–37) and what it comes from.
-fn driving_pressure(scene: &Scene) -> (f64, String) {
-    let mut dp = 0.0;
-    let mut why = String::from("none");
-    if let Some(st) = crate::physics::surface_tension::SurfaceTension::of(&scene) {
-        let counts = painted_counts(scene);
-        let dx2 = scene.domain.spacing.powi(2);
-        let largest = counts.iter().skip(1).copied().max().unwrap_or(0);
-        if largest > 0 {
-            let radius = (largest as f64 * dx2 / std::f64::consts::PI).sqrt();
-            dp = st.coefficient / radius;
-            why = format!("Young-Laplace gamma / R, R = {radius:.4e} m");
-        }
-    }
-    if let Some(g) = super::gravity::section::Gravity::of(scene) {
-        let dense = scene.fluids.iter().map(|f| f.density).fold(0.0, f64::max);
-        let hydrostatic =
-            dense * Vec2::new(g.acceleration[0], g.acceleration[1]).norm() * scene.domain.size[1];
-        if hydrostatic > dp {
-            dp = hydrostatic;
-            why = "hydrostatic rho g H".to_string();
-        }
-    }
-    (dp, why)
 }
 
 /// Largest speed the scene prescribes (initial velocity, moving walls).

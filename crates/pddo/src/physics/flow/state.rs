@@ -51,8 +51,6 @@ pub const REGISTRATION: Registration = Registration {
             });
         }
     },
-    check: |_| Ok(()),
-    check_painted: |_, _| Ok(()),
     build: |b| {
         let model = b.flow?.clone();
         let g = b.geometry;
@@ -83,7 +81,7 @@ pub const REGISTRATION: Registration = Registration {
             positive: false,
         },
     ],
-    wide_wall_families: |_| false,
+    ..Registration::QUIET
 };
 
 pub(crate) struct FlowState {

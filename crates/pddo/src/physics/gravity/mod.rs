@@ -5,7 +5,7 @@
 pub mod section;
 
 use super::effect::Registration;
-use super::{force_limit, terms_when, DtLimit, Term};
+use super::{force_limit, terms_when, DrivingPressure, DtLimit, Term};
 use crate::scene::Scene;
 use crate::Vec2;
 pub use section::Gravity;
@@ -22,12 +22,8 @@ pub const REGISTRATION: Registration = Registration {
         Some(_) => vec![limit(input.scene.domain.spacing, body(input.scene))],
         None => Vec::new(),
     },
-    operators: |_, _| {},
-    check: |_| Ok(()),
-    check_painted: |_, _| Ok(()),
-    build: |_| None,
-    restart_fields: &[],
-    wide_wall_families: |_| false,
+    driving_pressure: hydrostatic_pressure,
+    ..Registration::QUIET
 };
 
 pub const TERMS: &[Term] = &[Term {
@@ -39,6 +35,16 @@ pub const TERMS: &[Term] = &[Term {
 /// The body acceleration of the scene (zero without gravity).
 pub fn body(scene: &Scene) -> Vec2 {
     Gravity::of(scene).map_or(Vec2::zeros(), |g| Vec2::new(g.acceleration[0], g.acceleration[1]))
+}
+
+/// The hydrostatic pressure difference rho g H of the densest fluid over the box's height.
+pub fn hydrostatic_pressure(scene: &Scene) -> Option<DrivingPressure> {
+    Gravity::of(scene)?;
+    let dense = scene.fluids.iter().map(|f| f.density).fold(0.0, f64::max);
+    Some(DrivingPressure {
+        pressure: dense * body(scene).norm() * scene.domain.size[1],
+        reason: "hydrostatic rho g H".to_string(),
+    })
 }
 
 /// Eq. 127 (infinite for a zero acceleration).

@@ -37,8 +37,6 @@ pub const REGISTRATION: Registration = Registration {
             request.laplacian = true;
         }
     },
-    check: |_| Ok(()),
-    check_painted: |_, _| Ok(()),
     build: |b| {
         let g = b.geometry;
         crate::physics::heat::Heat::of(&g.scene)?;
@@ -60,6 +58,7 @@ pub const REGISTRATION: Registration = Registration {
         crate::physics::flow::Flow::of(scene).is_none()
             && scene.numerics.temperature_extrapolation == WallExtrapolation::Quadratic
     },
+    ..Registration::QUIET
 };
 
 pub(crate) struct HeatState {

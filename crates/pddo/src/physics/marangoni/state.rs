@@ -55,8 +55,6 @@ pub const REGISTRATION: Registration = Registration {
             request.gradient.get_or_insert(GradientOrder::First);
         }
     },
-    check: |_| Ok(()),
-    check_painted: |_, _| Ok(()),
     build: |b| {
         let g = b.geometry;
         Marangoni::of(g.scene)?;
@@ -67,8 +65,7 @@ pub const REGISTRATION: Registration = Registration {
         let fixed_points = crate::physics::flow::Flow::of(&g.scene).is_none();
         Some(Box::new(MarangoniState::new(law, g.points.n_fluid, fixed_points)))
     },
-    restart_fields: &[],
-    wide_wall_families: |_| false,
+    ..Registration::QUIET
 };
 
 /// The norm of the gradient of a linear initial temperature (0 for a uniform one).

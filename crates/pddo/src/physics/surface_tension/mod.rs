@@ -26,12 +26,13 @@ pub mod resolution;
 pub mod section;
 pub(crate) mod state;
 
-use super::{DtLimit, Term};
+use super::{DrivingPressure, DtLimit, Term};
 use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
-use crate::kernels::points::MaterialPoints;
+use crate::kernels::points::{painted_counts, MaterialPoints};
 use crate::kernels::walls::NO_COLOUR;
 use crate::physics::fields::FieldKey;
+use crate::scene::Scene;
 use crate::Vec2;
 use nalgebra::Matrix2;
 use rayon::prelude::*;
@@ -39,6 +40,21 @@ pub use section::{ColourDifference, CurvatureCorrection, ForceCurvature, NormalE
 
 /// Name of the effect in scenes, plans and reports.
 pub const EFFECT: &str = "surface_tension";
+
+/// The Young-Laplace jump gamma / R of the largest painted body (R of the disc of its area).
+pub fn laplace_pressure(scene: &Scene) -> Option<DrivingPressure> {
+    let st = SurfaceTension::of(scene)?;
+    let largest = painted_counts(scene)
+        .into_iter()
+        .skip(1)
+        .max()
+        .filter(|&c| c > 0)?;
+    let radius = (largest as f64 * scene.domain.spacing.powi(2) / std::f64::consts::PI).sqrt();
+    Some(DrivingPressure {
+        pressure: st.coefficient / radius,
+        reason: format!("Young-Laplace gamma / R, R = {radius:.4e} m"),
+    })
+}
 
 /// Interface curvature (1/m) (filled for the outputs).
 pub const CURVATURE: FieldKey<f64> = FieldKey::scalar("curvature", "1/m");

@@ -63,7 +63,6 @@ pub const REGISTRATION: Registration = Registration {
         }
         _ => Vec::new(),
     },
-    operators: |_, _| {},
     check: |scene| {
         let alone = super::SurfaceTension::of(scene).is_some()
             && crate::physics::flow::Flow::of(scene).is_none()
@@ -83,8 +82,8 @@ pub const REGISTRATION: Registration = Registration {
         let g = b.geometry;
         SurfaceState::new(g.scene, g.points, b.fields).map(|s| Box::new(s) as Box<dyn Effect>)
     },
-    restart_fields: &[],
-    wide_wall_families: |_| false,
+    driving_pressure: super::laplace_pressure,
+    ..Registration::QUIET
 };
 
 pub(crate) struct SurfaceState {

@@ -56,13 +56,8 @@ pub const REGISTRATION: Registration = Registration {
     name: EFFECT,
     section: Some(section::SECTION),
     terms: |scene| terms_when(Wetting::of(scene).is_some(), TERMS),
-    dt_limits: |_| Vec::new(),
-    operators: |_, _| {},
-    check: |_| Ok(()),
     check_painted: resolution::require_resolved_equilibrium,
-    build: |_| None,
-    restart_fields: &[],
-    wide_wall_families: |_| false,
+    ..Registration::QUIET
 };
 
 /// Terms this effect adds to the step.
