@@ -216,6 +216,10 @@ enum Command {
         /// per thread count (the roofline of docs/performance.md).
         #[arg(long, conflicts_with = "scene")]
         machine: bool,
+        /// With --scene: each counted pass of the step against the machine's limits (flops and
+        /// bytes per point-step, the nearer limit and the fraction of it reached).
+        #[arg(long, requires = "scene", conflicts_with_all = ["ablate", "baseline"])]
+        roofline: bool,
     },
 }
 
@@ -349,7 +353,11 @@ fn main() -> ExitCode {
             threads,
             baseline,
             machine,
+            roofline,
         } => match match (scene, baseline) {
+            (Some(path), None) if roofline => {
+                pddo_cli::commands::bench::roofline(&path, &spacings, steps, &threads, repeats)
+            }
             _ if machine => pddo_cli::commands::machine::limits(&threads, repeats, 1.0)
                 .map(|l| pddo_cli::commands::machine::table(&l, repeats))
                 .map_err(|e| e.into()),

@@ -169,6 +169,10 @@ struct SceneRow {
     /// Heap bytes the simulation holds after the warm-up, per fluid point (None without the
     /// counting allocator).
     bytes_per_point: Option<f64>,
+    /// Seconds per step of every timing slot ("stage.owner").
+    slots: Vec<(String, f64)>,
+    /// Fluid and fictitious bonds per fluid point.
+    bonds_per_point: (f64, f64),
 }
 
 /// A variant of the scene with some effects switched off (the cost of an effect is the time
@@ -217,6 +221,25 @@ fn ablations(scene: &Scene) -> Vec<Variant> {
     variants
 }
 
+/// The scene at each of `spacings` (none: its own) without outputs and with the adaptive time
+/// step (a fixed dt chosen for one spacing is unstable at finer ones).
+fn scene_at_spacings(path: &Path, spacings: &[f64]) -> Result<Vec<Scene>, SceneError> {
+    let own = [pddo::load_scene(path, &[])?.domain.spacing];
+    let spacings = if spacings.is_empty() { &own[..] } else { spacings };
+    spacings
+        .iter()
+        .map(|spacing| {
+            let sets = [
+                format!("domain.spacing={spacing:e}"),
+                "run.outputs=[]".to_string(),
+            ];
+            let mut scene = pddo::load_scene(path, &sets)?;
+            scene.numerics.time_step = None;
+            Ok(scene)
+        })
+        .collect()
+}
+
 /// `pddo bench --scene FILE`: `steps` steps of the scene at each spacing and thread count
 /// (after 5 warm-up steps) with the adaptive time step, timed by part: neighbour search, PDDO
 /// build (with the wall stencils), heat, surface tension, Marangoni, and the rest (flow terms,
@@ -230,17 +253,8 @@ pub fn scene(
     ablate: bool,
     repeats: usize,
 ) -> Result<String, Box<dyn std::error::Error>> {
-    let own = [pddo::load_scene(path, &[])?.domain.spacing];
-    let spacings = if spacings.is_empty() { &own[..] } else { spacings };
     let mut rows = Vec::new();
-    for &spacing in spacings {
-        let sets = [
-            format!("domain.spacing={spacing:e}"),
-            "run.outputs=[]".to_string(),
-        ];
-        let mut base = pddo::load_scene(path, &sets)?;
-        // a fixed dt chosen for one spacing is unstable at finer ones: use the limits
-        base.numerics.time_step = None;
+    for mut base in scene_at_spacings(path, spacings)? {
         if ablate {
             // every variant keeps the full scene's sound speeds: the same acoustic dt limit, and
             // the one without surface tension runs although they were estimated from it
@@ -273,6 +287,56 @@ pub fn scene(
         }
     }
     Ok(scene_table(path, steps, threads, repeats, &rows))
+}
+
+/// `pddo bench --scene FILE --roofline`: the scene's step at each spacing and thread count (the
+/// run of median total of `repeats`, `steps` steps after 5 warm-up steps) against the machine's
+/// limits at that thread count, pass by pass (`roofline.rs`).
+pub fn roofline(
+    path: &Path,
+    spacings: &[f64],
+    steps: usize,
+    threads: &[usize],
+    repeats: usize,
+) -> Result<String, Box<dyn std::error::Error>> {
+    let limits = super::machine::limits(threads, repeats, 1.0)?;
+    let mut s = format!(
+        "{} ({steps} steps after 5 warm-up steps; the run of median total of {repeats}; machine limits best of {repeats})\n",
+        path.display()
+    );
+    for scene in scene_at_spacings(path, spacings)? {
+        let spacing = scene.domain.spacing;
+        let request = Simulation::new(scene.clone())?.plan.operators;
+        let passes = super::roofline::passes(&scene, &request);
+        for (&t, limit) in threads.iter().zip(&limits) {
+            let mut runs = (0..repeats.max(1))
+                .map(|_| measure_scene("all", scene.clone(), steps, t))
+                .collect::<Result<Vec<_>, _>>()?;
+            runs.sort_by(|a, b| a.total.total_cmp(&b.total));
+            let row = runs.swap_remove(runs.len() / 2);
+            let (fluid, wall) = row.bonds_per_point;
+            let measured: Vec<super::roofline::Measured> = passes
+                .iter()
+                .map(|(slot, cost)| super::roofline::Measured {
+                    slot,
+                    seconds: row.slots.iter().find(|(s, _)| s == slot).map_or(0.0, |p| p.1),
+                    work: cost.per_point(fluid, wall),
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                "\ndx = {spacing:e}: {} fluid points, {fluid:.1} fluid and {wall:.1} fictitious bonds per fluid point, {:.3} ms per step",
+                row.points, row.total
+            );
+            s.push_str(&super::roofline::table(
+                row.points,
+                row.total * 1e-3,
+                &measured,
+                limit,
+            ));
+        }
+    }
+    Ok(s)
 }
 
 /// Time `steps` steps of `scene` (the `variant` of the scene benchmark) on `threads` threads
@@ -313,6 +377,16 @@ fn measure_scene(
             tension: per(own("surface_tension")),
             marangoni: per(own("marangoni")),
             bytes_per_point: held,
+            slots: sim
+                .timings
+                .parts()
+                .into_iter()
+                .map(|(slot, seconds)| (slot, seconds / steps.max(1) as f64))
+                .collect(),
+            bonds_per_point: (
+                sim.neighbours.bonds() as f64 / sim.points.n_fluid as f64,
+                sim.wall_neighbours.bonds() as f64 / sim.points.n_fluid as f64,
+            ),
         })
     });
     row.map_err(|e| e.to_string().into())

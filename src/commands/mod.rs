@@ -7,4 +7,5 @@ pub mod check;
 pub mod crosscheck;
 pub mod machine;
 pub mod plot;
+pub mod roofline;
 pub mod study;

@@ -2,4 +2,5 @@ mod bench;
 mod cli;
 mod crosscheck;
 mod machine;
+mod roofline;
 mod study;
