@@ -105,9 +105,10 @@ fn speed(points_per_radius: f64, painted: f64, prescribed: f64) -> f64 {
     0.25 * (weq - w0).abs() / t_half
 }
 
-/// Spreading 40.10, 40.52, 40.67 mm/s and retracting 76.39, 85.40, 85.39 mm/s at R/dx 10, 15,
-/// 20 (L = R/5, band R/2); with L = R/20, about dx, the speed scatters by 3-10 % over the same
-/// spacings, as the first layer's own slip is then of the order of L.
+/// Spreading 36.87, 38.38, 38.32 mm/s and retracting 76.20, 79.64, 80.72 mm/s at R/dx 10, 15,
+/// 20 (L = R/5, band R/2; the derived eta = 0.25 %); with L = R/20, about dx, the speed
+/// scattered by 3-10 % over the same spacings at eta = 1 %, as the first layer's own slip is
+/// then of the order of L.
 #[test]
 #[ignore = "long (6 runs, about 4 min on one core); scripts/validate.sh runs it"]
 fn the_contact_line_speed_converges_as_dx_falls() {
@@ -120,8 +121,8 @@ fn the_contact_line_speed_converges_as_dx_falls() {
     }
 }
 
-/// The retracting drop at R/dx 12 (L = dx) settles at 119.27°, 119.40° and 120.27° with bands
-/// of 1.5, 3 and 6 dx: a spread of 1.0°, within the 3° of the prescribed angle.
+/// The retracting drop at R/dx 12 (L = dx) settles at 119.08°, 119.43° and 119.63° with bands
+/// of 1.5, 3 and 6 dx: a spread of 0.55°, within the 3° of the prescribed angle.
 #[test]
 #[ignore = "long (3 runs of 0.3 s, about 5 min on one core); scripts/validate.sh runs it"]
 fn the_equilibrium_does_not_depend_on_the_band_width() {
