@@ -3,6 +3,7 @@
 //! Each factor's levels are dealt to the scenes from a seeded shuffle, so every level appears
 //! and the matrix is the same on every machine; a draw whose time step at the defaults would
 //! need more than `MAX_STEPS` steps to its end time is drawn again, from a stream of its own.
+//! Walled draws with an equilibrium to check follow the heavy drop until enough scenes have one.
 //! Physical scale: gamma = 0.05 N/m, liquid 1000 kg/m^3, R = 4 mm (the radius of the disc of
 //! the drop's area, or of its half-disc on a wall); mu_l = Oh sqrt(rho_l gamma R),
 //! t_c = sqrt(rho_l R^3 / gamma), the viscous time t_v = rho_l R^2 / mu_l = t_c / Oh. A run
@@ -13,6 +14,8 @@
 use std::f64::consts::PI;
 
 pub const GAMMA: f64 = 0.05;
+/// The smallest Ohnesorge number whose run ends at an equilibrium to check.
+pub const SETTLING_OHNESORGE: f64 = 0.1;
 pub const LIQUID: f64 = 1000.0;
 pub const RADIUS: f64 = 4e-3;
 
@@ -71,7 +74,9 @@ impl Spec {
 
     /// Whether the run ends at an equilibrium to check (angle, cap height, Laplace jump).
     pub fn equilibrium(&self) -> bool {
-        self.ohnesorge >= 0.1 && (self.bond == 0.0 || self.free()) && self.shape != Shape::SideWall
+        self.ohnesorge >= SETTLING_OHNESORGE
+            && (self.bond == 0.0 || self.free())
+            && self.shape != Shape::SideWall
     }
 
     pub fn end_time(&self) -> f64 {
@@ -265,9 +270,17 @@ pub const WALLED: [Shape; 4] = [
 ];
 pub const WALLS: [WallKind; 3] = [WallKind::NoSlip, WallKind::FreeSlip, WallKind::Navier];
 
-/// `walled` scenes on walls and `free` free drops, then [`heavy_drop`]; `accept` keeps a draw
-/// (else it is drawn again from the same stream).
-pub fn matrix(seed: u64, walled: usize, free: usize, accept: impl Fn(&Spec) -> bool) -> Vec<Spec> {
+/// `walled` scenes on walls and `free` free drops, then [`heavy_drop`], then as many walled
+/// scenes with an equilibrium to check (off the side walls, no gravity, Oh of the settling
+/// levels) as it takes for `equilibria` of the matrix to have one; `accept` keeps a draw (else
+/// it is drawn again from the same stream).
+pub fn matrix(
+    seed: u64,
+    walled: usize,
+    free: usize,
+    equilibria: usize,
+    accept: impl Fn(&Spec) -> bool,
+) -> Vec<Spec> {
     let mut rng = Seeded::new(seed);
     let n = walled + free;
     let shapes: Vec<Shape> = rng
@@ -301,7 +314,7 @@ pub fn matrix(seed: u64, walled: usize, free: usize, accept: impl Fn(&Spec) -> b
         };
         // a draw that is refused keeps its shape and takes other levels until one is kept, from
         // a stream of its own, so that no other scene's draw depends on it
-        let mut redraw = Seeded::new(seed ^ (index as u64 + 1).wrapping_mul(0xD1B5_4A32_D192_ED03));
+        let mut redraw = stream_of(seed, index);
         for _ in 0..1000 {
             if accept(&spec) {
                 break;
@@ -316,5 +329,34 @@ pub fn matrix(seed: u64, walled: usize, free: usize, accept: impl Fn(&Spec) -> b
         specs.push(spec);
     }
     specs.push(heavy_drop(n));
+    let settling: Vec<f64> = OHNESORGE
+        .into_iter()
+        .filter(|&oh| oh >= SETTLING_OHNESORGE)
+        .collect();
+    while specs.iter().filter(|s| s.equilibrium()).count() < equilibria {
+        let index = specs.len();
+        let mut draw = stream_of(seed, index);
+        let spec = (0..1000)
+            .map(|_| Spec {
+                index,
+                shape: [Shape::Rectangle, Shape::Semicircle, Shape::OffCentre][draw.below(3)],
+                angle: ANGLES[draw.below(ANGLES.len())],
+                density_ratio: DENSITY_RATIOS[draw.below(4)],
+                viscosity_ratio: VISCOSITY_RATIOS[draw.below(3)],
+                ohnesorge: settling[draw.below(settling.len())],
+                aspect: ASPECTS[draw.below(3)],
+                r_over_dx: R_OVER_DX[draw.below(4)],
+                wall: WALLS[draw.below(3)],
+                bond: 0.0,
+            })
+            .find(|spec| accept(spec))
+            .unwrap_or_else(|| panic!("no acceptable equilibrium draw for scene {index}"));
+        specs.push(spec);
+    }
     specs
+}
+
+/// The stream of scene `index`'s own draws, so that no other scene's draw depends on them.
+fn stream_of(seed: u64, index: usize) -> Seeded {
+    Seeded::new(seed ^ (index as u64 + 1).wrapping_mul(0xD1B5_4A32_D192_ED03))
 }

@@ -28,6 +28,8 @@ const MAX_STEPS: f64 = 4e5;
 /// Nor more point-steps than this (about 6 min on one core).
 const MAX_WORK: f64 = 3e8;
 const CI_SCENES: usize = 12;
+/// Scenes whose equilibrium is checked, at least.
+const EQUILIBRIA: usize = 8;
 
 fn scene_of(spec: &Spec) -> Scene {
     Scene::from_toml_str(
@@ -46,7 +48,7 @@ fn cost(spec: &Spec) -> Option<(f64, f64)> {
 }
 
 fn the_matrix() -> Vec<Spec> {
-    matrix(SEED, WALLED, FREE, |s| {
+    matrix(SEED, WALLED, FREE, EQUILIBRIA, |s| {
         cost(s).is_some_and(|(steps, work)| steps <= MAX_STEPS && work <= MAX_WORK)
     })
 }
@@ -162,8 +164,8 @@ fn report(outcomes: &[Outcome]) -> String {
 #[test]
 fn the_matrix_spans_every_level_and_is_reproducible() {
     let specs = the_matrix();
-    assert_eq!(specs.len(), WALLED + FREE + 1);
-    let heavy = specs.last().unwrap();
+    assert!(specs.len() >= WALLED + FREE + 1);
+    let heavy = &specs[WALLED + FREE];
     assert!(heavy.free() && heavy.density_ratio > 800.0 && heavy.r_over_dx == 16.0 && heavy.equilibrium());
     assert_eq!(specs, the_matrix());
     let walled: Vec<&Spec> = specs.iter().filter(|s| !s.free()).collect();
@@ -198,7 +200,9 @@ fn the_matrix_spans_every_level_and_is_reproducible() {
             );
         }
     }
-    assert!(specs.iter().filter(|s| s.equilibrium()).count() >= 8);
+    assert!(specs.iter().filter(|s| s.equilibrium()).count() >= EQUILIBRIA);
+    let added = &specs[WALLED + FREE + 1..];
+    assert!(added.iter().all(|s| s.equilibrium() && !s.free()), "{added:?}");
 }
 
 /// The cheapest scenes of the matrix (about 4 min on 2 cores).
