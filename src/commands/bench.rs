@@ -8,6 +8,7 @@
 //! heat step is timed over 20 steps per repeat. A scene row is the run of median total time
 //! of `repeats`, the thread counts alternating within each repeat.
 
+use pddo::kernels::operators::OperatorRequest;
 use pddo::physics::buoyancy::{self, Buoyancy};
 use pddo::physics::effect::{Stage, CORE};
 use pddo::physics::marangoni::{self, Marangoni};
@@ -173,6 +174,8 @@ struct SceneRow {
     slots: Vec<(String, f64)>,
     /// Fluid and fictitious bonds per fluid point.
     bonds_per_point: (f64, f64),
+    /// The PDDO functions the plan builds.
+    request: OperatorRequest,
 }
 
 /// A variant of the scene with some effects switched off (the cost of an effect is the time
@@ -306,8 +309,6 @@ pub fn roofline(
     );
     for scene in scene_at_spacings(path, spacings)? {
         let spacing = scene.domain.spacing;
-        let request = Simulation::new(scene.clone())?.plan.operators;
-        let passes = super::roofline::passes(&scene, &request);
         for (&t, limit) in threads.iter().zip(&limits) {
             let mut runs = (0..repeats.max(1))
                 .map(|_| measure_scene("all", scene.clone(), steps, t))
@@ -315,8 +316,8 @@ pub fn roofline(
             runs.sort_by(|a, b| a.total.total_cmp(&b.total));
             let row = runs.swap_remove(runs.len() / 2);
             let (fluid, wall) = row.bonds_per_point;
-            let measured: Vec<super::roofline::Measured> = passes
-                .iter()
+            let measured: Vec<super::roofline::Measured> = super::roofline::passes(&scene, &row.request)
+                .into_iter()
                 .map(|(slot, cost)| super::roofline::Measured {
                     slot,
                     seconds: row.slots.iter().find(|(s, _)| s == slot).map_or(0.0, |p| p.1),
@@ -387,6 +388,7 @@ fn measure_scene(
                 sim.neighbours.bonds() as f64 / sim.points.n_fluid as f64,
                 sim.wall_neighbours.bonds() as f64 / sim.points.n_fluid as f64,
             ),
+            request: sim.plan.operators,
         })
     });
     row.map_err(|e| e.to_string().into())

@@ -164,7 +164,7 @@ fn report(outcomes: &[Outcome]) -> String {
 #[test]
 fn the_matrix_spans_every_level_and_is_reproducible() {
     let specs = the_matrix();
-    assert!(specs.len() >= WALLED + FREE + 1);
+    assert!(specs.len() > WALLED + FREE, "the heavy drop follows the draws");
     let heavy = &specs[WALLED + FREE];
     assert!(heavy.free() && heavy.density_ratio > 800.0 && heavy.r_over_dx == 16.0 && heavy.equilibrium());
     assert_eq!(specs, the_matrix());
