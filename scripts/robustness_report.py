@@ -44,7 +44,10 @@ def main(results, markdown, figure):
         "fluid point outside the box, max |rho/rho0 - 1| <= 3 % at the end and, where its "
         "equilibrium is checked (Oh >= 0.1, no gravity, off the side walls), the angle within "
         "3° (5° at R/dx 8) and the cap height and Laplace jump within 3 % of the equilibrium "
-        "cap of the painted area.",
+        "cap of the painted area. Each scene runs 5 capillary or viscous times (t_c, t_v), "
+        "whichever is shorter; a scene whose equilibrium is checked runs at least 1.25 t_v (5 "
+        "damping times of the drop's first capillary mode) and 3 relaxation times of its contact "
+        "line (Cox–Voinov, `Spec::contact_line_time` in `tests/robustness/generator.rs`).",
         "",
         f"**{passed} of {len(rows)} scenes pass.** Worst errors: angle "
         f"{degrees(worst(rows, 'angle_error_deg'))}, height {percent(worst(rows, 'height_error'))}, "

@@ -9,7 +9,8 @@
 //! t_c = sqrt(rho_l R^3 / gamma), the viscous time t_v = rho_l R^2 / mu_l = t_c / Oh. A run
 //! lasts 5 min(t_c, t_v). The equilibrium is checked for Oh >= 0.1, free of gravity and off the
 //! side walls; those runs last at least 5 damping times of the drop's first capillary mode,
-//! R^2 / (4 nu) = t_v / 4 (2D, mode 2), so that the drop has settled.
+//! R^2 / (4 nu) = t_v / 4 (2D, mode 2), and 3 relaxation times of the contact line
+//! (Cox 1986, Voinov 1976; `Spec::contact_line_time`), so that the drop has settled.
 
 use std::f64::consts::PI;
 
@@ -79,11 +80,29 @@ impl Spec {
             && self.shape != Shape::SideWall
     }
 
+    /// The contact line's relaxation time to the cap of the painted area: Cox–Voinov,
+    /// theta^3 - theta_e^3 = 9 (mu_l + mu_g) U / gamma ln(a / dx), linearised about theta_e
+    /// with U = da/dt for the half-base a(theta) of the cap of fixed area:
+    /// tau = 3 (mu_l + mu_g) ln(a / dx) |da/dtheta| / (gamma theta_e^2). None for a free drop.
+    pub fn contact_line_time(&self) -> Option<f64> {
+        if self.free() {
+            return None;
+        }
+        let theta = self.angle.to_radians();
+        let half_base = |t: f64| 0.5 * cap(self.area(), t).2;
+        let step = 1e-6;
+        let slope = (half_base(theta + step) - half_base(theta - step)) / (2.0 * step);
+        let mu = self.viscosity() * (1.0 + 1.0 / self.viscosity_ratio);
+        let log = (half_base(theta) / self.spacing()).ln();
+        Some(3.0 * mu * log * slope.abs() / (GAMMA * theta * theta))
+    }
+
     pub fn end_time(&self) -> f64 {
         let viscous = LIQUID * RADIUS * RADIUS / self.viscosity();
         let minimum = 5.0 * self.capillary_time().min(viscous);
         if self.equilibrium() {
-            minimum.max(1.25 * viscous)
+            let contact_line = self.contact_line_time().map_or(0.0, |tau| 3.0 * tau);
+            minimum.max(1.25 * viscous).max(contact_line)
         } else {
             minimum
         }

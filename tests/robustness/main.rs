@@ -205,6 +205,35 @@ fn the_matrix_spans_every_level_and_is_reproducible() {
     assert!(added.iter().all(|s| s.equilibrium() && !s.free()), "{added:?}");
 }
 
+/// For a flat cap (a = sqrt(3 A / (2 theta)), da/dtheta = -a / (2 theta)) the relaxation time is
+/// 1.5 (mu_l + mu_g) ln(a / dx) a / (gamma theta^3); it falls as the angle grows.
+#[test]
+fn the_contact_line_time_has_its_flat_cap_limit() {
+    let mut spec = the_matrix()
+        .into_iter()
+        .find(|s| !s.free())
+        .expect("a walled scene");
+    spec.angle = 3.0;
+    let theta = spec.angle.to_radians();
+    let a = (1.5 * spec.area() / theta).sqrt();
+    let mu = spec.viscosity() * (1.0 + 1.0 / spec.viscosity_ratio);
+    let flat = 1.5 * mu * (a / spec.spacing()).ln() * a / (GAMMA * theta.powi(3));
+    let tau = spec.contact_line_time().expect("a contact line");
+    assert!((tau / flat - 1.0).abs() < 2e-3, "{tau} against {flat}");
+    let wider = Spec {
+        angle: 30.0,
+        ..spec.clone()
+    };
+    let obtuse = Spec {
+        angle: 150.0,
+        ..spec.clone()
+    };
+    assert!(
+        tau > wider.contact_line_time().unwrap() && wider.contact_line_time() > obtuse.contact_line_time()
+    );
+    assert_eq!(generator::heavy_drop(0).contact_line_time(), None);
+}
+
 /// The cheapest scenes of the matrix (about 4 min on 2 cores).
 #[test]
 fn ci_subset_runs_on_the_defaults() {
