@@ -17,8 +17,12 @@ pub mod physics;
 pub mod scene;
 pub mod solver;
 
-/// A 2D vector of the physics (positions, velocities, gradients).
-pub type Vec2 = nalgebra::Vector2<f64>;
+/// A vector of the physics in D dimensions (positions, velocities, gradients).
+pub type VecN<const D: usize> = nalgebra::SVector<f64, D>;
+/// A 2D vector of the physics.
+pub type Vec2 = VecN<2>;
+/// A 3D vector of the physics.
+pub type Vec3 = VecN<3>;
 
 /// Load a scene, apply `--set` overrides and check that its plan can be built.
 pub fn load_scene(path: &std::path::Path, overrides: &[String]) -> Result<scene::Scene, scene::SceneError> {

@@ -4,5 +4,6 @@ mod operators;
 mod periodic;
 mod points;
 mod shifting;
+mod verlet;
 mod walls;
 mod weights;

@@ -1,8 +1,8 @@
 //! Cell-list neighbour search against the O(N^2) oracle.
 
-use pddo::kernels::neighbours::{naive_search, CellList, NeighbourList, Query, VerletLists};
+use pddo::kernels::neighbours::{naive_search, CellList, NeighbourList};
 use pddo::kernels::periodic::Periodicity;
-use pddo::Vec2;
+use pddo::{Vec2, Vec3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -138,76 +138,71 @@ fn degenerate_inputs() {
     assert_eq!(list.of(10), &[9, 11]);
 }
 
-/// Verlet lists on points moving by random steps, in a box periodic in x and wrapped there:
-/// at every update the families equal a fresh cell-list search and the O(N^2) oracle bit for
-/// bit, while most updates only filter the candidates.
+/// Cubic lattice of n^3 points with spacing dx, x fastest, origin at `corner`.
+fn cubic_lattice(n: usize, dx: f64, corner: Vec3) -> Vec<Vec3> {
+    (0..n * n * n)
+        .map(|k| corner + Vec3::new((k % n) as f64, (k / n % n) as f64, (k / (n * n)) as f64) * dx)
+        .collect()
+}
+
+/// The 3D cell list (cells of `cell`) and the 3D oracle agree, with sorted rows.
+fn check_3d(positions: &[Vec3], radius: f64, cell: f64, periodicity: Periodicity<3>) -> NeighbourList {
+    let n = positions.len();
+    let fast = CellList::build(positions, cell, periodicity).search(positions, 0..n, radius, |_| true);
+    assert_eq!(fast, naive_search(positions, 0..n, radius, periodicity, |_| true));
+    for r in 0..fast.rows() {
+        assert!(fast.of(r).windows(2).all(|w| w[0] < w[1]), "row {r} not sorted");
+    }
+    fast
+}
+
+/// In 3D the family at horizon 3 dx holds the 122 lattice points of the ball of radius 3 (123
+/// with the point itself); a corner holds the points of its octant within radius 3, less itself.
 #[test]
-fn verlet_lists_equal_fresh_searches_on_moving_points() {
-    for periodic in [false, true] {
-        let mut rng = StdRng::seed_from_u64(11);
-        let (n, n_fluid, size) = (1500, 1200, 1.0);
-        let periodicity = if periodic {
-            Periodicity::new([size, size], [true, false])
-        } else {
-            Periodicity::NONE
-        };
-        let mut pts: Vec<Vec2> = (0..n)
-            .map(|_| Vec2::new(rng.random_range(0.0..size), rng.random_range(0.0..size)))
-            .collect();
-        let (radius, wall_radius, skin) = (0.06, 0.08, 0.02);
-        let mut verlet = VerletLists::default();
-        let (mut fluid, mut wall) = (NeighbourList::default(), NeighbourList::default());
-        let steps = 60;
-        for step in 0..steps {
-            let queries = [
-                Query {
-                    rows: 0..n_fluid,
-                    radius,
-                    accept: &|_| true,
-                },
-                Query {
-                    rows: n_fluid..n,
-                    radius: wall_radius,
-                    accept: &|j| j < n_fluid,
-                },
-            ];
-            verlet.update(&pts, periodicity, skin, &queries, &mut [&mut fluid, &mut wall]);
-            let grid = CellList::build(&pts, radius, periodicity);
-            assert_eq!(
-                fluid,
-                grid.search(&pts, 0..n_fluid, radius, |_| true),
-                "step {step}"
-            );
-            assert_eq!(wall, grid.search(&pts, n_fluid..n, wall_radius, |j| j < n_fluid));
-            assert_eq!(
-                fluid,
-                naive_search(&pts, 0..n_fluid, radius, periodicity, |_| true)
-            );
-            // fluid points drift to the right (across the seam when periodic) and jitter
-            for x in &mut pts[..n_fluid] {
-                *x += Vec2::new(
-                    0.001 + rng.random_range(-3e-4..3e-4),
-                    rng.random_range(-3e-4..3e-4),
-                );
-                *x = periodicity.wrap(*x);
-            }
+fn cubic_lattice_has_122_neighbours_inside() {
+    let (n, dx) = (11, 0.21);
+    let pts = cubic_lattice(n, dx, Vec3::new(0.4, -1.1, 2.0));
+    let radius = 3.0 * dx * (1.0 + 1e-9);
+    let list = check_3d(&pts, radius, radius, Periodicity::NONE);
+    let inside = |c: usize| (3..n - 3).contains(&c);
+    for r in 0..list.rows() {
+        if inside(r % n) && inside(r / n % n) && inside(r / (n * n)) {
+            assert_eq!(list.of(r).len(), 122, "interior point {r}");
         }
-        assert!(verlet.searches > 2, "the skin was never exceeded");
-        assert!(
-            verlet.searches < steps / 3,
-            "{} searches in {steps} updates",
-            verlet.searches
-        );
-        // skin 0: a search at every update, the same lists
-        let mut direct = VerletLists::default();
-        let queries = [Query {
-            rows: 0..n_fluid,
-            radius,
-            accept: &|_| true,
-        }];
-        direct.update(&pts, periodicity, 0.0, &queries, &mut [&mut wall]);
-        verlet.update(&pts, periodicity, skin, &queries, &mut [&mut fluid]);
-        assert_eq!(fluid, wall);
-        assert_eq!(direct.searches, 1);
+    }
+    let octant = (0..4usize)
+        .flat_map(|a| (0..4usize).flat_map(move |b| (0..4usize).map(move |c| a * a + b * b + c * c)))
+        .filter(|&q| q <= 9)
+        .count();
+    assert_eq!(list.of(0).len(), octant - 1, "corner family");
+}
+
+/// Random points in a 3D box, with each choice of periodic directions and cells smaller and
+/// larger than the radius: the cell list equals the oracle.
+#[test]
+fn random_points_in_3d_match_the_oracle() {
+    let size = [1.0, 0.6, 0.4];
+    for (seed, periodic) in [
+        [false, false, false],
+        [true, false, false],
+        [false, false, true],
+        [true, true, true],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut rng = StdRng::seed_from_u64(seed as u64 + 20);
+        let pts: Vec<Vec3> = (0..2500)
+            .map(|_| Vec3::from_fn(|a, _| rng.random_range(0.0..size[a])))
+            .collect();
+        let periodicity = Periodicity::new(size, periodic);
+        let radius = 0.09;
+        for cell in [radius, 0.45 * radius, 2.2 * radius] {
+            let list = check_3d(&pts, radius, cell, periodicity);
+            assert!(
+                list.bonds() > 2 * pts.len(),
+                "{periodic:?}: too few bonds to be a test"
+            );
+        }
     }
 }

@@ -1,10 +1,11 @@
 //! PDDO operators: reference values (spec App. A.1), exactness, convergence, degeneracy.
 
 use crate::kernels::neighbours::lattice;
+use nalgebra::{Matrix2, Matrix3};
 use pddo::kernels::neighbours::{CellList, NeighbourList};
 use pddo::kernels::operators::{GradientOrder, OperatorRequest, Operators, Weight};
 use pddo::kernels::periodic::Periodicity;
-use pddo::Vec2;
+use pddo::{Vec2, Vec3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::ops::Range;
@@ -37,7 +38,7 @@ fn build(
     request: &OperatorRequest,
 ) -> (NeighbourList, Operators) {
     let list = families(points, dx, queries.clone());
-    let mut ops = Operators::default();
+    let mut ops = Operators::<2>::default();
     ops.rebuild(
         points,
         volumes,
@@ -60,6 +61,12 @@ const TABLE: [((i32, i32), [f64; 4]); 7] = [
     ((2, 2), [7.898652e-03, 8.328133e-03, 8.328133e-03, 1.646327e-02]),
     ((3, 0), [7.596691e-03, 1.816446e-02, -6.149827e-03, 0.0]),
 ];
+
+/// [h_xx, h_yy, h_xy] of a 2D Hessian, which must be symmetric.
+fn triple(h: Matrix2<f64>) -> [f64; 3] {
+    assert_eq!(h[(0, 1)], h[(1, 0)], "the Hessian is symmetric");
+    [h[(0, 0)], h[(1, 1)], h[(0, 1)]]
+}
 
 fn close(got: f64, want: f64, what: &str) {
     let ok = if want == 0.0 {
@@ -105,7 +112,7 @@ fn appendix_a1_reference_values() {
                 let what = format!("dx {dx:e} bond ({bx},{by})");
                 // Stored values are g V with V = dx^2: g1 V = table / dx, g2 V = table / dx^2.
                 let g = ops.gradient[k] * dx;
-                let h = ops.hessian[k].map(|v| v * dx * dx);
+                let h = triple(ops.hessian[k].map(|v| v * dx * dx));
                 close(g.x, sx * g10, &format!("{what} g1^10"));
                 close(h[0], g20, &format!("{what} g2^20"));
                 close(h[1], g02, &format!("{what} g2^02"));
@@ -179,7 +186,7 @@ fn assert_exact(points: &[Vec2], volumes: &[f64], dx: f64, queries: Range<usize>
                     let want = q.gradient(u);
                     assert!((g - want).abs().max() <= tol(want.abs().max()), "grad {g} {want}");
                 }
-                let h = ops.hessian_at(&list, queries.start, &f, r).map(|v| v * dx * dx);
+                let h = triple(ops.hessian_at(&list, queries.start, &f, r).map(|v| v * dx * dx));
                 let want = q.hessian();
                 for (got, want) in h.iter().zip(want) {
                     assert!((got - want).abs() <= tol(want), "hessian {h:?} {want}");
@@ -257,7 +264,7 @@ fn convergence_order_for_smooth_function() {
                 continue;
             }
             let want = grad(p);
-            let hess = first.hessian_at(&list, 0, &values, r);
+            let hess = triple(first.hessian_at(&list, 0, &values, r));
             let want_h = [
                 -4.0 * f(p),
                 -9.0 * f(p),
@@ -307,7 +314,7 @@ fn degenerate_families_are_reported_not_hidden() {
     ];
     let volumes = [1.0; 4];
     let list = families(&few, 0.5, 0..1);
-    let mut ops = Operators::default();
+    let mut ops = Operators::<2>::default();
     let gradient_only = OperatorRequest {
         gradient: Some(GradientOrder::First),
         ..OperatorRequest::default()
@@ -357,5 +364,147 @@ fn rebuild_reuse_gives_identical_results() {
         assert_eq!(ops.laplacian, fresh.laplacian);
         assert_eq!(ops.hessian, fresh.hessian);
         assert_eq!(ops.degenerate, fresh.degenerate);
+    }
+}
+
+/// The 3D families (horizon 3 dx, inclusive) and operators of `request` on `points`.
+fn build_3d(
+    points: &[Vec3],
+    dx: f64,
+    periodicity: Periodicity<3>,
+    request: &OperatorRequest,
+) -> (NeighbourList, Operators<3>) {
+    let radius = 3.0 * dx * (1.0 + 1e-9);
+    let list = CellList::build(points, radius, periodicity).search(points, 0..points.len(), radius, |_| true);
+    let mut ops = Operators::<3>::default();
+    let volumes = vec![dx * dx * dx; points.len()];
+    ops.rebuild(points, &volumes, &list, 0, 3.0 * dx, request, periodicity);
+    (list, ops)
+}
+
+/// A cubic lattice of n^3 points of spacing dx, x fastest, each moved by up to `jitter` dx
+/// along every axis.
+fn cubic_lattice(n: usize, dx: f64, jitter: f64, rng: &mut StdRng) -> Vec<Vec3> {
+    (0..n * n * n)
+        .map(|k| {
+            let node = Vec3::new((k % n) as f64, (k / n % n) as f64, (k / (n * n)) as f64);
+            (node + Vec3::from_fn(|_, _| rng.random_range(-jitter..=jitter))) * dx
+        })
+        .collect()
+}
+
+/// f = c + b . u + u^T Q u / 2 in lattice units u = x / dx: its gradient b + Q u, Hessian Q.
+struct Quadratic3 {
+    c: f64,
+    b: Vec3,
+    q: Matrix3<f64>,
+}
+
+impl Quadratic3 {
+    fn value(&self, u: &Vec3) -> f64 {
+        self.c + self.b.dot(u) + 0.5 * u.dot(&(self.q * u))
+    }
+}
+
+/// Every quadratic in 3D, on a lattice moved by up to 0.2 dx, edges and corners included: the
+/// second-order gradient, the Laplacian and the Hessian within 1e-10 of the exact ones (lattice
+/// units, relative), the first-order gradient so for the linear ones.
+#[test]
+fn polynomials_reproduced_in_3d_on_a_perturbed_lattice() {
+    let mut rng = StdRng::seed_from_u64(9);
+    let dx = 2e-3;
+    let points = cubic_lattice(8, dx, 0.2, &mut rng);
+    let (list, first) = build_3d(&points, dx, Periodicity::NONE, &ALL);
+    let (_, second) = build_3d(&points, dx, Periodicity::NONE, &SECOND);
+    assert!(first.degenerate.is_empty() && second.degenerate.is_empty());
+    let tol = |want: f64| 1e-10 * (1.0 + want.abs());
+    for trial in 0..6 {
+        let linear = trial < 2;
+        let q = Matrix3::from_fn(|_, _| if linear { 0.0 } else { rng.random_range(-2.0..2.0) });
+        let f = Quadratic3 {
+            c: rng.random_range(-1.0..1.0),
+            b: Vec3::from_fn(|_, _| rng.random_range(-3.0..3.0)),
+            q: q + q.transpose(),
+        };
+        let values: Vec<f64> = points.iter().map(|p| f.value(&(p / dx))).collect();
+        for (r, point) in points.iter().enumerate() {
+            let u = point / dx;
+            let want = f.b + f.q * u;
+            let g = second.gradient_at(&list, 0, &values, r) * dx;
+            assert!(
+                (g - want).abs().max() <= tol(want.abs().max()),
+                "row {r}: {g} against {want}"
+            );
+            if linear {
+                let g = first.gradient_at(&list, 0, &values, r) * dx;
+                assert!(
+                    (g - want).abs().max() <= tol(want.abs().max()),
+                    "first order, row {r}"
+                );
+            }
+            let h = first.hessian_at(&list, 0, &values, r) * (dx * dx);
+            assert!(
+                (h - f.q).abs().max() <= tol(f.q.abs().max()),
+                "row {r}: {h} against {}",
+                f.q
+            );
+            let lap = first.laplacian_at(&list, 0, &values, r) * dx * dx;
+            assert!((lap - f.q.trace()).abs() <= tol(f.q.trace()), "row {r}: {lap}");
+        }
+    }
+}
+
+/// A smooth field in the unit cube at 20 and 40 points per side, measured where the families
+/// are whole (0.25 <= x, y, z <= 0.75): both gradients and the Laplacian converge at order >= 1.9,
+/// and on the symmetric lattice the first-order gradient is the second-order one.
+#[test]
+fn the_3d_operators_converge_at_second_order() {
+    let f = |p: &Vec3| (2.0 * p.x).sin() * (3.0 * p.y).cos() * (1.5 * p.z).sin();
+    let grad = |p: &Vec3| {
+        let (sx, cx) = (2.0 * p.x).sin_cos();
+        let (sy, cy) = (3.0 * p.y).sin_cos();
+        let (sz, cz) = (1.5 * p.z).sin_cos();
+        Vec3::new(2.0 * cx * cy * sz, -3.0 * sx * sy * sz, 1.5 * sx * cy * cz)
+    };
+    let without_hessian = |request: OperatorRequest| OperatorRequest {
+        hessian: false,
+        ..request
+    };
+    let mut errors = Vec::new();
+    for n in [20, 40] {
+        let dx = 1.0 / n as f64;
+        let mut rng = StdRng::seed_from_u64(0);
+        let points: Vec<Vec3> = cubic_lattice(n, dx, 0.0, &mut rng)
+            .into_iter()
+            .map(|p| p + Vec3::repeat(0.5 * dx))
+            .collect();
+        let (list, first) = build_3d(&points, dx, Periodicity::NONE, &without_hessian(ALL));
+        let (_, second) = build_3d(&points, dx, Periodicity::NONE, &without_hessian(SECOND));
+        let values: Vec<f64> = points.iter().map(f).collect();
+        let mut e = [0.0f64; 3];
+        for (r, p) in points.iter().enumerate() {
+            if p.iter().any(|&c| !(0.25..=0.75).contains(&c)) {
+                continue;
+            }
+            assert_eq!(list.of(r).len(), 122, "a whole family");
+            let g1 = first.gradient_at(&list, 0, &values, r);
+            let g2 = second.gradient_at(&list, 0, &values, r);
+            assert!((g1 - g2).norm() <= 1e-9, "row {r}: {g1} against {g2}");
+            e[0] = e[0].max((g1 - grad(p)).norm());
+            e[1] = e[1].max((g2 - grad(p)).norm());
+            e[2] = e[2].max((first.laplacian_at(&list, 0, &values, r) + 15.25 * f(p)).abs());
+        }
+        errors.push(e);
+    }
+    for (what, m) in ["first-order gradient", "second-order gradient", "Laplacian"]
+        .iter()
+        .zip(0..3)
+    {
+        let order = (errors[0][m] / errors[1][m]).log2();
+        println!(
+            "{what}: max errors {:.3e} {:.3e}, order {order:.3}",
+            errors[0][m], errors[1][m]
+        );
+        assert!(order >= 1.9, "{what}: order {order:.3}");
     }
 }

@@ -41,7 +41,7 @@ fn bond_is_the_minimum_image() {
     // Without periodic directions the bond is the plain difference, bit for bit.
     let (u, v) = (Vec2::new(0.1, 0.7), Vec2::new(0.3, -0.2));
     assert_eq!(Periodicity::NONE.bond(u, v), v - u);
-    assert_eq!(Periodicity::default(), Periodicity::NONE);
+    assert_eq!(Periodicity::<2>::default(), Periodicity::NONE);
     assert_eq!(Periodicity::new([2.0, 1.0], [false, false]), Periodicity::NONE);
 }
 
@@ -233,7 +233,7 @@ fn periodic_lattice_has_no_edge() {
 fn sine_ratios(n: usize) -> (Vec<f64>, Vec<f64>, f64) {
     let points = MaterialPoints::from_scene(&periodic_x_scene(n, n, n / 4));
     let list = families(&points);
-    let mut ops = Operators::default();
+    let mut ops = Operators::<2>::default();
     let request = OperatorRequest {
         gradient: Some(GradientOrder::First),
         laplacian: true,

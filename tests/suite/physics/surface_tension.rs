@@ -34,7 +34,7 @@ impl Setup {
         let cells = CellList::build(&points.position, radius, points.periodicity);
         let mut neighbours = NeighbourList::default();
         cells.search_into(&points.position, 0..n, radius, |_| true, &mut neighbours);
-        let mut operators = Operators::default();
+        let mut operators = Operators::<2>::default();
         let request = OperatorRequest {
             gradient: Some(GradientOrder::First),
             laplacian: false,

@@ -8,5 +8,6 @@ pub mod operators;
 pub mod periodic;
 pub mod points;
 pub mod shifting;
+pub mod verlet;
 pub mod walls;
 pub mod weights;

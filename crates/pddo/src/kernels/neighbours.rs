@@ -2,22 +2,22 @@
 //!
 //! The family of point i is H_i = { j != i : |x_j - x_i| <= radius } (spec §1 and §2.1,
 //! "family"; the horizon is delta = 3 dx with the inclusive tolerance delta (1 + 1e-9), §5.14).
-//! It is found with a uniform grid of square cells of side h >= radius (cell lists, e.g.
-//! Allen & Tildesley, "Computer Simulation of Liquids", §5.3): points are binned by a counting
-//! sort, and the candidates of a query point are the points of the (2 k + 1)^2 cells around its
-//! own, k = ceil(radius / h) (k = 1 for h = radius).
+//! It is found with a uniform grid of square (cubic) cells of side h >= radius (cell lists, e.g.
+//! Allen & Tildesley, "Computer Simulation of Liquids", §5.3), in D = 2 or 3 dimensions: points
+//! are binned by a counting sort, and the candidates of a query point are the points of the
+//! (2 k + 1)^D cells around its own, k = ceil(radius / h) (k = 1 for h = radius).
 //!
-//! Membership is decided by one rounding-free test, `dx * dx + dy * dy <= radius * radius`
-//! with (dx, dy) = x_j - x_i evaluated in the same order everywhere, so that the cell list and
+//! Membership is decided by one rounding-free test, `d_1 * d_1 + ... + d_D * d_D <= radius^2`
+//! with d = x_j - x_i evaluated in the same order everywhere, so that the cell list and
 //! the O(N^2) oracle [`naive_search`] return exactly the same families. In periodic directions
 //! the bond is the minimum image ([`Periodicity::bond`]) and the cells wrap around the period.
 //!
 //! The result is a compressed-row [`NeighbourList`] built in parallel (rayon) by a count pass,
 //! a prefix sum and a fill pass, without per-point allocations. Moving points reuse candidate
-//! families found with a skin ([`VerletLists`]) and only filter them at each step.
+//! families found with a skin (`verlet.rs`) and only filter them at each step.
 
 use crate::kernels::periodic::Periodicity;
-use crate::Vec2;
+use crate::VecN;
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -68,36 +68,75 @@ impl NeighbourList {
     }
 }
 
-/// Uniform grid of cells with the points binned in cell order (row-major cells). Cells are
-/// square except along a periodic direction, where the period is split into a whole number of
-/// cells.
+/// Uniform grid of cells with the points binned in cell order (row-major cells, x fastest).
+/// Cells are square (cubic) except along a periodic direction, where the period is split into a
+/// whole number of cells.
 #[derive(Debug, Clone)]
-pub struct CellList {
-    origin: Vec2,
-    /// Cell side in x and in y.
-    cell: [f64; 2],
-    /// Number of cells in x and in y.
-    counts: [usize; 2],
-    /// Rounding bound of a computed cell coordinate, in cell units, in x and in y.
-    slack: [f64; 2],
-    periodicity: Periodicity,
+pub struct CellList<const D: usize = 2> {
+    origin: VecN<D>,
+    /// Cell side along each axis.
+    cell: [f64; D],
+    /// Number of cells along each axis.
+    counts: [usize; D],
+    /// Rounding bound of a computed cell coordinate, in cell units, along each axis.
+    slack: [f64; D],
+    periodicity: Periodicity<D>,
     /// `cell_start[c]..cell_start[c + 1]` are the entries of cell c in `order` / `sorted`.
     cell_start: Vec<usize>,
     order: Vec<u32>,
-    sorted: Vec<Vec2>,
+    sorted: Vec<VecN<D>>,
 }
 
 /// The membership test shared by every search: |bond(x_i, x_j)|^2 <= radius^2. `PERIODIC =
 /// false` skips the minimum image, which is the identity without periodic directions (a faster
 /// path for the same bits).
 #[inline(always)]
-fn within<const PERIODIC: bool>(periodicity: &Periodicity, xi: &Vec2, xj: &Vec2, radius2: f64) -> bool {
+fn within<const PERIODIC: bool, const D: usize>(
+    periodicity: &Periodicity<D>,
+    xi: &VecN<D>,
+    xj: &VecN<D>,
+    radius2: f64,
+) -> bool {
     let d = if PERIODIC {
         periodicity.bond(*xi, *xj)
     } else {
         xj - xi
     };
-    d.x * d.x + d.y * d.y <= radius2
+    let mut length2 = d[0] * d[0];
+    for a in 1..D {
+        length2 += d[a] * d[a];
+    }
+    length2 <= radius2
+}
+
+/// The D-th root of `x` (the square root exactly in 2D).
+fn root<const D: usize>(x: f64) -> f64 {
+    match D {
+        1 => x,
+        2 => x.sqrt(),
+        3 => x.cbrt(),
+        _ => x.powf(1.0 / D as f64),
+    }
+}
+
+/// Calls `visit(base)` for every cell row of the stencil `around` (the cells along axes 1..D),
+/// `base` the index of the row's first cell; axis 0 (x) is left to the caller. The rows come in
+/// the order of their axes, the last outermost.
+#[inline(always)]
+fn for_each_row<const D: usize>(
+    around: &[[Range<usize>; 2]; D],
+    stride: &[usize; D],
+    axis: usize,
+    base: usize,
+    visit: &mut impl FnMut(usize),
+) {
+    if axis == 0 {
+        visit(base);
+        return;
+    }
+    for c in around[axis].iter().cloned().flatten() {
+        for_each_row(around, stride, axis - 1, base + c * stride[axis], visit);
+    }
 }
 
 /// The cells within `reach` of cell `c` on an axis of `n` cells: one range, or two across a
@@ -116,7 +155,7 @@ fn around(c: usize, reach: usize, n: usize, periodic: bool) -> [Range<usize>; 2]
     }
 }
 
-impl CellList {
+impl<const D: usize> CellList<D> {
     /// Bins `positions` (which must be finite) into cells of side at least `cell_size`.
     ///
     /// Along a non-periodic direction the grid covers the bounding box of the points. Along a
@@ -130,7 +169,7 @@ impl CellList {
     ///
     /// The cell count is capped at about 4 N + 64, the cell size growing as needed, so that
     /// outliers cannot blow up the memory.
-    pub fn build(positions: &[Vec2], cell_size: f64, periodicity: Periodicity) -> CellList {
+    pub fn build(positions: &[VecN<D>], cell_size: f64, periodicity: Periodicity<D>) -> CellList<D> {
         assert!(
             cell_size.is_finite() && cell_size > 0.0,
             "cell size must be positive and finite, got {cell_size}"
@@ -149,15 +188,18 @@ impl CellList {
             "at most u32::MAX points are supported"
         );
         let (lo, hi) = positions.iter().fold(
-            (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
+            (
+                VecN::<D>::repeat(f64::INFINITY),
+                VecN::<D>::repeat(f64::NEG_INFINITY),
+            ),
             |(lo, hi), p| (lo.inf(p), hi.sup(p)),
         );
         if positions.is_empty() {
             return CellList {
-                origin: Vec2::zeros(),
-                cell: [cell_size; 2],
-                counts: [1, 1],
-                slack: [0.0; 2],
+                origin: VecN::zeros(),
+                cell: [cell_size; D],
+                counts: [1; D],
+                slack: [0.0; D],
                 periodicity,
                 cell_start: vec![0, 0],
                 order: Vec::new(),
@@ -165,10 +207,7 @@ impl CellList {
             };
         }
         let extent = hi - lo;
-        assert!(
-            extent.x.is_finite() && extent.y.is_finite(),
-            "positions must be finite"
-        );
+        assert!(extent.iter().all(|e| e.is_finite()), "positions must be finite");
         let period = periodicity.period;
         let cap = (4 * positions.len() + 64) as f64;
         let mut cell = cell_size * (1.0 + CELL_GUARD);
@@ -176,17 +215,15 @@ impl CellList {
             Some(l) => (l / cell).floor().max(1.0),
             None => (extent[a] / cell).floor() + 1.0,
         };
-        let (mut fx, mut fy) = (count(cell, 0), count(cell, 1));
-        while fx * fy > cap {
-            cell *= (fx * fy / cap).sqrt().max(1.0 + 1e-6);
-            (fx, fy) = (count(cell, 0), count(cell, 1));
+        let product = |f: &[f64; D]| f.iter().skip(1).fold(f[0], |p, n| p * n);
+        let mut f: [f64; D] = std::array::from_fn(|a| count(cell, a));
+        while product(&f) > cap {
+            cell *= root::<D>(product(&f) / cap).max(1.0 + 1e-6);
+            f = std::array::from_fn(|a| count(cell, a));
         }
-        let counts = [fx as usize, fy as usize];
-        let side = [0, 1].map(|a| period[a].map_or(cell, |l| l / counts[a] as f64));
-        let origin = Vec2::new(
-            if period[0].is_some() { 0.0 } else { lo.x },
-            if period[1].is_some() { 0.0 } else { lo.y },
-        );
+        let counts = f.map(|n| n as usize);
+        let side: [f64; D] = std::array::from_fn(|a| period[a].map_or(cell, |l| l / counts[a] as f64));
+        let origin = VecN::from_fn(|a, _| if period[a].is_some() { 0.0 } else { lo[a] });
         let magnitude = period
             .iter()
             .flatten()
@@ -207,25 +244,26 @@ impl CellList {
     }
 
     /// Counting sort of the points by cell (stable: ascending index within a cell).
-    fn bin(&mut self, positions: &[Vec2]) {
-        let [nx, ny] = self.counts;
+    fn bin(&mut self, positions: &[VecN<D>]) {
+        let stride = self.strides();
+        let cells = stride[D - 1] * self.counts[D - 1];
         let ids: Vec<u32> = positions
             .par_iter()
             .map(|p| {
-                let (cx, cy) = self.cell_of::<true>(p);
-                (cy * nx + cx) as u32
+                let c = self.cell_of::<true>(p);
+                (0..D).map(|a| c[a] * stride[a]).sum::<usize>() as u32
             })
             .collect();
-        let mut start = vec![0usize; nx * ny + 1];
+        let mut start = vec![0usize; cells + 1];
         for &c in &ids {
             start[c as usize + 1] += 1;
         }
-        for c in 0..nx * ny {
+        for c in 0..cells {
             start[c + 1] += start[c];
         }
         let mut next = start.clone();
         let mut order = vec![0u32; positions.len()];
-        let mut sorted = vec![Vec2::zeros(); positions.len()];
+        let mut sorted = vec![VecN::zeros(); positions.len()];
         for (i, &c) in ids.iter().enumerate() {
             let slot = &mut next[c as usize];
             order[*slot] = i as u32;
@@ -237,22 +275,28 @@ impl CellList {
         self.sorted = sorted;
     }
 
+    /// The index step of one cell along each axis (x fastest).
+    fn strides(&self) -> [usize; D] {
+        let mut stride = [1; D];
+        for a in 1..D {
+            stride[a] = stride[a - 1] * self.counts[a - 1];
+        }
+        stride
+    }
+
     /// Cell coordinates of a point (wrapped in periodic directions if `PERIODIC`), clamped to
     /// the grid.
     #[inline]
-    fn cell_of<const PERIODIC: bool>(&self, p: &Vec2) -> (usize, usize) {
+    fn cell_of<const PERIODIC: bool>(&self, p: &VecN<D>) -> [usize; D] {
         let p = if PERIODIC { self.periodicity.wrap(*p) } else { *p };
         let clamp = |u: f64, n: usize| (u.max(0.0) as usize).min(n - 1);
-        (
-            clamp((p.x - self.origin.x) / self.cell[0], self.counts[0]),
-            clamp((p.y - self.origin.y) / self.cell[1], self.counts[1]),
-        )
+        std::array::from_fn(|a| clamp((p[a] - self.origin[a]) / self.cell[a], self.counts[a]))
     }
 
     /// Stencil half-width (in cells) along axis `a` that contains every point within `radius`.
     fn reach(&self, radius: f64, a: usize) -> usize {
         let k = (radius / self.cell[a] * (1.0 + 4.0 * f64::EPSILON) + 2.0 * self.slack[a]).ceil();
-        (k as usize).min(self.counts[0].max(self.counts[1]))
+        (k as usize).min(self.counts.iter().copied().max().unwrap_or(1))
     }
 
     /// Calls `visit(j)` for every member j of the family of point i, in cell order. `PERIODIC`
@@ -260,24 +304,28 @@ impl CellList {
     #[inline]
     fn family<const PERIODIC: bool>(
         &self,
-        positions: &[Vec2],
+        positions: &[VecN<D>],
         i: usize,
         radius2: f64,
-        reach: [usize; 2],
+        reach: [usize; D],
         accept: &(impl Fn(usize) -> bool + Sync),
         mut visit: impl FnMut(u32),
     ) {
         let xi = &positions[i];
-        let (cx, cy) = self.cell_of::<PERIODIC>(xi);
-        let [nx, ny] = self.counts;
-        let [px, py] = self.periodicity.period.map(|p| p.is_some());
-        let columns = around(cx, reach[0], nx, px);
-        for yy in around(cy, reach[1], ny, py).into_iter().flatten() {
-            let row = yy * nx;
-            for x in &columns {
-                let span = self.cell_start[row + x.start]..self.cell_start[row + x.end];
+        let c = self.cell_of::<PERIODIC>(xi);
+        let stencil: [[Range<usize>; 2]; D] = std::array::from_fn(|a| {
+            around(
+                c[a],
+                reach[a],
+                self.counts[a],
+                self.periodicity.period[a].is_some(),
+            )
+        });
+        let mut row = |base: usize| {
+            for x in &stencil[0] {
+                let span = self.cell_start[base + x.start]..self.cell_start[base + x.end];
                 for (xj, &j) in self.sorted[span.clone()].iter().zip(&self.order[span]) {
-                    if within::<PERIODIC>(&self.periodicity, xi, xj, radius2)
+                    if within::<PERIODIC, D>(&self.periodicity, xi, xj, radius2)
                         && j as usize != i
                         && accept(j as usize)
                     {
@@ -285,7 +333,8 @@ impl CellList {
                     }
                 }
             }
-        }
+        };
+        for_each_row(&stencil, &self.strides(), D - 1, 0, &mut row);
     }
 
     /// For each query point i in `queries` (row i - queries.start): every j != i with
@@ -293,7 +342,7 @@ impl CellList {
     /// `accept` must be deterministic (it is evaluated in a count and in a fill pass).
     pub fn search(
         &self,
-        positions: &[Vec2],
+        positions: &[VecN<D>],
         queries: Range<usize>,
         radius: f64,
         accept: impl Fn(usize) -> bool + Sync,
@@ -306,7 +355,7 @@ impl CellList {
     /// Same as [`Self::search`], but reuses the allocations of `out`.
     pub fn search_into(
         &self,
-        positions: &[Vec2],
+        positions: &[VecN<D>],
         queries: Range<usize>,
         radius: f64,
         accept: impl Fn(usize) -> bool + Sync,
@@ -319,7 +368,7 @@ impl CellList {
         );
         assert!(queries.start <= queries.end && queries.end <= positions.len());
         let radius2 = radius * radius;
-        let reach = [self.reach(radius, 0), self.reach(radius, 1)];
+        let reach: [usize; D] = std::array::from_fn(|a| self.reach(radius, a));
         let periodic = self.periodicity != Periodicity::NONE;
         let first = queries.start;
         let rows = queries.len();
@@ -428,11 +477,11 @@ pub(crate) fn for_each_row_block<D: BondSlices, R: Send>(
 
 /// O(N^2) oracle with the same semantics as [`CellList::search`] on a list built with
 /// `periodicity`, for tests and tiny problems.
-pub fn naive_search(
-    positions: &[Vec2],
+pub fn naive_search<const D: usize>(
+    positions: &[VecN<D>],
     queries: Range<usize>,
     radius: f64,
-    periodicity: Periodicity,
+    periodicity: Periodicity<D>,
     accept: impl Fn(usize) -> bool + Sync,
 ) -> NeighbourList {
     assert!(queries.start <= queries.end && queries.end <= positions.len());
@@ -442,7 +491,9 @@ pub fn naive_search(
         .map(|i| {
             (0..positions.len())
                 .filter(|&j| {
-                    within::<true>(&periodicity, &positions[i], &positions[j], radius2) && j != i && accept(j)
+                    within::<true, D>(&periodicity, &positions[i], &positions[j], radius2)
+                        && j != i
+                        && accept(j)
                 })
                 .map(|j| j as u32)
                 .collect()
@@ -464,30 +515,30 @@ impl NeighbourList {
     /// r is point `first_query + r` and keeps its members j with |bond(x_i, x_j)|^2 <= radius^2,
     /// the test of [`CellList::search`]. Filtering candidates found with a larger radius thus
     /// gives exactly the list a search with `radius` would give, as long as the candidates
-    /// contain every member (see [`VerletLists`]). `flags` is scratch storage.
-    pub fn filter_into(
+    /// contain every member (see [`crate::kernels::verlet::VerletLists`]). `flags` is scratch storage.
+    pub fn filter_into<const D: usize>(
         &self,
-        positions: &[Vec2],
+        positions: &[VecN<D>],
         first_query: usize,
         radius: f64,
-        periodicity: Periodicity,
+        periodicity: Periodicity<D>,
         flags: &mut Vec<bool>,
         out: &mut NeighbourList,
     ) {
         assert!(first_query + self.rows() <= positions.len());
         if periodicity == Periodicity::NONE {
-            self.filter_pass::<false>(positions, first_query, radius * radius, periodicity, flags, out);
+            self.filter_pass::<false, D>(positions, first_query, radius * radius, periodicity, flags, out);
         } else {
-            self.filter_pass::<true>(positions, first_query, radius * radius, periodicity, flags, out);
+            self.filter_pass::<true, D>(positions, first_query, radius * radius, periodicity, flags, out);
         }
     }
 
-    fn filter_pass<const PERIODIC: bool>(
+    fn filter_pass<const PERIODIC: bool, const D: usize>(
         &self,
-        positions: &[Vec2],
+        positions: &[VecN<D>],
         first_query: usize,
         radius2: f64,
-        periodicity: Periodicity,
+        periodicity: Periodicity<D>,
         flags: &mut Vec<bool>,
         out: &mut NeighbourList,
     ) {
@@ -501,7 +552,7 @@ impl NeighbourList {
                 let row = &mut block[offsets[r] - base..offsets[r + 1] - base];
                 let mut n = 0;
                 for (flag, &j) in row.iter_mut().zip(self.of(r)) {
-                    *flag = within::<PERIODIC>(&periodicity, xi, &positions[j as usize], radius2);
+                    *flag = within::<PERIODIC, D>(&periodicity, xi, &positions[j as usize], radius2);
                     n += usize::from(*flag);
                 }
                 n
@@ -530,106 +581,5 @@ impl NeighbourList {
             }
             Vec::<()>::new()
         });
-    }
-}
-
-/// One family search of [`VerletLists::update`]: the rows `rows` (query points), their radius
-/// and which members they accept (deterministic).
-pub struct Query<'a> {
-    pub rows: Range<usize>,
-    pub radius: f64,
-    pub accept: &'a (dyn Fn(usize) -> bool + Sync),
-}
-
-/// Families of moving points by Verlet lists (Verlet 1967; Allen & Tildesley, "Computer
-/// Simulation of Liquids", §5.2): a cell-list search with the radius enlarged by a skin s gives
-/// candidate families, and while every point has moved by at most d_max since that search with
-/// 2 d_max <= s, every pair within the radius now was within radius + s then (triangle
-/// inequality, also for minimum-image bonds), so the families are the candidates filtered by the
-/// exact membership test ([`NeighbourList::filter_into`]): the same lists, bit for bit, as a
-/// fresh search. The bound keeps a relative margin far above the rounding of the bonds; a
-/// non-finite displacement forces a new search.
-#[derive(Debug, Clone, Default)]
-pub struct VerletLists {
-    /// Positions at the last candidate search (empty: none yet).
-    reference: Vec<Vec2>,
-    /// Skin, rows and radii of the candidates.
-    skin: f64,
-    queries: Vec<(Range<usize>, f64)>,
-    candidates: Vec<NeighbourList>,
-    flags: Vec<bool>,
-    /// Cell-list searches done so far.
-    pub searches: u64,
-}
-
-impl VerletLists {
-    /// Fills `out[k]` with the families of `queries[k]` at `positions`, searching again only when
-    /// the points moved too far since the last search. `skin` is an absolute length; 0 searches
-    /// every time. The cells are sized for the radius of the first query.
-    pub fn update(
-        &mut self,
-        positions: &[Vec2],
-        periodicity: Periodicity,
-        skin: f64,
-        queries: &[Query<'_>],
-        out: &mut [&mut NeighbourList],
-    ) {
-        assert_eq!(queries.len(), out.len(), "one output per query");
-        assert!(
-            skin >= 0.0 && skin.is_finite(),
-            "skin must be finite and non-negative"
-        );
-        if queries.is_empty() {
-            return;
-        }
-        if skin == 0.0 {
-            let cells = CellList::build(positions, queries[0].radius, periodicity);
-            for (q, o) in queries.iter().zip(out.iter_mut()) {
-                cells.search_into(positions, q.rows.clone(), q.radius, q.accept, o);
-            }
-            self.reference.clear();
-            self.searches += 1;
-            return;
-        }
-        let same: Vec<(Range<usize>, f64)> = queries.iter().map(|q| (q.rows.clone(), q.radius)).collect();
-        if self.skin != skin || self.queries != same || !self.within_skin(positions, periodicity) {
-            let cells = CellList::build(positions, queries[0].radius + skin, periodicity);
-            self.candidates.resize_with(queries.len(), NeighbourList::default);
-            for (q, c) in queries.iter().zip(self.candidates.iter_mut()) {
-                cells.search_into(positions, q.rows.clone(), q.radius + skin, q.accept, c);
-            }
-            self.reference.clear();
-            self.reference.extend_from_slice(positions);
-            self.skin = skin;
-            self.queries = same;
-            self.searches += 1;
-        }
-        for ((q, c), o) in queries.iter().zip(&self.candidates).zip(out.iter_mut()) {
-            c.filter_into(positions, q.rows.start, q.radius, periodicity, &mut self.flags, o);
-        }
-    }
-
-    /// Whether twice the largest displacement since the reference search, with a margin, is
-    /// within the skin.
-    fn within_skin(&self, positions: &[Vec2], periodicity: Periodicity) -> bool {
-        if self.reference.len() != positions.len() {
-            return false;
-        }
-        let (moved2, magnitude) = positions
-            .par_iter()
-            .zip(&self.reference)
-            .map(|(x, x0)| {
-                let d2 = periodicity.bond(*x0, *x).norm_squared();
-                let m = x.abs().max();
-                if d2.is_finite() && m.is_finite() {
-                    (d2, m)
-                } else {
-                    (f64::INFINITY, f64::INFINITY)
-                }
-            })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
-        let largest = self.queries.iter().fold(0.0f64, |m, q| m.max(q.1)) + self.skin;
-        let margin = 1e-6 * self.skin + 64.0 * f64::EPSILON * (magnitude + largest);
-        2.0 * moved2.sqrt() <= self.skin - margin
     }
 }

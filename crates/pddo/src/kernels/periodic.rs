@@ -1,4 +1,5 @@
-//! Periodic boundaries: minimum-image bonds in a box [0, Lx] x [0, Ly] periodic in x and/or y.
+//! Periodic boundaries: minimum-image bonds in a box [0, L_1] x ... x [0, L_D] periodic in any of
+//! its directions.
 //!
 //! In a periodic direction of period L, the bond from x_i to x_j is the shortest of the images
 //! x_j + k L - x_i, k integer (the minimum-image convention, e.g. Allen & Tildesley, "Computer
@@ -7,13 +8,19 @@
 //! validation guarantees (L > 2 (delta + dx)). Non-periodic directions keep d = x_j - x_i
 //! exactly, so that a box without periodic directions behaves bit for bit as before.
 
-use crate::Vec2;
+use crate::VecN;
 
-/// Minimum-image bonds in a box [0, Lx] x [0, Ly] that may be periodic in x and/or y.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Periodicity {
+/// Minimum-image bonds in a box of D dimensions that may be periodic in any direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Periodicity<const D: usize = 2> {
     /// The period of each direction (the box size), None where it is not periodic.
-    pub period: [Option<f64>; 2],
+    pub period: [Option<f64>; D],
+}
+
+impl<const D: usize> Default for Periodicity<D> {
+    fn default() -> Self {
+        Self::NONE
+    }
 }
 
 /// The minimum image of a bond component `d` for the period `period`.
@@ -42,29 +49,26 @@ fn wrap_component(x: f64, period: Option<f64>) -> f64 {
     }
 }
 
-impl Periodicity {
+impl<const D: usize> Periodicity<D> {
     /// No periodic direction.
-    pub const NONE: Periodicity = Periodicity { period: [None, None] };
+    pub const NONE: Periodicity<D> = Periodicity { period: [None; D] };
 
     /// Periodic with period `size[a]` in each direction a with `periodic[a]`.
-    pub fn new(size: [f64; 2], periodic: [bool; 2]) -> Periodicity {
+    pub fn new(size: [f64; D], periodic: [bool; D]) -> Periodicity<D> {
         Periodicity {
-            period: [0, 1].map(|a| periodic[a].then_some(size[a])),
+            period: std::array::from_fn(|a| periodic[a].then_some(size[a])),
         }
     }
 
     /// x_to - x_from with the minimum-image convention in periodic directions.
     #[inline(always)]
-    pub fn bond(&self, from: Vec2, to: Vec2) -> Vec2 {
+    pub fn bond(&self, from: VecN<D>, to: VecN<D>) -> VecN<D> {
         let d = to - from;
-        Vec2::new(image(d.x, self.period[0]), image(d.y, self.period[1]))
+        VecN::from_fn(|a, _| image(d[a], self.period[a]))
     }
 
     /// Bring a position back into [0, L) in periodic directions.
-    pub fn wrap(&self, x: Vec2) -> Vec2 {
-        Vec2::new(
-            wrap_component(x.x, self.period[0]),
-            wrap_component(x.y, self.period[1]),
-        )
+    pub fn wrap(&self, x: VecN<D>) -> VecN<D> {
+        VecN::from_fn(|a, _| wrap_component(x[a], self.period[a]))
     }
 }

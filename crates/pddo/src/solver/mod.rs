@@ -16,9 +16,10 @@ pub mod footprint;
 pub mod plan;
 pub mod run;
 
-use crate::kernels::neighbours::{NeighbourList, Query, VerletLists};
+use crate::kernels::neighbours::NeighbourList;
 use crate::kernels::operators::Operators;
 use crate::kernels::points::MaterialPoints;
+use crate::kernels::verlet::{Query, VerletLists};
 use crate::kernels::walls::{image_reach, wall_family_radius};
 use crate::output::restart::RestartState;
 pub use crate::physics::effect::Timings;
