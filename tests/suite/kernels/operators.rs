@@ -508,3 +508,52 @@ fn the_3d_operators_converge_at_second_order() {
         assert!(order >= 1.9, "{what}: order {order:.3}");
     }
 }
+
+/// On a cubic lattice (dx = 1, delta = 3, V = 1) the moment systems decouple, which gives the 3D
+/// PD functions in closed form from the lattice moments m2 = sum w x^2, m4 = sum w x^4 and
+/// m22 = sum w x^2 y^2 (sums over the family):
+///   g1 = w xi / m2,   g2 of d2/dx dy = w x y / m22,
+///   g2 of d2/dx^2 = 2 w (x^2 - c |xi|^2) / (m4 - m22),   c = m22 / (m4 + 2 m22),
+/// the inverse of the squares' block (m4 - m22) I + m22 1 1^T. Every bond of the centre point's
+/// family is checked against them (relative 1e-9).
+#[test]
+fn the_3d_functions_on_a_cubic_lattice_have_their_closed_forms() {
+    let n = 9;
+    let mut rng = StdRng::seed_from_u64(0);
+    let points = cubic_lattice(n, 1.0, 0.0, &mut rng);
+    let centre = (n / 2) * (n * n + n + 1);
+    let (list, ops) = build_3d(&points, 1.0, Periodicity::NONE, &ALL);
+    let family = list.of(centre);
+    assert_eq!(family.len(), 122);
+    let bond = |j: u32| points[j as usize] - points[centre];
+    let w = |xi: &Vec3| (-4.0 * xi.norm_squared() / 9.0).exp();
+    let moment = |f: &dyn Fn(&Vec3) -> f64| family.iter().map(|&j| w(&bond(j)) * f(&bond(j))).sum::<f64>();
+    let m2 = moment(&|xi| xi.x * xi.x);
+    let m4 = moment(&|xi| xi.x.powi(4));
+    let m22 = moment(&|xi| xi.x * xi.x * xi.y * xi.y);
+    let c = m22 / (m4 + 2.0 * m22);
+    let close = |got: f64, want: f64, what: &str| {
+        assert!(
+            (got - want).abs() <= 1e-9 * (want.abs() + 1e-6),
+            "{what}: got {got:e}, want {want:e}"
+        );
+    };
+    for (k, &j) in list.range(centre).zip(family) {
+        let xi = bond(j);
+        let wk = w(&xi);
+        let what = format!("bond {xi:?}");
+        for a in 0..3 {
+            close(ops.gradient[k][a], wk * xi[a] / m2, &format!("{what} g1[{a}]"));
+            for b in 0..3 {
+                let want = if a == b {
+                    2.0 * wk * (xi[a] * xi[a] - c * xi.norm_squared()) / (m4 - m22)
+                } else {
+                    wk * xi[a] * xi[b] / m22
+                };
+                close(ops.hessian[k][(a, b)], want, &format!("{what} g2[{a}{b}]"));
+            }
+        }
+        let trace = ops.hessian[k].trace();
+        close(ops.laplacian[k], trace, &format!("{what} laplacian"));
+    }
+}
