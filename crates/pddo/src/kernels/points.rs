@@ -18,7 +18,7 @@
 
 use crate::kernels::periodic::Periodicity;
 use crate::scene::{Scene, WallSide};
-use crate::Vec2;
+use crate::{Vec2, VecN};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -51,42 +51,54 @@ pub fn painted_counts(scene: &Scene) -> Vec<usize> {
     counts
 }
 
-/// Where a fictitious point lies relative to the box: outside in x, in y, or both (corners).
+/// Where a fictitious point lies relative to the box: beyond one wall, or beyond two or more
+/// (edges and corners).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WallPlacement {
-    /// Left or right wall, when the point lies beyond x = 0 or x = Lx.
-    pub x_side: Option<WallSide>,
-    /// Bottom or top wall, when the point lies beyond y = 0 or y = Ly.
-    pub y_side: Option<WallSide>,
+pub struct WallPlacement<const D: usize = 2> {
+    /// Along each axis, the wall the point lies beyond (left or right when beyond x = 0 or
+    /// x = Lx, bottom or top when beyond y = 0 or y = Ly), None within the box's extent.
+    pub side: [Option<WallSide>; D],
 }
 
-/// All material points of a scene.
+impl WallPlacement<2> {
+    /// Left or right wall, when the point lies beyond x = 0 or x = Lx.
+    pub fn x_side(&self) -> Option<WallSide> {
+        self.side[0]
+    }
+
+    /// Bottom or top wall, when the point lies beyond y = 0 or y = Ly.
+    pub fn y_side(&self) -> Option<WallSide> {
+        self.side[1]
+    }
+}
+
+/// All material points of a scene, in D dimensions.
 #[derive(Debug, Clone)]
-pub struct MaterialPoints {
-    pub position: Vec<Vec2>,
+pub struct MaterialPoints<const D: usize = 2> {
+    pub position: Vec<VecN<D>>,
     /// `KIND_FLUID` or `KIND_WALL`.
     pub kind: Vec<u8>,
     /// Index into the scene's fluids (fictitious points carry 0; use `kind`).
     pub phase: Vec<u8>,
-    /// Constant mass per unit depth, kg/m (fluid points; 0 for fictitious points).
+    /// Constant mass, kg (per unit depth in 2D, kg/m; 0 for fictitious points).
     pub mass: Vec<f64>,
-    /// Current volume (area) V_i = m_i / rho_i; dx^2 for fictitious points.
+    /// Current volume V_i = m_i / rho_i (an area in 2D); dx^D for fictitious points.
     pub volume: Vec<f64>,
     /// Number of fluid points (they come first).
     pub n_fluid: usize,
     /// Placement of each fictitious point, index `i - n_fluid`.
-    pub walls: Vec<WallPlacement>,
-    /// Box size [Lx, Ly] (m).
-    pub size: [f64; 2],
+    pub walls: Vec<WallPlacement<D>>,
+    /// Box size along each axis (m).
+    pub size: [f64; D],
     /// Initial lattice spacing dx (m).
     pub spacing: f64,
     /// Horizon delta (m).
     pub horizon: f64,
     /// Minimum-image bonds in the periodic directions of the scene.
-    pub periodicity: Periodicity,
+    pub periodicity: Periodicity<D>,
 }
 
-impl MaterialPoints {
+impl MaterialPoints<2> {
     /// Lay out the lattice, paint the regions and wrap the box in fictitious layers.
     pub fn from_scene(scene: &Scene) -> MaterialPoints {
         let dx = scene.domain.spacing;
@@ -156,12 +168,16 @@ impl MaterialPoints {
                 points.phase.push(0);
                 points.mass.push(0.0);
                 points.volume.push(dx * dx);
-                points.walls.push(WallPlacement { x_side, y_side });
+                points.walls.push(WallPlacement {
+                    side: [x_side, y_side],
+                });
             }
         }
         points
     }
+}
 
+impl<const D: usize> MaterialPoints<D> {
     pub fn len(&self) -> usize {
         self.position.len()
     }
@@ -195,22 +211,18 @@ impl MaterialPoints {
     }
 
     /// Distance of `x` from the surface of wall `side`, positive on the fluid side.
-    pub fn distance_inside(&self, side: WallSide, x: Vec2) -> f64 {
-        match side {
-            WallSide::Bottom => x.y,
-            WallSide::Top => self.size[1] - x.y,
-            WallSide::Left => x.x,
-            WallSide::Right => self.size[0] - x.x,
+    pub fn distance_inside(&self, side: WallSide, x: VecN<D>) -> f64 {
+        let a = side.axis();
+        if side.is_lower() {
+            x[a]
+        } else {
+            self.size[a] - x[a]
         }
     }
 }
 
-/// Inward unit normal of wall `side`.
-pub fn inward_normal(side: WallSide) -> Vec2 {
-    match side {
-        WallSide::Bottom => Vec2::new(0.0, 1.0),
-        WallSide::Top => Vec2::new(0.0, -1.0),
-        WallSide::Left => Vec2::new(1.0, 0.0),
-        WallSide::Right => Vec2::new(-1.0, 0.0),
-    }
+/// Inward unit normal of wall `side` in D dimensions.
+pub fn inward_normal<const D: usize>(side: WallSide) -> VecN<D> {
+    let sign = if side.is_lower() { 1.0 } else { -1.0 };
+    VecN::from_fn(|a, _| if a == side.axis() { sign } else { 0.0 })
 }

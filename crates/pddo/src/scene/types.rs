@@ -125,6 +125,11 @@ impl WallSide {
         }
     }
 
+    /// Whether the wall lies at the lower end of its axis (x = 0 or y = 0).
+    pub fn is_lower(self) -> bool {
+        matches!(self, WallSide::Left | WallSide::Bottom)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             WallSide::Bottom => "bottom",

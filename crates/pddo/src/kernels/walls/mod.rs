@@ -52,7 +52,7 @@ pub fn image_reach(points: &MaterialPoints) -> f64 {
         .map(|r| {
             let x = points.position[points.n_fluid + r];
             let placement = points.walls[r];
-            let image = [placement.y_side, placement.x_side]
+            let image = [placement.y_side(), placement.x_side()]
                 .into_iter()
                 .flatten()
                 .fold(x, |y, side| mirror_image(points, side, y));
@@ -342,7 +342,7 @@ pub(super) fn choose_side(
 ) -> WallSide {
     let placement = points.walls[r];
     let x = points.position[points.n_fluid + r];
-    let candidates = [placement.y_side, placement.x_side];
+    let candidates = [placement.y_side(), placement.x_side()];
     candidates
         .into_iter()
         .flatten()

@@ -86,7 +86,7 @@ impl TemperatureWalls {
         for r in 0..points.n_wall() {
             let side = choose_side(points, r, |s| dirichlet(s).is_some());
             let placement = points.walls[r];
-            let other = [placement.y_side, placement.x_side]
+            let other = [placement.y_side(), placement.x_side()]
                 .into_iter()
                 .flatten()
                 .find(|&s| s != side);

@@ -81,7 +81,7 @@ pub const TERMS: &[Term] = &[
 
 /// Whether a fictitious point belongs to one of `walls` (corner points to both of theirs).
 fn listed(walls: &[WallSide], placement: &WallPlacement) -> bool {
-    [placement.x_side, placement.y_side]
+    [placement.x_side(), placement.y_side()]
         .iter()
         .flatten()
         .any(|side| walls.contains(side))
