@@ -4,8 +4,9 @@
 use crate::common::scene;
 use pddo::kernels::mls::MlsSmoother;
 use pddo::kernels::neighbours::{CellList, NeighbourList};
+use pddo::kernels::periodic::Periodicity;
 use pddo::kernels::points::MaterialPoints;
-use pddo::Vec2;
+use pddo::{Vec2, Vec3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -201,4 +202,74 @@ fn sparse_rows_fall_back_to_shepard() {
     let mut c = sample(&p, f64::NAN, |_| 1.2);
     smoother.smooth(&neighbours, &mut c);
     assert!(c[..p.n_fluid].iter().all(|v| (v - 1.2).abs() < 1e-14));
+}
+
+/// A 3D box of n^3 fluid points of one phase (no fictitious points), moved by up to ±0.2 dx,
+/// volumes varied by up to ±10 %, and a sphere of the second phase in its middle.
+fn points_3d(n: usize, seed: u64) -> MaterialPoints<3> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let position: Vec<Vec3> = (0..n * n * n)
+        .map(|k| {
+            let node = Vec3::new((k % n) as f64, (k / n % n) as f64, (k / (n * n)) as f64);
+            (node + Vec3::repeat(0.5) + Vec3::from_fn(|_, _| rng.random_range(-0.2..0.2))) * DX
+        })
+        .collect();
+    let centre = Vec3::repeat(0.5 * n as f64 * DX);
+    let phase: Vec<u8> = position
+        .iter()
+        .map(|x| u8::from((x - centre).norm() < 0.25 * n as f64 * DX))
+        .collect();
+    let count = position.len();
+    MaterialPoints {
+        volume: (0..count)
+            .map(|_| DX * DX * DX * rng.random_range(0.9..1.1))
+            .collect(),
+        position,
+        kind: vec![0; count],
+        phase,
+        mass: vec![0.0; count],
+        n_fluid: count,
+        walls: Vec::new(),
+        size: [n as f64 * DX; 3],
+        spacing: DX,
+        horizon: 3.0 * DX,
+        periodicity: Periodicity::NONE,
+    }
+}
+
+/// In 3D (basis [1, x, y, z], 4x4 moments) the smoothing reproduces every linear field exactly
+/// at every point of either phase, next to the interface and at the box's faces included,
+/// within 1e-9 of the field's range; no row falls back, and unit white noise keeps under a fifth
+/// of its variance.
+#[test]
+fn linear_fields_are_reproduced_in_3d() {
+    let points = points_3d(12, 4);
+    let radius = points.horizon * (1.0 + 1e-9);
+    let neighbours = CellList::build(&points.position, radius, points.periodicity).search(
+        &points.position,
+        0..points.n_fluid,
+        radius,
+        |_| true,
+    );
+    let mut smoother = MlsSmoother::default();
+    smoother.rebuild(&points, &neighbours);
+    assert_eq!(smoother.fallbacks(), 0);
+    let gradient = Vec3::new(0.7, -1.3, 2.1) / DX;
+    let exact: Vec<f64> = points.position.iter().map(|x| 4.0 + gradient.dot(x)).collect();
+    let mut smoothed = exact.clone();
+    smoother.smooth(&neighbours, &mut smoothed);
+    let range = exact.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    for (i, (s, e)) in smoothed.iter().zip(&exact).enumerate() {
+        assert!((s - e).abs() <= 1e-9 * range, "point {i}: {s} against {e}");
+    }
+    assert!(points.phase.contains(&1), "the sphere is painted");
+    // and it does average: white noise of unit variance loses most of it
+    let mut rng = StdRng::seed_from_u64(5);
+    let noise: Vec<f64> = (0..points.len())
+        .map(|_| rng.random_range(-3f64.sqrt()..3f64.sqrt()))
+        .collect();
+    let mut smoothed = noise.clone();
+    smoother.smooth(&neighbours, &mut smoothed);
+    let variance = smoothed.iter().map(|v| v * v).sum::<f64>() / smoothed.len() as f64;
+    assert!(variance < 0.2, "variance {variance} of smoothed unit noise");
 }

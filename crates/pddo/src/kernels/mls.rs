@@ -4,7 +4,8 @@
 //! The smoothed value of a field phi at fluid point i is (Eqs. 133–135)
 //! `phi_i <- sum_{j in H^_i} phi_j W^MLS_ij V_j`, with the linear MLS kernel (Eqs. 138–141)
 //! `W^MLS_ij = (beta_0 + beta_1 x_ij + beta_2 y_ij) W_ij`, `beta = M_i^-1 e_1` and
-//! `M_i = sum_{j in H^_i} W_ij [1, x_ij, y_ij]^T [1, x_ij, y_ij] V_j`, x_ij = x_i - x_j.
+//! `M_i = sum_{j in H^_i} W_ij [1, x_ij, y_ij]^T [1, x_ij, y_ij] V_j`, x_ij = x_i - x_j (in 3D
+//! the basis [1, x_ij, y_ij, z_ij] and a 4x4 M).
 //! W is the truncated Gaussian of Eq. 115 with h = delta / 3 (= dx), cut at 3h (Eq. 137).
 //! By construction the weights reproduce constant and linear fields exactly.
 //!
@@ -21,9 +22,10 @@
 //! of about 0.1–0.3; one-point-wide filaments of a phase have one of about zero.
 
 use crate::kernels::neighbours::NeighbourList;
+use crate::kernels::operators::Basis;
 use crate::kernels::points::MaterialPoints;
 use crate::kernels::weights::truncated_gaussian;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 use std::ops::{Add, Mul, Range};
 
@@ -49,30 +51,48 @@ pub struct MlsSmoother {
 }
 
 /// The data shared by the rows of a rebuild.
-struct RowJob<'a> {
-    points: &'a MaterialPoints,
+pub struct RowJob<'a, const D: usize> {
+    points: &'a MaterialPoints<D>,
     neighbours: &'a NeighbourList,
     h: f64,
     cut: f64,
 }
 
-impl RowJob<'_> {
-    /// Dimensionless offset [1, x_ij / h, y_ij / h] of member j from point i.
-    fn basis(&self, i: usize, j: usize) -> Vector3<f64> {
+/// A dimension the smoothing is built in: the basis [1, x_ij] has D + 1 entries.
+pub trait LinearBasis<const D: usize> {
+    /// Runs the rows of `job` into `weights` and `self_weights`; returns the Shepard rows.
+    fn run_rows(job: &RowJob<D>, weights: &mut [f64], self_weights: &mut [f64]) -> usize;
+}
+
+impl LinearBasis<2> for Basis {
+    fn run_rows(job: &RowJob<2>, weights: &mut [f64], self_weights: &mut [f64]) -> usize {
+        job.run_rows::<3>(0..job.points.n_fluid, weights, self_weights)
+    }
+}
+
+impl LinearBasis<3> for Basis {
+    fn run_rows(job: &RowJob<3>, weights: &mut [f64], self_weights: &mut [f64]) -> usize {
+        job.run_rows::<4>(0..job.points.n_fluid, weights, self_weights)
+    }
+}
+
+impl<const D: usize> RowJob<'_, D> {
+    /// Dimensionless offset [1, x_ij / h, ...] of member j from point i (B = D + 1 entries).
+    fn basis<const B: usize>(&self, i: usize, j: usize) -> SVector<f64, B> {
         let d = self
             .points
             .periodicity
             .bond(self.points.position[j], self.points.position[i])
             / self.h;
-        Vector3::new(1.0, d.x, d.y)
+        SVector::from_fn(|k, _| if k == 0 { 1.0 } else { d[k - 1] })
     }
 
     /// Writes the weights of row i (`weights` are its bonds); returns true for a Shepard row.
-    fn run(&self, i: usize, weights: &mut [f64], self_weight: &mut f64) -> bool {
+    fn run<const B: usize>(&self, i: usize, weights: &mut [f64], self_weight: &mut f64) -> bool {
         let points = self.points;
         let n_fluid = points.n_fluid;
         let own = truncated_gaussian(0.0, self.h, self.cut) * points.volume[i];
-        let mut moments = Matrix3::zeros();
+        let mut moments = SMatrix::<f64, B, B>::zeros();
         moments[(0, 0)] = own;
         let mut members = 1;
         for (w, &j) in weights.iter_mut().zip(self.neighbours.of(i)) {
@@ -86,7 +106,7 @@ impl RowJob<'_> {
                 *w = truncated_gaussian(r, self.h, self.cut) * points.volume[j];
             }
             if *w > 0.0 {
-                let p = self.basis(i, j);
+                let p = self.basis::<B>(i, j);
                 moments += p * p.transpose() * *w;
                 members += 1;
             }
@@ -106,7 +126,7 @@ impl RowJob<'_> {
         match beta {
             Some(beta) => {
                 for (w, &j) in weights.iter_mut().zip(neighbours).filter(|(w, _)| **w > 0.0) {
-                    *w *= beta.dot(&self.basis(i, j as usize)) / scale;
+                    *w *= beta.dot(&self.basis::<B>(i, j as usize)) / scale;
                 }
                 *self_weight = beta[0] * own / scale;
                 false
@@ -121,13 +141,18 @@ impl RowJob<'_> {
 
     /// Runs the rows `rows` (bond storage `weights`, row storage `self_weights`) in parallel;
     /// returns the number of Shepard rows.
-    fn run_rows(&self, rows: Range<usize>, weights: &mut [f64], self_weights: &mut [f64]) -> usize {
+    fn run_rows<const B: usize>(
+        &self,
+        rows: Range<usize>,
+        weights: &mut [f64],
+        self_weights: &mut [f64],
+    ) -> usize {
         let offsets = self.neighbours.offsets();
         if rows.len() <= ROWS_PER_TASK {
             let base = offsets[rows.start];
             return rows
                 .zip(self_weights)
-                .map(|(i, s)| self.run(i, &mut weights[offsets[i] - base..offsets[i + 1] - base], s))
+                .map(|(i, s)| self.run::<B>(i, &mut weights[offsets[i] - base..offsets[i + 1] - base], s))
                 .filter(|&shepard| shepard)
                 .count();
         }
@@ -135,22 +160,25 @@ impl RowJob<'_> {
         let (w_left, w_right) = weights.split_at_mut(offsets[mid] - offsets[rows.start]);
         let (s_left, s_right) = self_weights.split_at_mut(mid - rows.start);
         let (a, b) = rayon::join(
-            || self.run_rows(rows.start..mid, w_left, s_left),
-            || self.run_rows(mid..rows.end, w_right, s_right),
+            || self.run_rows::<B>(rows.start..mid, w_left, s_left),
+            || self.run_rows::<B>(mid..rows.end, w_right, s_right),
         );
         a + b
     }
 }
 
-/// 1-norm (largest absolute column sum) of a 3x3 matrix.
-fn norm1(m: &Matrix3<f64>) -> f64 {
+/// 1-norm (largest absolute column sum) of a square matrix.
+fn norm1<const B: usize>(m: &SMatrix<f64, B, B>) -> f64 {
     m.abs().row_sum().max()
 }
 
 impl MlsSmoother {
     /// Builds the weights from the current configuration; `neighbours` are the fluid families
     /// (row i = fluid point i, members among all points). Reuses the allocations.
-    pub fn rebuild(&mut self, points: &MaterialPoints, neighbours: &NeighbourList) {
+    pub fn rebuild<const D: usize>(&mut self, points: &MaterialPoints<D>, neighbours: &NeighbourList)
+    where
+        Basis: LinearBasis<D>,
+    {
         assert_eq!(
             neighbours.rows(),
             points.n_fluid,
@@ -167,7 +195,7 @@ impl MlsSmoother {
         self.weights.resize(neighbours.bonds(), 0.0);
         self.self_weights.clear();
         self.self_weights.resize(points.n_fluid, 0.0);
-        self.fallbacks = job.run_rows(0..points.n_fluid, &mut self.weights, &mut self.self_weights);
+        self.fallbacks = Basis::run_rows(&job, &mut self.weights, &mut self.self_weights);
     }
 
     /// Smoothed values of a per-point field (only the first n_fluid entries are read and
