@@ -21,6 +21,7 @@
 //! its reciprocal 1-norm condition number is below 1e-12, an SVD pseudo-inverse is used
 //! instead and the point is listed in [`Operators::degenerate`]. One 5x5 (9x9) factorisation
 //! serves the Laplacian, the Hessian and (for [`GradientOrder::Second`]) the gradient together.
+//! The bases per dimension and the 3D closed forms on a lattice: `docs/method/operators.md`.
 
 use crate::kernels::neighbours::{for_each_row_block, NeighbourList};
 use crate::kernels::periodic::Periodicity;
