@@ -185,9 +185,9 @@ fn periodic_lattice_has_no_edge() {
     assert_eq!(points.n_wall(), 2 * 3 * nx);
     for (r, w) in points.walls.iter().enumerate() {
         let x = points.position[points.n_fluid + r];
-        assert_eq!(w.x_side(), None);
-        assert_eq!(w.y_side() == Some(WallSide::Bottom), x.y < 0.0);
-        assert_eq!(w.y_side() == Some(WallSide::Top), x.y > 1.0);
+        assert_eq!(w.side[0], None);
+        assert_eq!(w.side[1] == Some(WallSide::Bottom), x.y < 0.0);
+        assert_eq!(w.side[1] == Some(WallSide::Top), x.y > 1.0);
         assert!(x.x > 0.0 && x.x < lx, "wall point {r} at {x}");
     }
     let list = families(&points);

@@ -37,10 +37,10 @@ fn lattice_counts_and_layers() {
     }
     for (r, w) in p.walls.iter().enumerate() {
         let x = p.position[p.n_fluid + r];
-        assert_eq!(w.x_side() == Some(WallSide::Left), x.x < 0.0);
-        assert_eq!(w.x_side() == Some(WallSide::Right), x.x > 1.0);
-        assert_eq!(w.y_side() == Some(WallSide::Bottom), x.y < 0.0);
-        assert_eq!(w.y_side() == Some(WallSide::Top), x.y > 0.5);
+        assert_eq!(w.side[0] == Some(WallSide::Left), x.x < 0.0);
+        assert_eq!(w.side[0] == Some(WallSide::Right), x.x > 1.0);
+        assert_eq!(w.side[1] == Some(WallSide::Bottom), x.y < 0.0);
+        assert_eq!(w.side[1] == Some(WallSide::Top), x.y > 0.5);
         assert!(x.x > -0.15 - 1e-12 && x.y < 0.65 + 1e-12);
     }
 }

@@ -111,11 +111,10 @@ fn within<const PERIODIC: bool, const D: usize>(
 
 /// The D-th root of `x` (the square root exactly in 2D).
 fn root<const D: usize>(x: f64) -> f64 {
-    match D {
-        1 => x,
-        2 => x.sqrt(),
-        3 => x.cbrt(),
-        _ => x.powf(1.0 / D as f64),
+    if D == 2 {
+        x.sqrt()
+    } else {
+        x.powf(1.0 / D as f64)
     }
 }
 

@@ -16,8 +16,8 @@
 //! point layout.
 //!
 //! Conditioning (§2.1 notes): the monomials are built from the scaled bond xi / delta, and the
-//! right-hand side is rescaled by D = diag(1/delta, 1/delta, 1/delta^2, 1/delta^2, 1/delta^2),
-//! which is exact algebra. Each A is factorised once per point by Cholesky; if that fails or
+//! right-hand side is rescaled by 1/delta for the linear and 1/delta^2 for the quadratic
+//! monomials, which is exact algebra. Each A is factorised once per point by Cholesky; if that fails or
 //! its reciprocal 1-norm condition number is below 1e-12, an SVD pseudo-inverse is used
 //! instead and the point is listed in [`Operators::degenerate`]. One 5x5 (9x9) factorisation
 //! serves the Laplacian, the Hessian and (for [`GradientOrder::Second`]) the gradient together.

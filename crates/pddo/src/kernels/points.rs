@@ -60,15 +60,11 @@ pub struct WallPlacement<const D: usize = 2> {
     pub side: [Option<WallSide>; D],
 }
 
-impl WallPlacement<2> {
-    /// Left or right wall, when the point lies beyond x = 0 or x = Lx.
-    pub fn x_side(&self) -> Option<WallSide> {
-        self.side[0]
-    }
-
-    /// Bottom or top wall, when the point lies beyond y = 0 or y = Ly.
-    pub fn y_side(&self) -> Option<WallSide> {
-        self.side[1]
+impl<const D: usize> WallPlacement<D> {
+    /// The walls the point lies beyond, the last axis first (bottom or top before left or
+    /// right in 2D): the order in which a corner is mirrored and its ties are broken.
+    pub fn walls(&self) -> impl Iterator<Item = WallSide> {
+        self.side.into_iter().rev().flatten()
     }
 }
 

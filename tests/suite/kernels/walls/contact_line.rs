@@ -108,7 +108,7 @@ fn rows_within_the_band_slip_and_the_rest_stay_no_slip() {
     for r in 0..p.n_wall() {
         let x = p.position[n + r];
         let placement = p.walls[r];
-        let bottom_only = placement.y_side() == Some(WallSide::Bottom) && placement.x_side().is_none();
+        let bottom_only = placement.side[1] == Some(WallSide::Bottom) && placement.side[0].is_none();
         if !bottom_only {
             assert!(!walls.slipping()[r], "row {r} at {x:?}");
             continue;

@@ -117,7 +117,7 @@ fn insulated_walls_take_the_value_at_the_mirror_image() {
         let placement = sim.points.walls[i - sim.points.n_fluid];
         let behind_y = if x.y < 0.0 { -x.y } else { x.y - ly };
         let behind_x = if x.x < 0.0 { -x.x } else { x.x - sim.points.size[0] };
-        let y = if placement.y_side().is_some() && (placement.x_side().is_none() || behind_y >= behind_x) {
+        let y = if placement.side[1].is_some() && (placement.side[0].is_none() || behind_y >= behind_x) {
             if x.y < 0.0 {
                 -x.y
             } else {

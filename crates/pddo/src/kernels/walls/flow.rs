@@ -123,11 +123,7 @@ impl FlowWalls {
             .enumerate()
             .map(|(r, &side)| {
                 let placement = points.walls[r];
-                match [placement.y_side(), placement.x_side()]
-                    .into_iter()
-                    .flatten()
-                    .find(|&other| other != side)
-                {
+                match placement.walls().find(|&other| other != side) {
                     Some(other) => Mirror::Corner(side, other),
                     None => Mirror::Wall(side),
                 }

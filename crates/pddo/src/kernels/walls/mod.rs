@@ -52,10 +52,7 @@ pub fn image_reach(points: &MaterialPoints) -> f64 {
         .map(|r| {
             let x = points.position[points.n_fluid + r];
             let placement = points.walls[r];
-            let image = [placement.y_side(), placement.x_side()]
-                .into_iter()
-                .flatten()
-                .fold(x, |y, side| mirror_image(points, side, y));
+            let image = placement.walls().fold(x, |y, side| mirror_image(points, side, y));
             (image - x).norm()
         })
         .fold(0.0, f64::max)
@@ -342,10 +339,8 @@ pub(super) fn choose_side(
 ) -> WallSide {
     let placement = points.walls[r];
     let x = points.position[points.n_fluid + r];
-    let candidates = [placement.y_side(), placement.x_side()];
-    candidates
-        .into_iter()
-        .flatten()
+    placement
+        .walls()
         .map(|side| (is_dirichlet(side), -points.distance_inside(side, x), side))
         .fold(None, |best: Option<(bool, f64, WallSide)>, c| match best {
             Some(b) if (b.0, b.1) >= (c.0, c.1) => Some(b),

@@ -86,10 +86,7 @@ impl TemperatureWalls {
         for r in 0..points.n_wall() {
             let side = choose_side(points, r, |s| dirichlet(s).is_some());
             let placement = points.walls[r];
-            let other = [placement.y_side(), placement.x_side()]
-                .into_iter()
-                .flatten()
-                .find(|&s| s != side);
+            let other = placement.walls().find(|&s| s != side);
             wall_value.push(dirichlet(side));
             match other {
                 Some(other) if extrapolation == WallExtrapolation::Quadratic => {

@@ -81,10 +81,7 @@ pub const TERMS: &[Term] = &[
 
 /// Whether a fictitious point belongs to one of `walls` (corner points to both of theirs).
 fn listed(walls: &[WallSide], placement: &WallPlacement) -> bool {
-    [placement.x_side(), placement.y_side()]
-        .iter()
-        .flatten()
-        .any(|side| walls.contains(side))
+    placement.walls().any(|side| walls.contains(&side))
 }
 
 /// The triple-line treatment of one wetting fluid, with its per-fluid-point buffers.
